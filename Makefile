@@ -1,0 +1,38 @@
+# jerkplan: every target creates or reuses .venv and installs what it needs.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+OUT    := out
+
+.PHONY: install demo test lint typecheck bench clean
+
+$(STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+install: $(STAMP)
+
+demo: $(STAMP)
+	mkdir -p $(OUT)
+	$(BIN)/jerkplan solve configs/planar2dof.yaml -o $(OUT)/planar2dof.csv --plots
+
+test: $(STAMP)
+	$(BIN)/ruff check jerkplan tests bench
+	$(BIN)/mypy jerkplan
+	$(BIN)/python -m pytest -n 2 -q
+
+lint: $(STAMP)
+	$(BIN)/ruff check jerkplan tests bench
+	$(BIN)/ruff format --check jerkplan tests bench
+
+typecheck: $(STAMP)
+	$(BIN)/mypy jerkplan
+
+bench: $(STAMP)
+	$(BIN)/python -m bench
+
+clean:
+	rm -rf $(VENV) $(OUT) .mypy_cache .ruff_cache .pytest_cache
