@@ -1,0 +1,117 @@
+"""Operators by kind and name, open to third parties through entry points.
+
+Built-in operators are registered on import. Third-party operators are published in the
+entry-point group ``jerkplan.operators``; each entry point's name is the operator's name and
+it loads to an operator object (a :class:`~jerkplan.ga.operators.base.SelectionOperator`,
+``CrossoverOperator``, ``MutationOperator`` or ``InversionOperator``). Entry points are read
+lazily: only when a name is not built in, or when the operators of a kind are listed.
+
+Example, in a plug-in's pyproject.toml::
+
+    [project.entry-points."jerkplan.operators"]
+    arith = "my_plugin.ops:ARITHMETIC"   # a CrossoverOperator(name="arith", ...)
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+import warnings
+from typing import Any
+
+from jerkplan.ga.operators import crossover, inversion, mutation, selection
+from jerkplan.ga.operators.base import OPERATOR_KINDS, Operator, OperatorKind
+
+ENTRY_POINT_GROUP = "jerkplan.operators"
+
+_BUILTIN: dict[tuple[OperatorKind, str], Operator[Any]] = {}
+_PLUGINS: dict[tuple[OperatorKind, str], Operator[Any]] = {}
+_LOADED_ENTRY_POINTS: set[str] = set()
+
+
+def register(operator: Operator[Any], *, replace: bool = False) -> Operator[Any]:
+    """Register an operator in-process (tests, notebooks). Returns it, so it can decorate."""
+    key = (operator.kind, operator.name)
+    if not replace and (key in _BUILTIN or key in _PLUGINS):
+        raise ValueError(f"{operator.kind} operator '{operator.name}' is already registered")
+    _PLUGINS[key] = operator
+    return operator
+
+
+def unregister(kind: OperatorKind, name: str) -> None:
+    """Remove a non-built-in operator (no error if absent)."""
+    _PLUGINS.pop((kind, name), None)
+
+
+def _load_entry_points(name: str | None = None) -> None:
+    """Load the group's entry points (all, or only those called ``name``) not yet loaded."""
+    eps = importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)
+    for ep in eps:
+        if (name is not None and ep.name != name) or ep.value in _LOADED_ENTRY_POINTS:
+            continue
+        _LOADED_ENTRY_POINTS.add(ep.value)
+        obj = ep.load()
+        if not isinstance(obj, Operator) or not hasattr(obj, "kind"):
+            warnings.warn(
+                f"entry point '{ep.name} = {ep.value}' in group {ENTRY_POINT_GROUP} is not a "
+                f"jerkplan operator (found {type(obj).__name__}); ignored",
+                stacklevel=3,
+            )
+            continue
+        if obj.name != ep.name:
+            warnings.warn(
+                f"entry point '{ep.name}' loads operator named '{obj.name}'; "
+                f"registered as '{ep.name}'",
+                stacklevel=3,
+            )
+        key = (obj.kind, ep.name)
+        if key in _BUILTIN:
+            warnings.warn(
+                f"entry point '{ep.name}' would shadow the built-in {obj.kind} operator; ignored",
+                stacklevel=3,
+            )
+            continue
+        _PLUGINS.setdefault(key, obj)
+
+
+def get(kind: OperatorKind, name: str) -> Operator[Any]:
+    """The operator of this kind and name; raises KeyError naming the known ones."""
+    key = (kind, name)
+    if key in _BUILTIN:
+        return _BUILTIN[key]
+    if key not in _PLUGINS:
+        _load_entry_points(name)
+    if key not in _PLUGINS:
+        raise KeyError(f"unknown {kind} operator '{name}'; known: {', '.join(names(kind))}")
+    return _PLUGINS[key]
+
+
+def names(kind: OperatorKind) -> list[str]:
+    """Sorted names of every operator of this kind, entry points included."""
+    _load_entry_points()
+    return sorted({n for (k, n) in (*_BUILTIN, *_PLUGINS) if k == kind})
+
+
+def catalogue() -> dict[str, dict[str, dict[str, Any]]]:
+    """Every operator with its encodings, description and default settings (docs, `validate`)."""
+    out: dict[str, dict[str, dict[str, Any]]] = {}
+    for kind in OPERATOR_KINDS:
+        out[kind] = {}
+        for n in names(kind):
+            op = get(kind, n)
+            out[kind][n] = {
+                "encodings": sorted(op.encodings),
+                "description": op.description,
+                "settings": op.settings().model_dump(),
+            }
+    return out
+
+
+def _reset_plugins() -> None:
+    """Forget plug-ins and loaded entry points (tests only)."""
+    _PLUGINS.clear()
+    _LOADED_ENTRY_POINTS.clear()
+
+
+for _module in (selection, crossover, mutation, inversion):
+    for _op in _module.OPERATORS:
+        _BUILTIN[(_op.kind, _op.name)] = _op

@@ -1,0 +1,271 @@
+"""``GASettings``: the ``ga:`` section of a problem file, with presets and operator settings.
+
+Validation happens here, once. Operator settings are checked against the named operator's
+own settings model inside the field validators, and pydantic keeps the nested location, so a
+bad value is reported at its dotted path, e.g. ``loc == ("crossover", "eta")`` (the problem
+loader prefixes ``ga``). An operator that does not accept the chosen encoding is reported at
+the operator's field (``("crossover",)``). :func:`parse_ga_settings` turns any of these into
+an :class:`~jerkplan.errors.InputError` with ``field="ga.crossover.eta"`` for callers that
+do not handle pydantic errors themselves.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Literal
+
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    ValidationInfo,
+    field_serializer,
+    field_validator,
+    model_validator,
+)
+from pydantic_core import InitErrorDetails, PydanticCustomError
+
+from jerkplan.errors import InputError
+from jerkplan.ga import registry
+from jerkplan.ga.encoding import MAX_BITS, EncodingName
+from jerkplan.ga.operators.base import Operator, OperatorKind, OperatorSettings
+from jerkplan.ga.presets import PRESETS, PresetName
+
+_OPERATOR_FIELDS: dict[str, OperatorKind] = {
+    "selection": "selection",
+    "crossover": "crossover",
+    "mutation": "mutation",
+    "inversion": "inversion",
+}
+
+
+@dataclass(frozen=True)
+class OperatorChoice:
+    """A named operator with its validated settings."""
+
+    kind: OperatorKind
+    name: str
+    settings: OperatorSettings
+
+    @property
+    def operator(self) -> Operator[Any]:
+        """The registered operator object."""
+        return registry.get(self.kind, self.name)
+
+    def as_dict(self) -> dict[str, Any]:
+        """``{"name": ..., <settings>}``, the form a problem file uses."""
+        return {"name": self.name, **self.settings.model_dump(mode="json")}
+
+
+def _as_mapping(value: Any) -> dict[str, Any] | None:
+    """A user's operator entry as a dict: a name string becomes {"name": ...}."""
+    if value is None:
+        return {"name": "none"}
+    if isinstance(value, str):
+        return {"name": value}
+    if isinstance(value, OperatorChoice):
+        return value.as_dict()
+    if isinstance(value, dict):
+        return dict(value)
+    return None
+
+
+def _merge_preset(data: dict[str, Any]) -> dict[str, Any]:
+    """Fill what ``data`` leaves out from its preset; operator settings merge if names agree."""
+    preset_name = data.get("preset", "default")
+    preset = PRESETS.get(preset_name) if isinstance(preset_name, str) else None
+    if preset is None:
+        return data  # the preset field's own validation reports the bad name
+    merged: dict[str, Any] = {**preset, **data}
+    for key in _OPERATOR_FIELDS:
+        if key not in data:
+            continue
+        user = _as_mapping(data[key])
+        if user is None:
+            continue  # the field validator reports the bad type
+        base = dict(preset[key])
+        name = user.get("name", base["name"])
+        merged[key] = (
+            {**base, **user, "name": name} if name == base["name"] else {**user, "name": name}
+        )
+    return merged
+
+
+class GASettings(BaseModel):
+    """The GA configuration (the ``ga:`` section of a problem file).
+
+    Every field left out is taken from ``preset``; operator entries are ``{name: ..., <settings>}``
+    or just a name. Budget in fitness evaluations: ``population + (generations - 1) * offspring``
+    with ``offspring = max(1, round(generation_gap * population))``.
+    """
+
+    model_config = ConfigDict(extra="forbid", frozen=True, arbitrary_types_allowed=True)
+
+    preset: PresetName = Field(
+        "default", description="configuration that fills the fields left out"
+    )
+    seed: int = Field(1, description="seed of the one random generator of a run")
+    population: int = Field(40, ge=2, le=1_000_000, description="individuals per generation")
+    generations: int = Field(
+        1500, ge=1, le=10_000_000, description="generations, the initial population counting as 1"
+    )
+    encoding: EncodingName = Field("real", description="genome encoding")
+    bits: int = Field(16, ge=1, le=MAX_BITS, description="bits per parameter (binary, gray)")
+    selection: OperatorChoice = Field(
+        OperatorChoice(
+            "selection", "permutation", registry.get("selection", "permutation").settings()
+        ),
+        description="selection operator",
+    )
+    crossover: OperatorChoice = Field(
+        OperatorChoice("crossover", "de", registry.get("crossover", "de").settings()),
+        description="crossover operator",
+    )
+    mutation: OperatorChoice = Field(
+        OperatorChoice("mutation", "none", registry.get("mutation", "none").settings()),
+        description="mutation operator",
+    )
+    inversion: OperatorChoice = Field(
+        OperatorChoice("inversion", "none", registry.get("inversion", "none").settings()),
+        description="inversion operator",
+    )
+    elitism: int = Field(
+        1, ge=0, description="best individuals always kept (generational replacement)"
+    )
+    generation_gap: float = Field(
+        1.0,
+        gt=0.0,
+        le=1.0,
+        description="fraction of the population produced as offspring per generation",
+    )
+    replacement: Literal["generational", "plus"] = Field(
+        "plus",
+        description="generational: offspring replace the worst; plus: best of parents + offspring",
+    )
+    stall_generations: int | None = Field(
+        None, ge=1, description="stop after this many generations without improvement of the best"
+    )
+    stall_tolerance: float = Field(
+        0.0,
+        ge=0.0,
+        le=1.0,
+        description="relative improvement below which a generation counts as stalled",
+    )
+    target: float | None = Field(
+        None, description="stop once a feasible objective <= target is found"
+    )
+    constraint_handling: Literal["deb", "penalty"] = Field(
+        "deb",
+        description="deb: feasibility rules; penalty: objective + penalty_weight * total violation",
+    )
+    penalty_weight: float = Field(1000.0, gt=0.0, description="weight of the static penalty")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _fill_from_preset(cls, data: Any) -> Any:
+        if data is None:
+            return dict(PRESETS["default"])
+        if isinstance(data, dict):
+            return _merge_preset(data)
+        return data
+
+    @field_validator("selection", "crossover", "mutation", "inversion", mode="before")
+    @classmethod
+    def _operator(cls, value: Any, info: ValidationInfo) -> OperatorChoice:
+        assert info.field_name is not None
+        kind = _OPERATOR_FIELDS[info.field_name]
+        mapping = _as_mapping(value)
+        if mapping is None:
+            raise PydanticCustomError(
+                "jerkplan_operator_type",
+                "expected an operator name or a mapping with 'name', found {found}",
+                {"found": type(value).__name__},
+            )
+        name = mapping.pop("name", None)
+        if not isinstance(name, str):
+            raise PydanticCustomError(
+                "jerkplan_operator_name",
+                "expected 'name' of a {kind} operator (a string), found {found}",
+                {"kind": kind, "found": repr(name)},
+            )
+        try:
+            operator = registry.get(kind, name)
+        except KeyError as err:
+            raise PydanticCustomError("jerkplan_unknown_operator", err.args[0]) from None
+        return OperatorChoice(kind, name, operator.settings(mapping))
+
+    @model_validator(mode="after")
+    def _cross_checks(self) -> GASettings:
+        errors: list[InitErrorDetails] = []
+        for key in _OPERATOR_FIELDS:
+            choice: OperatorChoice = getattr(self, key)
+            accepted = choice.operator.encodings
+            if self.encoding not in accepted:
+                errors.append(
+                    InitErrorDetails(
+                        type=PydanticCustomError(
+                            "jerkplan_operator_encoding",
+                            "{kind} operator '{name}' accepts encodings {accepted}, "
+                            "found encoding '{found}'",
+                            {
+                                "kind": key,
+                                "name": choice.name,
+                                "accepted": ", ".join(sorted(accepted)),
+                                "found": self.encoding,
+                            },
+                        ),
+                        loc=(key,),
+                        input=choice.name,
+                    )
+                )
+        if self.elitism >= self.population:
+            errors.append(
+                InitErrorDetails(
+                    type=PydanticCustomError(
+                        "jerkplan_elitism",
+                        "elitism should be less than population ({population}), found {elitism}",
+                        {"population": self.population, "elitism": self.elitism},
+                    ),
+                    loc=("elitism",),
+                    input=self.elitism,
+                )
+            )
+        if errors:
+            raise ValidationError.from_exception_data(type(self).__name__, errors)
+        return self
+
+    @field_serializer("selection", "crossover", "mutation", "inversion")
+    def _serialize_operator(self, choice: OperatorChoice) -> dict[str, Any]:
+        return choice.as_dict()
+
+    @property
+    def offspring(self) -> int:
+        """Offspring evaluated per generation after the first."""
+        return max(1, round(self.generation_gap * self.population))
+
+    @property
+    def budget(self) -> int:
+        """Fitness evaluations of a run that reaches ``generations``."""
+        return self.population + (self.generations - 1) * self.offspring
+
+    def resolved(self) -> dict[str, Any]:
+        """Every setting after the preset is applied, JSON-ready (`validate`, result.json)."""
+        return self.model_dump(mode="json")
+
+
+def parse_ga_settings(data: Any, *, prefix: str = "ga", file: str | None = None) -> GASettings:
+    """Validate a ``ga:`` mapping; the first error becomes an InputError at its dotted path.
+
+    E.g. ``{"crossover": {"name": "sbx", "eta": -1}}`` raises
+    ``InputError(field="ga.crossover.eta", "Input should be greater than 0, found -1")``.
+    """
+    try:
+        return GASettings.model_validate({} if data is None else data)
+    except ValidationError as err:
+        first = err.errors()[0]
+        path = ".".join([prefix, *(str(p) for p in first["loc"])])
+        found = first.get("input")
+        custom = str(first["type"]).startswith("jerkplan_") or isinstance(found, dict)
+        shown = "" if custom else f", found {found!r}"
+        raise InputError(f"{first['msg']}{shown}", file=file, field=path) from None
