@@ -1,0 +1,301 @@
+"""Vectorised free-floating inverse dynamics: any batch of states, no Python loop over samples.
+
+Featherstone's floating-base inverse dynamics with every spatial quantity expressed at the base
+frame's origin, in base axes (where, with zero gravity, nothing depends on the base pose).
+Spatial vectors are [linear; angular], as in Pinocchio. The only Python loops run over joints.
+Internally a batch of 3-vectors is (3, B) (see ``vec3``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from jerkplan.robot.attitude import attitude_angles
+from jerkplan.robot.chain import Chain
+from jerkplan.robot.model import Robot
+from jerkplan.robot.vec3 import cross, dot, matmul, matmul_t, matvec, skew_sq_inertia, sym_inverse
+
+Array = NDArray[np.float64]
+Vec = tuple[Array, Array]  # a spatial vector (linear (3, B), angular (3, B))
+
+__all__ = ["BatchDynamics", "base_attitude", "base_velocity", "free_floating_dynamics"]
+
+
+@dataclass(frozen=True)
+class BatchDynamics:
+    """Free-floating inverse dynamics of a batch of states with leading shape ``...``.
+
+    Attributes:
+        tau: shape (..., n), joint torques, N m (N for prismatic joints).
+        base_twist: shape (..., 6), base velocity [m/s; rad/s] in the base (LOCAL) frame.
+        base_accel: shape (..., 6), its time derivative.
+        base_force: shape (..., 3), N, force the arm applies to the base, base axes.
+        base_moment: shape (..., 3), N m, moment the arm applies to the base about the base's
+            centre of mass (root link plus spacecraft), base axes.
+    """
+
+    tau: Array
+    base_twist: Array
+    base_accel: Array
+    base_force: Array
+    base_moment: Array
+
+
+@dataclass
+class _Inertia:
+    """A spatial inertia about the base origin: mass, first moment h = m c (3, B), and the
+    rotational inertia about the origin Io (3, 3, B)."""
+
+    m: float
+    h: Array
+    Io: Array
+
+    def apply(self, v: Vec) -> Vec:
+        """I v = (m v + w x h, h x v + Io w)."""
+        lin, ang = v
+        return self.m * lin + cross(ang, self.h), cross(self.h, lin) + matvec(self.Io, ang)
+
+    def plus(self, other: _Inertia) -> _Inertia:
+        return _Inertia(self.m + other.m, self.h + other.h, self.Io + other.Io)
+
+
+@dataclass
+class _Kinematics:
+    """Joint frames and body inertias in base coordinates for a batch of configurations."""
+
+    p: list[Array]  # joint origins (3, B)
+    a: list[Array]  # joint axes (3, B)
+    body: list[_Inertia]
+    composite: list[_Inertia]
+    base_body: _Inertia
+    base_composite: _Inertia
+
+
+def _rot_axis(axis: Array, q: Array) -> Array:
+    """Rotations about the constant unit ``axis`` (3,) by angles q (B,); returns (3, 3, B)."""
+    A = np.outer(axis, axis)
+    K = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    c, s = np.cos(q), np.sin(q)
+    E = np.eye(3) - A
+    return np.asarray(A[..., None] + c * E[..., None] + s * K[..., None])
+
+
+def _kinematics(ch: Chain, q: Array) -> _Kinematics:
+    """Forward kinematics of every joint for q of shape (n, B)."""
+    B = q.shape[1]
+    R: list[Array] = []
+    p: list[Array] = []
+    a: list[Array] = []
+    body: list[_Inertia] = []
+    for k in range(ch.n):
+        P = int(ch.parent[k])
+        if P < 0:
+            R_pre = np.broadcast_to(ch.place_rot[k][..., None], (3, 3, B))
+            pk = np.broadcast_to(ch.place_pos[k][:, None], (3, B))
+        else:
+            R_pre = matmul(R[P], ch.place_rot[k][..., None])
+            pk = p[P] + matvec(R[P], ch.place_pos[k][:, None])
+        ak = matvec(R_pre, ch.axis[k][:, None])
+        if ch.revolute[k]:
+            Rk = matmul(R_pre, _rot_axis(ch.axis[k], q[k]))
+        else:
+            Rk = R_pre
+            pk = pk + ak * q[k]
+        c = pk + matvec(Rk, ch.com[k][:, None])
+        m = float(ch.mass[k])
+        Io = matmul_t(matmul(Rk, ch.inertia[k][..., None]), Rk) + skew_sq_inertia(m, c)
+        R.append(Rk)
+        p.append(np.asarray(pk))
+        a.append(ak)
+        body.append(_Inertia(m, m * c, Io))
+    c0 = ch.base_com[:, None]
+    base_body = _Inertia(
+        ch.base_mass,
+        np.broadcast_to(ch.base_mass * c0, (3, B)),
+        np.broadcast_to(
+            (ch.base_inertia + skew_sq_inertia(ch.base_mass, c0)[..., 0])[..., None], (3, 3, B)
+        ),
+    )
+    composite = [_Inertia(b.m, b.h.copy(), b.Io.copy()) for b in body]
+    base_composite = _Inertia(base_body.m, base_body.h.copy(), base_body.Io.copy())
+    for k in reversed(range(ch.n)):
+        P = int(ch.parent[k])
+        target = base_composite if P < 0 else composite[P]
+        target.m += composite[k].m
+        target.h += composite[k].h
+        target.Io += composite[k].Io
+    return _Kinematics(p, a, body, composite, base_body, base_composite)
+
+
+class _BaseSolver:
+    """Solves Ic_0 x = f restricted to the base's motion subspace (batched)."""
+
+    def __init__(self, base: str, Ic: _Inertia) -> None:
+        self.base = base
+        self.m = Ic.m
+        if base == "free-flyer":
+            self.c = Ic.h / Ic.m
+            self.inv = sym_inverse(Ic.Io - skew_sq_inertia(Ic.m, self.c))
+        elif base == "planar":
+            hx, hy = Ic.h[0], Ic.h[1]
+            mm = np.full_like(hx, Ic.m)
+            zero = np.zeros_like(hx)
+            M3 = np.stack(
+                (
+                    np.stack((mm, zero, -hy)),
+                    np.stack((zero, mm, hx)),
+                    np.stack((-hy, hx, Ic.Io[2, 2])),
+                )
+            )
+            self.inv = sym_inverse(M3)
+
+    def solve(self, f: Vec) -> Vec:
+        """x in the base subspace with S^T (Ic_0 x - f) = 0; returns (lin (3, B), ang (3, B))."""
+        fl, fn = f
+        if self.base == "free-flyer":
+            xw = matvec(self.inv, fn - cross(self.c, fl))
+            return fl / self.m + cross(self.c, xw), xw
+        zero3 = np.zeros_like(fl)
+        if self.base == "planar":
+            u = matvec(self.inv, np.stack((fl[0], fl[1], fn[2])))
+            zero = np.zeros_like(u[0])
+            return np.stack((u[0], u[1], zero)), np.stack((zero, zero, u[2]))
+        return zero3, zero3
+
+
+def _mcross(v: Vec, m: Vec) -> Vec:
+    """Motion cross product v x m = (w x m_v + v x m_w, w x m_w)."""
+    return cross(v[1], m[0]) + cross(v[0], m[1]), cross(v[1], m[1])
+
+
+def _fcross(v: Vec, f: Vec) -> Vec:
+    """Force cross product v x* f = (w x f, v x f + w x n)."""
+    return cross(v[1], f[0]), cross(v[0], f[0]) + cross(v[1], f[1])
+
+
+def _flatten(robot: Robot, *xs: Array) -> tuple[tuple[int, ...], list[Array]]:
+    n = robot.n_joints
+    arrs = [np.asarray(x, dtype=float) for x in xs]
+    lead = arrs[0].shape[:-1]
+    for x in arrs:
+        if x.shape[-1:] != (n,) or x.shape[:-1] != lead:
+            raise ValueError(f"expected arrays of shape (..., {n}) = {(*lead, n)}, got {x.shape}")
+    return lead, [np.ascontiguousarray(x.reshape(-1, n).T) for x in arrs]
+
+
+def _subspace(kin: _Kinematics, revolute: bool, k: int) -> Vec:
+    """Motion subspace S_k in base coordinates: (p x a, a) revolute, (a, 0) prismatic."""
+    if revolute:
+        return cross(kin.p[k], kin.a[k]), kin.a[k]
+    return kin.a[k], np.zeros_like(kin.a[k])
+
+
+def _velocities(robot: Robot, kin: _Kinematics, qd: Array) -> tuple[list[Vec], list[Vec], Vec]:
+    """Subspaces, body velocities and the zero-momentum base twist for qd of shape (n, B)."""
+    ch = robot.chain
+    S = [_subspace(kin, bool(ch.revolute[k]), k) for k in range(ch.n)]
+    vrel: list[Vec] = []
+    mom_l = np.zeros((3, qd.shape[1]))
+    mom_a = np.zeros((3, qd.shape[1]))
+    for k in range(ch.n):
+        P = int(ch.parent[k])
+        vJ = (S[k][0] * qd[k], S[k][1] * qd[k])
+        v = vJ if P < 0 else (vrel[P][0] + vJ[0], vrel[P][1] + vJ[1])
+        vrel.append(v)
+        hl, ha = kin.body[k].apply(v)
+        mom_l = mom_l + hl
+        mom_a = mom_a + ha
+    solver = _BaseSolver(robot.base, kin.base_composite)
+    xl, xa = solver.solve((mom_l, mom_a))
+    vb = (-xl, -xa)
+    return S, [(v[0] + vb[0], v[1] + vb[1]) for v in vrel], vb
+
+
+def base_velocity(robot: Robot, q: Array, qd: Array) -> Array:
+    """Zero-momentum base twist for q, qd of shape (..., n); returns (..., 6) [lin; ang], LOCAL."""
+    lead, (qT, qdT) = _flatten(robot, q, qd)
+    kin = _kinematics(robot.chain, qT)
+    _, _, vb = _velocities(robot, kin, qdT)
+    return np.concatenate(vb).T.reshape(*lead, 6)
+
+
+def free_floating_dynamics(robot: Robot, q: Array, qd: Array, qdd: Array) -> BatchDynamics:
+    """Joint torques and base reaction under zero momentum and zero gravity.
+
+    Args:
+        q, qd, qdd: shape (..., n), joint positions (rad or m), rates, accelerations.
+
+    Returns:
+        BatchDynamics with leading shape ``...``.
+    """
+    lead, (qT, qdT, qddT) = _flatten(robot, q, qd, qdd)
+    ch = robot.chain
+    kin = _kinematics(ch, qT)
+    S, v, vb = _velocities(robot, kin, qdT)
+    # accelerations with a_b = 0, and body forces f_k = I a + v x* I v
+    acc: list[Vec] = []
+    fc: list[Vec] = []
+    for k in range(ch.n):
+        P = int(ch.parent[k])
+        vJ = (S[k][0] * qdT[k], S[k][1] * qdT[k])
+        cl, ca = _mcross(v[k], vJ)
+        al = S[k][0] * qddT[k] + cl
+        aa = S[k][1] * qddT[k] + ca
+        if P >= 0:
+            al = al + acc[P][0]
+            aa = aa + acc[P][1]
+        acc.append((al, aa))
+        Ia = kin.body[k].apply((al, aa))
+        g = _fcross(v[k], kin.body[k].apply(v[k]))
+        fc.append((Ia[0] + g[0], Ia[1] + g[1]))
+    f0 = _fcross(vb, kin.base_body.apply(vb))
+    tot_l, tot_a = f0[0].copy(), f0[1].copy()
+    for k in reversed(range(ch.n)):
+        P = int(ch.parent[k])
+        if P < 0:
+            tot_l += fc[k][0]
+            tot_a += fc[k][1]
+        else:
+            fc[P] = (fc[P][0] + fc[k][0], fc[P][1] + fc[k][1])
+    solver = _BaseSolver(robot.base, kin.base_composite)
+    xl, xa = solver.solve((tot_l, tot_a))
+    ab = (-xl, -xa)
+    tau = np.empty_like(qT)
+    wl = np.zeros_like(tot_l)
+    wa = np.zeros_like(tot_a)
+    for k in range(ch.n):
+        Fa = kin.composite[k].apply(ab)
+        Fl, Fn = fc[k][0] + Fa[0], fc[k][1] + Fa[1]
+        if ch.revolute[k]:
+            tau[k] = dot(kin.a[k], Fn - cross(kin.p[k], Fl))
+        else:
+            tau[k] = dot(kin.a[k], Fl)
+        if ch.parent[k] < 0:
+            wl -= Fl
+            wa -= Fn
+    moment = wa - cross(ch.base_com[:, None], wl)
+    return BatchDynamics(
+        tau=tau.T.reshape(*lead, ch.n),
+        base_twist=np.concatenate(vb).T.reshape(*lead, 6),
+        base_accel=np.concatenate(ab).T.reshape(*lead, 6),
+        base_force=wl.T.reshape(*lead, 3),
+        base_moment=moment.T.reshape(*lead, 3),
+    )
+
+
+def base_attitude(robot: Robot, times: Array, q: Array, qd: Array) -> Array:
+    """Angle (rad) of the base rotation from its start along trajectories.
+
+    Args:
+        times: shape (N,), s, non-decreasing (a knot may be repeated, dt = 0).
+        q, qd: shape (P, N, n) (or (N, n)), joint positions and rates at ``times``.
+
+    Returns:
+        Shape (P, N) (or (N,)): angle of R(0)^T R(t), 0 at the first sample. Second-order
+        scheme (trapezoidal exp map), composed with a log-depth scan; see ``attitude``.
+    """
+    w = base_velocity(robot, q, qd)[..., 3:]
+    return attitude_angles(np.asarray(times, dtype=float), w)
