@@ -16,7 +16,7 @@ from numpy.typing import NDArray
 from jerkplan.robot.attitude import attitude_angles
 from jerkplan.robot.chain import Chain
 from jerkplan.robot.model import Robot
-from jerkplan.robot.vec3 import cross, dot, matmul, matmul_t, matvec, skew_sq_inertia, sym_inverse
+from jerkplan.robot.vec3 import cross, dot, matvec, skew_sq_inertia, sym_inverse
 
 Array = NDArray[np.float64]
 Vec = tuple[Array, Array]  # a spatial vector (linear (3, B), angular (3, B))
@@ -74,13 +74,71 @@ class _Kinematics:
     base_composite: _Inertia
 
 
-def _rot_axis(axis: Array, q: Array) -> Array:
-    """Rotations about the constant unit ``axis`` (3,) by angles q (B,); returns (3, 3, B)."""
-    A = np.outer(axis, axis)
-    K = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
-    c, s = np.cos(q), np.sin(q)
-    E = np.eye(3) - A
-    return np.asarray(A[..., None] + c * E[..., None] + s * K[..., None])
+_ZERO = 1e-15  # constants below this (rounding noise of rpy rotations) are skipped as zeros
+
+Entry = float | Array | None  # a matrix entry: None = zero, float = constant, (B,) = varying
+
+
+def _local_rotation(ch: Chain, k: int, q: Array) -> list[list[Entry]]:
+    """Entries of L = place_rot_k Rot(axis_k, q_k) (prismatic: place_rot_k), 3x3.
+
+    L = C0 + cos(q) C1 + sin(q) C2 with constants C0 = P A, C1 = P (E - A), C2 = P [axis]x,
+    A = axis axis^T, so identically zero entries are known once and skipped.
+    """
+    P = ch.place_rot[k]
+    if not ch.revolute[k]:
+        return [
+            [None if abs(P[i, j]) < _ZERO else float(P[i, j]) for j in range(3)] for i in range(3)
+        ]
+    ax = ch.axis[k]
+    A = np.outer(ax, ax)
+    K = np.array([[0.0, -ax[2], ax[1]], [ax[2], 0.0, -ax[0]], [-ax[1], ax[0], 0.0]])
+    C0, C1, C2 = P @ A, P @ (np.eye(3) - A), P @ K
+    c, s = np.cos(q[k]), np.sin(q[k])
+    out: list[list[Entry]] = []
+    for i in range(3):
+        row: list[Entry] = []
+        for j in range(3):
+            c0, c1, c2 = (float(C[i, j]) if abs(C[i, j]) >= _ZERO else 0.0 for C in (C0, C1, C2))
+            e: Entry = None
+            if c1 != 0.0 or c2 != 0.0:
+                e = c0 + c1 * c + c2 * s
+            elif c0 != 0.0:
+                e = c0
+            row.append(e)
+        out.append(row)
+    return out
+
+
+def _combo(cols: list[tuple[Array, Entry]], shape: tuple[int, ...]) -> Array:
+    """sum_l X_l * e_l over the non-zero entries e_l; zeros of ``shape`` if there are none."""
+    acc: Array | None = None
+    for X, e in cols:
+        if e is None:
+            continue
+        term = X * e
+        acc = term if acc is None else acc + term
+    return np.zeros(shape) if acc is None else np.asarray(acc)
+
+
+def _const_entries(v: Array) -> list[Entry]:
+    return [None if abs(x) < _ZERO else float(x) for x in v]
+
+
+def _rotate_inertia(R: Array, Ic: Array) -> Array:
+    """R Ic R^T for R (3, 3, B) and a constant symmetric Ic (3, 3); returns (3, 3, B)."""
+    B = R.shape[-1]
+    G = [
+        _combo([(R[:, l], e) for l, e in enumerate(_const_entries(Ic[:, j]))], (3, B))
+        for j in range(3)
+    ]  # G[j] = column j of R Ic, shape (3, B)
+    out = np.empty((3, 3, B))
+    for i in range(3):
+        for j in range(i, 3):
+            x = G[0][i] * R[j, 0] + G[1][i] * R[j, 1] + G[2][i] * R[j, 2]
+            out[i, j] = x
+            out[j, i] = x
+    return out
 
 
 def _kinematics(ch: Chain, q: Array) -> _Kinematics:
@@ -92,24 +150,35 @@ def _kinematics(ch: Chain, q: Array) -> _Kinematics:
     body: list[_Inertia] = []
     for k in range(ch.n):
         P = int(ch.parent[k])
+        L = _local_rotation(ch, k, q)
+        u = ch.place_rot[k] @ ch.axis[k]  # joint axis in the parent frame
+        Rk = np.empty((3, 3, B))
         if P < 0:
-            R_pre = np.broadcast_to(ch.place_rot[k][..., None], (3, 3, B))
+            for i in range(3):
+                for j in range(3):
+                    e = L[i][j]
+                    Rk[i, j] = 0.0 if e is None else e
             pk = np.broadcast_to(ch.place_pos[k][:, None], (3, B))
+            ak = np.broadcast_to(u[:, None], (3, B))
         else:
-            R_pre = matmul(R[P], ch.place_rot[k][..., None])
-            pk = p[P] + matvec(R[P], ch.place_pos[k][:, None])
-        ak = matvec(R_pre, ch.axis[k][:, None])
-        if ch.revolute[k]:
-            Rk = matmul(R_pre, _rot_axis(ch.axis[k], q[k]))
-        else:
-            Rk = R_pre
+            RP = R[P]
+            for j in range(3):
+                Rk[:, j] = _combo([(RP[:, l], L[l][j]) for l in range(3)], (3, B))
+            pk = p[P] + _combo(
+                list(zip(RP.transpose(1, 0, 2), _const_entries(ch.place_pos[k]), strict=True)),
+                (3, B),
+            )
+            ak = _combo(list(zip(RP.transpose(1, 0, 2), _const_entries(u), strict=True)), (3, B))
+        if not ch.revolute[k]:
             pk = pk + ak * q[k]
-        c = pk + matvec(Rk, ch.com[k][:, None])
+        c = pk + _combo(
+            list(zip(Rk.transpose(1, 0, 2), _const_entries(ch.com[k]), strict=True)), (3, B)
+        )
         m = float(ch.mass[k])
-        Io = matmul_t(matmul(Rk, ch.inertia[k][..., None]), Rk) + skew_sq_inertia(m, c)
+        Io = _rotate_inertia(Rk, ch.inertia[k]) + skew_sq_inertia(m, c)
         R.append(Rk)
         p.append(np.asarray(pk))
-        a.append(ak)
+        a.append(np.asarray(ak))
         body.append(_Inertia(m, m * c, Io))
     c0 = ch.base_com[:, None]
     base_body = _Inertia(
@@ -119,14 +188,15 @@ def _kinematics(ch: Chain, q: Array) -> _Kinematics:
             (ch.base_inertia + skew_sq_inertia(ch.base_mass, c0)[..., 0])[..., None], (3, 3, B)
         ),
     )
-    composite = [_Inertia(b.m, b.h.copy(), b.Io.copy()) for b in body]
-    base_composite = _Inertia(base_body.m, base_body.h.copy(), base_body.Io.copy())
+    # composite inertias: new arrays on every sum, so the bodies' arrays stay untouched
+    composite = list(body)
+    base_composite = base_body
     for k in reversed(range(ch.n)):
         P = int(ch.parent[k])
-        target = base_composite if P < 0 else composite[P]
-        target.m += composite[k].m
-        target.h += composite[k].h
-        target.Io += composite[k].Io
+        if P < 0:
+            base_composite = base_composite.plus(composite[k])
+        else:
+            composite[P] = composite[P].plus(composite[k])
     return _Kinematics(p, a, body, composite, base_body, base_composite)
 
 
@@ -193,8 +263,10 @@ def _subspace(kin: _Kinematics, revolute: bool, k: int) -> Vec:
     return kin.a[k], np.zeros_like(kin.a[k])
 
 
-def _velocities(robot: Robot, kin: _Kinematics, qd: Array) -> tuple[list[Vec], list[Vec], Vec]:
-    """Subspaces, body velocities and the zero-momentum base twist for qd of shape (n, B)."""
+def _velocities(
+    robot: Robot, kin: _Kinematics, qd: Array
+) -> tuple[list[Vec], list[Vec], Vec, _BaseSolver]:
+    """Subspaces, body velocities, the zero-momentum base twist and the base solver."""
     ch = robot.chain
     S = [_subspace(kin, bool(ch.revolute[k]), k) for k in range(ch.n)]
     vrel: list[Vec] = []
@@ -211,14 +283,14 @@ def _velocities(robot: Robot, kin: _Kinematics, qd: Array) -> tuple[list[Vec], l
     solver = _BaseSolver(robot.base, kin.base_composite)
     xl, xa = solver.solve((mom_l, mom_a))
     vb = (-xl, -xa)
-    return S, [(v[0] + vb[0], v[1] + vb[1]) for v in vrel], vb
+    return S, [(v[0] + vb[0], v[1] + vb[1]) for v in vrel], vb, solver
 
 
 def base_velocity(robot: Robot, q: Array, qd: Array) -> Array:
     """Zero-momentum base twist for q, qd of shape (..., n); returns (..., 6) [lin; ang], LOCAL."""
     lead, (qT, qdT) = _flatten(robot, q, qd)
     kin = _kinematics(robot.chain, qT)
-    _, _, vb = _velocities(robot, kin, qdT)
+    _, _, vb, _ = _velocities(robot, kin, qdT)
     return np.concatenate(vb).T.reshape(*lead, 6)
 
 
@@ -234,7 +306,7 @@ def free_floating_dynamics(robot: Robot, q: Array, qd: Array, qdd: Array) -> Bat
     lead, (qT, qdT, qddT) = _flatten(robot, q, qd, qdd)
     ch = robot.chain
     kin = _kinematics(ch, qT)
-    S, v, vb = _velocities(robot, kin, qdT)
+    S, v, vb, solver = _velocities(robot, kin, qdT)
     # accelerations with a_b = 0, and body forces f_k = I a + v x* I v
     acc: list[Vec] = []
     fc: list[Vec] = []
@@ -260,7 +332,6 @@ def free_floating_dynamics(robot: Robot, q: Array, qd: Array, qdd: Array) -> Bat
             tot_a += fc[k][1]
         else:
             fc[P] = (fc[P][0] + fc[k][0], fc[P][1] + fc[k][1])
-    solver = _BaseSolver(robot.base, kin.base_composite)
     xl, xa = solver.solve((tot_l, tot_a))
     ab = (-xl, -xa)
     tau = np.empty_like(qT)

@@ -1,0 +1,87 @@
+"""Batched free-floating dynamics against a bare per-sample Pinocchio loop.
+
+Run: ``.venv/bin/python -m bench.bench_dynamics``. Workload: 100 trajectories x the samples of
+a 3-segment, 50-samples-per-segment trajectory (150 samples, knots repeated), for the planar
+2-DOF robot and a UR5 on a 500 kg spacecraft. "batched" is ``free_floating_dynamics`` (torques,
+base twist, base wrench) on the whole (100, 150, n) array; "bare" is only ``pin.crba`` +
+``pin.nonLinearEffects`` per sample (no solve, no wrench), a lower bound of any loop. Each is
+timed 7 times in the same run; the medians and their ratio are printed.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from jerkplan.robot.batch import free_floating_dynamics
+from jerkplan.robot.configuration import pin_configuration
+from jerkplan.robot.examples import example_urdf
+from jerkplan.robot.loading import load_urdf
+from jerkplan.robot.model import Robot
+from jerkplan.robot.spec import SpacecraftSpec
+
+POPULATION = 100
+SEGMENTS = 3
+PER_SEGMENT = 50
+REPEATS = 7
+
+
+def _states(robot: Robot, rng: np.random.Generator) -> tuple[np.ndarray, ...]:
+    """Random smooth joint states of shape (POPULATION, SEGMENTS * PER_SEGMENT, n)."""
+    n = robot.n_joints
+    t = np.concatenate([np.linspace(i, i + 1, PER_SEGMENT) for i in range(SEGMENTS)])
+    c = rng.normal(size=(POPULATION, 4, n))
+    q = c[:, 0, None] + c[:, 1, None] * t[:, None] + c[:, 2, None] * np.sin(t[:, None])
+    qd = c[:, 1, None] + c[:, 2, None] * np.cos(t[:, None])
+    qdd = -c[:, 2, None] * np.sin(t[:, None]) + 0 * q
+    return q, qd, qdd
+
+
+def _median_time(fn: Callable[[], object]) -> float:
+    times = []
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def _bare_loop(robot: Robot, q: np.ndarray, qd: np.ndarray) -> None:
+    model = robot.model
+    data = model.createData()
+    Q = [pin_configuration(robot, x) for x in q.reshape(-1, robot.n_joints)]
+    nb = robot.n_base
+    V = [np.concatenate([np.zeros(nb), v]) for v in qd.reshape(-1, robot.n_joints)]
+
+    def run() -> None:
+        for x, v in zip(Q, V, strict=True):
+            pin.crba(model, data, x)
+            pin.nonLinearEffects(model, data, x, v)
+
+    return run  # type: ignore[return-value]
+
+
+def main() -> None:
+    rng = np.random.default_rng(1)
+    root = Path(__file__).resolve().parents[1]
+    sc = SpacecraftSpec(500.0, np.diag([400.0, 400.0, 300.0]), np.array([0.0, 0.0, -1.0]))
+    cases = [
+        ("planar2dof", load_urdf(root / "robots" / "planar2dof.urdf")),
+        ("ur5", load_urdf(example_urdf("ur5") or Path("?"), spacecraft=sc)),
+    ]
+    print(f"{POPULATION} trajectories x {SEGMENTS * PER_SEGMENT} samples, median of {REPEATS}")
+    print(f"{'robot':<12}{'batched ms':>12}{'bare ms':>12}{'ratio':>8}")
+    for name, robot in cases:
+        q, qd, qdd = _states(robot, rng)
+        batched = _median_time(lambda r=robot, a=q, b=qd, c=qdd: free_floating_dynamics(r, a, b, c))
+        bare = _median_time(_bare_loop(robot, q, qd))  # type: ignore[arg-type]
+        print(f"{name:<12}{batched * 1e3:>12.2f}{bare * 1e3:>12.2f}{batched / bare:>8.3f}")
+
+
+if __name__ == "__main__":
+    main()
