@@ -129,7 +129,7 @@ def _rotate_inertia(R: Array, Ic: Array) -> Array:
     """R Ic R^T for R (3, 3, B) and a constant symmetric Ic (3, 3); returns (3, 3, B)."""
     B = R.shape[-1]
     G = [
-        _combo([(R[:, l], e) for l, e in enumerate(_const_entries(Ic[:, j]))], (3, B))
+        _combo([(R[:, i], e) for i, e in enumerate(_const_entries(Ic[:, j]))], (3, B))
         for j in range(3)
     ]  # G[j] = column j of R Ic, shape (3, B)
     out = np.empty((3, 3, B))
@@ -163,7 +163,7 @@ def _kinematics(ch: Chain, q: Array) -> _Kinematics:
         else:
             RP = R[P]
             for j in range(3):
-                Rk[:, j] = _combo([(RP[:, l], L[l][j]) for l in range(3)], (3, B))
+                Rk[:, j] = _combo([(RP[:, i], L[i][j]) for i in range(3)], (3, B))
             pk = p[P] + _combo(
                 list(zip(RP.transpose(1, 0, 2), _const_entries(ch.place_pos[k]), strict=True)),
                 (3, B),
