@@ -115,3 +115,12 @@ def generalized_jacobian(
     M = np.triu(M) + np.triu(M, 1).T
     Jg = J[:, nb:] - J[:, :nb] @ np.linalg.solve(M[:nb, :nb], M[:nb, nb:])
     return Jg, oMf
+
+
+def __getattr__(name: str) -> object:
+    """``motion_report`` and ``MotionReport`` live in ``report`` (re-exported lazily)."""
+    if name in ("motion_report", "MotionReport"):
+        from jerkplan.robot import report
+
+        return getattr(report, name)
+    raise AttributeError(name)

@@ -1,0 +1,98 @@
+"""Per-sample motion report with Pinocchio: torques, base pose, reaction, Jacobian, momentum."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+
+from jerkplan.robot.configuration import pin_configuration, pin_velocity
+from jerkplan.robot.manipulability import manipulability
+from jerkplan.robot.model import Robot
+from jerkplan.robot.pinocchio_dynamics import generalized_jacobian, sample_dynamics
+from jerkplan.robot.vec3 import rotation_angle
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class MotionReport:
+    """Everything the outputs show about one motion of N samples (SI units, rad).
+
+    Attributes:
+        times: shape (N,), s.
+        tau: shape (N, n), joint torques.
+        base_twist: shape (N, 6), [m/s; rad/s], base (LOCAL) frame.
+        base_pose: shape (N, 7), [px, py, pz, qx, qy, qz, qw], inertial frame, identity at t0.
+        base_force: shape (N, 3), N, the arm's force on the base, base axes.
+        base_moment: shape (N, 3), N m, the arm's moment about the base centre of mass.
+        base_attitude: shape (N,), rad, angle of the base rotation from its start.
+        ee_position: shape (N, 3), m, end-effector frame origin, inertial frame.
+        jacobian: shape (N, 6, n), generalised Jacobian, LOCAL_WORLD_ALIGNED [lin; ang].
+        manipulability: shape (N,), sqrt(det(J J^T)) over ``robot.task_rows``.
+        momentum: shape (N, 6), [N s; N m s], total centroidal momentum (should be ~0).
+    """
+
+    times: Array
+    tau: Array
+    base_twist: Array
+    base_pose: Array
+    base_force: Array
+    base_moment: Array
+    base_attitude: Array
+    ee_position: Array
+    jacobian: Array
+    manipulability: Array
+    momentum: Array
+
+
+def integrate_base_pose(times: Array, base_twist: Array) -> list[pin.SE3]:
+    """Base placements from identity: M_{i+1} = M_i exp6(dt (v_i + v_{i+1}) / 2).
+
+    ``base_twist`` (N, 6) is LOCAL; the trapezoidal exp map is second order (local error
+    O(dt^3)); steps with dt = 0 (repeated knots) leave the pose unchanged.
+    """
+    poses = [pin.SE3.Identity()]
+    for i in range(len(times) - 1):
+        dt = float(times[i + 1] - times[i])
+        xi = 0.5 * dt * (base_twist[i] + base_twist[i + 1])
+        poses.append(poses[-1] * pin.exp6(pin.Motion(xi)))
+    return poses
+
+
+def motion_report(robot: Robot, times: Array, q: Array, qd: Array, qdd: Array) -> MotionReport:
+    """Report of a motion sampled at ``times`` (N,) with q, qd, qdd of shape (N, n).
+
+    A Python loop over samples with Pinocchio (the reference path; the GA uses ``batch``).
+    """
+    model = robot.model
+    data = model.createData()
+    N, n = np.shape(q)
+    dyn = [sample_dynamics(robot, q[i], qd[i], qdd[i], data) for i in range(N)]
+    twist = np.array([d.base_twist for d in dyn]).reshape(N, 6)
+    poses = integrate_base_pose(np.asarray(times, dtype=float), twist)
+    J = np.empty((N, 6, n))
+    ee = np.empty((N, 3))
+    mom = np.empty((N, 6))
+    for i in range(N):
+        J[i], oMf = generalized_jacobian(robot, q[i], poses[i], data)
+        ee[i] = oMf.translation
+        x = pin_configuration(robot, q[i], poses[i])
+        hg = pin.computeCentroidalMomentum(model, data, x, pin_velocity(robot, qd[i], twist[i]))
+        mom[i] = np.array(hg.vector)
+    rot = np.array([M.rotation for M in poses]).reshape(N, 3, 3)
+    return MotionReport(
+        times=np.asarray(times, dtype=float),
+        tau=np.array([d.tau for d in dyn]).reshape(N, n),
+        base_twist=twist,
+        base_pose=np.array([pin.SE3ToXYZQUAT(M) for M in poses]).reshape(N, 7),
+        base_force=np.array([d.base_force for d in dyn]).reshape(N, 3),
+        base_moment=np.array([d.base_moment for d in dyn]).reshape(N, 3),
+        base_attitude=rotation_angle(rot),
+        ee_position=ee,
+        jacobian=J,
+        manipulability=manipulability(J, robot.task_rows),
+        momentum=mom,
+    )
