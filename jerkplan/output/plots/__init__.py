@@ -1,0 +1,144 @@
+"""PNG figures of a jerkplan result: :func:`write_plots` draws every figure the result allows.
+
+Figures (file ``<name>.png`` in the output folder; pixel size at 150 dpi):
+
+======================  ============  ====================================================
+name                    pixels        needs
+======================  ============  ====================================================
+joint_position          1200 x 675    q_<j> (always)
+joint_velocity          1200 x 675    qd_<j> (always)
+joint_acceleration      1200 x 675    qdd_<j> (always)
+joint_jerk              1200 x 675    jerk_<j> (always)
+joint_torque            1200 x 675    tau_<j>
+base_reaction           1200 x 900    base_force and/or base_moment
+base_motion             1200 x 900    base_attitude, base_q* and/or base_p*
+end_effector_path       1200 x 900    ee_px, ee_py, ee_pz
+manipulability          1200 x 675    manipulability
+ga_convergence          1200 x 675    the JSON's ga.history
+jerk_vs_baseline        1200 x 675    baseline_jerk_<j>
+overview                1800 x 1650   q_<j> (always); adds panels as the result allows
+======================  ============  ====================================================
+
+Limits (dashed, in the joint's colour) and the title's robot, objective and status come from
+the JSON summary when there is one. A figure the result cannot feed is skipped with a reason.
+matplotlib is imported only in this package, and used without pyplot.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from matplotlib.figure import Figure
+
+from jerkplan.errors import InputError
+from jerkplan.output.plots import base, joints, overview, search, task
+from jerkplan.output.plots._common import DPI, SIZE_DOUBLE, SIZE_OVERVIEW, SIZE_SINGLE, save_png
+from jerkplan.output.result_reader import ResultData
+
+__all__ = ["FIGURES", "FigureSpec", "PlotReport", "pixel_size", "write_plots"]
+
+
+@dataclass(frozen=True)
+class FigureSpec:
+    """One figure: its file stem, its size [in], why a result cannot feed it, how to draw it.
+
+    Attributes:
+        name: file stem, stable (``joint_velocity`` -> ``joint_velocity.png``).
+        size: figure size in inches; pixels = size * DPI.
+        missing: the reason the result cannot feed the figure, or None when it can.
+        draw: builds the figure (only called when ``missing`` returned None).
+    """
+
+    name: str
+    size: tuple[float, float]
+    missing: Callable[[ResultData], str | None]
+    draw: Callable[[ResultData], Figure]
+
+
+def _quantity(quantity: joints.JointQuantity, name: str) -> FigureSpec:
+    return FigureSpec(
+        name,
+        SIZE_SINGLE,
+        lambda r: joints.missing_columns(quantity, r),
+        lambda r: joints.quantity_figure(r, quantity),
+    )
+
+
+def _always(result: ResultData) -> str | None:
+    return None
+
+
+#: Every figure, in the order they are written.
+FIGURES: tuple[FigureSpec, ...] = (
+    _quantity(joints.POSITION, "joint_position"),
+    _quantity(joints.VELOCITY, "joint_velocity"),
+    _quantity(joints.ACCELERATION, "joint_acceleration"),
+    _quantity(joints.JERK, "joint_jerk"),
+    _quantity(joints.TORQUE, "joint_torque"),
+    FigureSpec("base_reaction", SIZE_DOUBLE, base.missing_reaction, base.reaction_figure),
+    FigureSpec("base_motion", SIZE_DOUBLE, base.missing_motion, base.motion_figure),
+    FigureSpec("end_effector_path", SIZE_DOUBLE, task.missing_path, task.path_figure),
+    FigureSpec(
+        "manipulability", SIZE_SINGLE, task.missing_manipulability, task.manipulability_figure
+    ),
+    FigureSpec("ga_convergence", SIZE_SINGLE, search.missing_history, search.convergence_figure),
+    FigureSpec("jerk_vs_baseline", SIZE_SINGLE, joints.missing_baseline, joints.baseline_figure),
+    FigureSpec("overview", SIZE_OVERVIEW, _always, overview.overview_figure),
+)
+
+
+def pixel_size(spec: FigureSpec) -> tuple[int, int]:
+    """(width, height) in pixels of the PNG ``spec`` is written as."""
+    return round(spec.size[0] * DPI), round(spec.size[1] * DPI)
+
+
+@dataclass(frozen=True)
+class PlotReport:
+    """What :func:`write_plots` did.
+
+    Attributes:
+        written: the PNG files written, in :data:`FIGURES` order.
+        skipped: (figure name, reason) for each figure the result could not feed.
+    """
+
+    written: list[Path] = field(default_factory=list)
+    skipped: list[tuple[str, str]] = field(default_factory=list)
+
+
+def write_plots(result: ResultData, out_dir: Path) -> PlotReport:
+    """Draw every figure the result allows into ``out_dir`` (created if needed) as PNG.
+
+    Each PNG is written atomically (temporary file in ``out_dir``, then renamed), so a reader
+    never sees half a file. PNGs of skipped figures left by an earlier run are not touched.
+
+    Args:
+        result: from :func:`jerkplan.output.result_reader.read_result`.
+        out_dir: the folder to write into.
+
+    Returns:
+        The files written and the figures skipped, with the reason.
+
+    Raises:
+        InputError: ``out_dir`` cannot be created or is not a folder.
+    """
+    out_dir = Path(out_dir)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the plot folder: {exc.strerror}", file=out_dir) from None
+    report = PlotReport()
+    for spec in FIGURES:
+        reason = spec.missing(result)
+        if reason is not None:
+            report.skipped.append((spec.name, reason))
+            continue
+        fig = spec.draw(result)
+        path = out_dir / f"{spec.name}.png"
+        try:
+            save_png(fig, path)
+        except PermissionError as exc:
+            raise InputError(f"cannot write: {exc.strerror}", file=path) from None
+        report.written.append(path)
+    return report

@@ -1,0 +1,225 @@
+"""Shared look of every figure: sizes, joint colours, titles, knot lines, limits, PNG writing.
+
+matplotlib is used only through :class:`matplotlib.figure.Figure` (no pyplot, no global
+state, no backend switch): a bare ``Figure`` renders PNGs with Agg on ``savefig``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.axes import Axes
+from matplotlib.colors import to_hex
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from numpy.typing import NDArray
+
+from jerkplan.output.result_reader import JointLimits, ResultData
+
+FloatArray = NDArray[np.float64]
+
+#: Every PNG is written at this resolution [dots per inch]; pixel size = inches * DPI.
+DPI = 150
+#: Figure sizes [in]. One quantity over time: 1200 x 675 px; two stacked panels: 1200 x 900 px;
+#: the overview sheet: 1800 x 1650 px.
+SIZE_SINGLE = (8.0, 4.5)
+SIZE_DOUBLE = (8.0, 6.0)
+SIZE_OVERVIEW = (12.0, 11.0)
+
+#: Colour of series that are not a joint (base reaction, end-effector path, GA curves).
+INK = "#222222"
+KNOT_COLOR = "0.6"
+LINE_WIDTH = 1.6
+LIMIT_DASH = 5.0  # pt, one dash of a limit line
+LIMIT_GAP = 2.5  # pt, the gap after it
+
+
+def joint_colors(n: int) -> list[str]:
+    """One colour per joint, index = model order, the same in every figure (tab10, tab20)."""
+    cmap = colormaps["tab10" if n <= 10 else "tab20"]
+    k = 10 if n <= 10 else 20
+    return [to_hex(cmap(i % k)) for i in range(n)]
+
+
+def new_figure(size: tuple[float, float]) -> Figure:
+    """A figure of fixed size and dpi with constrained layout (nothing clipped)."""
+    fig = Figure(figsize=size, dpi=DPI, layout="constrained")
+    return fig
+
+
+def _short(text: str, width: int = 48) -> str:
+    """``text`` cut to ``width`` characters with an ellipsis, so that titles never clip."""
+    return text if len(text) <= width else text[: width - 1] + "…"
+
+
+def describe(result: ResultData) -> tuple[str, str]:
+    """(who, what): the robot name (else the CSV name), then CSV name, objective and status."""
+    s = result.summary
+    who = _short(result.csv_path.name)
+    details: list[str] = []
+    if s is not None and s.robot_name:
+        details.append(who)
+        who = _short(s.robot_name)
+    if s is not None:
+        if s.objective_value is not None:
+            details.append(f"{_short(s.objective_kind or 'objective', 24)} {s.objective_value:.4g}")
+        elif s.objective_kind:
+            details.append(f"objective {_short(s.objective_kind, 24)}")
+        if s.status:
+            details.append(_short(s.status, 16))
+    return who, " · ".join(details)
+
+
+def set_title(fig: Figure, quantity: str, result: ResultData, extra: str = "") -> None:
+    """Suptitle "<quantity> — <robot>"; CSV, objective, status below; then ``extra``.
+
+    Infeasible and interrupted results get a red title.
+    """
+    who, what = describe(result)
+    lines = [f"{quantity} — {who}", *(x for x in (what, extra) if x)]
+    text = fig.suptitle("\n".join(lines), fontsize=11)
+    status = result.summary.status if result.summary is not None else None
+    if status in ("infeasible", "interrupted"):
+        text.set_color("#b00000")
+
+
+def broken(
+    time: FloatArray, values: FloatArray, segment: NDArray[np.int64]
+) -> tuple[FloatArray, FloatArray]:
+    """Insert a NaN between segments so that a jump at a knot is not drawn as a steep line.
+
+    Args:
+        time: shape (N,), s.
+        values: shape (N,) or (N, k).
+        segment: shape (N,), segment index per sample.
+
+    Returns:
+        time and values with one NaN row inserted at each segment change: (N + c,), (N + c, ...).
+    """
+    cuts = np.flatnonzero(np.diff(segment) != 0) + 1
+    t = np.insert(time.astype(np.float64), cuts, np.nan)
+    v = np.insert(values.astype(np.float64), cuts, np.nan, axis=0)
+    return t, v
+
+
+def mark_knots(ax: Axes, result: ResultData) -> None:
+    """Thin vertical lines at the knot times; time axis fitted to the samples."""
+    for t in result.knot_times:
+        ax.axvline(float(t), color=KNOT_COLOR, lw=0.8, zorder=0.5)
+    ax.set_xlim(float(result.time[0]), float(result.time[-1]))
+    ax.grid(True, color="0.92", lw=0.6, zorder=0)
+    ax.set_axisbelow(True)
+
+
+def plot_joints(
+    ax: Axes,
+    result: ResultData,
+    values: FloatArray,
+    *,
+    lw: float = LINE_WIDTH,
+    alpha: float = 1.0,
+    linestyle: str | tuple[float, tuple[float, ...]] = "-",
+    suffix: str = "",
+) -> None:
+    """Each joint's column of ``values`` (shape (N, n)) over time in its colour, label = name."""
+    colors = joint_colors(result.n_joints)
+    t, v = broken(result.time, values, result.segment)
+    for i, name in enumerate(result.joint_names):
+        ax.plot(t, v[:, i], color=colors[i], lw=lw, alpha=alpha, ls=linestyle, label=name + suffix)
+
+
+def draw_joint_limits(ax: Axes, limits: JointLimits | None, n: int) -> bool:
+    """Dashed horizontal lines at each joint's bounds, in the joint's colour.
+
+    Joints that share a bound take turns along one dashed line (each its own dash), so that
+    every joint's colour shows. Returns True when any limit was drawn.
+    """
+    if limits is None:
+        return False
+    colors = joint_colors(n)
+    drawn = False
+    for bound in (limits.lower, limits.upper):
+        done = np.zeros(n, dtype=bool)
+        for i in range(n):
+            if done[i] or not math.isfinite(float(bound[i])):
+                continue
+            same = [k for k in range(n) if not done[k] and np.isclose(bound[k], bound[i])]
+            step = LIMIT_DASH + LIMIT_GAP
+            for rank, k in enumerate(same):
+                dash: tuple[float, tuple[float, ...]] = (
+                    rank * step,
+                    (LIMIT_DASH, step * len(same) - LIMIT_DASH),
+                )
+                ax.axhline(float(bound[k]), color=colors[k], lw=1.1, ls=dash, zorder=1.5)
+                done[k] = True
+            drawn = True
+    return drawn
+
+
+def scalar_limit(ax: Axes, value: float | None, *, symmetric: bool = False) -> bool:
+    """A dashed line at ``value`` (and ``-value`` if symmetric) in the non-joint ink."""
+    if value is None or not math.isfinite(value):
+        return False
+    for v in (value, -value) if symmetric else (value,):
+        ax.axhline(v, color=INK, lw=1.1, ls=(0, (LIMIT_DASH, LIMIT_GAP)), zorder=1.5)
+    return True
+
+
+def key_handles(*, limit: bool, knots: bool, limit_color: str = "0.35") -> list[Line2D]:
+    """Legend keys for the limit and knot lines."""
+    handles: list[Line2D] = []
+    if limit:
+        handles.append(
+            Line2D(
+                [], [], color=limit_color, lw=1.1, ls=(0, (LIMIT_DASH, LIMIT_GAP)), label="limit"
+            )
+        )
+    if knots:
+        handles.append(Line2D([], [], color=KNOT_COLOR, lw=0.8, label="knot"))
+    return handles
+
+
+def side_legend(
+    ax: Axes, extra: Sequence[Line2D] = (), title: str = "", *, own: bool = True
+) -> None:
+    """A legend right of ``ax``, outside it (never on the data; constrained layout makes room).
+
+    Holds the axes' labelled lines (when ``own``) followed by ``extra``.
+    """
+    handles: list[Any] = []
+    labels: list[str] = []
+    if own:
+        handles, labels = ax.get_legend_handles_labels()
+    ax.legend(
+        handles=[*handles, *extra],
+        labels=[*labels, *(str(h.get_label()) for h in extra)],
+        loc="upper left",
+        bbox_to_anchor=(1.015, 1.0),
+        borderaxespad=0.0,
+        title=title or None,
+        fontsize=9,
+        title_fontsize=9,
+        frameon=False,
+        alignment="left",
+    )
+
+
+def save_png(fig: Figure, path: Path) -> None:
+    """Write ``fig`` to ``path`` atomically: a temporary file in the same folder, then rename."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".png.tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fig.savefig(fh, format="png", dpi=DPI, metadata={"Software": "jerkplan"})
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
