@@ -198,6 +198,11 @@ def run_ga(
             parents = pop.genomes[idx.reshape(cx_op.n_parents, matings)]
             children = cx_op(rng, parents, ctx, cx_s)
             kids = children.transpose(1, 0, 2).reshape(-1, encoding.length)[:n_off]
+            # the parent each child descends from: child c of a mating from its parent c
+            lineage = idx.reshape(cx_op.n_parents, matings)[
+                np.minimum(np.arange(cx_op.n_children), cx_op.n_parents - 1)
+            ]
+            lineage = lineage.T.reshape(-1)[:n_off]
             kids = inv_op(rng, mut_op(rng, kids, ctx, mut_s), ctx, inv_s)
             off = evaluate(np.ascontiguousarray(kids))
 
@@ -227,7 +232,7 @@ def run_ga(
             else:
                 stall += 1
 
-            pop = _replace(pop, off, settings)
+            pop = _replace(pop, off, lineage, settings)
             generation += 1
             order = ranking.order(pop.objective, pop.total, handling, weight)
             history.append(_stats(pop, order, generation, evaluate.count))
@@ -261,10 +266,35 @@ def _significant(obj: float, cv: float, best_obj: float, best_cv: float, tol: fl
     return best_obj - obj > tol * max(abs(best_obj), 1e-300)
 
 
-def _replace(pop: _Population, off: _Population, settings: GASettings) -> _Population:
-    """The next population (P individuals) from parents and evaluated offspring."""
+def _replace(
+    pop: _Population, off: _Population, lineage: NDArray[np.intp], settings: GASettings
+) -> _Population:
+    """The next population (P individuals) from parents and evaluated offspring.
+
+    lineage: shape (n_off,), the population index of each child's own parent.
+    """
     P = settings.population
     h, w = settings.constraint_handling, settings.penalty_weight
+    if settings.replacement == "parent":
+        # each parent meets the best of its own children; the child wins unless worse
+        off_order = ranking.order(off.objective, off.total, h, w)
+        parents, first = np.unique(lineage[off_order], return_index=True)
+        kids = off_order[first]
+        a_obj, a_cv = off.objective[kids], off.total[kids]
+        b_obj, b_cv = pop.objective[parents], pop.total[parents]
+        if h == "penalty":
+            wins = a_obj + w * a_cv <= b_obj + w * b_cv
+        else:
+            wins = (a_cv < b_cv) | ((a_cv == b_cv) & (a_obj <= b_obj))
+        new = _Population(
+            pop.genomes.copy(), pop.objective.copy(), pop.violation.copy(), pop.total.copy()
+        )
+        tgt, src = parents[wins], kids[wins]
+        new.genomes[tgt] = off.genomes[src]
+        new.objective[tgt] = off.objective[src]
+        new.violation[tgt] = off.violation[src]
+        new.total[tgt] = off.total[src]
+        return new
     if settings.replacement == "plus":
         both = _Population.concat(pop, off)
         return both.take(ranking.order(both.objective, both.total, h, w)[:P])

@@ -10,7 +10,9 @@ Both presets spend the same budget of 60,000 fitness evaluations
 - ``default``: the strongest configuration measured on low-dimensional convex
   piecewise-linear minimax problems with linear constraints (the kinematic jerk problem):
   real coding, DE/current-to-pbest/1/bin recombination with dithered F, every individual a
-  target once per generation, (mu + lambda) replacement under Deb's feasibility rules.
+  target once per generation, each trial replacing its own target unless worse under Deb's
+  feasibility rules (DE's one-to-one survival, which keeps the population diverse longer than
+  (mu + lambda) on these nonsmooth objectives).
 """
 
 from __future__ import annotations
@@ -41,8 +43,8 @@ PRESETS: dict[str, dict[str, Any]] = {
     },
     "default": {
         "seed": 1,
-        "population": 40,
-        "generations": 1500,
+        "population": 80,
+        "generations": 750,
         "encoding": "real",
         "bits": 16,
         "selection": {"name": "permutation"},
@@ -51,7 +53,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "inversion": {"name": "none"},
         "elitism": 1,
         "generation_gap": 1.0,
-        "replacement": "plus",
+        "replacement": "parent",
         "stall_generations": None,
         "stall_tolerance": 0.0,
         "target": None,

@@ -58,6 +58,13 @@ class OperatorChoice:
         return {"name": self.name, **self.settings.model_dump(mode="json")}
 
 
+def _preset_choice(kind: OperatorKind) -> OperatorChoice:
+    """The default preset's operator of this kind (the field default)."""
+    values = dict(PRESETS["default"][kind])
+    name = values.pop("name")
+    return OperatorChoice(kind, name, registry.get(kind, name).settings(values))
+
+
 def _as_mapping(value: Any) -> dict[str, Any] | None:
     """A user's operator entry as a dict: a name string becomes {"name": ...}."""
     if value is None:
@@ -106,28 +113,26 @@ class GASettings(BaseModel):
         "default", description="configuration that fills the fields left out"
     )
     seed: int = Field(1, description="seed of the one random generator of a run")
-    population: int = Field(40, ge=2, le=1_000_000, description="individuals per generation")
+    population: int = Field(80, ge=2, le=1_000_000, description="individuals per generation")
     generations: int = Field(
-        1500, ge=1, le=10_000_000, description="generations, the initial population counting as 1"
+        750, ge=1, le=10_000_000, description="generations, the initial population counting as 1"
     )
     encoding: EncodingName = Field("real", description="genome encoding")
     bits: int = Field(16, ge=1, le=MAX_BITS, description="bits per parameter (binary, gray)")
     selection: OperatorChoice = Field(
-        OperatorChoice(
-            "selection", "permutation", registry.get("selection", "permutation").settings()
-        ),
+        _preset_choice("selection"),
         description="selection operator",
     )
     crossover: OperatorChoice = Field(
-        OperatorChoice("crossover", "de", registry.get("crossover", "de").settings()),
+        _preset_choice("crossover"),
         description="crossover operator",
     )
     mutation: OperatorChoice = Field(
-        OperatorChoice("mutation", "none", registry.get("mutation", "none").settings()),
+        _preset_choice("mutation"),
         description="mutation operator",
     )
     inversion: OperatorChoice = Field(
-        OperatorChoice("inversion", "none", registry.get("inversion", "none").settings()),
+        _preset_choice("inversion"),
         description="inversion operator",
     )
     elitism: int = Field(
@@ -139,9 +144,12 @@ class GASettings(BaseModel):
         le=1.0,
         description="fraction of the population produced as offspring per generation",
     )
-    replacement: Literal["generational", "plus"] = Field(
-        "plus",
-        description="generational: offspring replace the worst; plus: best of parents + offspring",
+    replacement: Literal["generational", "plus", "parent"] = Field(
+        "parent",
+        description=(
+            "generational: offspring replace the worst; plus: best of parents + offspring; "
+            "parent: each child replaces its own parent unless worse"
+        ),
     )
     stall_generations: int | None = Field(
         None, ge=1, description="stop after this many generations without improvement of the best"
