@@ -86,9 +86,7 @@ def test_a_very_heavy_spacecraft_gives_the_fixed_base_torques() -> None:
     t_heavy = free_floating_dynamics(heavy, q, qd, qdd).tau
     t_light = free_floating_dynamics(light, q, qd, qdd).tau
     data = fixed.model.createData()
-    t_fixed = np.array(
-        [pin.rnea(fixed.model, data, q[i], qd[i], qdd[i]) for i in range(20)]
-    )
+    t_fixed = np.array([pin.rnea(fixed.model, data, q[i], qd[i], qdd[i]) for i in range(20)])
     scale = np.abs(t_fixed).max()
     assert np.abs(t_heavy - t_fixed).max() < 1e-6 * scale
     assert np.abs(t_light - t_fixed).max() > 1e-3 * scale

@@ -46,6 +46,8 @@ def polynomial_motion(
 def random_states(n: int, count: int, seed: int = 1) -> tuple[Array, Array, Array]:
     """Random states (q in [-pi, pi], qd, qdd standard normal), each shape (count, n)."""
     rng = np.random.default_rng(seed)
-    return rng.uniform(-np.pi, np.pi, (count, n)), rng.normal(size=(count, n)), rng.normal(
-        size=(count, n)
+    return (
+        rng.uniform(-np.pi, np.pi, (count, n)),
+        rng.normal(size=(count, n)),
+        rng.normal(size=(count, n)),
     )
