@@ -13,6 +13,7 @@ from __future__ import annotations
 import statistics
 import time
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -31,7 +32,7 @@ PER_SEGMENT = 50
 REPEATS = 7
 
 
-def _states(robot: Robot, rng: np.random.Generator) -> tuple[np.ndarray, ...]:
+def _states(robot: Robot, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Random smooth joint states of shape (POPULATION, SEGMENTS * PER_SEGMENT, n)."""
     n = robot.n_joints
     t = np.concatenate([np.linspace(i, i + 1, PER_SEGMENT) for i in range(SEGMENTS)])
@@ -51,7 +52,7 @@ def _median_time(fn: Callable[[], object]) -> float:
     return statistics.median(times)
 
 
-def _bare_loop(robot: Robot, q: np.ndarray, qd: np.ndarray) -> None:
+def _bare_loop(robot: Robot, q: np.ndarray, qd: np.ndarray) -> Callable[[], None]:
     model = robot.model
     data = model.createData()
     Q = [pin_configuration(robot, x) for x in q.reshape(-1, robot.n_joints)]
@@ -63,7 +64,7 @@ def _bare_loop(robot: Robot, q: np.ndarray, qd: np.ndarray) -> None:
             pin.crba(model, data, x)
             pin.nonLinearEffects(model, data, x, v)
 
-    return run  # type: ignore[return-value]
+    return run
 
 
 def main() -> None:
@@ -78,8 +79,8 @@ def main() -> None:
     print(f"{'robot':<12}{'batched ms':>12}{'bare ms':>12}{'ratio':>8}")
     for name, robot in cases:
         q, qd, qdd = _states(robot, rng)
-        batched = _median_time(lambda r=robot, a=q, b=qd, c=qdd: free_floating_dynamics(r, a, b, c))
-        bare = _median_time(_bare_loop(robot, q, qd))  # type: ignore[arg-type]
+        batched = _median_time(partial(free_floating_dynamics, robot, q, qd, qdd))
+        bare = _median_time(_bare_loop(robot, q, qd))
         print(f"{name:<12}{batched * 1e3:>12.2f}{bare * 1e3:>12.2f}{batched / bare:>8.3f}")
 
 
