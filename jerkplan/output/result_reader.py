@@ -185,6 +185,8 @@ def read_result(csv_path: Path) -> ResultData:
     csv_path = Path(csv_path)
     header, rows, lines = _read_table(csv_path)
     columns = _parse_columns(csv_path, header)
+    if not rows:
+        raise InputError("no sample rows after the header", file=csv_path, line=1)
     table = _to_numbers(csv_path, header, rows, lines)
 
     def col(name: str) -> FloatArray:
@@ -280,8 +282,6 @@ def _read_table(path: Path) -> tuple[list[str], list[list[str]], list[int]]:
         raise InputError(f"not a CSV: {exc}", file=path, line=reader.line_num) from None
     if header is None:
         raise InputError("empty file, expected a header row and sample rows", file=path)
-    if not rows:
-        raise InputError("no sample rows after the header", file=path, line=1)
     return header, rows, lines
 
 

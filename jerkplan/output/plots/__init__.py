@@ -26,7 +26,7 @@ matplotlib is imported only in this package, and used without pyplot.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Collection
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -107,7 +107,9 @@ class PlotReport:
     skipped: list[tuple[str, str]] = field(default_factory=list)
 
 
-def write_plots(result: ResultData, out_dir: Path) -> PlotReport:
+def write_plots(
+    result: ResultData, out_dir: Path, *, only: Collection[str] | None = None
+) -> PlotReport:
     """Draw every figure the result allows into ``out_dir`` (created if needed) as PNG.
 
     Each PNG is written atomically (temporary file in ``out_dir``, then renamed), so a reader
@@ -116,13 +118,22 @@ def write_plots(result: ResultData, out_dir: Path) -> PlotReport:
     Args:
         result: from :func:`jerkplan.output.result_reader.read_result`.
         out_dir: the folder to write into.
+        only: names of the figures to consider (default: all of :data:`FIGURES`); the others
+            are neither drawn nor reported.
 
     Returns:
         The files written and the figures skipped, with the reason.
 
     Raises:
-        InputError: ``out_dir`` cannot be created or is not a folder.
+        InputError: ``out_dir`` cannot be created or written, or ``only`` names an unknown
+            figure.
     """
+    names = [spec.name for spec in FIGURES]
+    unknown = sorted(set(only or ()) - set(names))
+    if unknown:
+        raise InputError(
+            f"unknown figure {unknown[0]!r}; the figures are {', '.join(names)}", field="only"
+        )
     out_dir = Path(out_dir)
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
@@ -130,6 +141,8 @@ def write_plots(result: ResultData, out_dir: Path) -> PlotReport:
         raise InputError(f"cannot create the plot folder: {exc.strerror}", file=out_dir) from None
     report = PlotReport()
     for spec in FIGURES:
+        if only is not None and spec.name not in only:
+            continue
         reason = spec.missing(result)
         if reason is not None:
             report.skipped.append((spec.name, reason))
