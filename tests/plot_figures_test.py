@@ -11,7 +11,15 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from jerkplan.output.plots import FIGURES, FigureSpec, pixel_size, search, task, write_plots
+from jerkplan.output.plots import (
+    FIGURES,
+    FigureSpec,
+    joints,
+    pixel_size,
+    search,
+    task,
+    write_plots,
+)
 from jerkplan.output.plots._common import save_png
 from jerkplan.output.result_reader import ResultData, read_result
 from tests.plot_data import write_result
@@ -78,12 +86,29 @@ def test_kinematic_result_without_json_draws_kinematics_and_says_why_it_skips(
     assert set(skipped) == {spec.name for spec in FIGURES} - KINEMATIC
     assert "tau_<j>" in skipped["joint_torque"]
     assert "base_force" in skipped["base_reaction"]
-    assert "ee_px" in skipped["end_effector_path"]
+    assert "ee_p*" in skipped["end_effector_path"]
     assert "manipulability" in skipped["manipulability"]
     assert "baseline_jerk_<j>" in skipped["jerk_vs_baseline"]
     assert "result.json" in skipped["ga_convergence"]
     overview = next(p for p in report.written if p.stem == "overview")
     assert png_size(overview) == pixel_size(next(s for s in FIGURES if s.name == "overview"))
+
+
+def test_all_nan_columns_count_as_absent_and_say_so(tmp_path: Path) -> None:
+    csv_path = write_result(tmp_path)
+    lines = csv_path.read_text().splitlines()
+    tau = [i for i, name in enumerate(lines[0].split(",")) if name.startswith("tau_")]
+    rows = [row.split(",") for row in lines[1:]]
+    for row in rows:
+        for i in tau:
+            row[i] = "nan"
+    csv_path.write_text("\n".join([lines[0], *(",".join(row) for row in rows)]) + "\n")
+
+    result = read_result(csv_path)
+
+    assert result.tau is None and result.blank == {"tau_<j>"}
+    reason = joints.missing_columns(joints.TORQUE, result)
+    assert reason is not None and "all NaN" in reason
 
 
 def test_evaluate_result_without_history_skips_convergence(full_result: ResultData) -> None:

@@ -127,6 +127,9 @@ class ResultData:
         manipulability: shape (N,), free-floating manipulability, or None.
         baseline_jerk: shape (N, n), rad/s^3, the baseline trajectory's jerk, or None.
         summary: the JSON summary beside the CSV, or None when there is none.
+        blank: optional column groups present in the CSV but all NaN, hence None here
+            (``tau_<j>``, ``base_p*``, ``base_q*``, ``ee_p*``, ``baseline_jerk_<j>`` or the
+            scalar column's name).
     """
 
     csv_path: Path
@@ -147,6 +150,7 @@ class ResultData:
     manipulability: FloatArray | None = None
     baseline_jerk: FloatArray | None = None
     summary: ResultSummary | None = None
+    blank: frozenset[str] = frozenset()
 
     @property
     def n_joints(self) -> int:
@@ -228,6 +232,15 @@ def read_result(csv_path: Path) -> ResultData:
     def scalar(name: str) -> FloatArray | None:
         return col(name) if name in columns else None
 
+    blank: set[str] = set()
+
+    def filled(values: FloatArray | None, label: str) -> FloatArray | None:
+        """None for a group that holds no number at all (a writer's "not computed")."""
+        if values is not None and bool(np.all(np.isnan(values))):
+            blank.add(label)
+            return None
+        return values
+
     summary = read_summary(csv_path.with_suffix(".json"), joints)
     return ResultData(
         csv_path=csv_path,
@@ -238,16 +251,20 @@ def read_result(csv_path: Path) -> ResultData:
         qd=joint_block("qd_", joints),
         qdd=joint_block("qdd_", joints),
         jerk=joint_block("jerk_", joints),
-        tau=joint_block("tau_", joints) if present["tau_"] else None,
-        base_position=group(BASE_POSITION_COLUMNS),
-        base_quaternion=group(BASE_QUATERNION_COLUMNS),
-        base_force=scalar("base_force"),
-        base_moment=scalar("base_moment"),
-        base_attitude=scalar("base_attitude"),
-        ee_position=group(EE_POSITION_COLUMNS),
-        manipulability=scalar("manipulability"),
-        baseline_jerk=joint_block("baseline_jerk_", joints) if present["baseline_jerk_"] else None,
+        tau=filled(joint_block("tau_", joints) if present["tau_"] else None, "tau_<j>"),
+        base_position=filled(group(BASE_POSITION_COLUMNS), "base_p*"),
+        base_quaternion=filled(group(BASE_QUATERNION_COLUMNS), "base_q*"),
+        base_force=filled(scalar("base_force"), "base_force"),
+        base_moment=filled(scalar("base_moment"), "base_moment"),
+        base_attitude=filled(scalar("base_attitude"), "base_attitude"),
+        ee_position=filled(group(EE_POSITION_COLUMNS), "ee_p*"),
+        manipulability=filled(scalar("manipulability"), "manipulability"),
+        baseline_jerk=filled(
+            joint_block("baseline_jerk_", joints) if present["baseline_jerk_"] else None,
+            "baseline_jerk_<j>",
+        ),
         summary=summary,
+        blank=frozenset(blank),
     )
 
 
@@ -431,12 +448,14 @@ def read_summary(json_path: Path, joint_names: Sequence[str]) -> ResultSummary |
     limits = j.obj(config.get("limits"), "config.limits") or {}
     task = j.obj(config.get("task"), "config.task") or {}
     robot = j.obj(root.get("robot"), "robot") or {}
-    robot_name = j.text(robot.get("name"), "robot.name")
-    if robot_name is None:  # fall back on the problem file's robot block
-        spec = j.obj(config.get("robot"), "config.robot") or {}
-        example = j.text(spec.get("example"), "config.robot.example")
-        urdf = j.text(spec.get("urdf"), "config.robot.urdf")
-        robot_name = example or (Path(urdf).stem if urdf else None)
+    spec = j.obj(config.get("robot"), "config.robot") or {}  # the problem file's robot block
+    urdf = j.text(spec.get("urdf"), "config.robot.urdf")
+    robot_name = (
+        j.text(robot.get("name"), "robot.name")
+        or j.text(spec.get("name"), "config.robot.name")
+        or j.text(spec.get("example"), "config.robot.example")
+        or (Path(urdf).stem if urdf else None)
+    )
 
     names = j.str_list(robot.get("joint_names"), "robot.joint_names")
     if names is not None and tuple(names) != tuple(joint_names):

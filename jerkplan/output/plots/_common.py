@@ -49,6 +49,14 @@ def joint_colors(n: int) -> list[str]:
     return [to_hex(cmap(i % k)) for i in range(n)]
 
 
+def no_columns(result: ResultData, *groups: str) -> str:
+    """Why figures of column ``groups`` are skipped: absent, or present but all NaN."""
+    blank = [g for g in groups if g in result.blank]
+    if blank:
+        return f"the {' / '.join(blank)} columns of the CSV hold no numbers (all NaN)"
+    return f"no {' / '.join(groups)} columns in the CSV"
+
+
 def new_figure(size: tuple[float, float]) -> Figure:
     """A figure of fixed size and dpi with constrained layout (nothing clipped)."""
     fig = Figure(figsize=size, dpi=DPI, layout="constrained")

@@ -20,6 +20,7 @@ from jerkplan.output.plots._common import (
     key_handles,
     mark_knots,
     new_figure,
+    no_columns,
     scalar_limit,
     set_title,
     side_legend,
@@ -27,7 +28,7 @@ from jerkplan.output.plots._common import (
 from jerkplan.output.result_reader import ResultData
 
 #: Base position components: colour-free (black, line style) so as not to look like joints.
-COMPONENT_STYLES = (("x", "-", INK), ("y", "--", "0.35"), ("z", ":", "0.55"))
+COMPONENT_STYLES = (("x", "-", INK), ("y", "-.", "0.35"), ("z", ":", "0.5"))
 #: Below this |x|, |y| of the relative quaternion the rotation is about z only [-].
 PLANAR_TOL = 1e-9
 
@@ -35,7 +36,7 @@ PLANAR_TOL = 1e-9
 def missing_reaction(result: ResultData) -> str | None:
     """Why the base reaction figure cannot be drawn, or None."""
     if result.base_force is None and result.base_moment is None:
-        return "no base_force / base_moment columns in the CSV"
+        return no_columns(result, "base_force", "base_moment")
     return None
 
 
@@ -90,7 +91,7 @@ def missing_motion(result: ResultData) -> str | None:
         and result.base_quaternion is None
         and result.base_position is None
     ):
-        return "no base_attitude, base_q* or base_p* columns in the CSV"
+        return no_columns(result, "base_attitude", "base_q*", "base_p*")
     return None
 
 

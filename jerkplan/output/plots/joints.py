@@ -21,6 +21,7 @@ from jerkplan.output.plots._common import (
     key_handles,
     mark_knots,
     new_figure,
+    no_columns,
     plot_joints,
     set_title,
     side_legend,
@@ -67,7 +68,7 @@ TORQUE = JointQuantity("Joint torque", "joint torque [N m]", "tau_", "tau")
 def missing_columns(quantity: JointQuantity, result: ResultData) -> str | None:
     """Why ``quantity`` cannot be drawn, or None."""
     if quantity.values(result) is None:
-        return f"no {quantity.column}<j> columns in the CSV"
+        return no_columns(result, f"{quantity.column}<j>")
     return None
 
 
@@ -96,7 +97,7 @@ def quantity_figure(result: ResultData, quantity: JointQuantity) -> Figure:
 def missing_baseline(result: ResultData) -> str | None:
     """Why the jerk-against-baseline figure cannot be drawn, or None."""
     if result.baseline_jerk is None:
-        return "no baseline_jerk_<j> columns in the CSV"
+        return no_columns(result, "baseline_jerk_<j>")
     return None
 
 

@@ -17,6 +17,7 @@ from jerkplan.output.plots._common import (
     FloatArray,
     key_handles,
     new_figure,
+    no_columns,
     set_title,
     side_legend,
 )
@@ -32,7 +33,7 @@ AXIS_NAMES = ("x", "y", "z")
 def missing_path(result: ResultData) -> str | None:
     """Why the end-effector path cannot be drawn, or None."""
     if result.ee_position is None:
-        return "no ee_px, ee_py, ee_pz columns in the CSV"
+        return no_columns(result, "ee_p*")
     return None
 
 
@@ -124,7 +125,7 @@ def _path_3d(ax: Any, result: ResultData) -> None:
 def missing_manipulability(result: ResultData) -> str | None:
     """Why the manipulability figure cannot be drawn, or None."""
     if result.manipulability is None:
-        return "no manipulability column in the CSV"
+        return no_columns(result, "manipulability")
     return None
 
 
@@ -139,6 +140,7 @@ def manipulability_figure(result: ResultData) -> Figure:
     if keys:
         side_legend(ax, keys, own=False)
     low = int(np.nanargmin(values))
+    ax.plot(result.time[low], values[low], "v", ms=7, color=INK, zorder=3)
     set_title(
         fig,
         "Free-floating manipulability",
