@@ -1,0 +1,35 @@
+"""The terminal side: consoles, and turning jerkplan's errors into a message and exit code."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+
+from jerkplan.errors import JerkplanError
+
+stdout = Console(highlight=False)
+stderr = Console(stderr=True, highlight=False, soft_wrap=True)
+
+EXIT_INTERRUPTED = 130
+
+
+@contextmanager
+def user_errors() -> Iterator[None]:
+    """Show a `JerkplanError` as one line on stderr and exit with its code; no traceback."""
+    try:
+        yield
+    except JerkplanError as exc:
+        stderr.print(f"[bold red]error:[/] {escape(str(exc))}")
+        raise typer.Exit(exc.exit_code) from None
+
+
+def guarded(function: Callable[[], int]) -> None:
+    """Run a command body; its return value is the exit code."""
+    with user_errors():
+        code = function()
+    if code:
+        raise typer.Exit(code)

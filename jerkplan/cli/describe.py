@@ -1,0 +1,126 @@
+"""Rich renderings of a problem (for ``validate``) and of a result (for ``solve``)."""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+from rich.console import Group
+from rich.table import Table
+
+from jerkplan.trajectory.objectives import OBJECTIVE_UNITS
+
+if TYPE_CHECKING:
+    from jerkplan.planning.report import TrajectoryReport
+    from jerkplan.problem.model import JointBounds, Problem
+
+
+def _g(value: float) -> str:
+    return "-" if not math.isfinite(value) else f"{value:.4g}"
+
+
+def _interval(bounds: JointBounds, j: int) -> str:
+    if not (math.isfinite(bounds.lower[j]) or math.isfinite(bounds.upper[j])):
+        return "-"
+    return f"[{_g(bounds.lower[j])}, {_g(bounds.upper[j])}]"
+
+
+def problem_tables(problem: Problem) -> Group:
+    """Robot, joints with limits, segments, objective and GA settings."""
+    robot = problem.robot
+    config = problem.config
+    head = Table(title=f"problem {problem.path}", show_header=False, title_justify="left")
+    head.add_column("key", style="bold")
+    head.add_column("value")
+    head.add_row("robot", f"{robot.name} ({robot.urdf_path})")
+    head.add_row("base", robot.base)
+    head.add_row("end effector", robot.ee_frame_name)
+    spacecraft = config["robot"]["spacecraft"]
+    if spacecraft is not None:
+        head.add_row("spacecraft", f"{spacecraft['mass']:g} kg added to the root link")
+    limits = problem.limits
+    head.add_row("base force limit", f"{_g(limits.base_force)} N")
+    head.add_row("base moment limit", f"{_g(limits.base_moment)} N m")
+    head.add_row("base attitude limit", f"{_g(limits.base_attitude)} rad")
+    unit = OBJECTIVE_UNITS[problem.objective]
+    head.add_row("objective", f"{problem.objective} [{unit}]")
+    head.add_row("decision vector", f"{problem.spline.dimension} knot parameters")
+
+    joints = Table(title="joints", title_justify="left")
+    for column in (
+        "joint",
+        "start q",
+        "goal q",
+        "q [rad]",
+        "v [rad/s]",
+        "a [rad/s^2]",
+        "tau [N m]",
+        "search q",
+        "search v",
+    ):
+        joints.add_column(column)
+    spline = problem.spline
+    search_q, search_v = problem.search_q, problem.search_v
+    for j, name in enumerate(problem.joint_names):
+        joints.add_row(
+            name,
+            _g(spline.start.q[j]),
+            _g(spline.goal.q[j]),
+            _interval(limits.q, j),
+            _interval(limits.v, j),
+            _interval(limits.a, j),
+            _interval(limits.tau, j),
+            _interval(search_q, j),
+            _interval(search_v, j),
+        )
+
+    segments = Table(title="segments", title_justify="left")
+    for column in ("segment", "polynomial", "start [s]", "end [s]", "duration [s]"):
+        segments.add_column(column)
+    times = spline.knot_times
+    for i in range(spline.n_segments):
+        kind = "quintic" if i == spline.n_segments - 1 else "quartic"
+        segments.add_row(str(i), kind, _g(times[i]), _g(times[i + 1]), _g(spline.durations[i]))
+
+    ga = Table(title="genetic algorithm", show_header=False, title_justify="left")
+    ga.add_column("key", style="bold")
+    ga.add_column("value")
+    for key, value in problem.config["ga"].items():
+        ga.add_row(key, _format_setting(value))
+    return Group(head, joints, segments, ga)
+
+
+def _format_setting(value: Any) -> str:
+    if isinstance(value, dict):
+        name = value.get("name")
+        rest = ", ".join(f"{k}={v}" for k, v in value.items() if k != "name")
+        return f"{name} ({rest})" if rest else str(name)
+    return str(value)
+
+
+def result_table(
+    problem: Problem,
+    report: TrajectoryReport,
+    status: str,
+    *,
+    lower_bound: float | None = None,
+    certified: bool = False,
+) -> Table:
+    """The short table ``solve`` and ``evaluate`` print at the end."""
+    unit = OBJECTIVE_UNITS[problem.objective]
+    table = Table(title="result", show_header=False, title_justify="left")
+    table.add_column("key", style="bold")
+    table.add_column("value")
+    table.add_row("status", status)
+    table.add_row("objective", f"{report.objective:.6g} {unit} ({problem.objective})")
+    table.add_row("baseline", f"{report.baseline_objective:.6g} {unit}")
+    if lower_bound is not None:
+        gap = (report.objective - lower_bound) / lower_bound if lower_bound > 0 else float("nan")
+        table.add_row("lower bound", f"{lower_bound:.6g} {unit}")
+        table.add_row(
+            "gap", f"{100.0 * gap:.4g} %" + ("  (certified optimum)" if certified else "")
+        )
+    for limit in report.limits:
+        flag = "[red]violated[/]" if limit.violated else "met"
+        table.add_row(f"margin {limit.kind}", f"{limit.worst_margin:.4g} {limit.unit} ({flag})")
+    return table

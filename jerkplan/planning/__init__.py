@@ -1,0 +1,1 @@
+"""Planning: judging candidate trajectories against a problem, and the solve pipeline."""

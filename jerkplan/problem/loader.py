@@ -1,0 +1,378 @@
+"""Load a problem file: parse, validate strictly, load the robot, resolve every default.
+
+All checking happens here, once; everything downstream trusts a `Problem`.
+"""
+
+from __future__ import annotations
+
+import difflib
+import types
+import typing
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ValidationError
+
+from jerkplan.errors import InputError
+from jerkplan.problem.model import FloatArray, JointBounds, Limits, Problem
+from jerkplan.problem.schema import (
+    LimitsBlock,
+    ProblemFile,
+    RobotBlock,
+    SearchBlock,
+    StateBlock,
+    TaskBlock,
+    describe_type,
+)
+from jerkplan.problem.values import Interval, PerJointValue, SubfieldError
+from jerkplan.problem.yaml_source import FieldPath, YamlDocument, read_yaml_mapping
+from jerkplan.robot.loading import load_robot
+from jerkplan.robot.model import Robot
+from jerkplan.robot.spec import RobotSpec, SpacecraftSpec
+from jerkplan.trajectory.spline import BoundaryState, KnotSpline
+
+
+def format_field(path: FieldPath) -> str:
+    """Dotted field path: ``('limits', 'v', 1)`` -> ``limits.v[1]``."""
+    text = ""
+    for part in path:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else part)
+    return text
+
+
+# ---------------------------------------------------------------- schema errors
+
+
+def _unwrap_model(annotation: Any) -> type[BaseModel] | None:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    origin = typing.get_origin(annotation)
+    if origin is typing.Annotated:
+        return _unwrap_model(typing.get_args(annotation)[0])
+    if origin in (typing.Union, types.UnionType):
+        for arg in typing.get_args(annotation):
+            found = _unwrap_model(arg)
+            if found is not None:
+                return found
+    return None
+
+
+def _model_at(path: FieldPath) -> type[BaseModel] | None:
+    model: type[BaseModel] | None = ProblemFile
+    for part in path:
+        if model is None or not isinstance(part, str) or part not in model.model_fields:
+            return None
+        model = _unwrap_model(model.model_fields[part].annotation)
+    return model
+
+
+def _data_path(location: tuple[str | int, ...], data: Any) -> FieldPath:
+    """Keep the parts of a pydantic location that exist in the data (drops union tags)."""
+    path: list[str | int] = []
+    current = data
+    for part in location:
+        if (isinstance(current, dict) and part in current) or (isinstance(current, list) and isinstance(part, int) and 0 <= part < len(current)):
+            path.append(part)
+            current = current[part]
+        elif isinstance(current, dict) and isinstance(part, str) and part.isidentifier():
+            path.append(part)  # a missing field: name it
+            current = None
+    return tuple(path)
+
+
+def _schema_message(error: Any, path: FieldPath) -> tuple[FieldPath, str]:
+    kind = error["type"]
+    if kind == "extra_forbidden":
+        key = str(path[-1]) if path else "?"
+        model = _model_at(path[:-1])
+        allowed = sorted(model.model_fields) if model is not None else []
+        close = difflib.get_close_matches(key, allowed, n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        return path, f"unknown key {key!r}{hint} (expected one of: {', '.join(allowed)})"
+    if kind == "missing":
+        return path, "required field is missing"
+    context = error.get("ctx") or {}
+    cause = context.get("error")
+    if isinstance(cause, SubfieldError):
+        return (*path, *cause.path), str(cause)
+    if kind in ("value_error", "assertion_error") and cause is not None:
+        return path, str(cause)
+    found = error.get("input")
+    message = str(error["msg"]).replace("Input should be", "expected")
+    return path, f"{message}, found {describe_type(found)} {found!r}"
+
+
+def _validation_error(exc: ValidationError, document: YamlDocument) -> InputError:
+    errors = exc.errors(include_url=False)
+    first = errors[0]
+    path, message = _schema_message(first, _data_path(tuple(first["loc"]), document.data))
+    if len(errors) > 1:
+        message += f" (and {len(errors) - 1} more problem{'s' if len(errors) > 2 else ''})"
+    return InputError(
+        message, file=document.path, line=document.line_of(path), field=format_field(path)
+    )
+
+
+# ---------------------------------------------------------------- resolution
+
+
+class _Resolver:
+    """Turns the validated file into arrays sized for the robot, raising located errors."""
+
+    def __init__(self, document: YamlDocument, robot: Robot) -> None:
+        self.document = document
+        self.robot = robot
+        self.n = robot.n_joints
+
+    def error(self, path: FieldPath, message: str) -> InputError:
+        return InputError(
+            message,
+            file=self.document.path,
+            line=self.document.line_of(path),
+            field=format_field(path),
+        )
+
+    def per_joint(self, value: PerJointValue, path: FieldPath) -> FloatArray:
+        if isinstance(value, tuple):
+            if len(value) != self.n:
+                names = ", ".join(self.robot.joint_names)
+                raise self.error(
+                    path,
+                    f"expected {self.n} values (one per joint: {names}), found {len(value)}",
+                )
+            return np.array(value, dtype=np.float64)
+        return np.full(self.n, float(value))
+
+    def bounds(
+        self,
+        interval: Interval | None,
+        path: FieldPath,
+        default_lower: FloatArray,
+        default_upper: FloatArray,
+        unit: str,
+    ) -> JointBounds:
+        lower = default_lower.copy()
+        upper = default_upper.copy()
+        if interval is not None:
+            lower_path = path if interval.symmetric else (*path, "lower")
+            upper_path = path if interval.symmetric else (*path, "upper")
+            if interval.lower is not None:
+                lower = self.per_joint(interval.lower, lower_path)
+            if interval.upper is not None:
+                upper = self.per_joint(interval.upper, upper_path)
+        for j in range(self.n):
+            if not lower[j] < upper[j]:
+                where = (
+                    (*path, "lower") if interval is not None and not interval.symmetric else path
+                )
+                raise self.error(
+                    (*where, j) if isinstance(where[-1], str) else where,
+                    f"lower bound {lower[j]:g} {unit} is not below upper bound {upper[j]:g} "
+                    f"{unit} for joint {self.robot.joint_names[j]}",
+                )
+        return JointBounds(lower=lower, upper=upper)
+
+    def state(self, block: StateBlock, path: FieldPath) -> BoundaryState:
+        return BoundaryState(
+            q=self.per_joint(block.q, (*path, "q")),
+            v=self.per_joint(block.v, (*path, "v")),
+            a=self.per_joint(block.a, (*path, "a")),
+        )
+
+    def durations(self, task: TaskBlock) -> FloatArray:
+        path: FieldPath = ("task", "durations")
+        n_segments = task.knots + 1
+        if isinstance(task.durations, tuple):
+            if len(task.durations) != n_segments:
+                raise self.error(
+                    path,
+                    f"expected {n_segments} durations (knots + 1 = {task.knots} + 1 segments) "
+                    f"or one total, found {len(task.durations)}",
+                )
+            return np.array(task.durations, dtype=np.float64)
+        return np.full(n_segments, float(task.durations) / n_segments)
+
+    def limits(self, block: LimitsBlock) -> Limits:
+        robot = self.robot
+        infinite = np.full(self.n, np.inf)
+        return Limits(
+            q=self.bounds(block.q, ("limits", "q"), robot.q_lower, robot.q_upper, "rad"),
+            v=self.bounds(block.v, ("limits", "v"), -robot.v_limit, robot.v_limit, "rad/s"),
+            a=self.bounds(block.a, ("limits", "a"), -infinite, infinite, "rad/s^2"),
+            tau=self.bounds(block.tau, ("limits", "tau"), -robot.tau_limit, robot.tau_limit, "N m"),
+            base_force=_or_inf(block.base_force),
+            base_moment=_or_inf(block.base_moment),
+            base_attitude=_or_inf(block.base_attitude),
+        )
+
+    def check_state_in_limits(self, state: BoundaryState, limits: Limits, path: FieldPath) -> None:
+        checks = (
+            ("q", state.q, limits.q, "rad", "position"),
+            ("v", state.v, limits.v, "rad/s", "velocity"),
+            ("a", state.a, limits.a, "rad/s^2", "acceleration"),
+        )
+        for key, values, bounds, unit, quantity in checks:
+            for j in range(self.n):
+                if not bounds.lower[j] <= values[j] <= bounds.upper[j]:
+                    raise self.error(
+                        (*path, key, j) if self._is_list((*path, key)) else (*path, key),
+                        f"{quantity} {values[j]:g} {unit} of joint {self.robot.joint_names[j]} "
+                        f"is outside limits.{key} [{bounds.lower[j]:g}, {bounds.upper[j]:g}]",
+                    )
+
+    def _is_list(self, path: FieldPath) -> bool:
+        current: Any = self.document.data
+        for part in path:
+            if not isinstance(current, dict) or part not in current:
+                return False
+            current = current[part]
+        return isinstance(current, list)
+
+    def search_box(
+        self,
+        block: SearchBlock,
+        limits: Limits,
+        start: BoundaryState,
+        goal: BoundaryState,
+        total_time: float,
+    ) -> tuple[JointBounds, JointBounds]:
+        span = np.abs(goal.q - start.q)
+        reach = np.maximum(span, 0.1)
+        q_default_lower = np.where(
+            np.isfinite(limits.q.lower), limits.q.lower, np.minimum(start.q, goal.q) - reach
+        )
+        q_default_upper = np.where(
+            np.isfinite(limits.q.upper), limits.q.upper, np.maximum(start.q, goal.q) + reach
+        )
+        speed = np.maximum(3.0 * span / total_time, 0.1)
+        v_default_lower = np.where(np.isfinite(limits.v.lower), limits.v.lower, -speed)
+        v_default_upper = np.where(np.isfinite(limits.v.upper), limits.v.upper, speed)
+        q_box = self.bounds(block.q, ("search", "q"), q_default_lower, q_default_upper, "rad")
+        v_box = self.bounds(block.v, ("search", "v"), v_default_lower, v_default_upper, "rad/s")
+        for name, box in (("q", q_box), ("v", v_box)):
+            bad = ~(np.isfinite(box.lower) & np.isfinite(box.upper))
+            if bad.any():
+                raise self.error(("search", name), "the search box must be finite")
+        return q_box, v_box
+
+
+def _or_inf(value: float | None) -> float:
+    return float("inf") if value is None else float(value)
+
+
+def _robot_spec(block: RobotBlock, document: YamlDocument) -> RobotSpec:
+    urdf = None
+    if block.urdf is not None:
+        urdf = (document.path.parent / block.urdf).resolve()
+    spacecraft = None
+    if block.spacecraft is not None:
+        spacecraft = SpacecraftSpec(
+            mass=block.spacecraft.mass,
+            inertia=np.array(block.spacecraft.inertia, dtype=np.float64),
+            com=np.array(block.spacecraft.com, dtype=np.float64),
+        )
+    return RobotSpec(
+        urdf=urdf,
+        example=block.example,
+        base=block.base,
+        end_effector=block.end_effector,
+        spacecraft=spacecraft,
+    )
+
+
+def _listed(values: FloatArray) -> list[float | None]:
+    return [float(v) if np.isfinite(v) else None for v in values]
+
+
+def _bounds_config(bounds: JointBounds) -> dict[str, list[float | None]]:
+    return {"lower": _listed(bounds.lower), "upper": _listed(bounds.upper)}
+
+
+def _finite_or_none(value: float) -> float | None:
+    return float(value) if np.isfinite(value) else None
+
+
+def _config(
+    raw: ProblemFile,
+    robot: Robot,
+    spline: KnotSpline,
+    limits: Limits,
+    q_box: JointBounds,
+    v_box: JointBounds,
+    ga: dict[str, Any],
+) -> dict[str, Any]:
+    spacecraft = None
+    if raw.robot.spacecraft is not None:
+        spacecraft = raw.robot.spacecraft.model_dump(mode="json")
+    return {
+        "robot": {
+            "urdf": str(robot.urdf_path),
+            "example": raw.robot.example,
+            "name": robot.name,
+            "base": raw.robot.base,
+            "end_effector": robot.ee_frame_name,
+            "spacecraft": spacecraft,
+            "joint_names": list(robot.joint_names),
+        },
+        "task": {
+            "start": {k: getattr(spline.start, k).tolist() for k in ("q", "v", "a")},
+            "goal": {k: getattr(spline.goal, k).tolist() for k in ("q", "v", "a")},
+            "knots": spline.n_knots,
+            "durations": spline.durations.tolist(),
+        },
+        "limits": {
+            "q": _bounds_config(limits.q),
+            "v": _bounds_config(limits.v),
+            "a": _bounds_config(limits.a),
+            "tau": _bounds_config(limits.tau),
+            "base_force": _finite_or_none(limits.base_force),
+            "base_moment": _finite_or_none(limits.base_moment),
+            "base_attitude": _finite_or_none(limits.base_attitude),
+        },
+        "objective": raw.objective,
+        "search": {"q": _bounds_config(q_box), "v": _bounds_config(v_box)},
+        "ga": ga,
+        "sampling": {"per_segment": raw.sampling.per_segment},
+    }
+
+
+def load_problem(path: Path) -> Problem:
+    """Read, validate and resolve a problem file.
+
+    Raises:
+        InputError: anything wrong with the file or its robot, with file, line and field.
+    """
+    path = Path(path)
+    document = read_yaml_mapping(path)
+    try:
+        raw = ProblemFile.model_validate(document.data)
+    except ValidationError as exc:
+        raise _validation_error(exc, document) from None
+    robot = load_robot(_robot_spec(raw.robot, document), file=path)
+    resolver = _Resolver(document, robot)
+    start = resolver.state(raw.task.start, ("task", "start"))
+    goal = resolver.state(raw.task.goal, ("task", "goal"))
+    durations = resolver.durations(raw.task)
+    limits = resolver.limits(raw.limits)
+    resolver.check_state_in_limits(start, limits, ("task", "start"))
+    resolver.check_state_in_limits(goal, limits, ("task", "goal"))
+    spline = KnotSpline(
+        start=start,
+        goal=goal,
+        durations=durations,
+        samples_per_segment=raw.sampling.per_segment,
+    )
+    q_box, v_box = resolver.search_box(raw.search, limits, start, goal, float(durations.sum()))
+    ga_config = raw.ga.resolved()
+    return Problem(
+        path=path,
+        robot=robot,
+        spline=spline,
+        limits=limits,
+        objective=raw.objective,
+        search_q=q_box,
+        search_v=v_box,
+        ga=raw.ga,
+        config=_config(raw, robot, spline, limits, q_box, v_box, ga_config),
+    )

@@ -1,0 +1,165 @@
+"""Validators for the problem file's flexible values: a scalar for every joint or one per joint.
+
+Each raises `SubfieldError` so that an error inside a list or mapping keeps its exact place
+(``limits.v.upper[1]``), which pydantic's own union errors would blur.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Annotated, Any
+
+from pydantic import BeforeValidator, PlainSerializer
+
+from jerkplan.problem.expressions import ExpressionError, parse_number
+
+Path = tuple[str | int, ...]
+
+
+class SubfieldError(ValueError):
+    """A validation error at ``path`` below the field being validated."""
+
+    def __init__(self, message: str, path: Path = ()) -> None:
+        super().__init__(message)
+        self.path = path
+
+
+def _number(value: object, path: Path = ()) -> float:
+    try:
+        return parse_number(value)
+    except ExpressionError as exc:
+        raise SubfieldError(str(exc), path) from None
+
+
+PerJointValue = float | tuple[float, ...]
+
+
+def _per_joint(value: object, path: Path = ()) -> PerJointValue:
+    if isinstance(value, list | tuple):
+        if not value:
+            raise SubfieldError("expected one number per joint, found an empty list", path)
+        return tuple(_number(item, (*path, index)) for index, item in enumerate(value))
+    if isinstance(value, dict):
+        raise SubfieldError(
+            f"expected a number or a list with one number per joint, found a mapping {value!r}",
+            path,
+        )
+    return _number(value, path)
+
+
+@dataclass(frozen=True)
+class Interval:
+    """``lower`` and ``upper`` as written; None where the file leaves them to the defaults."""
+
+    lower: PerJointValue | None = None
+    upper: PerJointValue | None = None
+    symmetric: bool = False
+
+
+def _interval(value: object, path: Path = ()) -> Interval:
+    if isinstance(value, Interval):
+        return value
+    if isinstance(value, dict):
+        unknown = sorted(str(key) for key in value if key not in ("lower", "upper"))
+        if unknown:
+            raise SubfieldError(
+                f"unknown key {unknown[0]!r}: expected 'lower' and/or 'upper'", (*path, unknown[0])
+            )
+        lower = None if value.get("lower") is None else _per_joint(value["lower"], (*path, "lower"))
+        upper = None if value.get("upper") is None else _per_joint(value["upper"], (*path, "upper"))
+        return Interval(lower=lower, upper=upper)
+    raise SubfieldError(f"expected a mapping with 'lower' and/or 'upper', found {value!r}", path)
+
+
+def _bound(value: object) -> Interval:
+    """A symmetric magnitude (scalar or per joint, >= 0) or an explicit interval."""
+    if isinstance(value, dict | Interval):
+        return _interval(value)
+    magnitude = _per_joint(value)
+    values = magnitude if isinstance(magnitude, tuple) else (magnitude,)
+    for index, item in enumerate(values):
+        if item <= 0.0:
+            where: Path = (index,) if isinstance(magnitude, tuple) else ()
+            raise SubfieldError(
+                f"a symmetric limit is a magnitude and must be > 0, found {item:g}", where
+            )
+    negated = tuple(-v for v in magnitude) if isinstance(magnitude, tuple) else -magnitude
+    return Interval(lower=negated, upper=magnitude, symmetric=True)
+
+
+def _durations(value: object) -> PerJointValue:
+    result = _per_joint(value)
+    values = result if isinstance(result, tuple) else (result,)
+    for index, item in enumerate(values):
+        if item <= 0.0:
+            where: Path = (index,) if isinstance(result, tuple) else ()
+            raise SubfieldError(f"a duration must be > 0 s, found {item:g}", where)
+    return result
+
+
+def _vector3(value: object) -> tuple[float, float, float]:
+    if not isinstance(value, list | tuple) or len(value) != 3:
+        raise SubfieldError(f"expected a list of 3 numbers, found {value!r}")
+    x, y, z = (_number(item, (index,)) for index, item in enumerate(value))
+    return (x, y, z)
+
+
+def _inertia(value: object) -> tuple[tuple[float, float, float], ...]:
+    """Principal moments [ixx, iyy, izz] or a full symmetric 3x3 matrix, kg m^2."""
+    if (
+        isinstance(value, list | tuple)
+        and len(value) == 3
+        and not any(isinstance(row, list | tuple) for row in value)
+    ):
+        d = _vector3(value)
+        matrix: tuple[tuple[float, float, float], ...] = (
+            (d[0], 0.0, 0.0),
+            (0.0, d[1], 0.0),
+            (0.0, 0.0, d[2]),
+        )
+    elif isinstance(value, list | tuple) and len(value) == 3:
+        rows = []
+        for index, row in enumerate(value):
+            try:
+                rows.append(_vector3(row))
+            except SubfieldError as exc:
+                raise SubfieldError(str(exc), (index, *exc.path)) from None
+        matrix = tuple(rows)
+    else:
+        raise SubfieldError(
+            f"expected 3 principal moments or a 3x3 matrix (kg m^2), found {value!r}"
+        )
+    for i in range(3):
+        for j in range(i):
+            if abs(matrix[i][j] - matrix[j][i]) > 1e-9 * (1.0 + abs(matrix[i][j])):
+                raise SubfieldError("an inertia matrix must be symmetric", (i, j))
+    _check_physical(matrix)
+    return matrix
+
+
+def _check_physical(matrix: Sequence[Sequence[float]]) -> None:
+    import numpy as np
+
+    eigenvalues = np.linalg.eigvalsh(np.asarray(matrix, dtype=np.float64))
+    a, b, c = sorted(float(v) for v in eigenvalues)
+    if a <= 0.0 or a + b < c * (1.0 - 1e-9):
+        raise SubfieldError(
+            "an inertia must be positive definite with principal moments meeting the "
+            f"triangle inequality, found principal moments {a:g}, {b:g}, {c:g}"
+        )
+
+
+def _serialise(value: Any) -> Any:
+    if isinstance(value, Interval):
+        return {"lower": value.lower, "upper": value.upper}
+    return value
+
+
+PerJoint = Annotated[PerJointValue, BeforeValidator(_per_joint)]
+Bound = Annotated[Interval, BeforeValidator(_bound), PlainSerializer(_serialise)]
+IntervalField = Annotated[Interval, BeforeValidator(_interval), PlainSerializer(_serialise)]
+Durations = Annotated[PerJointValue, BeforeValidator(_durations)]
+Vector3 = Annotated[tuple[float, float, float], BeforeValidator(_vector3)]
+Inertia = Annotated[tuple[tuple[float, float, float], ...], BeforeValidator(_inertia)]
+Number = Annotated[float, BeforeValidator(_number)]
