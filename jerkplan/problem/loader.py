@@ -72,9 +72,11 @@ def _data_path(location: tuple[str | int, ...], data: Any) -> FieldPath:
     path: list[str | int] = []
     current = data
     for part in location:
-        if (isinstance(current, dict) and part in current) or (isinstance(current, list) and isinstance(part, int) and 0 <= part < len(current)):
+        in_mapping = isinstance(current, dict) and part in current
+        in_list = isinstance(current, list) and isinstance(part, int) and 0 <= part < len(current)
+        if in_mapping or in_list:
             path.append(part)
-            current = current[part]
+            current = current[part]  # type: ignore[index]
         elif isinstance(current, dict) and isinstance(part, str) and part.isidentifier():
             path.append(part)  # a missing field: name it
             current = None
