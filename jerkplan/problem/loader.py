@@ -76,7 +76,7 @@ def _data_path(location: tuple[str | int, ...], data: Any) -> FieldPath:
         in_list = isinstance(current, list) and isinstance(part, int) and 0 <= part < len(current)
         if in_mapping or in_list:
             path.append(part)
-            current = current[part]  # type: ignore[index]
+            current = current[part]
         elif isinstance(current, dict) and isinstance(part, str) and part.isidentifier():
             path.append(part)  # a missing field: name it
             current = None
