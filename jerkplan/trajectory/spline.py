@@ -160,6 +160,31 @@ class KnotSpline:
         stacked = np.stack(blocks).reshape(-1, self.dimension + 1)  # (4*S*Ns*n, D+1)
         return np.ascontiguousarray(stacked[:, :-1].T), stacked[:, -1].copy()
 
+    def sample_map(self) -> tuple[FloatArray, FloatArray]:
+        """The affine map behind `samples`: ``samples(X) == (X @ matrix + offset).reshape(...)``.
+
+        Returns:
+            matrix of shape (D, 4 * (m+1) * Ns * n) and offset of shape (4 * (m+1) * Ns * n,),
+            flattened in the (order, segment, sample, joint) layout of `samples`.
+        """
+        return self._sample_map
+
+    def jerk_polynomial_map(self) -> tuple[FloatArray, FloatArray]:
+        """The affine map behind `jerk_polynomials`.
+
+        Returns:
+            matrix of shape (D, (m+1) * n * 3) and offset of shape ((m+1) * n * 3,), so that
+            ``(x @ matrix + offset).reshape(m+1, n, 3)`` is ``jerk_polynomials(x)[0]``.
+        """
+        forms = self._coefficient_forms  # (S, n, 6, D+1)
+        scale = self.durations[:, None, None] ** -3.0
+        jerk = (
+            np.stack([6.0 * forms[:, :, 3], 24.0 * forms[:, :, 4], 60.0 * forms[:, :, 5]], axis=2)
+            * scale[..., None]
+        )  # (S, n, 3, D+1)
+        flat = jerk.reshape(-1, self.dimension + 1)
+        return np.ascontiguousarray(flat[:, :-1].T), flat[:, -1].copy()
+
     def coefficients(self, X: FloatArray) -> FloatArray:
         """Normalised-time polynomial coefficients.
 

@@ -98,25 +98,40 @@ def missing_motion(result: ResultData) -> str | None:
 def attitude_change(result: ResultData) -> tuple[str, FloatArray] | None:
     """(axis label, shape (N,) attitude change from the start in deg), or None.
 
-    From the ``base_attitude`` column if present (rad), else from the quaternions: the signed
-    angle about z when the base turns about z only (a planar motion), else the rotation angle.
+    A base that turns about z only (a planar motion) shows its signed yaw change, from the
+    quaternions; otherwise the ``base_attitude`` column (rad, the rotation angle from the
+    start), else that angle computed from the quaternions.
     """
+    relative = _relative_rotation(result)
+    if relative is not None:
+        rx, ry, rz, rw = relative
+        if np.nanmax(np.abs(rx)) < PLANAR_TOL and np.nanmax(np.abs(ry)) < PLANAR_TOL:
+            yaw = np.unwrap(2.0 * np.arctan2(rz, rw))
+            return "base yaw change [deg]", np.rad2deg(yaw)
     if result.base_attitude is not None:
         return "base attitude change [deg]", np.rad2deg(result.base_attitude)
+    if relative is None:
+        return None
+    rx, ry, rz, rw = relative
+    angle = 2.0 * np.arctan2(np.sqrt(rx**2 + ry**2 + rz**2), np.abs(rw))
+    return "base rotation from start [deg]", np.rad2deg(angle)
+
+
+def _relative_rotation(result: ResultData) -> FloatArray | None:
+    """Shape (4, N): (x, y, z, w) of conj(q(0)) * q(t), the base rotation since the start."""
     if result.base_quaternion is None:
         return None
     quat = result.base_quaternion / np.linalg.norm(result.base_quaternion, axis=1, keepdims=True)
     x0, y0, z0, w0 = quat[0]
     x, y, z, w = quat.T
-    # relative rotation conj(q0) * q, (x, y, z, w)
-    rw = w0 * w + x0 * x + y0 * y + z0 * z
-    rx = w0 * x - x0 * w - y0 * z + z0 * y
-    ry = w0 * y + x0 * z - y0 * w - z0 * x
-    rz = w0 * z - x0 * y + y0 * x - z0 * w
-    if np.nanmax(np.abs(rx)) < PLANAR_TOL and np.nanmax(np.abs(ry)) < PLANAR_TOL:
-        return "base yaw change [deg]", np.rad2deg(np.unwrap(2.0 * np.arctan2(rz, rw)))
-    angle = 2.0 * np.arctan2(np.sqrt(rx**2 + ry**2 + rz**2), np.abs(rw))
-    return "base rotation from start [deg]", np.rad2deg(angle)
+    return np.stack(
+        [
+            w0 * x - x0 * w - y0 * z + z0 * y,
+            w0 * y + x0 * z - y0 * w - z0 * x,
+            w0 * z - x0 * y + y0 * x - z0 * w,
+            w0 * w + x0 * x + y0 * y + z0 * z,
+        ]
+    )
 
 
 def motion_figure(result: ResultData) -> Figure:
