@@ -14,6 +14,7 @@ from matplotlib.figure import Figure
 from jerkplan.output.plots import (
     FIGURES,
     FigureSpec,
+    base,
     joints,
     pixel_size,
     search,
@@ -109,6 +110,20 @@ def test_all_nan_columns_count_as_absent_and_say_so(tmp_path: Path) -> None:
     assert result.tau is None and result.blank == {"tau_<j>"}
     reason = joints.missing_columns(joints.TORQUE, result)
     assert reason is not None and "all NaN" in reason
+
+
+def test_planar_base_yaw_from_quaternions_matches_the_attitude_column(
+    full_result: ResultData,
+) -> None:
+    # plot_data writes base_attitude = |yaw| and the quaternion of a rotation by yaw about z
+    assert full_result.base_attitude is not None
+    attitude = base.attitude_change(full_result)
+
+    assert attitude is not None and attitude[0] == "base yaw change [deg]"
+    np.testing.assert_allclose(
+        np.abs(attitude[1]), np.rad2deg(full_result.base_attitude), atol=1e-9
+    )
+    assert attitude[1][-1] < 0  # the synthetic base turns clockwise: the sign is kept
 
 
 def test_evaluate_result_without_history_skips_convergence(full_result: ResultData) -> None:
