@@ -12,6 +12,7 @@ import pytest
 from numpy.typing import NDArray
 
 from jerkplan.ga import registry
+from jerkplan.ga.encoding import EncodingName
 from jerkplan.ga.operators.base import Context
 
 N = 4000  # matings / genomes per probability test
@@ -25,11 +26,13 @@ def assert_binomial(count: int, n: int, p: float) -> None:
     )
 
 
-def context(pop: NDArray[np.float64] | NDArray[np.uint8], encoding: str = "real") -> Context:
+def context(
+    pop: NDArray[np.float64] | NDArray[np.uint8], encoding: EncodingName = "real"
+) -> Context:
     P = pop.shape[0]
     return Context(
         population=pop, ranks=np.arange(P, dtype=np.intp), progress=0.5, encoding=encoding
-    )  # type: ignore[arg-type]
+    )
 
 
 def real_parents(rng: np.random.Generator, n: int = N) -> NDArray[np.float64]:
@@ -45,7 +48,7 @@ def bit_parents(rng: np.random.Generator, n: int = N) -> NDArray[np.uint8]:
 
 @pytest.mark.parametrize("name", ["tournament", "ranking", "random", "permutation"])
 def test_selection_returns_n_valid_indices(name: str) -> None:
-    op = registry.get("selection", name)
+    op = registry.selection_op(name)
     ranks = np.random.default_rng(0).permutation(30).astype(np.intp)
     idx = op(np.random.default_rng(1), ranks, 77, op.settings())
     assert idx.shape == (77,)
@@ -56,7 +59,7 @@ def test_selection_returns_n_valid_indices(name: str) -> None:
 def test_tournament_best_wins_at_rate_of_being_drawn(size: int) -> None:
     # the best of P wins a k-tournament iff it is among the k draws: 1 - (1 - 1/P)^k
     P, n = 10, 20000
-    op = registry.get("selection", "tournament")
+    op = registry.selection_op("tournament")
     ranks = np.random.default_rng(3).permutation(P).astype(np.intp)
     idx = op(np.random.default_rng(4), ranks, n, op.settings({"size": size}))
     assert_binomial(int(np.sum(ranks[idx] == 0)), n, 1.0 - (1.0 - 1.0 / P) ** size)
@@ -64,7 +67,7 @@ def test_tournament_best_wins_at_rate_of_being_drawn(size: int) -> None:
 
 def test_tournament_winner_is_best_contestant() -> None:
     # with size == P and replacement, the winner is never worse than a random pick on average
-    op = registry.get("selection", "tournament")
+    op = registry.selection_op("tournament")
     ranks = np.arange(8, dtype=np.intp)
     idx = op(np.random.default_rng(0), ranks, 5000, op.settings({"size": 3}))
     # P(rank >= r) = ((8 - r) / 8)^3 for the minimum of three uniform draws
@@ -73,13 +76,13 @@ def test_tournament_winner_is_best_contestant() -> None:
 
 def test_linear_ranking_probability_of_best() -> None:
     P, n, s = 20, 20000, 1.8
-    op = registry.get("selection", "ranking")
+    op = registry.selection_op("ranking")
     idx = op(np.random.default_rng(5), np.arange(P, dtype=np.intp), n, op.settings({"pressure": s}))
     assert_binomial(int(np.sum(idx == 0)), n, s / P)
 
 
 def test_permutation_selects_each_individual_once() -> None:
-    op = registry.get("selection", "permutation")
+    op = registry.selection_op("permutation")
     idx = op(np.random.default_rng(0), np.arange(9, dtype=np.intp), 9, op.settings())
     assert sorted(idx.tolist()) == list(range(9))
 
@@ -92,7 +95,7 @@ def test_permutation_selects_each_individual_once() -> None:
 def test_discrete_crossover_exchanges_genes_position_by_position(name: str, kind: str) -> None:
     rng = np.random.default_rng(0)
     parents = bit_parents(rng) if kind == "bits" else real_parents(rng)
-    op = registry.get("crossover", name)
+    op = registry.crossover_op(name)
     kids = op(rng, parents, context(parents[0]), op.settings())
     assert kids.shape == parents.shape and kids.dtype == parents.dtype
     # at each position the two children hold the two parents' genes, in some order
@@ -105,7 +108,7 @@ def test_discrete_crossover_exchanges_genes_position_by_position(name: str, kind
 def test_crossover_probability_respected(name: str) -> None:
     rng = np.random.default_rng(1)
     parents = real_parents(rng)
-    op = registry.get("crossover", name)
+    op = registry.crossover_op(name)
     p = 0.3
     kids = op(rng, parents, context(parents[0]), op.settings({"probability": p}))
     changed = np.any(kids != parents, axis=(0, 2))
@@ -119,7 +122,7 @@ def test_crossover_probability_respected(name: str) -> None:
 def test_uniform_swaps_genes_at_the_template_rate() -> None:
     rng = np.random.default_rng(2)
     parents = real_parents(rng)
-    op = registry.get("crossover", "uniform")
+    op = registry.crossover_op("uniform")
     kids = op(rng, parents, context(parents[0]), op.settings({"probability": 1.0, "swap": 0.25}))
     assert_binomial(int(np.sum(kids[0] == parents[1])), N * L, 0.25)
 
@@ -128,7 +131,7 @@ def test_uniform_swaps_genes_at_the_template_rate() -> None:
 def test_real_crossover_keeps_children_in_unit_box(name: str) -> None:
     rng = np.random.default_rng(3)
     parents = real_parents(rng) ** 4  # many genes near the lower bound
-    op = registry.get("crossover", name)
+    op = registry.crossover_op(name)
     kids = op(rng, parents, context(parents[0]), op.settings({"probability": 1.0}))
     assert kids.shape == parents.shape
     assert np.all((kids >= 0.0) & (kids <= 1.0))
@@ -139,7 +142,7 @@ def test_sbx_children_are_symmetric_about_parents_mean() -> None:
     # the middle of the box keep clipping rare, and clipped genes are excluded.
     rng = np.random.default_rng(4)
     parents = 0.4 + 0.2 * real_parents(rng)
-    op = registry.get("crossover", "sbx")
+    op = registry.crossover_op("sbx")
     kids = op(rng, parents, context(parents[0]), op.settings({"probability": 1.0, "eta": 10}))
     inside = np.all((kids > 0.0) & (kids < 1.0), axis=0)
     np.testing.assert_allclose(kids.sum(axis=0)[inside], parents.sum(axis=0)[inside], atol=1e-12)
@@ -149,7 +152,7 @@ def test_sbx_children_are_symmetric_about_parents_mean() -> None:
 def test_de_trial_in_box_and_takes_at_least_one_mutant_gene() -> None:
     rng = np.random.default_rng(5)
     pop = rng.random((30, L))
-    op = registry.get("crossover", "de")
+    op = registry.crossover_op("de")
     targets = pop[np.arange(30)][None]
     trial = op(rng, targets, context(pop), op.settings({"cr": 0.0}))
     assert trial.shape == (1, 30, L)
@@ -161,7 +164,7 @@ def test_de_trial_in_box_and_takes_at_least_one_mutant_gene() -> None:
 def test_de_crossover_rate_respected() -> None:
     rng = np.random.default_rng(6)
     pop = rng.random((N, L))
-    op = registry.get("crossover", "de")
+    op = registry.crossover_op("de")
     trial = op(rng, pop[None], context(pop), op.settings({"cr": 0.5}))
     changed = int(np.sum(trial[0] != pop))
     # each gene: taken with 0.5, or forced with 1/L; P(changed) = 0.5 + 0.5 / L
@@ -174,7 +177,7 @@ def test_de_crossover_rate_respected() -> None:
 def test_bit_flip_rate_respected_and_dtype_kept() -> None:
     rng = np.random.default_rng(7)
     g = bit_parents(rng)[0]
-    op = registry.get("mutation", "bit-flip")
+    op = registry.mutation_op("bit-flip")
     out = op(rng, g, context(g, "binary"), op.settings({"rate": 0.05}))
     assert out.dtype == np.uint8 and set(np.unique(out)) <= {0, 1}
     assert_binomial(int(np.sum(out != g)), g.size, 0.05)
@@ -183,7 +186,7 @@ def test_bit_flip_rate_respected_and_dtype_kept() -> None:
 def test_bit_flip_default_rate_is_one_over_length() -> None:
     rng = np.random.default_rng(8)
     g = bit_parents(rng)[0]
-    op = registry.get("mutation", "bit-flip")
+    op = registry.mutation_op("bit-flip")
     out = op(rng, g, context(g, "binary"), op.settings())
     assert_binomial(int(np.sum(out != g)), g.size, 1.0 / L)
 
@@ -192,7 +195,7 @@ def test_bit_flip_default_rate_is_one_over_length() -> None:
 def test_real_mutation_rate_and_bounds(name: str) -> None:
     rng = np.random.default_rng(9)
     g = rng.random((N, L)) ** 3
-    op = registry.get("mutation", name)
+    op = registry.mutation_op(name)
     out = op(rng, g, context(g), op.settings({"probability": 0.2}))
     assert out.shape == g.shape and out.dtype == np.float64
     assert np.all((out >= 0.0) & (out <= 1.0))
@@ -202,7 +205,7 @@ def test_real_mutation_rate_and_bounds(name: str) -> None:
 
 def test_gaussian_sigma_anneals_to_final() -> None:
     g = np.full((N, L), 0.5)
-    op = registry.get("mutation", "gaussian")
+    op = registry.mutation_op("gaussian")
     s = op.settings({"probability": 1.0, "sigma": 0.2, "sigma_final": 0.01})
     ctx = Context(population=g, ranks=np.arange(N, dtype=np.intp), progress=1.0, encoding="real")
     out = op(np.random.default_rng(0), g, ctx, s)
@@ -216,7 +219,7 @@ def test_gaussian_sigma_anneals_to_final() -> None:
 def test_inversion_preserves_multiset_of_genes() -> None:
     rng = np.random.default_rng(10)
     g = rng.random((N, L))
-    op = registry.get("inversion", "reverse")
+    op = registry.inversion_op("reverse")
     out = op(rng, g, context(g), op.settings({"probability": 1.0}))
     np.testing.assert_array_equal(np.sort(out, axis=1), np.sort(g, axis=1))
 
@@ -224,7 +227,7 @@ def test_inversion_preserves_multiset_of_genes() -> None:
 def test_inversion_reverses_one_contiguous_segment() -> None:
     rng = np.random.default_rng(11)
     g = np.tile(np.arange(L, dtype=np.float64), (500, 1))
-    op = registry.get("inversion", "reverse")
+    op = registry.inversion_op("reverse")
     out = op(rng, g, context(g), op.settings({"probability": 1.0}))
     for row in out:
         moved = np.flatnonzero(row != np.arange(L))
@@ -236,13 +239,13 @@ def test_inversion_reverses_one_contiguous_segment() -> None:
 def test_inversion_probability_respected() -> None:
     rng = np.random.default_rng(12)
     g = np.tile(np.arange(L, dtype=np.float64), (N, 1))
-    op = registry.get("inversion", "reverse")
+    op = registry.inversion_op("reverse")
     out = op(rng, g, context(g), op.settings({"probability": 0.3}))
     # an inverted genome changes unless its two positions coincide (probability 1/L)
     assert_binomial(int(np.any(out != g, axis=1).sum()), N, 0.3 * (1.0 - 1.0 / L))
 
 
 def test_operators_declare_their_encodings() -> None:
-    assert registry.get("crossover", "sbx").encodings == {"real"}
-    assert registry.get("mutation", "bit-flip").encodings == {"binary", "gray"}
-    assert registry.get("inversion", "reverse").encodings == {"binary", "gray", "real"}
+    assert registry.crossover_op("sbx").encodings == {"real"}
+    assert registry.mutation_op("bit-flip").encodings == {"binary", "gray"}
+    assert registry.inversion_op("reverse").encodings == {"binary", "gray", "real"}

@@ -85,7 +85,7 @@ def test_operator_settings_merge_with_preset_when_names_agree() -> None:
 
 def test_resolved_round_trips() -> None:
     for preset in PRESETS:
-        s = GASettings(preset=preset)  # type: ignore[arg-type]
+        s = GASettings.model_validate({"preset": preset})
         again = GASettings.model_validate(s.resolved())
         assert again.resolved() == s.resolved()
 

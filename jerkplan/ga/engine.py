@@ -20,15 +20,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from jerkplan.ga import ranking
+from jerkplan.ga import ranking, registry
 from jerkplan.ga.encoding import Encoding
-from jerkplan.ga.operators.base import (
-    Context,
-    CrossoverOperator,
-    InversionOperator,
-    MutationOperator,
-    SelectionOperator,
-)
+from jerkplan.ga.operators.base import Context
 from jerkplan.ga.settings import GASettings
 from jerkplan.ga.types import (
     Evaluation,
@@ -137,10 +131,10 @@ def run_ga(
     handling = settings.constraint_handling
     weight = settings.penalty_weight
 
-    sel_op: SelectionOperator[Any] = settings.selection.operator  # type: ignore[assignment]
-    cx_op: CrossoverOperator[Any] = settings.crossover.operator  # type: ignore[assignment]
-    mut_op: MutationOperator[Any] = settings.mutation.operator  # type: ignore[assignment]
-    inv_op: InversionOperator[Any] = settings.inversion.operator  # type: ignore[assignment]
+    sel_op = registry.selection_op(settings.selection.name)
+    cx_op = registry.crossover_op(settings.crossover.name)
+    mut_op = registry.mutation_op(settings.mutation.name)
+    inv_op = registry.inversion_op(settings.inversion.name)
     sel_s, cx_s = settings.selection.settings, settings.crossover.settings
     mut_s, inv_s = settings.mutation.settings, settings.inversion.settings
     matings = -(-n_off // cx_op.n_children)

@@ -16,10 +16,18 @@ from __future__ import annotations
 
 import importlib.metadata
 import warnings
-from typing import Any
+from typing import Any, TypeVar
 
 from jerkplan.ga.operators import crossover, inversion, mutation, selection
-from jerkplan.ga.operators.base import OPERATOR_KINDS, Operator, OperatorKind
+from jerkplan.ga.operators.base import (
+    OPERATOR_KINDS,
+    CrossoverOperator,
+    InversionOperator,
+    MutationOperator,
+    Operator,
+    OperatorKind,
+    SelectionOperator,
+)
 
 ENTRY_POINT_GROUP = "jerkplan.operators"
 
@@ -83,6 +91,37 @@ def get(kind: OperatorKind, name: str) -> Operator[Any]:
     if key not in _PLUGINS:
         raise KeyError(f"unknown {kind} operator '{name}'; known: {', '.join(names(kind))}")
     return _PLUGINS[key]
+
+
+def selection_op(name: str) -> SelectionOperator[Any]:
+    """The selection operator called ``name`` (typed lookup)."""
+    return _typed(get("selection", name), SelectionOperator)
+
+
+def crossover_op(name: str) -> CrossoverOperator[Any]:
+    """The crossover operator called ``name`` (typed lookup)."""
+    return _typed(get("crossover", name), CrossoverOperator)
+
+
+def mutation_op(name: str) -> MutationOperator[Any]:
+    """The mutation operator called ``name`` (typed lookup)."""
+    return _typed(get("mutation", name), MutationOperator)
+
+
+def inversion_op(name: str) -> InversionOperator[Any]:
+    """The inversion operator called ``name`` (typed lookup)."""
+    return _typed(get("inversion", name), InversionOperator)
+
+
+T = TypeVar("T", bound=Operator[Any])
+
+
+def _typed(op: Operator[Any], cls: type[T]) -> T:
+    if not isinstance(op, cls):
+        raise TypeError(
+            f"{op.kind} operator '{op.name}' is a {type(op).__name__}, not {cls.__name__}"
+        )
+    return op
 
 
 def names(kind: OperatorKind) -> list[str]:
