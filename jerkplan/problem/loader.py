@@ -351,7 +351,15 @@ def load_problem(path: Path) -> Problem:
         raw = ProblemFile.model_validate(document.data)
     except ValidationError as exc:
         raise _validation_error(exc, document) from None
-    robot = load_robot(_robot_spec(raw.robot, document), file=path)
+    try:
+        robot = load_robot(_robot_spec(raw.robot, document), file=path)
+    except InputError as exc:
+        if exc.line is not None or exc.field is None or exc.file != str(path):
+            raise
+        where = tuple(exc.field.split("."))
+        raise InputError(
+            exc.message, file=path, line=document.line_of(where), field=exc.field
+        ) from None
     resolver = _Resolver(document, robot)
     start = resolver.state(raw.task.start, ("task", "start"))
     goal = resolver.state(raw.task.goal, ("task", "goal"))
