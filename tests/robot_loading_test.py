@@ -65,6 +65,17 @@ def test_root_joint_kinds(base: str, nv: int) -> None:
     assert r.model.nv == nv and r.n_joints == 9
 
 
+def test_panda_arm_locks_the_fingers_and_keeps_their_mass() -> None:
+    arm = load_robot(RobotSpec(urdf=None, example="panda_arm"))
+    full = load_robot(RobotSpec(urdf=None, example="panda"))
+    assert arm.n_joints == 7 and arm.joint_names == full.joint_names[:7]
+    assert arm.model.nv == 13 and arm.ee_frame_name == "panda_hand_tcp"
+    mass = sum(Y.mass for Y in arm.model.inertias)
+    assert mass == pytest.approx(sum(Y.mass for Y in full.model.inertias))
+    entries = {e.name: e for e in list_robots()}
+    assert entries["panda_arm"].n_joints == 7
+
+
 def test_continuous_joints_are_planned_as_unbounded_angles() -> None:
     r = load_robot(RobotSpec(urdf=None, example="double_pendulum_continuous"))
     assert r.continuous.all() and r.model.nq == 7 + 4

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Literal
 
 from jerkplan.errors import InputError
-from jerkplan.robot.examples import EXAMPLES, example_urdf
+from jerkplan.robot.examples import EXAMPLES, LOCKED, example_urdf
 from jerkplan.robot.loading import load_urdf
 
 Source = Literal["bundled", "example-robot-data"]
@@ -39,7 +39,8 @@ def bundled_folder() -> Path:
 
 def _entry(name: str, source: Source, path: Path) -> RobotEntry:
     try:
-        robot = load_urdf(path, base="fixed")
+        locked = LOCKED.get(name) if source == "example-robot-data" else None
+        robot = load_urdf(path, base="fixed", locked=locked)
     except InputError as exc:
         return RobotEntry(name, source, path, None, exc.message)
     return RobotEntry(name, source, path, robot.n_joints)

@@ -13,6 +13,7 @@ EXAMPLES: dict[str, str] = {
     "ur5": "ur_description/urdf/ur5_robot.urdf",
     "ur10": "ur_description/urdf/ur10_robot.urdf",
     "panda": "panda_description/urdf/panda.urdf",
+    "panda_arm": "panda_description/urdf/panda.urdf",
     "kinova": "kinova_description/robots/kinova.urdf",
     "xarm7": "xarm_description/urdf/xarm7.urdf",
     "z1": "z1_description/urdf/z1.urdf",
@@ -25,6 +26,14 @@ EXAMPLES: dict[str, str] = {
     "asr_twodof": "asr_twodof_description/urdf/TwoDofs.urdf",
     "finger_edu": "finger_edu_description/robots/finger_edu.urdf",
     "talos_left_arm": "talos_data/robots/talos_left_arm.urdf",
+}
+
+# Joints an example keeps rigid at a fixed position (m or rad): they are welded to their parent
+# link (``pin.buildReducedModel``), so their links' inertia stays but they are not planned.
+# ``panda_arm`` is the Panda's 7 arm joints with the two finger joints locked open (0.04 m each,
+# a pre-grasp hand); ``panda`` plans all 9 joints, fingers included.
+LOCKED: dict[str, dict[str, float]] = {
+    "panda_arm": {"panda_finger_joint1": 0.04, "panda_finger_joint2": 0.04},
 }
 
 _MARKER = "share/example-robot-data/robots/"

@@ -6,7 +6,7 @@ import contextlib
 import os
 import tempfile
 import xml.etree.ElementTree as ET
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 
 import numpy as np
@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from jerkplan.errors import InputError
 from jerkplan.robot.chain import build_chain, root_joint_id
-from jerkplan.robot.examples import EXAMPLES, example_urdf
+from jerkplan.robot.examples import EXAMPLES, LOCKED, example_urdf
 from jerkplan.robot.model import Robot
 from jerkplan.robot.spec import BaseKind, RobotSpec, SpacecraftSpec
 
@@ -71,9 +71,11 @@ def load_robot(spec: RobotSpec, *, file: Path | None = None) -> Robot:
                 field="robot.example",
             )
         field = "robot.example"
+        locked = LOCKED.get(spec.example)
     elif spec.urdf is not None:
         path = Path(spec.urdf)
         field = "robot.urdf"
+        locked = None
     else:
         raise InputError("give either urdf or example", file=file, field="robot")
     return load_urdf(
@@ -83,6 +85,7 @@ def load_robot(spec: RobotSpec, *, file: Path | None = None) -> Robot:
         spacecraft=spec.spacecraft,
         file=file,
         field=field,
+        locked=locked,
     )
 
 
@@ -94,12 +97,19 @@ def load_urdf(
     spacecraft: SpacecraftSpec | None = None,
     file: Path | None = None,
     field: str = "robot.urdf",
+    locked: Mapping[str, float] | None = None,
 ) -> Robot:
-    """Load a URDF file with the given root joint; see ``load_robot``."""
+    """Load a URDF file with the given root joint; see ``load_robot``.
+
+    ``locked`` maps joint names to the fixed position (rad or m) at which they are welded to
+    their parent link before planning (``pin.buildReducedModel``); they are not planned.
+    """
     if not path.is_file():
         raise InputError(f"URDF file not found: {path}", file=file, field=field)
     urdf_types = _urdf_joint_types(path, file=file, field=field)
     model = _build_model(path, base, file=file, field=field)
+    if locked:
+        model = _lock_joints(model, locked, path=path, file=file, field=field)
     model.gravity.setZero()
     root = root_joint_id(base)
     if spacecraft is not None:
@@ -187,6 +197,28 @@ def _urdf_joint_types(path: Path, *, file: Path | None, field: str) -> dict[str,
             field=field,
         )
     return {j.get("name", ""): j.get("type", "") for j in root.iter("joint")}
+
+
+def _lock_joints(
+    model: pin.Model,
+    locked: Mapping[str, float],
+    *,
+    path: Path,
+    file: Path | None,
+    field: str,
+) -> pin.Model:
+    """``model`` with the joints of ``locked`` welded at the given positions."""
+    q_ref = pin.neutral(model)
+    ids: list[int] = []
+    for name, value in locked.items():
+        if not model.existJointName(name):
+            raise InputError(f"{path.name} has no joint {name!r} to lock", file=file, field=field)
+        j = int(model.getJointId(name))
+        if model.joints[j].nq != 1:
+            raise InputError(f"cannot lock joint {name!r}: not 1-dof", file=file, field=field)
+        q_ref[model.joints[j].idx_q] = float(value)
+        ids.append(j)
+    return pin.buildReducedModel(model, sorted(ids), q_ref)
 
 
 def _build_model(path: Path, base: BaseKind, *, file: Path | None, field: str) -> pin.Model:
