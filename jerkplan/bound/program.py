@@ -1,0 +1,404 @@
+"""The kinematic problem as a convex programme in the knot parameters (method.md section 2).
+
+Everything kinematic is affine in the decision vector ``x`` (shape (D,), layout of
+`jerkplan.trajectory.spline`): the jerk polynomials of every segment and the position,
+velocity and acceleration at every grid sample. So:
+
+- ``segment-peak-sum`` and ``peak`` are linear programmes in ``(x, s)`` with the epigraph
+  variables ``s`` (one per segment, or one in all) and ``-s <= jerk_ij(t) <= s``. On a quartic
+  segment jerk is linear in ``t``, so ``t = 0`` and ``t = 1`` are exact. On the quintic the
+  jerk is a parabola in ``t``; its peak over ``[0, 1]`` is convex in ``x`` but semi-infinite,
+  so it is enforced by cutting planes at the exact maximiser (the parabola's vertex) until the
+  exact peak of the solution exceeds ``s`` by less than `CUT_TOLERANCE` relative. Every LP of
+  that loop is a relaxation of the exact one, so its value is a lower bound at every step.
+- ``squared-integral`` is a convex quadratic programme with the closed-form Hessian
+  ``sum_i T_i integral_0^1 (p0 + p1 t + p2 t^2)^2 dt``; it is solved by HiGHS's QP solver
+  (`highspy`) and certified by the Frank-Wolfe bound
+  ``f(x) + min over the feasible set of grad f(x) . (z - x)`` (an LP), which is a lower bound
+  of a convex ``f`` from any ``x``.
+
+The limits are those of the grid (`KnotSpline.sample_times`, both ends of every segment), and
+the search box of the problem is a variable bound: the programme is the problem as posed, box
+included. `ConvexProgram` also takes extra linear rows and a tighter box, which is how the
+polish adds linearised torque and base limits and its trust region.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from scipy.optimize import linprog
+
+from jerkplan.problem.model import FloatArray, JointBounds, Problem
+from jerkplan.trajectory.objectives import objective_values, segment_peak_jerk
+
+CUT_TOLERANCE = 1e-10
+"""Relative excess of the exact peak over its epigraph variable at which the cuts stop."""
+
+MAX_CUT_ROUNDS = 60
+"""Cutting-plane rounds before giving up (convergence takes a handful in practice)."""
+
+QP_TOLERANCE = 1e-6
+"""Largest relative Frank-Wolfe gap accepted for a squared-integral optimum."""
+
+LIMIT_FAMILIES: tuple[str, ...] = ("q", "v", "a")
+"""Kinematic limit families, in the order they are added when looking for the binding one."""
+
+_HIGHS_OPTIONS: dict[str, float | bool] = {
+    "primal_feasibility_tolerance": 1e-10,
+    "dual_feasibility_tolerance": 1e-10,
+    "presolve": True,
+}
+
+_VERTEX_RESOLUTION = 1e-7
+"""A vertex this close to an existing cut time is already cut (error <= |p2| 1e-14)."""
+
+_CLUSTER = np.array([0.0, -1e-2, 1e-2, -1e-3, 1e-3, -1e-4, 1e-4, -1e-5, 1e-5, -1e-6, 1e-6])
+"""Offsets of the cut times added around a violated vertex, normalised time."""
+
+SolveStatus = Literal["optimal", "infeasible", "unsupported"]
+
+
+@dataclass(frozen=True)
+class ProgramSolution:
+    """Outcome of one convex solve.
+
+    Attributes:
+        status: "optimal", "infeasible", or "unsupported" (solver failure or no QP solver).
+        x: shape (D,), the minimiser, or None.
+        value: the certified lower bound of the programme (objective unit), or None.
+        objective: exact objective of ``x`` (`objective_values`), or None.
+        message: what happened, for a person.
+    """
+
+    status: SolveStatus
+    x: FloatArray | None
+    value: float | None
+    objective: float | None
+    message: str
+
+
+def _scaled(A: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Rows divided by their largest coefficient magnitude (rows of zeros left alone)."""
+    scale = np.abs(A).max(axis=1)
+    scale = np.where(scale > 0.0, scale, 1.0)
+    return A / scale[:, None], b / scale
+
+
+class ConvexProgram:
+    """The kinematic programme of one problem, built once.
+
+    Attributes:
+        problem: the problem.
+        dimension: D.
+        lower, upper: the search box, shape (D,).
+        limit_A, limit_b: kinematic limit rows ``limit_A @ x <= limit_b``, shape (R, D), (R,),
+            in the units of each limit (rad, rad/s, rad/s^2).
+        limit_family: shape (R,), index into `LIMIT_FAMILIES` of each row.
+        constant_violation: families whose limit is broken by a sample that does not depend
+            on ``x`` at all (the start or goal state itself), in `LIMIT_FAMILIES` order.
+    """
+
+    def __init__(self, problem: Problem) -> None:
+        self.problem = problem
+        spline = problem.spline
+        self.spline = spline
+        self.kind = problem.objective
+        self.dimension = spline.dimension
+        self.lower = np.asarray(problem.search_lower, dtype=np.float64)
+        self.upper = np.asarray(problem.search_upper, dtype=np.float64)
+        S, n = spline.n_segments, spline.n_joints
+        matrix, offset = spline.jerk_polynomial_map()
+        self.jerk_matrix = matrix.reshape(self.dimension, S, n, 3)
+        self.jerk_offset = offset.reshape(S, n, 3)
+        self._build_limit_rows()
+
+    # -- kinematic limit rows ---------------------------------------------------------------
+
+    def _build_limit_rows(self) -> None:
+        spline = self.spline
+        matrix, offset = spline.sample_map()
+        S, Ns, n = spline.n_segments, spline.samples_per_segment, spline.n_joints
+        matrix = matrix.reshape(self.dimension, 4, S * Ns, n)
+        offset = offset.reshape(4, S * Ns, n)
+        limits = self.problem.limits
+        rows: list[FloatArray] = []
+        rhs: list[FloatArray] = []
+        family: list[FloatArray] = []
+        broken: list[str] = []
+        bounds: tuple[JointBounds, ...] = (limits.q, limits.v, limits.a)
+        for order, joint_bounds in enumerate(bounds):
+            A = np.moveaxis(matrix[:, order], 0, -1).reshape(-1, self.dimension)  # (S*Ns*n, D)
+            c = offset[order].reshape(-1)
+            upper = np.tile(joint_bounds.upper, S * Ns)
+            lower = np.tile(joint_bounds.lower, S * Ns)
+            constant = ~np.any(A != 0.0, axis=1)
+            slack = 1e-9 * np.maximum(1.0, np.abs(c))
+            if np.any(constant & ((c > upper + slack) | (c < lower - slack))):
+                broken.append(LIMIT_FAMILIES[order])
+            for sign, bound in ((1.0, upper), (-1.0, lower)):
+                keep = np.isfinite(bound) & ~constant
+                rows.append(sign * A[keep])
+                rhs.append(sign * (bound[keep] - c[keep]))
+                family.append(np.full(int(keep.sum()), order, dtype=np.float64))
+        self.limit_A = np.concatenate(rows) if rows else np.zeros((0, self.dimension))
+        self.limit_b = np.concatenate(rhs) if rhs else np.zeros(0)
+        self.limit_family = np.concatenate(family).astype(np.int64)
+        self.constant_violation = tuple(broken)
+
+    def limit_rows(
+        self, families: tuple[str, ...] = LIMIT_FAMILIES
+    ) -> tuple[FloatArray, FloatArray]:
+        """Rows of the named limit families only, ``(A, b)`` with ``A @ x <= b``."""
+        keep = np.isin(self.limit_family, [LIMIT_FAMILIES.index(f) for f in families])
+        return self.limit_A[keep], self.limit_b[keep]
+
+    # -- feasibility --------------------------------------------------------------------------
+
+    def feasible(self, families: tuple[str, ...]) -> bool:
+        """Whether the box and the named families admit any ``x`` (an LP with zero cost)."""
+        if any(f in self.constant_violation for f in families):
+            return False
+        A, b = self.limit_rows(families)
+        if A.shape[0] == 0:
+            return bool(np.all(self.lower <= self.upper))
+        A, b = _scaled(A, b)
+        result = linprog(
+            np.zeros(self.dimension),
+            A_ub=A,
+            b_ub=b,
+            bounds=np.stack([self.lower, self.upper], axis=1),
+            method="highs",
+            options=_HIGHS_OPTIONS,
+        )
+        return bool(result.status == 0)
+
+    # -- the solve ----------------------------------------------------------------------------
+
+    def solve(
+        self,
+        extra_A: FloatArray | None = None,
+        extra_b: FloatArray | None = None,
+        lower: FloatArray | None = None,
+        upper: FloatArray | None = None,
+    ) -> ProgramSolution:
+        """Minimise the problem's objective over the kinematic limits, the box and extra rows.
+
+        Args:
+            extra_A, extra_b: more rows ``extra_A @ x <= extra_b``, shapes (E, D), (E,).
+            lower, upper: a box replacing the search box, shape (D,) each.
+
+        Returns:
+            the solution; ``value`` is a certified lower bound of this programme.
+        """
+        A, b = self.limit_A, self.limit_b
+        if extra_A is not None and extra_b is not None and extra_A.shape[0] > 0:
+            A = np.concatenate([A, extra_A])
+            b = np.concatenate([b, extra_b])
+        lo = self.lower if lower is None else lower
+        hi = self.upper if upper is None else upper
+        if self.constant_violation:
+            return ProgramSolution(
+                "infeasible",
+                None,
+                None,
+                None,
+                f"the fixed start or goal state breaks the {self.constant_violation[0]} limit",
+            )
+        if self.kind == "squared-integral":
+            return self._solve_qp(A, b, lo, hi)
+        return self._solve_lp(A, b, lo, hi)
+
+    def _jerk_rows(self, segment: int, joint: int, t: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Jerk of one segment and joint at normalised times t: rows (len(t), D), offsets."""
+        basis = np.stack([np.ones_like(t), t, t * t], axis=1)  # (T, 3)
+        rows = basis @ self.jerk_matrix[:, segment, joint, :].T  # (T, D)
+        return rows, basis @ self.jerk_offset[segment, joint]
+
+    def _solve_lp(
+        self, A: FloatArray, b: FloatArray, lo: FloatArray, hi: FloatArray
+    ) -> ProgramSolution:
+        S, n, D = self.spline.n_segments, self.spline.n_joints, self.dimension
+        per_segment = self.kind == "segment-peak-sum"
+        n_s = S if per_segment else 1
+        cost = np.concatenate([np.zeros(D), np.ones(n_s)])
+        limit_rows = np.hstack([A, np.zeros((A.shape[0], n_s))])
+        limit_rows, limit_rhs = _scaled(limit_rows, b)
+        cut_rows: list[FloatArray] = []
+        cut_rhs: list[float] = []
+
+        def add_cuts(segment: int, joint: int, t: FloatArray) -> None:
+            rows, c = self._jerk_rows(segment, joint, t)
+            s_col = np.zeros((len(t), n_s))
+            s_col[:, segment if per_segment else 0] = -1.0
+            for sign in (1.0, -1.0):
+                full = np.hstack([sign * rows, s_col])
+                scale = np.abs(full).max(axis=1)
+                cut_rows.extend(full / scale[:, None])
+                cut_rhs.extend(-sign * c / scale)
+
+        cut_times: dict[tuple[int, int], list[float]] = {}
+        start = np.linspace(0.0, 1.0, 5)
+        for i in range(S):
+            for j in range(n):
+                times = start if i == S - 1 else np.array([0.0, 1.0])
+                add_cuts(i, j, times)
+                cut_times[(i, j)] = list(times)
+        bounds = np.concatenate([np.stack([lo, hi], axis=1), np.tile([0.0, np.inf], (n_s, 1))])
+        value = 0.0
+        x = np.zeros(D)
+        rounds = 0
+        for _ in range(MAX_CUT_ROUNDS):
+            rounds += 1
+            result = linprog(
+                cost,
+                A_ub=np.vstack([limit_rows, np.asarray(cut_rows)]),
+                b_ub=np.concatenate([limit_rhs, np.asarray(cut_rhs)]),
+                bounds=bounds,
+                method="highs",
+                options=_HIGHS_OPTIONS,
+            )
+            if result.status == 2:
+                return ProgramSolution("infeasible", None, None, None, result.message)
+            if result.status != 0:
+                return ProgramSolution("unsupported", None, None, None, f"HiGHS: {result.message}")
+            x = result.x[:D]
+            s = result.x[D:]
+            value = float(result.fun)
+            poly = self.spline.jerk_polynomials(x[None, :])[0]  # (S, n, 3)
+            peaks = segment_peak_jerk(poly)  # (S, n)
+            levels = s if per_segment else np.full(S, s[0])
+            excess = peaks - levels[:, None]
+            tolerance = CUT_TOLERANCE * max(value, 1e-300)
+            added = False
+            for i, j in zip(*np.nonzero(excess > tolerance), strict=True):
+                p1, p2 = poly[i, j, 1], poly[i, j, 2]
+                vertex = float(np.clip(-p1 / (2.0 * p2), 0.0, 1.0)) if p2 != 0.0 else 0.5
+                known = np.asarray(cut_times[(int(i), int(j))])
+                if np.min(np.abs(known - vertex)) < _VERTEX_RESOLUTION:
+                    continue  # the cut is already there: what is left is LP round-off
+                # A cluster around the vertex: the cut polyhedron then misses the parabola's
+                # peak by at most |p2| (spacing)^2 / 4, so a round or two suffices.
+                times = np.unique(np.clip(vertex + _CLUSTER, 0.0, 1.0))
+                add_cuts(int(i), int(j), times)
+                cut_times[(int(i), int(j))].extend(times.tolist())
+                added = True
+            if not added:
+                break
+        else:
+            return ProgramSolution(
+                "unsupported",
+                x,
+                None,
+                None,
+                f"cutting planes did not converge in {MAX_CUT_ROUNDS} rounds",
+            )
+        exact = float(objective_values(self.spline, x[None, :], self.kind)[0])
+        bound = min(value, exact)
+        if exact - bound > 1e-9 * max(1.0, abs(exact)):
+            return ProgramSolution(
+                "unsupported",
+                x,
+                None,
+                exact,
+                f"LP value {value:.12g} and exact objective {exact:.12g} of its knots disagree",
+            )
+        return ProgramSolution(
+            "optimal", x, bound, exact, f"LP optimum after {rounds} cutting-plane round(s)"
+        )
+
+    # -- squared integral ---------------------------------------------------------------------
+
+    def quadratic(self) -> tuple[FloatArray, FloatArray, float]:
+        """The squared-integral objective as ``x @ H @ x / 2 + g @ x + c``: H (D, D), g (D,)."""
+        gram = np.array([[1.0, 1 / 2, 1 / 3], [1 / 2, 1 / 3, 1 / 4], [1 / 3, 1 / 4, 1 / 5]])
+        weight = self.spline.durations[:, None, None, None] * gram  # (S, 1, 3, 3)
+        J = self.jerk_matrix  # (D, S, n, 3)
+        c0 = self.jerk_offset  # (S, n, 3)
+        WJ = np.einsum("sab,dsjb->dsja", np.broadcast_to(weight[:, 0], (J.shape[1], 3, 3)), J)
+        H = 2.0 * np.einsum("dsja,esja->de", J, WJ)
+        g = 2.0 * np.einsum("dsja,sja->d", WJ, c0)
+        Wc = np.einsum("sab,sjb->sja", weight[:, 0], c0)
+        return 0.5 * (H + H.T), g, float(np.sum(c0 * Wc))
+
+    def _solve_qp(
+        self, A: FloatArray, b: FloatArray, lo: FloatArray, hi: FloatArray
+    ) -> ProgramSolution:
+        try:
+            import highspy
+        except ImportError:  # pragma: no cover - depends on the environment
+            return ProgramSolution(
+                "unsupported",
+                None,
+                None,
+                None,
+                "squared-integral needs the QP solver of highspy (pip install highspy)",
+            )
+        D = self.dimension
+        H, g, const = self.quadratic()
+        A_s, b_s = _scaled(A, b)
+        h = highspy.Highs()  # type: ignore[no-untyped-call]
+        h.setOptionValue("output_flag", False)
+        h.setOptionValue("primal_feasibility_tolerance", 1e-10)
+        h.setOptionValue("dual_feasibility_tolerance", 1e-10)
+        h.setOptionValue("qp_regularization_value", 0.0)
+        h.addVars(D, lo, hi)
+        h.changeColsCost(D, np.arange(D, dtype=np.int32), g)
+        if A_s.shape[0]:
+            starts = (np.arange(A_s.shape[0]) * D).astype(np.int32)
+            index = np.tile(np.arange(D, dtype=np.int32), A_s.shape[0])
+            h.addRows(
+                A_s.shape[0],
+                np.full(A_s.shape[0], -np.inf),
+                b_s,
+                A_s.size,
+                starts,
+                index,
+                A_s.ravel(),
+            )
+        lower_tri = np.tril(H)
+        csc_index = [np.nonzero(lower_tri[:, col])[0] for col in range(D)]
+        counts = np.array([len(ix) for ix in csc_index])
+        starts_h = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int32)
+        index_h = np.concatenate(csc_index).astype(np.int32)
+        values_h = np.concatenate([lower_tri[ix, col] for col, ix in enumerate(csc_index)])
+        h.passHessian(D, len(values_h), 1, starts_h, index_h, values_h)
+        h.run()
+        status = h.modelStatusToString(h.getModelStatus())
+        if h.getModelStatus() == highspy.HighsModelStatus.kInfeasible:
+            return ProgramSolution("infeasible", None, None, None, f"HiGHS QP: {status}")
+        if h.getModelStatus() != highspy.HighsModelStatus.kOptimal:
+            return ProgramSolution("unsupported", None, None, None, f"HiGHS QP: {status}")
+        x = np.clip(np.asarray(h.getSolution().col_value, dtype=np.float64), lo, hi)
+        exact = float(objective_values(self.spline, x[None, :], self.kind)[0])
+        # Frank-Wolfe certificate: f(z) >= f(x) + grad f(x) . (z - x) for every feasible z.
+        gradient = H @ x + g
+        result = linprog(
+            gradient,
+            A_ub=A_s if A_s.shape[0] else None,
+            b_ub=b_s if A_s.shape[0] else None,
+            bounds=np.stack([lo, hi], axis=1),
+            method="highs",
+            options=_HIGHS_OPTIONS,
+        )
+        if result.status != 0:
+            return ProgramSolution(
+                "unsupported", x, None, exact, f"certificate LP: {result.message}"
+            )
+        bound = min(exact, exact + float(result.fun) - float(gradient @ x))
+        model_value = float(0.5 * x @ H @ x + g @ x + const)
+        if abs(model_value - exact) > 1e-9 * max(1.0, abs(exact)):
+            return ProgramSolution(
+                "unsupported", x, None, exact, "quadratic model disagrees with objective"
+            )
+        if exact - bound > QP_TOLERANCE * max(abs(exact), 1e-12):
+            return ProgramSolution(
+                "unsupported",
+                x,
+                None,
+                exact,
+                f"QP optimum not certified: Frank-Wolfe gap {exact - bound:.3g}",
+            )
+        return ProgramSolution("optimal", x, bound, exact, "QP optimum, Frank-Wolfe certified")
