@@ -1,9 +1,6 @@
 """Both dynamics paths against a hand-derived Lagrangian model of the planar 2-DOF space robot.
 
-The reference uses numpy only: generalised coordinates Q = (x, y, theta, q1, q2) of the 40 kg
-base and the two links (method.md section 6), the mass matrix from the kinetic energy of the
-three bodies, the Coriolis/centrifugal vector from the exact derivative of the mass matrix
-(complex-step differentiation, exact to rounding), and the zero-momentum solve.
+The reference (``tests.robot_helpers.lagrangian_dynamics``) uses numpy only.
 """
 
 from __future__ import annotations
@@ -13,83 +10,7 @@ import pytest
 
 from jerkplan.robot.batch import free_floating_dynamics
 from jerkplan.robot.pinocchio_dynamics import sample_dynamics
-from tests.robot_helpers import robot
-
-M0, I0 = 40.0, 6.67
-M1, I1 = 4.0, 0.33
-M2, I2 = 3.0, 0.25
-MASSES = (M0, M1, M2)
-INERTIAS = (I0, I1, I2)
-
-
-def _jacobians(Q: np.ndarray) -> tuple[list[np.ndarray], list[np.ndarray]]:
-    """Jacobians (2, 5) of the three centres of mass and (5,) of the three body angles."""
-    th, q1, q2 = Q[2], Q[3], Q[4]
-    p1, p2 = th + q1, th + q1 + q2
-    dth_j1 = np.array([-0.5 * np.sin(th), 0.5 * np.cos(th)])  # d/dtheta of R(theta) (0.5, 0)
-    du1 = np.array([-np.sin(p1), np.cos(p1)])
-    du2 = np.array([-np.sin(p2), np.cos(p2)])
-    J0 = np.zeros((2, 5), dtype=Q.dtype)
-    J0[:, 0:2] = np.eye(2)
-    J1 = np.zeros((2, 5), dtype=Q.dtype)
-    J1[:, 0:2] = np.eye(2)
-    J1[:, 2] = dth_j1 + 0.5 * du1
-    J1[:, 3] = 0.5 * du1
-    J2 = np.zeros((2, 5), dtype=Q.dtype)
-    J2[:, 0:2] = np.eye(2)
-    J2[:, 2] = dth_j1 + 1.0 * du1 + 0.5 * du2
-    J2[:, 3] = 1.0 * du1 + 0.5 * du2
-    J2[:, 4] = 0.5 * du2
-    W = [np.array([0, 0, 1, 0, 0.0]), np.array([0, 0, 1, 1, 0.0]), np.array([0, 0, 1, 1, 1.0])]
-    return [J0, J1, J2], W
-
-
-def mass_matrix(Q: np.ndarray) -> np.ndarray:
-    """M(Q) (5, 5) from T = 1/2 sum m |c_dot|^2 + 1/2 sum I phi_dot^2."""
-    Jc, W = _jacobians(Q)
-    M = np.zeros((5, 5), dtype=Q.dtype)
-    for m, i, J, w in zip(MASSES, INERTIAS, Jc, W, strict=True):
-        M = M + m * J.T @ J + i * np.outer(w, w)
-    return M
-
-
-def dmass(Q: np.ndarray) -> np.ndarray:
-    """dM/dQ_k (5, 5, 5) by complex-step differentiation (no subtractive cancellation)."""
-    h = 1e-30
-    out = np.empty((5, 5, 5))
-    for k in range(5):
-        Qc = Q.astype(complex)
-        Qc[k] += 1j * h
-        out[:, :, k] = mass_matrix(Qc).imag / h
-    return out
-
-
-def lagrangian_dynamics(Q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> dict[str, np.ndarray]:
-    """Zero-momentum free-floating dynamics of the hand model at base pose Q[:3]."""
-    M = mass_matrix(Q)
-    dM = dmass(Q)
-    Mb, Mbm = M[:3, :3], M[:3, 3:]
-    vb = -np.linalg.solve(Mb, Mbm @ qd)  # (x_dot, y_dot, theta_dot), world frame
-    Qd = np.concatenate([vb, qd])
-    Mdot = dM @ Qd
-    c = Mdot @ Qd - 0.5 * np.einsum("i,ijk,j->k", Qd, dM, Qd)
-    ab = -np.linalg.solve(Mb, Mbm @ qdd + c[:3])
-    tau = Mbm.T @ ab + M[3:, 3:] @ qdd + c[3:]
-    th, w, wd = Q[2], vb[2], ab[2]
-    R = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
-    Rd = w * np.array([[-np.sin(th), -np.cos(th)], [np.cos(th), -np.sin(th)]])
-    v_local = R.T @ vb[:2]
-    a_local = R.T @ ab[:2] + Rd.T @ vb[:2]  # d/dt of the LOCAL linear velocity
-    return {
-        "tau": tau,
-        "w": np.array(w),
-        "wd": np.array(wd),
-        "v_local": v_local,
-        "a_local": a_local,
-        # the only force on the base is the arm's: m0 times its com acceleration (com = origin)
-        "force": R.T @ (M0 * ab[:2]),
-        "moment_z": np.array(I0 * wd),
-    }
+from tests.robot_helpers import lagrangian_dynamics, mass_matrix, robot
 
 
 @pytest.mark.parametrize("base", ["free-flyer", "planar"])

@@ -54,9 +54,9 @@ def test_report_pose_integration_converges_on_a_finer_grid() -> None:
         finals.append(motion_report(r, times, q, qd, qdd).base_pose[-1])
     d1 = np.abs(finals[1] - finals[0]).max()
     d2 = np.abs(finals[2] - finals[1]).max()
-    # SE(3) trapezoidal exp map: second order, so the change shrinks ~4x per halving (> 3x)
-    assert d2 < d1 / 3.0
-    assert d2 < 1e-2
+    # SE(3) Hermite-Magnus steps: fourth order, so the change shrinks ~16x per halving (> 10x)
+    assert d2 < d1 / 10.0
+    assert d2 < 1e-3
 
 
 def test_batch_attitude_equals_the_report_attitude_and_handles_repeated_knots() -> None:
@@ -66,11 +66,13 @@ def test_batch_attitude_equals_the_report_attitude_and_handles_repeated_knots() 
     q, qd, qdd = polynomial_motion(r.n_joints, times, seed=17)
     rep = motion_report(r, times, q, qd, qdd)
     P = 3
-    qs, qds = np.stack([q] * P), np.stack([qd] * P)
-    ang = base_attitude(r, times, qs, qds)
+    qs, qds, qdds = np.stack([q] * P), np.stack([qd] * P), np.stack([qdd] * P)
+    ang = base_attitude(r, times, qs, qds, qdds)
     assert ang.shape == (P, len(times))
     assert ang[0, 0] == 0.0
-    # same scheme on SO(3) (rotation part of exp6 is exp_so3): equal to rounding (1e-10 rad)
+    # same fourth-order Hermite-Magnus scheme on SO(3) as the report's on SE(3) (the rotation
+    # part of exp6 is exp_so3 and the angular part of the se(3) bracket is w0 x w1): equal to
+    # rounding (1e-10 rad)
     np.testing.assert_allclose(ang[1], rep.base_attitude, atol=1e-10)
     knot = len(seg)
     assert ang[0, knot] == pytest.approx(ang[0, knot - 1], abs=1e-15)

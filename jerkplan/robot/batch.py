@@ -21,7 +21,13 @@ from jerkplan.robot.vec3 import cross, dot, matvec, skew_sq_inertia, sym_inverse
 Array = NDArray[np.float64]
 Vec = tuple[Array, Array]  # a spatial vector (linear (3, B), angular (3, B))
 
-__all__ = ["BatchDynamics", "base_attitude", "base_velocity", "free_floating_dynamics"]
+__all__ = [
+    "BatchDynamics",
+    "base_attitude",
+    "base_attitude_of",
+    "base_velocity",
+    "free_floating_dynamics",
+]
 
 
 @dataclass(frozen=True)
@@ -357,16 +363,30 @@ def free_floating_dynamics(robot: Robot, q: Array, qd: Array, qdd: Array) -> Bat
     )
 
 
-def base_attitude(robot: Robot, times: Array, q: Array, qd: Array) -> Array:
+def base_attitude(
+    robot: Robot, times: Array, q: Array, qd: Array, qdd: Array | None = None
+) -> Array:
     """Angle (rad) of the base rotation from its start along trajectories.
 
     Args:
         times: shape (N,), s, non-decreasing (a knot may be repeated, dt = 0).
         q, qd: shape (P, N, n) (or (N, n)), joint positions and rates at ``times``.
+        qdd: the joint accelerations, same shape, or None.
 
     Returns:
-        Shape (P, N) (or (N,)): angle of R(0)^T R(t), 0 at the first sample. Second-order
-        scheme (trapezoidal exp map), composed with a log-depth scan; see ``attitude``.
+        Shape (P, N) (or (N,)): angle of R(0)^T R(t), 0 at the first sample, composed with a
+        log-depth scan; see ``attitude``. Second-order scheme (trapezoidal exp map) without
+        ``qdd``; with it, the base angular acceleration enters a fourth-order Hermite-Magnus
+        step (the scheme of ``report.motion_report``, so the limit and the CSV agree).
     """
-    w = base_velocity(robot, q, qd)[..., 3:]
-    return attitude_angles(np.asarray(times, dtype=float), w)
+    t = np.asarray(times, dtype=float)
+    if qdd is None:
+        return attitude_angles(t, base_velocity(robot, q, qd)[..., 3:])
+    dyn = free_floating_dynamics(robot, q, qd, qdd)
+    return base_attitude_of(t, dyn)
+
+
+def base_attitude_of(times: Array, dyn: BatchDynamics) -> Array:
+    """``base_attitude`` (fourth order) from already computed dynamics of shape (P, N) or (N,)."""
+    t = np.asarray(times, dtype=float)
+    return attitude_angles(t, dyn.base_twist[..., 3:], dyn.base_accel[..., 3:])

@@ -25,7 +25,9 @@ class MotionReport:
         times: shape (N,), s.
         tau: shape (N, n), joint torques.
         base_twist: shape (N, 6), [m/s; rad/s], base (LOCAL) frame.
-        base_pose: shape (N, 7), [px, py, pz, qx, qy, qz, qw], inertial frame, identity at t0.
+        base_pose: shape (N, 7), [px, py, pz, qx, qy, qz, qw], inertial frame, identity at t0
+            (fourth-order Hermite-Magnus integration of the base twist, see
+            ``integrate_base_pose``).
         base_force: shape (N, 3), N, the arm's force on the base, base axes.
         base_moment: shape (N, 3), N m, the arm's moment about the base centre of mass.
         base_attitude: shape (N,), rad, angle of the base rotation from its start.
@@ -48,16 +50,26 @@ class MotionReport:
     momentum: Array
 
 
-def integrate_base_pose(times: Array, base_twist: Array) -> list[pin.SE3]:
-    """Base placements from identity: M_{i+1} = M_i exp6(dt (v_i + v_{i+1}) / 2).
+def integrate_base_pose(
+    times: Array, base_twist: Array, base_accel: Array | None = None
+) -> list[pin.SE3]:
+    """Base placements from identity: M_{i+1} = M_i exp6(xi_i).
 
-    ``base_twist`` (N, 6) is LOCAL; the trapezoidal exp map is second order (local error
-    O(dt^3)); steps with dt = 0 (repeated knots) leave the pose unchanged.
+    ``base_twist`` (N, 6) is LOCAL, ``base_accel`` (N, 6) its time derivative or None. Without
+    it, xi_i = dt (v_i + v_{i+1}) / 2 (trapezoidal, second order, local error O(dt^3)); with it,
+    the fourth-order Hermite-Magnus step xi_i = dt (v_i + v_{i+1}) / 2
+    + dt^2 (a_i - a_{i+1}) / 12 + dt^2 [v_i, v_{i+1}] / 12 (local error O(dt^5)), with
+    [., .] the se(3) bracket (``pin.Motion.cross``). Steps with dt = 0 (repeated knots) leave
+    the pose unchanged.
     """
     poses = [pin.SE3.Identity()]
     for i in range(len(times) - 1):
         dt = float(times[i + 1] - times[i])
         xi = 0.5 * dt * (base_twist[i] + base_twist[i + 1])
+        if base_accel is not None:
+            h2 = dt * dt / 12.0
+            bracket = pin.Motion(base_twist[i]).cross(pin.Motion(base_twist[i + 1]))
+            xi = xi + h2 * (base_accel[i] - base_accel[i + 1]) + h2 * np.array(bracket.vector)
         poses.append(poses[-1] * pin.exp6(pin.Motion(xi)))
     return poses
 
@@ -72,7 +84,8 @@ def motion_report(robot: Robot, times: Array, q: Array, qd: Array, qdd: Array) -
     N, n = np.shape(q)
     dyn = [sample_dynamics(robot, q[i], qd[i], qdd[i], data) for i in range(N)]
     twist = np.array([d.base_twist for d in dyn]).reshape(N, 6)
-    poses = integrate_base_pose(np.asarray(times, dtype=float), twist)
+    accel = np.array([d.base_accel for d in dyn]).reshape(N, 6)
+    poses = integrate_base_pose(np.asarray(times, dtype=float), twist, accel)
     J = np.empty((N, 6, n))
     ee = np.empty((N, 3))
     mom = np.empty((N, 6))
