@@ -131,19 +131,30 @@ def _const_entries(v: Array) -> list[Entry]:
     return [None if abs(x) < _ZERO else float(x) for x in v]
 
 
-def _rotate_inertia(R: Array, Ic: Array) -> Array:
-    """R Ic R^T for R (3, 3, B) and a constant symmetric Ic (3, 3); returns (3, 3, B)."""
+def _rotate_inertia(R: Array, Ic: Array, m: float, c: Array) -> Array:
+    """R Ic R^T + m (|c|^2 E - c c^T) for R (3, 3, B), a constant symmetric Ic (3, 3), a mass
+    m and a centre of mass c (3, B): the rotational inertia about the origin, (3, 3, B).
+
+    Only the 6 distinct entries are computed, the parallel-axis term fused into them."""
     B = R.shape[-1]
     G = [
         _combo([(R[:, i], e) for i, e in enumerate(_const_entries(Ic[:, j]))], (3, B))
         for j in range(3)
     ]  # G[j] = column j of R Ic, shape (3, B)
+    mc = m * c
+    mcc = mc[0] * c[0] + mc[1] * c[1] + mc[2] * c[2]
     out = np.empty((3, 3, B))
     for i in range(3):
         for j in range(i, 3):
-            x = G[0][i] * R[j, 0] + G[1][i] * R[j, 1] + G[2][i] * R[j, 2]
+            x = G[0][i] * R[j, 0]
+            x += G[1][i] * R[j, 1]
+            x += G[2][i] * R[j, 2]
+            x -= mc[i] * c[j]
+            if i == j:
+                x += mcc
             out[i, j] = x
-            out[j, i] = x
+            if i != j:
+                out[j, i] = x
     return out
 
 
@@ -181,7 +192,7 @@ def _kinematics(ch: Chain, q: Array) -> _Kinematics:
             list(zip(Rk.transpose(1, 0, 2), _const_entries(ch.com[k]), strict=True)), (3, B)
         )
         m = float(ch.mass[k])
-        Io = _rotate_inertia(Rk, ch.inertia[k]) + skew_sq_inertia(m, c)
+        Io = _rotate_inertia(Rk, ch.inertia[k], m, c)
         R.append(Rk)
         p.append(np.asarray(pk))
         a.append(np.asarray(ak))
@@ -271,32 +282,35 @@ def _subspace(kin: _Kinematics, revolute: bool, k: int) -> Vec:
 
 def _velocities(
     robot: Robot, kin: _Kinematics, qd: Array
-) -> tuple[list[Vec], list[Vec], Vec, _BaseSolver]:
-    """Subspaces, body velocities, the zero-momentum base twist and the base solver."""
+) -> tuple[list[Vec], list[Vec], list[Vec], Vec, _BaseSolver]:
+    """Subspaces S_k, joint velocities S_k qd_k, body velocities, the zero-momentum base
+    twist and the base solver."""
     ch = robot.chain
     S = [_subspace(kin, bool(ch.revolute[k]), k) for k in range(ch.n)]
+    VJ: list[Vec] = []
     vrel: list[Vec] = []
     mom_l = np.zeros((3, qd.shape[1]))
     mom_a = np.zeros((3, qd.shape[1]))
     for k in range(ch.n):
         P = int(ch.parent[k])
         vJ = (S[k][0] * qd[k], S[k][1] * qd[k])
+        VJ.append(vJ)
         v = vJ if P < 0 else (vrel[P][0] + vJ[0], vrel[P][1] + vJ[1])
         vrel.append(v)
         hl, ha = kin.body[k].apply(v)
-        mom_l = mom_l + hl
-        mom_a = mom_a + ha
+        mom_l += hl
+        mom_a += ha
     solver = _BaseSolver(robot.base, kin.base_composite)
     xl, xa = solver.solve((mom_l, mom_a))
     vb = (-xl, -xa)
-    return S, [(v[0] + vb[0], v[1] + vb[1]) for v in vrel], vb, solver
+    return S, VJ, [(v[0] + vb[0], v[1] + vb[1]) for v in vrel], vb, solver
 
 
 def base_velocity(robot: Robot, q: Array, qd: Array) -> Array:
     """Zero-momentum base twist for q, qd of shape (..., n); returns (..., 6) [lin; ang], LOCAL."""
     lead, (qT, qdT) = _flatten(robot, q, qd)
     kin = _kinematics(robot.chain, qT)
-    _, _, vb, _ = _velocities(robot, kin, qdT)
+    _, _, _, vb, _ = _velocities(robot, kin, qdT)
     return np.concatenate(vb).T.reshape(*lead, 6)
 
 
@@ -312,14 +326,13 @@ def free_floating_dynamics(robot: Robot, q: Array, qd: Array, qdd: Array) -> Bat
     lead, (qT, qdT, qddT) = _flatten(robot, q, qd, qdd)
     ch = robot.chain
     kin = _kinematics(ch, qT)
-    S, v, vb, solver = _velocities(robot, kin, qdT)
+    S, VJ, v, vb, solver = _velocities(robot, kin, qdT)
     # accelerations with a_b = 0, and body forces f_k = I a + v x* I v
     acc: list[Vec] = []
     fc: list[Vec] = []
     for k in range(ch.n):
         P = int(ch.parent[k])
-        vJ = (S[k][0] * qdT[k], S[k][1] * qdT[k])
-        cl, ca = _mcross(v[k], vJ)
+        cl, ca = _mcross(v[k], VJ[k])
         al = S[k][0] * qddT[k] + cl
         aa = S[k][1] * qddT[k] + ca
         if P >= 0:
