@@ -1,0 +1,118 @@
+"""The polish: exact on kinematic problems, never worse and always feasible with dynamics."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from jerkplan.bound.lp import kinematic_bound
+from jerkplan.bound.polish import dynamic_constraints, polish
+from jerkplan.planning.limits import LimitChecker
+from jerkplan.planning.report import FEASIBILITY_TOLERANCE
+from jerkplan.problem.loader import load_problem
+from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.trajectory.baseline import baseline_knots
+from jerkplan.trajectory.objectives import objective_values
+from tests.bound_lp_test import CONFIG, FREE_LIMITS, FREE_SEARCH, KINEMATIC_LIMITS, write_problem
+
+FEASIBLE_START = np.array(
+    [1.045263, 1.038059, 3.289802, 2.973116, 1.007006, 0.978641, 1.01132, 0.827481]
+)
+"""A feasible point of configs/planar2dof.yaml (objective 3.104, torque margin 0.15 N m): the
+best of 60,000 random draws (uniform in the box and around the baseline and the LP optimum)."""
+
+
+def _max_violation(problem: Problem, x: FloatArray) -> float:
+    checker = LimitChecker(problem)
+    return float(checker.violations(checker.motion(np.asarray(x)[None, :])).max())
+
+
+@pytest.mark.parametrize("objective", ["segment-peak-sum", "peak", "squared-integral"])
+@pytest.mark.parametrize("limits", ["free", "kinematic"])
+def test_polish_reaches_the_kinematic_optimum_without_dynamic_limits(
+    objective: str, limits: str, tmp_path: Path
+) -> None:
+    if limits == "free":
+        problem = write_problem(tmp_path, FREE_LIMITS, search=FREE_SEARCH, kinematic_only=True)
+    else:
+        problem = write_problem(tmp_path, KINEMATIC_LIMITS, kinematic_only=True)
+    problem = dataclasses.replace(problem, objective=objective)  # type: ignore[arg-type]
+    assert not problem.limits.needs_dynamics
+    bound = kinematic_bound(problem)
+    assert bound.value is not None
+    # The kinematic feasible set is convex: convex combinations of the three objectives'
+    # optima are feasible starting points away from this objective's optimum.
+    corners = []
+    for other in ("segment-peak-sum", "peak", "squared-integral"):
+        x_other = kinematic_bound(dataclasses.replace(problem, objective=other)).x  # type: ignore[arg-type]
+        assert x_other is not None
+        corners.append(x_other)
+    weights = np.random.default_rng(3).dirichlet(np.ones(3), size=4)
+    starts = [baseline_knots(problem.spline), *(weights @ np.asarray(corners))]
+    polished = 0
+    for x0 in starts:
+        if _max_violation(problem, x0) > FEASIBILITY_TOLERANCE:
+            continue
+        result = polish(problem, x0)
+        polished += 1
+        assert result.objective_after <= result.objective_before
+        # the bound is exact (1e-9; 1e-6 for the QP), so 1e-6 relative is the brief's contract
+        assert result.objective_after == pytest.approx(bound.value, rel=1e-6)
+        assert _max_violation(problem, result.x) <= FEASIBILITY_TOLERANCE
+    assert polished >= 4
+
+
+def test_polish_of_the_torque_bound_config_improves_and_stays_feasible() -> None:
+    problem = load_problem(CONFIG)
+    x0 = FEASIBLE_START
+    assert _max_violation(problem, x0) <= FEASIBILITY_TOLERANCE
+    result = polish(problem, x0)
+    assert _max_violation(problem, result.x) <= FEASIBILITY_TOLERANCE
+    exact = float(objective_values(problem.spline, result.x[None, :], problem.objective)[0])
+    assert exact == pytest.approx(result.objective_after, rel=1e-14)
+    assert result.objective_after <= result.objective_before
+    # measured: 3.104 -> 2.508; the kinematic bound is 2.449, so the polish must land between
+    bound = kinematic_bound(problem)
+    assert bound.value is not None
+    assert bound.value <= result.objective_after < 0.9 * result.objective_before
+    # the torque limit is what stops it: some sample is within 1e-3 N m of 3 N m
+    motion = LimitChecker(problem).motion(result.x[None, :])
+    assert motion.tau is not None and 3.0 - np.abs(motion.tau).max() < 1e-3
+
+
+def test_polish_never_worsens_random_feasible_starts() -> None:
+    problem = load_problem(CONFIG)
+    checker = LimitChecker(problem)
+    rng = np.random.default_rng(11)
+    X = FEASIBLE_START + 0.02 * rng.normal(size=(40, FEASIBLE_START.size))
+    feasible = checker.violations(checker.motion(X)).max(axis=1) <= FEASIBILITY_TOLERANCE
+    starts = X[feasible][:3]
+    assert len(starts) >= 2
+    for x0 in starts:
+        result = polish(problem, x0, max_iterations=15)
+        assert result.objective_after <= result.objective_before
+        assert _max_violation(problem, result.x) <= FEASIBILITY_TOLERANCE
+
+
+def test_an_infeasible_start_is_returned_unchanged() -> None:
+    problem = load_problem(CONFIG)
+    x0 = baseline_knots(problem.spline)  # breaks a and tau on this config
+    assert _max_violation(problem, x0) > FEASIBILITY_TOLERANCE
+    result = polish(problem, x0)
+    assert np.array_equal(result.x, x0)
+    assert result.objective_after == result.objective_before
+    assert result.accepted == 0
+
+
+def test_dynamic_constraints_agree_with_the_limit_checker() -> None:
+    problem = load_problem(CONFIG)
+    checker = LimitChecker(problem)
+    rng = np.random.default_rng(5)
+    X = FEASIBLE_START + 0.3 * rng.normal(size=(6, FEASIBLE_START.size))
+    motion = checker.motion(X)
+    g = dynamic_constraints(problem, motion)
+    dynamic = checker.violations(motion)[:, 3:]
+    assert np.allclose(np.maximum(g.max(axis=1), 0.0), dynamic.max(axis=1), rtol=0, atol=1e-12)
