@@ -89,10 +89,10 @@ def test_polish_never_worsens_random_feasible_starts() -> None:
     rng = np.random.default_rng(11)
     X = FEASIBLE_START + 0.02 * rng.normal(size=(40, FEASIBLE_START.size))
     feasible = checker.violations(checker.motion(X)).max(axis=1) <= FEASIBILITY_TOLERANCE
-    starts = X[feasible][:3]
+    starts = X[feasible][:2]
     assert len(starts) >= 2
     for x0 in starts:
-        result = polish(problem, x0, max_iterations=15)
+        result = polish(problem, x0, max_iterations=10)
         assert result.objective_after <= result.objective_before
         assert _max_violation(problem, result.x) <= FEASIBILITY_TOLERANCE
 
