@@ -7,7 +7,7 @@ import pytest
 
 from jerkplan.trajectory.extremes import trajectory_extremes
 from jerkplan.trajectory.objectives import objective_values
-from jerkplan.trajectory.spline import BoundaryState, KnotSpline
+from jerkplan.trajectory.spline import BoundaryState, KnotSpline, derivative_basis
 from tests.spline_reference import reference_coefficients, reference_evaluate
 
 N_PROBLEMS = 1000
@@ -103,9 +103,13 @@ def test_batch_equals_one_at_a_time() -> None:
             )
 
 
-def _dense_jerk(spline: KnotSpline, x: np.ndarray, per_segment: int) -> np.ndarray:
-    dense = KnotSpline(spline.start, spline.goal, spline.durations, per_segment)
-    return dense.samples(x[None, :])[0, 3]  # (S, Ns, n)
+def _dense(spline: KnotSpline, x: np.ndarray, order: int, per_segment: int) -> np.ndarray:
+    """Derivative ``order`` on a dense grid of every segment, shape (S, Ns, n), evaluated
+    from the polynomial coefficients (a dense `sample_map` would be huge)."""
+    t = np.linspace(0.0, 1.0, per_segment)
+    coefficients = spline.coefficients(x[None, :])[0]  # (S, n, 6)
+    values = np.einsum("tk,sjk->stj", derivative_basis(t, order), coefficients)
+    return values / spline.durations[:, None, None] ** order
 
 
 @pytest.mark.parametrize("kind", ["segment-peak-sum", "peak", "squared-integral"])
@@ -113,7 +117,7 @@ def test_exact_objective_matches_dense_sampling(kind: str) -> None:
     per_segment = 4001
     for spline, x in PROBLEMS[:200]:
         exact = objective_values(spline, x, kind)[0]
-        jerk = _dense_jerk(spline, x, per_segment)
+        jerk = _dense(spline, x, 3, per_segment)
         if kind == "squared-integral":
             # Simpson's rule is exact for polynomials of degree <= 3; jerk^2 has degree 4,
             # so the error is O(h^4): far below 1e-9 relative at 4001 points.
@@ -135,8 +139,7 @@ def test_exact_objective_matches_dense_sampling(kind: str) -> None:
 def test_exact_extremes_bound_every_dense_sample() -> None:
     for spline, x in PROBLEMS[:300]:
         extremes = trajectory_extremes(spline, x)
-        dense = KnotSpline(spline.start, spline.goal, spline.durations, 801)
-        samples = dense.samples(x[None, :])[0, :3]  # (3, S, Ns, n)
+        samples = np.stack([_dense(spline, x, order, 801) for order in range(3)])
         scale = 1e-9 * (1.0 + np.abs(samples).max())
         assert (samples.min(axis=2) >= extremes.minimum - scale).all()
         assert (samples.max(axis=2) <= extremes.maximum + scale).all()

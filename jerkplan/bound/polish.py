@@ -33,7 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jerkplan.bound.program import ConvexProgram
-from jerkplan.planning.limits import LimitChecker, SampledMotion, _joint_scale
+from jerkplan.planning.limits import LimitChecker, SampledMotion, joint_scale
 from jerkplan.planning.report import FEASIBILITY_TOLERANCE
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.objectives import objective_values
@@ -72,7 +72,7 @@ def dynamic_constraints(problem: Problem, motion: SampledMotion) -> FloatArray:
     columns: list[FloatArray] = []
     if motion.tau is not None and limits.tau.is_set:
         tau = motion.tau.reshape(population, -1, motion.tau.shape[-1])  # (P, S*Ns, n)
-        scale = _joint_scale(limits.tau)
+        scale = joint_scale(limits.tau)
         for bound, sign in ((limits.tau.upper, 1.0), (limits.tau.lower, -1.0)):
             finite = np.isfinite(bound)
             if finite.any():

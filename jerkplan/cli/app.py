@@ -4,16 +4,18 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from jerkplan import __version__
-from jerkplan.cli.console import guarded, stderr, stdout
+from jerkplan.cli.console import EXIT_INTERRUPTED, guarded, stderr, stdout
 from jerkplan.cli.describe import problem_tables, result_table
 
 if TYPE_CHECKING:
+    from jerkplan.ga.types import GenerationStats
     from jerkplan.robot.catalog import RobotEntry
 
 app = typer.Typer(
@@ -83,6 +85,114 @@ def validate(
     guarded(body)
 
 
+def _progress_callback(
+    quiet: bool, total: int
+) -> tuple[Callable[[GenerationStats], None] | None, Callable[[], None]]:
+    """A rich progress bar on a terminal; nothing when quiet or not a terminal."""
+    if quiet or not stdout.is_terminal:
+        return None, lambda: None
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    progress = Progress(
+        TextColumn("generation"),
+        MofNCompleteColumn(),
+        BarColumn(),
+        TextColumn("best {task.fields[best]}"),
+        TextColumn("{task.fields[feasible]}"),
+        TimeElapsedColumn(),
+        console=stdout,
+        transient=True,
+    )
+    task = progress.add_task("ga", total=total, best="-", feasible="")
+    progress.start()
+
+    def update(stats: GenerationStats) -> None:
+        feasible = "feasible" if stats.best_violation <= 0.0 else "infeasible"
+        progress.update(
+            task,
+            completed=stats.generation,
+            best=f"{stats.best_objective:.6g}",
+            feasible=feasible,
+        )
+
+    return update, progress.stop
+
+
+@app.command()
+def solve(
+    config: ConfigArg,
+    output: OutputOpt = Path("result.csv"),
+    seed: Annotated[int | None, typer.Option(help="Override ga.seed.")] = None,
+    generations: Annotated[int | None, typer.Option(min=1, help="Override ga.generations.")] = None,
+    population: Annotated[int | None, typer.Option(min=2, help="Override ga.population.")] = None,
+    plots: PlotsOpt = False,
+    polish: Annotated[
+        bool, typer.Option("--polish/--no-polish", help="Refine the GA's best by SLP.")
+    ] = True,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    """Search the knots with the GA, polish, and write the trajectory CSV and JSON summary."""
+
+    def body() -> int:
+        from jerkplan.planning.pipeline import write_trajectory
+        from jerkplan.planning.solve import (
+            SolveOptions,
+            effective_settings,
+            ga_summary,
+            solve_extra,
+            solve_problem,
+        )
+        from jerkplan.problem.loader import load_problem
+
+        started = time.perf_counter()
+        problem = load_problem(config)
+        options = SolveOptions(
+            seed=seed, generations=generations, population=population, polish=polish
+        )
+        settings = effective_settings(problem, options)
+        on_generation, stop = _progress_callback(quiet, settings.generations)
+        try:
+            outcome = solve_problem(problem, options, on_generation)
+        finally:
+            stop()
+        written = write_trajectory(
+            problem,
+            outcome.x,
+            output,
+            command="solve",
+            started=started,
+            interrupted=outcome.interrupted,
+            ga=ga_summary(outcome),
+            lower_bound=outcome.bound.value,
+            certified=outcome.certified,
+            extra=solve_extra(outcome),
+        )
+        status = written.summary["status"]
+        if outcome.kinematically_infeasible:
+            stderr.print(
+                f"infeasible: {outcome.bound.message} (the GA was not run; the baseline "
+                "trajectory is written, marked infeasible)"
+            )
+        if not quiet:
+            stdout.print(
+                result_table(
+                    problem,
+                    written.report,
+                    status,
+                    lower_bound=outcome.bound.value,
+                    certified=outcome.certified,
+                )
+            )
+        stdout.print(f"wrote {written.csv_path} and {written.json_path}")
+        if plots and not outcome.interrupted:
+            _plots(written.csv_path)
+        if outcome.interrupted:
+            return EXIT_INTERRUPTED
+        return 0 if status == "feasible" else 3
+
+    guarded(body)
+
+
 @app.command()
 def evaluate(
     config: ConfigArg,
@@ -110,6 +220,74 @@ def evaluate(
         if plots:
             _plots(written.csv_path)
         return 0 if status == "feasible" else 3
+
+    guarded(body)
+
+
+@app.command()
+def bound(
+    config: ConfigArg,
+    output: Annotated[
+        Path | None,
+        typer.Option("-o", "--output", help="Also write the bound's trajectory CSV and JSON."),
+    ] = None,
+) -> None:
+    """Solve the kinematic relaxation exactly: a certified lower bound on any solve result."""
+
+    def body() -> int:
+        from rich.table import Table
+
+        from jerkplan.bound.lp import kinematic_bound
+        from jerkplan.planning.pipeline import write_trajectory
+        from jerkplan.problem.loader import load_problem
+        from jerkplan.trajectory.objectives import OBJECTIVE_UNITS
+
+        started = time.perf_counter()
+        problem = load_problem(config)
+        result = kinematic_bound(problem)
+        if result.status != "optimal" or result.x is None or result.value is None:
+            stderr.print(f"{result.status}: {result.message}")
+            return 3 if result.status == "infeasible" else 1
+        unit = OBJECTIVE_UNITS[problem.objective]
+        stdout.print(f"lower bound {result.value:.10g} {unit} ({problem.objective})")
+        spline = problem.spline
+        knots = result.x.reshape(2, spline.n_knots, spline.n_joints)
+        table = Table(title="knots attaining the bound", title_justify="left")
+        table.add_column("knot")
+        table.add_column("time [s]")
+        for name in problem.joint_names:
+            table.add_column(f"q {name} [rad]")
+        for name in problem.joint_names:
+            table.add_column(f"v {name} [rad/s]")
+        for k in range(spline.n_knots):
+            table.add_row(
+                str(k + 1),
+                f"{spline.knot_times[k + 1]:.4g}",
+                *(f"{value:.6g}" for value in knots[0, k]),
+                *(f"{value:.6g}" for value in knots[1, k]),
+            )
+        stdout.print(table)
+        if output is not None:
+            from jerkplan.bound.lp import certified as meets_every_limit
+
+            certified = meets_every_limit(problem, result)
+            written = write_trajectory(
+                problem,
+                result.x,
+                output,
+                command="bound",
+                started=started,
+                lower_bound=result.value,
+                certified=certified,
+            )
+            verdict = (
+                "meets every limit: the global optimum"
+                if certified
+                else ("breaks a torque or base limit: a bound, not a plan")
+            )
+            stdout.print(f"the bound's trajectory {verdict}")
+            stdout.print(f"wrote {written.csv_path} and {written.json_path}")
+        return 0
 
     guarded(body)
 

@@ -13,7 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from jerkplan.problem.model import FloatArray, JointBounds, Limits, Problem
-from jerkplan.robot.batch import base_attitude, free_floating_dynamics
+from jerkplan.robot.attitude import attitude_angles
+from jerkplan.robot.batch import free_floating_dynamics
 
 LIMIT_KINDS: tuple[str, ...] = (
     "q",
@@ -61,7 +62,7 @@ def _joint_margin(values: FloatArray, bounds: JointBounds) -> FloatArray:
     return np.asarray(margin.reshape(margin.shape[0], -1).min(axis=1))
 
 
-def _joint_scale(bounds: JointBounds) -> FloatArray:
+def joint_scale(bounds: JointBounds) -> FloatArray:
     """Per-joint normalisation: half the interval, or the finite side's magnitude, or 1."""
     half = (bounds.upper - bounds.lower) / 2.0
     side = np.where(np.isfinite(bounds.upper), np.abs(bounds.upper), np.abs(bounds.lower))
@@ -70,7 +71,7 @@ def _joint_scale(bounds: JointBounds) -> FloatArray:
 
 
 def _joint_violation(values: FloatArray, bounds: JointBounds) -> FloatArray:
-    excess = np.maximum(values - bounds.upper, bounds.lower - values) / _joint_scale(bounds)
+    excess = np.maximum(values - bounds.upper, bounds.lower - values) / joint_scale(bounds)
     return np.asarray(np.maximum(excess.reshape(excess.shape[0], -1).max(axis=1), 0.0))
 
 
@@ -100,10 +101,12 @@ class LimitChecker:
         dynamics = free_floating_dynamics(self.problem.robot, q, qd, qdd)
         attitude = None
         if np.isfinite(self.limits.base_attitude):
-            flat = (population, -1, spline.n_joints)
-            attitude = base_attitude(
-                self.problem.robot, self._times, q.reshape(flat), qd.reshape(flat)
-            ).reshape(q.shape[:-1])
+            # the same fourth-order scheme as the CSV, from the dynamics already computed
+            twist = dynamics.base_twist.reshape(population, -1, 6)
+            accel = dynamics.base_accel.reshape(population, -1, 6)
+            attitude = attitude_angles(self._times, twist[..., 3:], accel[..., 3:]).reshape(
+                q.shape[:-1]
+            )
         return SampledMotion(
             samples=samples,
             tau=dynamics.tau,

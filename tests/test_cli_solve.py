@@ -1,0 +1,138 @@
+"""``jerkplan solve`` end to end: files, determinism, exit codes, Ctrl-C."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+URDF = ROOT / "robots" / "planar2dof.urdf"
+
+KINEMATIC = f"""\
+robot:
+  urdf: {URDF}
+task:
+  start: {{q: ["pi/18", "pi/25"]}}
+  goal:  {{q: ["4*pi/3", "6*pi/5"]}}
+  knots: 2
+  durations: [2, 2, 2]
+limits:
+  q: {{lower: "-2*pi", upper: "2*pi"}}
+  v: 1.2
+  a: 1.0
+  tau: 1000.0   # the URDF's 3 N m would bind; this generous limit never does
+ga:
+  population: 20
+  generations: 40
+"""
+
+
+def _solve(problem: Path, out: Path, *extra: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "jerkplan",
+            "solve",
+            str(problem),
+            "-o",
+            str(out),
+            "--quiet",
+            *extra,
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
+    )
+
+
+@pytest.fixture()
+def kinematic(tmp_path: Path) -> Path:
+    path = tmp_path / "kinematic.yaml"
+    path.write_text(KINEMATIC)
+    return path
+
+
+def test_solve_writes_a_feasible_result_no_worse_than_its_bound(
+    kinematic: Path, tmp_path: Path
+) -> None:
+    out = tmp_path / "result.csv"
+    process = _solve(kinematic, out)
+    assert process.returncode == 0, process.stderr
+    summary = json.loads(out.with_suffix(".json").read_text())
+    assert summary["status"] == "feasible"
+    assert summary["ga"]["seed"] == 1
+    assert summary["ga"]["population"] == 20
+    assert len(summary["ga"]["history"]["best"]) == summary["ga"]["generations_run"]
+    bound = summary["lower_bound"]
+    value = summary["objective"]["value"]
+    assert bound is not None and value >= bound * (1 - 1e-9)
+    assert summary["gap"] == pytest.approx((value - bound) / bound)
+    assert value <= summary["baseline"]["objective"]
+    # no dynamic limit binds: the LP optimum is feasible, so the result is certified optimal.
+    assert summary["certified"] is True
+    assert value == pytest.approx(bound, rel=1e-9)
+
+
+def test_same_seed_same_bytes_other_seed_other_search(kinematic: Path, tmp_path: Path) -> None:
+    first, second, other = (tmp_path / f"{name}.csv" for name in ("a", "b", "c"))
+    for out, seed in ((first, "5"), (second, "5"), (other, "6")):
+        process = _solve(kinematic, out, "--seed", seed, "--no-polish")
+        assert process.returncode in (0, 3), process.stderr
+    assert first.read_bytes() == second.read_bytes()
+    history = [json.loads(p.with_suffix(".json").read_text())["ga"] for p in (first, other)]
+    assert history[0]["seed"] == 5 and history[1]["seed"] == 6
+    assert history[0]["history"]["mean"] != history[1]["history"]["mean"]
+
+
+def test_overrides_reach_the_result(kinematic: Path, tmp_path: Path) -> None:
+    out = tmp_path / "r.csv"
+    process = _solve(kinematic, out, "--population", "12", "--generations", "7", "--no-polish")
+    assert process.returncode in (0, 3), process.stderr
+    ga = json.loads(out.with_suffix(".json").read_text())["ga"]
+    assert (ga["population"], ga["generations"], ga["generations_run"]) == (12, 7, 7)
+    assert ga["evaluations"] == 12 * 7
+
+
+def test_kinematically_infeasible_problem_exits_3_naming_the_limit(tmp_path: Path) -> None:
+    problem = tmp_path / "slow.yaml"
+    problem.write_text(KINEMATIC.replace("  v: 1.2", "  v: 0.1"))
+    out = tmp_path / "slow.csv"
+    started = time.perf_counter()
+    process = _solve(problem, out)
+    assert process.returncode == 3, process.stderr
+    assert "v" in process.stderr and "infeasible" in process.stderr
+    summary = json.loads(out.with_suffix(".json").read_text())
+    assert summary["status"] == "infeasible"
+    assert summary["ga"] is None  # the GA was not run for nothing
+    assert time.perf_counter() - started < 60
+
+
+def test_ctrl_c_writes_the_best_so_far_marked_interrupted(kinematic: Path, tmp_path: Path) -> None:
+    problem = tmp_path / "long.yaml"
+    problem.write_text(KINEMATIC.replace("generations: 40", "generations: 1000000"))
+    out = tmp_path / "long.csv"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "jerkplan", "solve", str(problem), "-o", str(out), "--quiet"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    time.sleep(8.0)  # imports, bound, then well into the GA
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == 130, stderr
+    assert "Traceback" not in stderr
+    summary = json.loads(out.with_suffix(".json").read_text())
+    assert summary["status"] == "interrupted"
+    assert summary["ga"]["stop_reason"] == "interrupted"
+    assert 1 <= summary["ga"]["generations_run"] < 1000000
