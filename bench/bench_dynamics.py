@@ -5,7 +5,9 @@ a 3-segment, 50-samples-per-segment trajectory (150 samples, knots repeated), fo
 2-DOF robot and a UR5 on a 500 kg spacecraft. "batched" is ``free_floating_dynamics`` (torques,
 base twist, base wrench) on the whole (100, 150, n) array; "bare" is only ``pin.crba`` +
 ``pin.nonLinearEffects`` per sample (no solve, no wrench), a lower bound of any loop. Each is
-timed 7 times in the same run; the medians and their ratio are printed.
+timed 7 times in the same run, alternating, on the same samples. CPU time
+(``time.process_time``) is the figure of merit, since the machine is shared and wall time is
+noisy; the wall-time medians are printed for reference.
 """
 
 from __future__ import annotations
@@ -43,13 +45,19 @@ def _states(robot: Robot, rng: np.random.Generator) -> tuple[np.ndarray, np.ndar
     return q, qd, qdd
 
 
-def _median_time(fn: Callable[[], object]) -> float:
-    times = []
+def _median_times(fns: list[Callable[[], object]]) -> list[tuple[float, float]]:
+    """(CPU, wall) medians in s of each of ``fns``, run REPEATS times, interleaved."""
+    cpu: list[list[float]] = [[] for _ in fns]
+    wall: list[list[float]] = [[] for _ in fns]
+    for fn in fns:
+        fn()  # warm-up
     for _ in range(REPEATS):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+        for i, fn in enumerate(fns):
+            c0, w0 = time.process_time(), time.perf_counter()
+            fn()
+            cpu[i].append(time.process_time() - c0)
+            wall[i].append(time.perf_counter() - w0)
+    return [(statistics.median(c), statistics.median(w)) for c, w in zip(cpu, wall, strict=True)]
 
 
 def _bare_loop(robot: Robot, q: np.ndarray, qd: np.ndarray) -> Callable[[], None]:
@@ -76,12 +84,19 @@ def main() -> None:
         ("ur5", load_urdf(example_urdf("ur5") or Path("?"), spacecraft=sc)),
     ]
     print(f"{POPULATION} trajectories x {SEGMENTS * PER_SEGMENT} samples, median of {REPEATS}")
-    print(f"{'robot':<12}{'batched ms':>12}{'bare ms':>12}{'ratio':>8}")
+    print(
+        f"{'robot':<12}{'batched cpu ms':>16}{'bare cpu ms':>13}{'ratio':>8}"
+        f"{'batched wall ms':>17}{'bare wall ms':>14}{'ratio':>8}"
+    )
     for name, robot in cases:
         q, qd, qdd = _states(robot, rng)
-        batched = _median_time(partial(free_floating_dynamics, robot, q, qd, qdd))
-        bare = _median_time(_bare_loop(robot, q, qd))
-        print(f"{name:<12}{batched * 1e3:>12.2f}{bare * 1e3:>12.2f}{batched / bare:>8.3f}")
+        (bc, bw), (pc, pw) = _median_times(
+            [partial(free_floating_dynamics, robot, q, qd, qdd), _bare_loop(robot, q, qd)]
+        )
+        print(
+            f"{name:<12}{bc * 1e3:>16.2f}{pc * 1e3:>13.2f}{bc / pc:>8.3f}"
+            f"{bw * 1e3:>17.2f}{pw * 1e3:>14.2f}{bw / pw:>8.3f}"
+        )
 
 
 if __name__ == "__main__":

@@ -13,8 +13,7 @@ import pytest
 from scipy.optimize import linprog, minimize
 
 from jerkplan.bound.lp import certified, kinematic_bound
-from jerkplan.planning.limits import LimitChecker
-from jerkplan.planning.report import FEASIBILITY_TOLERANCE
+from jerkplan.planning.limits import FEASIBILITY_TOLERANCE, LimitChecker
 from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots

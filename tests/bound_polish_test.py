@@ -10,8 +10,7 @@ import pytest
 
 from jerkplan.bound.lp import kinematic_bound
 from jerkplan.bound.polish import dynamic_constraints, polish
-from jerkplan.planning.limits import LimitChecker
-from jerkplan.planning.report import FEASIBILITY_TOLERANCE
+from jerkplan.planning.limits import FEASIBILITY_TOLERANCE, LimitChecker
 from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots

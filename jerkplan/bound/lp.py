@@ -15,8 +15,7 @@ from typing import Literal
 import numpy as np
 
 from jerkplan.bound.program import LIMIT_FAMILIES, ConvexProgram
-from jerkplan.planning.limits import LimitChecker
-from jerkplan.planning.report import FEASIBILITY_TOLERANCE
+from jerkplan.planning.limits import FEASIBILITY_TOLERANCE, LimitChecker
 from jerkplan.problem.model import FloatArray, Problem
 
 BoundStatus = Literal["optimal", "infeasible", "unsupported"]

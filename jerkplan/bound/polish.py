@@ -33,8 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jerkplan.bound.program import ConvexProgram
-from jerkplan.planning.limits import LimitChecker, SampledMotion, joint_scale
-from jerkplan.planning.report import FEASIBILITY_TOLERANCE
+from jerkplan.planning.limits import FEASIBILITY_TOLERANCE, LimitChecker, SampledMotion, joint_scale
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.objectives import objective_values
 

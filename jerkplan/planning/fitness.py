@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from jerkplan.ga.types import Evaluation
-from jerkplan.planning.limits import LimitChecker
+from jerkplan.planning.limits import FEASIBILITY_TOLERANCE, LimitChecker
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.objectives import objective_values
 
@@ -23,4 +23,6 @@ class ProblemFitness:
         self.evaluations += X.shape[0]
         objective = objective_values(self.problem.spline, X, self.problem.objective)
         violation = self.checker.violations(self.checker.motion(X))
+        # round-off on a limit that an optimum touches is no violation (as in the report)
+        violation[violation <= FEASIBILITY_TOLERANCE] = 0.0
         return Evaluation(objective=objective, violation=violation)

@@ -27,6 +27,9 @@ LIMIT_KINDS: tuple[str, ...] = (
 )
 """Order of the limit kinds in every (P, K) margin or violation array."""
 
+FEASIBILITY_TOLERANCE = 1e-9
+"""Largest normalised violation counted as met: round-off on a limit the optimum touches."""
+
 LIMIT_UNITS: dict[str, str] = {
     "q": "rad",
     "v": "rad/s",

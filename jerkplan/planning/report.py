@@ -6,15 +6,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from jerkplan.planning.limits import LIMIT_KINDS, LIMIT_UNITS, LimitChecker
+from jerkplan.planning.limits import (
+    FEASIBILITY_TOLERANCE,
+    LIMIT_KINDS,
+    LIMIT_UNITS,
+    LimitChecker,
+)
 from jerkplan.problem.model import FloatArray, JointBounds, Problem
 from jerkplan.robot.report import MotionReport, motion_report
 from jerkplan.trajectory.baseline import baseline_knots
 from jerkplan.trajectory.extremes import Extremes, trajectory_extremes
 from jerkplan.trajectory.objectives import objective_values
-
-FEASIBILITY_TOLERANCE = 1e-9
-"""Largest normalised violation counted as met: round-off on a limit the optimum touches."""
 
 
 @dataclass(frozen=True)
