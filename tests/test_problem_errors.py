@@ -178,3 +178,39 @@ def test_error_names_the_line(tmp_path: Path, runner: CliRunner) -> None:
     result = runner.invoke(app, ["validate", str(problem)])
     line = GOOD.splitlines().index("  v: 1.2") + 1
     assert f"{problem}:{line}: limits.v:" in result.stderr
+
+
+KNOT_CASES: list[tuple[str, str, str, str]] = [
+    ("wrong number of knots", "q: [[0.1, 0.2]]\nv: [[0, 0], [0, 0]]\n", "q", "expected 2 rows"),
+    ("wrong number of joints", "q: [[0.1], [0.2]]\nv: [[0, 0], [0, 0]]\n", "q[0]", "expected 2"),
+    ("not a number", 'q: [[0.1, 0.2], [0.3, "x"]]\nv: [[0, 0], [0, 0]]\n', "q[1][1]", "number"),
+    ("missing velocities", "q: [[0.1, 0.2], [0.3, 0.4]]\n", "v", "missing"),
+    ("unknown key", "q: [[0.1, 0.2], [0.3, 0.4]]\nv: [[0, 0], [0, 0]]\nw: 1\n", "w", "unknown"),
+]
+
+
+@pytest.mark.parametrize(
+    ("name", "text", "field", "word"), KNOT_CASES, ids=[c[0] for c in KNOT_CASES]
+)
+def test_malformed_knots_file_is_exit_2(
+    tmp_path: Path, runner: CliRunner, name: str, text: str, field: str, word: str
+) -> None:
+    problem = _write(tmp_path, GOOD)
+    knots = tmp_path / "knots.yaml"
+    knots.write_text(text)
+    result = runner.invoke(
+        app, ["evaluate", str(problem), "--knots", str(knots), "-o", str(tmp_path / "o.csv")]
+    )
+    assert result.exit_code == 2, result.output
+    message = result.stderr.strip()
+    assert len(message.splitlines()) == 1 and str(knots) in message
+    assert f": {field}: " in message and word in message, message
+    assert not any(tmp_path.glob("o.*"))
+
+
+def test_missing_knots_file_and_bad_option_are_exit_2(tmp_path: Path, runner: CliRunner) -> None:
+    problem = _write(tmp_path, GOOD)
+    missing = runner.invoke(app, ["evaluate", str(problem), "--knots", str(tmp_path / "no.yaml")])
+    assert missing.exit_code == 2 and "knots file not found" in missing.stderr
+    bad_option = runner.invoke(app, ["solve", str(problem), "--generations", "zero"])
+    assert bad_option.exit_code == 2 and "Traceback" not in bad_option.output
