@@ -188,3 +188,16 @@ def test_evaluate_accepts_a_previous_result_json(
     )
     assert process.returncode == 3, process.stderr
     assert again.read_text() == evaluated[0].read_text()
+
+
+def test_results_are_ordinary_files_not_private_temporaries(
+    evaluated: tuple[Path, subprocess.CompletedProcess[str]],
+) -> None:
+    # written through a temporary (mkstemp makes 0o600), but a result follows the umask
+    import os
+
+    umask = os.umask(0)
+    os.umask(umask)
+    for path in (evaluated[0], evaluated[0].with_suffix(".json")):
+        assert path.stat().st_mode & 0o777 == 0o666 & ~umask
+    assert not list(evaluated[0].parent.glob(".*.tmp"))

@@ -9,9 +9,17 @@ from collections.abc import Sequence
 from pathlib import Path
 
 
+def _file_mode() -> int:
+    """The mode an ordinary new file gets: 0o666 less the process's umask."""
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
 def _temporary_beside(path: Path) -> Path:
     handle, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(handle)
+    os.chmod(name, _file_mode())  # mkstemp makes 0o600; a result is an ordinary file
     return Path(name)
 
 

@@ -6,10 +6,8 @@ state, no backend switch): a bare ``Figure`` renders PNGs with Agg on ``savefig`
 
 from __future__ import annotations
 
-import contextlib
+import io
 import math
-import os
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -22,6 +20,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from numpy.typing import NDArray
 
+from jerkplan.output.atomic import write_files_atomically
 from jerkplan.output.result_reader import JointLimits, ResultData
 
 FloatArray = NDArray[np.float64]
@@ -221,13 +220,7 @@ def side_legend(
 
 
 def save_png(fig: Figure, path: Path) -> None:
-    """Write ``fig`` to ``path`` atomically: a temporary file in the same folder, then rename."""
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=".png.tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format="png", dpi=DPI, metadata={"Software": "jerkplan"})
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp)
-        raise
+    """Write ``fig`` to ``path`` atomically (`jerkplan.output.atomic`)."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=DPI, metadata={"Software": "jerkplan"})
+    write_files_atomically([(path, buffer.getvalue())])
