@@ -19,6 +19,7 @@ KNOTS = ROOT / "configs" / "paper-knots.yaml"
 JOINTS = ("joint1", "joint2")
 PAPER_Q = np.array([[-0.8779, 0.0302], [0.2613, 1.8693]])
 PAPER_V = np.array([[-1.2203, 0.0557], [3.8885, 2.0571]])
+DURATIONS = np.array([2.0, 2.0, 2.0])
 
 
 @pytest.fixture(scope="module")
@@ -43,6 +44,22 @@ def evaluated(
         check=False,
     )
     return out, process
+
+
+def _paper_reference() -> list[np.ndarray]:
+    """The paper's task with its published knots, by the independent per-segment solve."""
+    pi = np.pi
+    return reference_coefficients(
+        np.array([pi / 18, pi / 25]),
+        np.zeros(2),
+        np.zeros(2),
+        np.array([4 * pi / 3, 6 * pi / 5]),
+        np.zeros(2),
+        np.zeros(2),
+        PAPER_Q,
+        PAPER_V,
+        DURATIONS,
+    )
 
 
 def _read_csv(path: Path) -> tuple[list[str], np.ndarray]:
@@ -97,22 +114,11 @@ def test_kinematic_columns_match_an_independent_spline_to_1e_9(
     evaluated: tuple[Path, subprocess.CompletedProcess[str]],
 ) -> None:
     header, table = _read_csv(evaluated[0])
-    pi = np.pi
-    reference = reference_coefficients(
-        np.array([pi / 18, pi / 25]),
-        np.zeros(2),
-        np.zeros(2),
-        np.array([4 * pi / 3, 6 * pi / 5]),
-        np.zeros(2),
-        np.zeros(2),
-        PAPER_Q,
-        PAPER_V,
-        np.array([2.0, 2.0, 2.0]),
-    )
+    reference = _paper_reference()
     time = table[:, header.index("time")]
     segment = table[:, header.index("segment")].astype(np.int64)
     for order, prefix in enumerate(("q", "qd", "qdd", "jerk")):
-        expected = reference_evaluate(reference, np.array([2.0, 2.0, 2.0]), time, segment, order)
+        expected = reference_evaluate(reference, DURATIONS, time, segment, order)
         got = table[:, [header.index(f"{prefix}_{j}") for j in JOINTS]]
         np.testing.assert_allclose(got, expected, rtol=0, atol=1e-9 * (1 + np.abs(expected).max()))
 
@@ -140,18 +146,7 @@ def test_json_has_the_documented_keys_and_objective(
     np.testing.assert_allclose(summary["knots"]["v"], PAPER_V, rtol=0, atol=0)
     # eq. 25 from the independent spline: sum over segments of the peak |jerk|, exact because
     # jerk is at most quadratic per segment (ends and the vertex).
-    pi = np.pi
-    reference = reference_coefficients(
-        np.array([pi / 18, pi / 25]),
-        np.zeros(2),
-        np.zeros(2),
-        np.array([4 * pi / 3, 6 * pi / 5]),
-        np.zeros(2),
-        np.zeros(2),
-        PAPER_Q,
-        PAPER_V,
-        np.array([2.0, 2.0, 2.0]),
-    )
+    reference = _paper_reference()
     total = 0.0
     for c in reference:
         peaks = []

@@ -12,26 +12,15 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-URDF = ROOT / "robots" / "planar2dof.urdf"
+from tests.problem_files import paper_task
 
-KINEMATIC = f"""\
-robot:
-  urdf: {URDF}
-task:
-  start: {{q: ["pi/18", "pi/25"]}}
-  goal:  {{q: ["4*pi/3", "6*pi/5"]}}
-  knots: 2
-  durations: [2, 2, 2]
-limits:
-  q: {{lower: "-2*pi", upper: "2*pi"}}
-  v: 1.2
-  a: 1.0
-  tau: 1000.0   # the URDF's 3 N m would bind; this generous limit never does
-ga:
-  population: 20
-  generations: 40
-"""
+KINEMATIC = paper_task(
+    '  q: {lower: "-2*pi", upper: "2*pi"}\n'
+    "  v: 1.2\n"
+    "  a: 1.0\n"
+    "  tau: 1000.0   # the URDF's 3 N m would bind; this generous limit never does\n",
+    ga="  population: 20\n  generations: 40\n",
+)
 
 
 def _solve(problem: Path, out: Path, *extra: str) -> subprocess.CompletedProcess[str]:

@@ -8,30 +8,16 @@ import pytest
 from typer.testing import CliRunner
 
 from jerkplan.cli.app import app
+from tests.problem_files import KNOTS, URDF, paper_task
 
-ROOT = Path(__file__).resolve().parents[1]
-URDF = ROOT / "robots" / "planar2dof.urdf"
-KNOTS = ROOT / "configs" / "paper-knots.yaml"
-
-GOOD = f"""\
-robot:
-  urdf: {URDF}
-task:
-  start: {{q: ["pi/18", "pi/25"]}}
-  goal:  {{q: ["4*pi/3", "6*pi/5"]}}
-  knots: 2
-  durations: [2, 2, 2]
-limits:
-  q: {{lower: "-2*pi", upper: "2*pi"}}
-  v: 1.2
-  a: 1.0
-  tau: 3.0
-  base_force: 5.0
-  base_moment: 3.0
-ga:
-  generations: 3
-  population: 10
-"""
+GOOD = paper_task(
+    '  q: {lower: "-2*pi", upper: "2*pi"}\n'
+    "  v: 1.2\n"
+    "  a: 1.0\n"
+    "  tau: 3.0\n"
+    "  base_force: 5.0\n"
+    "  base_moment: 3.0\n"
+)
 
 # (name, text replaced, replacement, the field the message must name, a word it must contain)
 CASES: list[tuple[str, str, str, str, str]] = [

@@ -1,0 +1,23 @@
+"""Problem files for CLI tests: the paper's task on the bundled planar robot, as YAML text."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+URDF = ROOT / "robots" / "planar2dof.urdf"
+KNOTS = ROOT / "configs" / "paper-knots.yaml"
+
+
+def paper_task(limits: str, ga: str = "  population: 10\n  generations: 3\n") -> str:
+    """The paper's task with the given ``limits:`` body and ``ga:`` body (indented YAML)."""
+    return (
+        f"robot:\n  urdf: {URDF}\n"
+        "task:\n"
+        '  start: {q: ["pi/18", "pi/25"]}\n'
+        '  goal:  {q: ["4*pi/3", "6*pi/5"]}\n'
+        "  knots: 2\n"
+        "  durations: [2, 2, 2]\n"
+        f"limits:\n{limits}"
+        f"ga:\n{ga}"
+    )
