@@ -8,6 +8,9 @@
   - end_effector: a frame at link2's tip.
   The links are slender rods, so their inertia about the rod axis (ixx) is taken as 1e-3 kg m^2;
   it never enters planar motion.
+  The paper prints no limits, so the joints carry only position limits of +-2 pi; effort and
+  velocity 0 mean "none" to jerkplan. configs/planar2dof.yaml states the task's limits itself,
+  and a problem file that leaves out tau or v is kinematic-only on this robot.
 -->
 <robot name="planar2dof">
   <link name="base">
@@ -22,7 +25,7 @@
     <child link="link1"/>
     <origin xyz="0.5 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="3.0" velocity="1.2"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="0" velocity="0"/>
   </joint>
   <link name="link1">
     <inertial>
@@ -36,7 +39,7 @@
     <child link="link2"/>
     <origin xyz="1.0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="3.0" velocity="1.2"/>
+    <limit lower="-6.283185307179586" upper="6.283185307179586" effort="0" velocity="0"/>
   </joint>
   <link name="link2">
     <inertial>

@@ -45,8 +45,7 @@ def test_planar_robot_loads_with_its_limits_and_end_effector() -> None:
     assert r.joint_names == ("joint1", "joint2") and r.n_joints == 2
     assert r.ee_frame_name == "end_effector"
     np.testing.assert_allclose(r.q_upper, 2 * np.pi)
-    np.testing.assert_allclose(r.v_limit, 1.2)
-    np.testing.assert_allclose(r.tau_limit, 3.0)
+    assert np.all(np.isinf(r.v_limit)) and np.all(np.isinf(r.tau_limit))  # URDF's 0 = none
     assert np.all(r.model.gravity.vector == 0.0)
     assert r.model.nv == 8
 
