@@ -3,7 +3,12 @@
 Featherstone's floating-base inverse dynamics with every spatial quantity expressed at the base
 frame's origin, in base axes (where, with zero gravity, nothing depends on the base pose).
 Spatial vectors are [linear; angular], as in Pinocchio. The only Python loops run over joints.
-Internally a batch of 3-vectors is (3, B) (see ``vec3``).
+
+Every body's spatial inertia is kept as its mass m, centre of mass c and rotational inertia J
+about c (base axes), and applied in that form: I (v, w) = (m u, c x m u + J w) with
+u = v + w x c the velocity of the centre of mass. Each component of a batched quantity is a
+(B,) array, a constant or an identical zero (see ``vec3.Entry``); constant folding removes the
+work that a chain's structure makes vanish (e.g. planar motion, fixed or planar roots).
 """
 
 from __future__ import annotations
@@ -16,10 +21,28 @@ from numpy.typing import NDArray
 from jerkplan.robot.attitude import attitude_angles
 from jerkplan.robot.chain import Chain
 from jerkplan.robot.model import Robot
-from jerkplan.robot.vec3 import cross, dot, matvec, skew_sq_inertia, sym_inverse
+from jerkplan.robot.vec3 import (
+    V3,
+    Entry,
+    Term,
+    add,
+    add3,
+    const,
+    const3,
+    cross3,
+    dense,
+    div,
+    dot3,
+    lc,
+    matvec3,
+    scale3,
+    sub3,
+    sym_inverse3,
+)
 
 Array = NDArray[np.float64]
-Vec = tuple[Array, Array]  # a spatial vector (linear (3, B), angular (3, B))
+M3 = tuple[V3, V3, V3]  # a 3x3 matrix by rows
+Vec = tuple[V3, V3]  # a spatial vector (linear, angular)
 
 __all__ = [
     "BatchDynamics",
@@ -28,6 +51,22 @@ __all__ = [
     "base_velocity",
     "free_floating_dynamics",
 ]
+
+_NONE3: V3 = (None, None, None)
+Terms3 = list[list[Term]]  # terms of the 3 components of a sum of vectors
+
+
+def _terms3() -> Terms3:
+    return [[], [], []]
+
+
+def _push3(t: Terms3, v: V3, sign: float = 1.0) -> None:
+    for i in range(3):
+        t[i].append((sign, v[i], 1.0))
+
+
+def _sum3(t: Terms3) -> V3:
+    return lc(*t[0]), lc(*t[1]), lc(*t[2])
 
 
 @dataclass(frozen=True)
@@ -51,216 +90,189 @@ class BatchDynamics:
 
 
 @dataclass
-class _Inertia:
-    """A spatial inertia about the base origin: mass, first moment h = m c (3, B), and the
-    rotational inertia about the origin Io (3, 3, B)."""
+class _Body:
+    """A body in base coordinates: mass, centre of mass c and rotational inertia J about c
+    (symmetric, rows)."""
 
     m: float
-    h: Array
-    Io: Array
+    c: V3
+    J: M3
 
     def apply(self, v: Vec) -> Vec:
-        """I v = (m v + w x h, h x v + Io w)."""
-        lin, ang = v
-        return self.m * lin + cross(ang, self.h), cross(self.h, lin) + matvec(self.Io, ang)
-
-    def plus(self, other: _Inertia) -> _Inertia:
-        return _Inertia(self.m + other.m, self.h + other.h, self.Io + other.Io)
+        """I v = (m u, c x m u + J w), u = v + w x c."""
+        lin, w = v
+        p = scale3(add3(lin, cross3(w, self.c)), self.m)
+        return p, add3(cross3(self.c, p), matvec3(self.J, w))
 
 
 @dataclass
 class _Kinematics:
-    """Joint frames and body inertias in base coordinates for a batch of configurations."""
+    """Joint frames and bodies in base coordinates for a batch of configurations."""
 
-    p: list[Array]  # joint origins (3, B)
-    a: list[Array]  # joint axes (3, B)
-    body: list[_Inertia]
-    composite: list[_Inertia]
-    base_body: _Inertia
-    base_composite: _Inertia
-
-
-_ZERO = 1e-15  # constants below this (rounding noise of rpy rotations) are skipped as zeros
-
-Entry = float | Array | None  # a matrix entry: None = zero, float = constant, (B,) = varying
+    B: int
+    p: list[V3]  # joint origins
+    a: list[V3]  # joint axes
+    body: list[_Body]
+    base_body: _Body
 
 
-def _local_rotation(ch: Chain, k: int, q: Array) -> list[list[Entry]]:
-    """Entries of L = place_rot_k Rot(axis_k, q_k) (prismatic: place_rot_k), 3x3.
+def _local_rotation(ch: Chain, k: int, q: Array) -> M3:
+    """Entries of L = place_rot_k Rot(axis_k, q_k) (prismatic: place_rot_k).
 
     L = C0 + cos(q) C1 + sin(q) C2 with constants C0 = P A, C1 = P (E - A), C2 = P [axis]x,
     A = axis axis^T, so identically zero entries are known once and skipped.
     """
     P = ch.place_rot[k]
     if not ch.revolute[k]:
-        return [
-            [None if abs(P[i, j]) < _ZERO else float(P[i, j]) for j in range(3)] for i in range(3)
-        ]
+        return const3(P[0]), const3(P[1]), const3(P[2])
     ax = ch.axis[k]
     A = np.outer(ax, ax)
     K = np.array([[0.0, -ax[2], ax[1]], [ax[2], 0.0, -ax[0]], [-ax[1], ax[0], 0.0]])
     C0, C1, C2 = P @ A, P @ (np.eye(3) - A), P @ K
     c, s = np.cos(q[k]), np.sin(q[k])
-    out: list[list[Entry]] = []
+
+    def entry(i: int, j: int) -> Entry:
+        return lc((1.0, const(C0[i, j]), 1.0), (1.0, const(C1[i, j]), c), (1.0, const(C2[i, j]), s))
+
+    return (
+        (entry(0, 0), entry(0, 1), entry(0, 2)),
+        (entry(1, 0), entry(1, 1), entry(1, 2)),
+        (entry(2, 0), entry(2, 1), entry(2, 2)),
+    )
+
+
+def _matmul(A: M3, L: M3) -> M3:
+    rows = []
     for i in range(3):
-        row: list[Entry] = []
-        for j in range(3):
-            c0, c1, c2 = (float(C[i, j]) if abs(C[i, j]) >= _ZERO else 0.0 for C in (C0, C1, C2))
-            e: Entry = None
-            if c1 != 0.0 or c2 != 0.0:
-                e = c0 + c1 * c + c2 * s
-            elif c0 != 0.0:
-                e = c0
-            row.append(e)
-        out.append(row)
-    return out
+        Ai = A[i]
+        rows.append(
+            tuple(
+                lc((1.0, Ai[0], L[0][j]), (1.0, Ai[1], L[1][j]), (1.0, Ai[2], L[2][j]))
+                for j in range(3)
+            )
+        )
+    return rows[0], rows[1], rows[2]  # type: ignore[return-value]
 
 
-def _combo(cols: list[tuple[Array, Entry]], shape: tuple[int, ...]) -> Array:
-    """sum_l X_l * e_l over the non-zero entries e_l; zeros of ``shape`` if there are none."""
-    acc: Array | None = None
-    for X, e in cols:
-        if e is None:
-            continue
-        term = X * e
-        acc = term if acc is None else acc + term
-    return np.zeros(shape) if acc is None else np.asarray(acc)
-
-
-def _const_entries(v: Array) -> list[Entry]:
-    return [None if abs(x) < _ZERO else float(x) for x in v]
-
-
-def _rotate_inertia(R: Array, Ic: Array, m: float, c: Array) -> Array:
-    """R Ic R^T + m (|c|^2 E - c c^T) for R (3, 3, B), a constant symmetric Ic (3, 3), a mass
-    m and a centre of mass c (3, B): the rotational inertia about the origin, (3, 3, B).
-
-    Only the 6 distinct entries are computed, the parallel-axis term fused into them."""
-    B = R.shape[-1]
+def _rotate_inertia(R: M3, Ic: Array) -> M3:
+    """R Ic R^T for a constant symmetric Ic, only the 6 distinct entries computed."""
+    Icc = [[const(Ic[i, j]) for j in range(3)] for i in range(3)]
     G = [
-        _combo([(R[:, i], e) for i, e in enumerate(_const_entries(Ic[:, j]))], (3, B))
-        for j in range(3)
-    ]  # G[j] = column j of R Ic, shape (3, B)
-    mc = m * c
-    mcc = mc[0] * c[0] + mc[1] * c[1] + mc[2] * c[2]
-    out = np.empty((3, 3, B))
+        [
+            lc((1.0, R[i][0], Icc[0][j]), (1.0, R[i][1], Icc[1][j]), (1.0, R[i][2], Icc[2][j]))
+            for j in range(3)
+        ]
+        for i in range(3)
+    ]  # G = R Ic
+    J = [[None] * 3 for _ in range(3)]  # type: list[list[Entry]]
     for i in range(3):
         for j in range(i, 3):
-            x = G[0][i] * R[j, 0]
-            x += G[1][i] * R[j, 1]
-            x += G[2][i] * R[j, 2]
-            x -= mc[i] * c[j]
-            if i == j:
-                x += mcc
-            out[i, j] = x
-            if i != j:
-                out[j, i] = x
-    return out
+            x = lc((1.0, G[i][0], R[j][0]), (1.0, G[i][1], R[j][1]), (1.0, G[i][2], R[j][2]))
+            J[i][j] = x
+            J[j][i] = x
+    return (J[0][0], J[0][1], J[0][2]), (J[1][0], J[1][1], J[1][2]), (J[2][0], J[2][1], J[2][2])
+
+
+def _const_matrix(M: Array) -> M3:
+    return const3(M[0]), const3(M[1]), const3(M[2])
 
 
 def _kinematics(ch: Chain, q: Array) -> _Kinematics:
     """Forward kinematics of every joint for q of shape (n, B)."""
-    B = q.shape[1]
-    R: list[Array] = []
-    p: list[Array] = []
-    a: list[Array] = []
-    body: list[_Inertia] = []
+    R: list[M3] = []
+    p: list[V3] = []
+    a: list[V3] = []
+    body: list[_Body] = []
     for k in range(ch.n):
         P = int(ch.parent[k])
         L = _local_rotation(ch, k, q)
-        u = ch.place_rot[k] @ ch.axis[k]  # joint axis in the parent frame
-        Rk = np.empty((3, 3, B))
+        u = const3(ch.place_rot[k] @ ch.axis[k])  # joint axis in the parent frame
+        pos = const3(ch.place_pos[k])
         if P < 0:
-            for i in range(3):
-                for j in range(3):
-                    e = L[i][j]
-                    Rk[i, j] = 0.0 if e is None else e
-            pk = np.broadcast_to(ch.place_pos[k][:, None], (3, B))
-            ak = np.broadcast_to(u[:, None], (3, B))
+            Rk, pk, ak = L, pos, u
         else:
-            RP = R[P]
-            for j in range(3):
-                Rk[:, j] = _combo([(RP[:, i], L[i][j]) for i in range(3)], (3, B))
-            pk = p[P] + _combo(
-                list(zip(RP.transpose(1, 0, 2), _const_entries(ch.place_pos[k]), strict=True)),
-                (3, B),
-            )
-            ak = _combo(list(zip(RP.transpose(1, 0, 2), _const_entries(u), strict=True)), (3, B))
+            Rk = _matmul(R[P], L)
+            pk = add3(p[P], matvec3(R[P], pos))
+            ak = matvec3(R[P], u)
         if not ch.revolute[k]:
-            pk = pk + ak * q[k]
-        c = pk + _combo(
-            list(zip(Rk.transpose(1, 0, 2), _const_entries(ch.com[k]), strict=True)), (3, B)
-        )
-        m = float(ch.mass[k])
-        Io = _rotate_inertia(Rk, ch.inertia[k], m, c)
+            pk = add3(pk, scale3(ak, q[k]))
+        c = add3(pk, matvec3(Rk, const3(ch.com[k])))
         R.append(Rk)
-        p.append(np.asarray(pk))
-        a.append(np.asarray(ak))
-        body.append(_Inertia(m, m * c, Io))
-    c0 = ch.base_com[:, None]
-    base_body = _Inertia(
-        ch.base_mass,
-        np.broadcast_to(ch.base_mass * c0, (3, B)),
-        np.broadcast_to(
-            (ch.base_inertia + skew_sq_inertia(ch.base_mass, c0)[..., 0])[..., None], (3, 3, B)
-        ),
-    )
-    # composite inertias: new arrays on every sum, so the bodies' arrays stay untouched
-    composite = list(body)
-    base_composite = base_body
-    for k in reversed(range(ch.n)):
-        P = int(ch.parent[k])
-        if P < 0:
-            base_composite = base_composite.plus(composite[k])
-        else:
-            composite[P] = composite[P].plus(composite[k])
-    return _Kinematics(p, a, body, composite, base_body, base_composite)
+        p.append(pk)
+        a.append(ak)
+        body.append(_Body(float(ch.mass[k]), c, _rotate_inertia(Rk, ch.inertia[k])))
+    base = _Body(ch.base_mass, const3(ch.base_com), _const_matrix(ch.base_inertia))
+    return _Kinematics(q.shape[1], p, a, body, base)
+
+
+def _origin_inertia(
+    bodies: list[_Body], entries: list[tuple[int, int]]
+) -> dict[tuple[int, int], Entry]:
+    """Entries of sum (J + m (|c|^2 E - c c^T)), the rotational inertia about the origin."""
+    out: dict[tuple[int, int], Entry] = {}
+    for i, j in entries:
+        terms: list[Term] = []
+        for b in bodies:
+            terms.append((1.0, b.J[i][j], 1.0))
+            if i == j:
+                for o in range(3):
+                    if o != i:
+                        terms.append((b.m, b.c[o], b.c[o]))
+            else:
+                terms.append((-b.m, b.c[i], b.c[j]))
+        out[i, j] = lc(*terms)
+    return out
 
 
 class _BaseSolver:
     """Solves Ic_0 x = f restricted to the base's motion subspace (batched)."""
 
-    def __init__(self, base: str, Ic: _Inertia) -> None:
+    def __init__(self, base: str, kin: _Kinematics) -> None:
         self.base = base
-        self.m = Ic.m
+        bodies = [kin.base_body, *kin.body]
+        self.m = sum(b.m for b in bodies)
+        H = tuple(lc(*((b.m, b.c[i], 1.0) for b in bodies)) for i in range(3))
         if base == "free-flyer":
-            self.c = Ic.h / Ic.m
-            self.inv = sym_inverse(Ic.Io - skew_sq_inertia(Ic.m, self.c))
-        elif base == "planar":
-            hx, hy = Ic.h[0], Ic.h[1]
-            mm = np.full_like(hx, Ic.m)
-            zero = np.zeros_like(hx)
-            M3 = np.stack(
+            Io = _origin_inertia(bodies, [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)])
+            self.c: V3 = (div(H[0], self.m), div(H[1], self.m), div(H[2], self.m))
+            m, c = self.m, self.c
+            Ig: list[list[Entry]] = [[None] * 3 for _ in range(3)]
+            for i in range(3):
+                for j in range(i, 3):
+                    if i == j:
+                        x = lc(
+                            (1.0, Io[i, i], 1.0), *((-m, c[o], c[o]) for o in range(3) if o != i)
+                        )
+                    else:
+                        x = lc((1.0, Io[i, j], 1.0), (m, c[i], c[j]))
+                    Ig[i][j] = Ig[j][i] = x
+            self.inv = sym_inverse3(
                 (
-                    np.stack((mm, zero, -hy)),
-                    np.stack((zero, mm, hx)),
-                    np.stack((-hy, hx, Ic.Io[2, 2])),
+                    (Ig[0][0], Ig[0][1], Ig[0][2]),
+                    (Ig[1][0], Ig[1][1], Ig[1][2]),
+                    (Ig[2][0], Ig[2][1], Ig[2][2]),
                 )
             )
-            self.inv = sym_inverse(M3)
+        elif base == "planar":
+            Izz = _origin_inertia(bodies, [(2, 2)])[2, 2]
+            hx, hy = H[0], H[1]
+            nhy = lc((-1.0, hy, 1.0))
+            self.inv = sym_inverse3(((self.m, None, nhy), (None, self.m, hx), (nhy, hx, Izz)))
 
     def solve(self, f: Vec) -> Vec:
-        """x in the base subspace with S^T (Ic_0 x - f) = 0; returns (lin (3, B), ang (3, B))."""
+        """x in the base subspace with S^T (Ic_0 x - f) = 0."""
         fl, fn = f
         if self.base == "free-flyer":
-            xw = matvec(self.inv, fn - cross(self.c, fl))
-            return fl / self.m + cross(self.c, xw), xw
-        zero3 = np.zeros_like(fl)
+            xw = matvec3(self.inv, sub3(fn, cross3(self.c, fl)))
+            return add3(scale3(fl, 1.0 / self.m), cross3(self.c, xw)), xw
         if self.base == "planar":
-            u = matvec(self.inv, np.stack((fl[0], fl[1], fn[2])))
-            zero = np.zeros_like(u[0])
-            return np.stack((u[0], u[1], zero)), np.stack((zero, zero, u[2]))
-        return zero3, zero3
+            u = matvec3(self.inv, (fl[0], fl[1], fn[2]))
+            return (u[0], u[1], None), (None, None, u[2])
+        return _NONE3, _NONE3
 
 
-def _mcross(v: Vec, m: Vec) -> Vec:
-    """Motion cross product v x m = (w x m_v + v x m_w, w x m_w)."""
-    return cross(v[1], m[0]) + cross(v[0], m[1]), cross(v[1], m[1])
-
-
-def _fcross(v: Vec, f: Vec) -> Vec:
-    """Force cross product v x* f = (w x f, v x f + w x n)."""
-    return cross(v[1], f[0]), cross(v[0], f[0]) + cross(v[1], f[1])
+def _neg3(a: V3) -> V3:
+    return lc((-1.0, a[0], 1.0)), lc((-1.0, a[1], 1.0)), lc((-1.0, a[2], 1.0))
 
 
 def _flatten(robot: Robot, *xs: Array) -> tuple[tuple[int, ...], list[Array]]:
@@ -273,45 +285,67 @@ def _flatten(robot: Robot, *xs: Array) -> tuple[tuple[int, ...], list[Array]]:
     return lead, [np.ascontiguousarray(x.reshape(-1, n).T) for x in arrs]
 
 
-def _subspace(kin: _Kinematics, revolute: bool, k: int) -> Vec:
-    """Motion subspace S_k in base coordinates: (p x a, a) revolute, (a, 0) prismatic."""
-    if revolute:
-        return cross(kin.p[k], kin.a[k]), kin.a[k]
-    return kin.a[k], np.zeros_like(kin.a[k])
+@dataclass
+class _Velocities:
+    S: list[Vec]  # motion subspaces, base coordinates
+    VJ: list[Vec]  # joint velocities S_k qd_k
+    v: list[Vec]  # body velocities
+    vb: Vec  # base twist
+    solver: _BaseSolver
 
 
-def _velocities(
-    robot: Robot, kin: _Kinematics, qd: Array
-) -> tuple[list[Vec], list[Vec], list[Vec], Vec, _BaseSolver]:
+def _velocities(robot: Robot, kin: _Kinematics, qd: Array) -> _Velocities:
     """Subspaces S_k, joint velocities S_k qd_k, body velocities, the zero-momentum base
     twist and the base solver."""
     ch = robot.chain
-    S = [_subspace(kin, bool(ch.revolute[k]), k) for k in range(ch.n)]
+    S: list[Vec] = []
     VJ: list[Vec] = []
     vrel: list[Vec] = []
-    mom_l = np.zeros((3, qd.shape[1]))
-    mom_a = np.zeros((3, qd.shape[1]))
+    mom_l, mom_a = _terms3(), _terms3()
     for k in range(ch.n):
         P = int(ch.parent[k])
-        vJ = (S[k][0] * qd[k], S[k][1] * qd[k])
+        # motion subspace: (p x a, a) revolute, (a, 0) prismatic
+        Sk = (cross3(kin.p[k], kin.a[k]), kin.a[k]) if ch.revolute[k] else (kin.a[k], _NONE3)
+        S.append(Sk)
+        vJ = (scale3(Sk[0], qd[k]), scale3(Sk[1], qd[k]))
         VJ.append(vJ)
-        v = vJ if P < 0 else (vrel[P][0] + vJ[0], vrel[P][1] + vJ[1])
+        v = vJ if P < 0 else (add3(vrel[P][0], vJ[0]), add3(vrel[P][1], vJ[1]))
         vrel.append(v)
         hl, ha = kin.body[k].apply(v)
-        mom_l += hl
-        mom_a += ha
-    solver = _BaseSolver(robot.base, kin.base_composite)
-    xl, xa = solver.solve((mom_l, mom_a))
-    vb = (-xl, -xa)
-    return S, VJ, [(v[0] + vb[0], v[1] + vb[1]) for v in vrel], vb, solver
+        _push3(mom_l, hl)
+        _push3(mom_a, ha)
+    solver = _BaseSolver(robot.base, kin)
+    if robot.base == "fixed":
+        return _Velocities(S, VJ, vrel, (_NONE3, _NONE3), solver)
+    xl, xa = solver.solve((_sum3(mom_l), _sum3(mom_a)))
+    vb = (_neg3(xl), _neg3(xa))
+    v_abs = [(add3(v[0], vb[0]), add3(v[1], vb[1])) for v in vrel]
+    return _Velocities(S, VJ, v_abs, vb, solver)
+
+
+def _stack(vs: list[Entry], B: int) -> Array:
+    return np.stack([dense(x, B) for x in vs])
 
 
 def base_velocity(robot: Robot, q: Array, qd: Array) -> Array:
     """Zero-momentum base twist for q, qd of shape (..., n); returns (..., 6) [lin; ang], LOCAL."""
     lead, (qT, qdT) = _flatten(robot, q, qd)
     kin = _kinematics(robot.chain, qT)
-    _, _, _, vb, _ = _velocities(robot, kin, qdT)
-    return np.concatenate(vb).T.reshape(*lead, 6)
+    vel = _velocities(robot, kin, qdT)
+    return _stack([*vel.vb[0], *vel.vb[1]], kin.B).T.reshape(*lead, 6)
+
+
+def _bias_force(b: _Body, v: Vec, acc: Vec) -> Vec:
+    """f = I a + v x* I v = (m a_c, c x m a_c + J alpha + w x J w), with a_c the classical
+    acceleration of the centre of mass, a + alpha x c + w x (v + w x c)."""
+    lin, w = v
+    al, aa = acc
+    u = add3(lin, cross3(w, b.c))
+    ac = add3(add3(al, cross3(aa, b.c)), cross3(w, u))
+    fl = scale3(ac, b.m)
+    Jw = matvec3(b.J, w)
+    fn = add3(add3(cross3(b.c, fl), matvec3(b.J, aa)), cross3(w, Jw))
+    return fl, fn
 
 
 def free_floating_dynamics(robot: Robot, q: Array, qd: Array, qdd: Array) -> BatchDynamics:
@@ -326,53 +360,60 @@ def free_floating_dynamics(robot: Robot, q: Array, qd: Array, qdd: Array) -> Bat
     lead, (qT, qdT, qddT) = _flatten(robot, q, qd, qdd)
     ch = robot.chain
     kin = _kinematics(ch, qT)
-    S, VJ, v, vb, solver = _velocities(robot, kin, qdT)
+    vel = _velocities(robot, kin, qdT)
+    S, VJ, v, vb, solver = vel.S, vel.VJ, vel.v, vel.vb, vel.solver
     # accelerations with a_b = 0, and body forces f_k = I a + v x* I v
     acc: list[Vec] = []
     fc: list[Vec] = []
+    tot_l, tot_a = _terms3(), _terms3()
     for k in range(ch.n):
         P = int(ch.parent[k])
-        cl, ca = _mcross(v[k], VJ[k])
-        al = S[k][0] * qddT[k] + cl
-        aa = S[k][1] * qddT[k] + ca
-        if P >= 0:
-            al = al + acc[P][0]
-            aa = aa + acc[P][1]
+        vP = vb if P < 0 else v[P]
+        aP = (_NONE3, _NONE3) if P < 0 else acc[P]
+        wP, vJ = vP[1], VJ[k]
+        # a_k = a_P + S qdd + v_P x vJ, (w x vJ_l + v x vJ_w, w x vJ_w)
+        cl = add3(cross3(wP, vJ[0]), cross3(vP[0], vJ[1]))
+        ca = cross3(wP, vJ[1])
+        al = add3(add3(aP[0], scale3(S[k][0], qddT[k])), cl)
+        aa = add3(add3(aP[1], scale3(S[k][1], qddT[k])), ca)
         acc.append((al, aa))
-        Ia = kin.body[k].apply((al, aa))
-        g = _fcross(v[k], kin.body[k].apply(v[k]))
-        fc.append((Ia[0] + g[0], Ia[1] + g[1]))
-    f0 = _fcross(vb, kin.base_body.apply(vb))
-    tot_l, tot_a = f0[0].copy(), f0[1].copy()
+        f = _bias_force(kin.body[k], v[k], (al, aa))
+        fc.append(f)
+        _push3(tot_l, f[0])
+        _push3(tot_a, f[1])
+    if robot.base != "fixed":
+        f0 = _bias_force(kin.base_body, vb, (_NONE3, _NONE3))
+        _push3(tot_l, f0[0])
+        _push3(tot_a, f0[1])
+        xl, xa = solver.solve((_sum3(tot_l), _sum3(tot_a)))
+        ab: Vec = (_neg3(xl), _neg3(xa))
+        # add I_k a_b to every body force
+        for k in range(ch.n):
+            Ia = kin.body[k].apply(ab)
+            fc[k] = (add3(fc[k][0], Ia[0]), add3(fc[k][1], Ia[1]))
+    else:
+        ab = (_NONE3, _NONE3)
+    # subtree forces
+    wl, wa = _terms3(), _terms3()
     for k in reversed(range(ch.n)):
         P = int(ch.parent[k])
         if P < 0:
-            tot_l += fc[k][0]
-            tot_a += fc[k][1]
+            _push3(wl, fc[k][0], -1.0)
+            _push3(wa, fc[k][1], -1.0)
         else:
-            fc[P] = (fc[P][0] + fc[k][0], fc[P][1] + fc[k][1])
-    xl, xa = solver.solve((tot_l, tot_a))
-    ab = (-xl, -xa)
+            fc[P] = (add3(fc[P][0], fc[k][0]), add3(fc[P][1], fc[k][1]))
+    B = kin.B
     tau = np.empty_like(qT)
-    wl = np.zeros_like(tot_l)
-    wa = np.zeros_like(tot_a)
     for k in range(ch.n):
-        Fa = kin.composite[k].apply(ab)
-        Fl, Fn = fc[k][0] + Fa[0], fc[k][1] + Fa[1]
-        if ch.revolute[k]:
-            tau[k] = dot(kin.a[k], Fn - cross(kin.p[k], Fl))
-        else:
-            tau[k] = dot(kin.a[k], Fl)
-        if ch.parent[k] < 0:
-            wl -= Fl
-            wa -= Fn
-    moment = wa - cross(ch.base_com[:, None], wl)
+        tau[k] = dense(add(dot3(S[k][0], fc[k][0]), dot3(S[k][1], fc[k][1])), B)
+    fl3, fa3 = _sum3(wl), _sum3(wa)
+    moment = sub3(fa3, cross3(const3(ch.base_com), fl3))
     return BatchDynamics(
         tau=tau.T.reshape(*lead, ch.n),
-        base_twist=np.concatenate(vb).T.reshape(*lead, 6),
-        base_accel=np.concatenate(ab).T.reshape(*lead, 6),
-        base_force=wl.T.reshape(*lead, 3),
-        base_moment=moment.T.reshape(*lead, 3),
+        base_twist=_stack([*vb[0], *vb[1]], B).T.reshape(*lead, 6),
+        base_accel=_stack([*ab[0], *ab[1]], B).T.reshape(*lead, 6),
+        base_force=_stack(list(fl3), B).T.reshape(*lead, 3),
+        base_moment=_stack(list(moment), B).T.reshape(*lead, 3),
     )
 
 

@@ -105,3 +105,168 @@ def rotation_angle(R: Array) -> Array:
     sz = R[..., 1, 0] - R[..., 0, 1]
     s = 0.5 * np.sqrt(sx * sx + sy * sy + sz * sz)
     return np.asarray(np.arctan2(s, 0.5 * (tr - 1.0)))
+
+
+# --- Structurally sparse components ------------------------------------------------------------
+#
+# A component ("entry") of a batched vector or matrix is None (identically zero), a Python float
+# (the same for every sample) or a (B,) array. Expressions over entries fold constants and skip
+# zeros, so the structure of a kinematic chain (axes along coordinate axes, planar motion, fixed
+# or planar roots) removes work by itself, for any robot, without special cases. A returned array
+# may be one of the inputs: entries are never modified in place unless freshly built by the caller.
+
+Entry = float | Array | None
+V3 = tuple[Entry, Entry, Entry]
+Term = tuple[float, Entry, Entry]  # (c, x, y) stands for c x y
+
+ZERO_TOL = 1e-15  # constants below this (rounding noise of rpy rotations) are taken as zeros
+
+
+def const(x: float) -> Entry:
+    """A constant entry: None when |x| < ZERO_TOL."""
+    return None if abs(x) < ZERO_TOL else float(x)
+
+
+def const3(v: Array) -> V3:
+    return const(v[0]), const(v[1]), const(v[2])
+
+
+def lc(*terms: Term) -> Entry:
+    """sum c x y over ``terms``, folding constants and zeros (fresh array unless one term)."""
+    k = 0.0
+    items: list[tuple[float, Array, Array | None]] = []
+    for c, x, y in terms:
+        if x is None or y is None or c == 0.0:
+            continue
+        if not isinstance(x, np.ndarray):
+            if not isinstance(y, np.ndarray):
+                k += c * x * y
+                continue
+            x, y = y, x
+        if isinstance(y, np.ndarray):
+            items.append((c, x, y))
+        else:
+            cy = c * y
+            if cy != 0.0:
+                items.append((cy, x, None))
+    if not items:
+        return None if k == 0.0 else k
+    first = 0
+    for i, (c, _, y) in enumerate(items):
+        if c == 1.0:
+            first = i
+            if y is not None:
+                break
+    c, x, y = items.pop(first)
+    if y is not None:
+        acc = x * y
+        if c != 1.0:
+            acc *= c
+    elif not items and k == 0.0 and c == 1.0:
+        return x
+    elif c == 1.0:
+        acc = x.copy()
+    elif c == -1.0:
+        acc = -x
+    else:
+        acc = x * c
+    tmp: Array | None = None
+    for c, x, y in items:
+        if y is None:
+            if c == 1.0:
+                acc += x
+                continue
+            if c == -1.0:
+                acc -= x
+                continue
+            tmp = np.multiply(x, c, out=tmp)
+        else:
+            tmp = np.multiply(x, y, out=tmp)
+            if c == -1.0:
+                acc -= tmp
+                continue
+            if c != 1.0:
+                tmp *= c
+        acc += tmp
+    if k != 0.0:
+        acc += k
+    return acc
+
+
+def add(a: Entry, b: Entry) -> Entry:
+    return lc((1.0, a, 1.0), (1.0, b, 1.0))
+
+
+def sub(a: Entry, b: Entry) -> Entry:
+    return lc((1.0, a, 1.0), (-1.0, b, 1.0))
+
+
+def mul(a: Entry, b: Entry) -> Entry:
+    return lc((1.0, a, b))
+
+
+def div(a: Entry, b: Entry) -> Entry:
+    """a / b for a non-zero b."""
+    if a is None:
+        return None
+    assert b is not None
+    if not isinstance(a, np.ndarray) and not isinstance(b, np.ndarray):
+        return a / b
+    return np.asarray(np.divide(a, b))
+
+
+def add3(a: V3, b: V3) -> V3:
+    return add(a[0], b[0]), add(a[1], b[1]), add(a[2], b[2])
+
+
+def sub3(a: V3, b: V3) -> V3:
+    return sub(a[0], b[0]), sub(a[1], b[1]), sub(a[2], b[2])
+
+
+def scale3(a: V3, s: Entry) -> V3:
+    return mul(a[0], s), mul(a[1], s), mul(a[2], s)
+
+
+def cross3(a: V3, b: V3) -> V3:
+    """a x b."""
+    return (
+        lc((1.0, a[1], b[2]), (-1.0, a[2], b[1])),
+        lc((1.0, a[2], b[0]), (-1.0, a[0], b[2])),
+        lc((1.0, a[0], b[1]), (-1.0, a[1], b[0])),
+    )
+
+
+def dot3(a: V3, b: V3) -> Entry:
+    return lc((1.0, a[0], b[0]), (1.0, a[1], b[1]), (1.0, a[2], b[2]))
+
+
+def matvec3(M: tuple[V3, V3, V3], v: V3) -> V3:
+    """M v for a matrix given by its rows."""
+    return (
+        lc((1.0, M[0][0], v[0]), (1.0, M[0][1], v[1]), (1.0, M[0][2], v[2])),
+        lc((1.0, M[1][0], v[0]), (1.0, M[1][1], v[1]), (1.0, M[1][2], v[2])),
+        lc((1.0, M[2][0], v[0]), (1.0, M[2][1], v[1]), (1.0, M[2][2], v[2])),
+    )
+
+
+def sym_inverse3(M: tuple[V3, V3, V3]) -> tuple[V3, V3, V3]:
+    """Inverse of a symmetric 3x3 matrix of entries (upper triangle read), by the adjugate."""
+    a, b, c = M[0]
+    d, e = M[1][1], M[1][2]
+    f = M[2][2]
+    A = lc((1.0, d, f), (-1.0, e, e))
+    B = lc((1.0, c, e), (-1.0, b, f))
+    C = lc((1.0, b, e), (-1.0, c, d))
+    D = lc((1.0, a, f), (-1.0, c, c))
+    E = lc((1.0, b, c), (-1.0, a, e))
+    F = lc((1.0, a, d), (-1.0, b, b))
+    det = lc((1.0, a, A), (1.0, b, B), (1.0, c, C))
+    A, B, C, D, E, F = (div(x, det) for x in (A, B, C, D, E, F))
+    return (A, B, C), (B, D, E), (C, E, F)
+
+
+def dense(x: Entry, B: int) -> Array:
+    """The entry as a (B,) array."""
+    if isinstance(x, np.ndarray):
+        return x
+    return np.full(B, 0.0 if x is None else x)
