@@ -1,0 +1,116 @@
+"""An independent kinematic LP (scipy linprog, HiGHS), to cross-check `kinematic_bound`.
+
+Variables ``(x, s)``: ``x`` the D knot parameters, ``s`` one epigraph variable per segment
+(``segment-peak-sum``) or one in all (``peak``). Jerk is ``p0 + p1 t + p2 t^2`` per segment and
+joint, affine in ``x`` (`KnotSpline.jerk_polynomial_map`): on the quartics ``p2 = 0`` so the
+ends ``t = 0, 1`` are exact; on the quintic the parabola's vertex is added by cutting planes
+until the exact peak exceeds ``s`` by < 1e-10 relative. Position, velocity and acceleration
+limits are rows at every grid sample (`KnotSpline.sample_map`); the search box bounds ``x``.
+Every LP of the loop is a relaxation, so its value is a lower bound at every round.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import linprog
+
+from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.trajectory.objectives import objective_values
+
+MAX_ROUNDS = 300
+TOLERANCE = 1e-10
+
+
+@dataclass(frozen=True)
+class OwnBound:
+    """status: "optimal" or the solver's message; value: LP optimum; x: shape (D,)."""
+
+    status: str
+    value: float | None
+    x: FloatArray | None
+
+
+def own_kinematic_lp(problem: Problem) -> OwnBound:
+    """Minimise the (piecewise-linear) objective over the kinematic limits and the box."""
+    kind = problem.objective
+    if kind not in ("segment-peak-sum", "peak"):
+        return OwnBound(f"unsupported objective {kind}", None, None)
+    spline = problem.spline
+    D, S, n = spline.dimension, spline.n_segments, spline.n_joints
+    jm, jo = spline.jerk_polynomial_map()
+    jm = jm.reshape(D, S, n, 3)
+    jo = jo.reshape(S, n, 3)
+    n_s = S if kind == "segment-peak-sum" else 1
+    rows: list[FloatArray] = []
+    rhs: list[float] = []
+
+    def add_cut(segment: int, joint: int, t: float) -> None:
+        basis = np.array([1.0, t, t * t])
+        a = jm[:, segment, joint] @ basis  # (D,)
+        c = float(jo[segment, joint] @ basis)
+        e = np.zeros(n_s)
+        e[segment if n_s > 1 else 0] = -1.0
+        for sign in (1.0, -1.0):
+            rows.append(np.concatenate([sign * a, e]))
+            rhs.append(-sign * c)
+
+    for i in range(S):
+        for j in range(n):
+            add_cut(i, j, 0.0)
+            add_cut(i, j, 1.0)
+    sm, so = spline.sample_map()
+    sm = sm.reshape(D, 4, -1, n)
+    so = so.reshape(4, -1, n)
+    limit_rows: list[FloatArray] = []
+    limit_rhs: list[FloatArray] = []
+    for order, bounds in enumerate((problem.limits.q, problem.limits.v, problem.limits.a)):
+        A = np.moveaxis(sm[:, order], 0, -1).reshape(-1, D)
+        c = so[order].reshape(-1)
+        hi = np.tile(bounds.upper, sm.shape[2])
+        lo = np.tile(bounds.lower, sm.shape[2])
+        live = np.any(A != 0.0, axis=1)
+        for sign, bound in ((1.0, hi), (-1.0, lo)):
+            keep = live & np.isfinite(bound)
+            limit_rows.append(np.hstack([sign * A[keep], np.zeros((int(keep.sum()), n_s))]))
+            limit_rhs.append(sign * (bound[keep] - c[keep]))
+    L = np.vstack(limit_rows)
+    Lb = np.concatenate(limit_rhs)
+    scale = np.maximum(np.abs(L).max(axis=1), 1e-300)
+    L, Lb = L / scale[:, None], Lb / scale
+    cost = np.concatenate([np.zeros(D), np.ones(n_s)])
+    corners = zip(problem.search_lower, problem.search_upper, strict=True)
+    box: list[tuple[float, float | None]] = [(float(lo), float(hi)) for lo, hi in corners]
+    box += [(0.0, None)] * n_s
+    for _ in range(MAX_ROUNDS):
+        result = linprog(
+            cost,
+            A_ub=np.vstack([np.array(rows), L]),
+            b_ub=np.concatenate([np.array(rhs), Lb]),
+            bounds=box,
+            method="highs",
+        )
+        if result.status != 0:
+            return OwnBound(str(result.message), None, None)
+        x = np.asarray(result.x[:D], dtype=np.float64)
+        s = result.x[D:]
+        value = float(result.fun)
+        exact = float(objective_values(spline, x[None, :], kind)[0])
+        if exact <= value * (1.0 + TOLERANCE) + 1e-12:
+            return OwnBound("optimal", value, x)
+        # cut the quintic (last segment) at each joint's jerk-parabola vertex
+        p = (x @ jm.reshape(D, -1)).reshape(S, n, 3) + jo
+        added = False
+        for j in range(n):
+            p0, p1, p2 = p[S - 1, j]
+            if p2 != 0.0:
+                t = -p1 / (2.0 * p2)
+                if 0.0 < t < 1.0:
+                    peak = abs(p0 + p1 * t + p2 * t * t)
+                    if peak > s[-1 if n_s == 1 else S - 1] * (1.0 + TOLERANCE):
+                        add_cut(S - 1, j, float(t))
+                        added = True
+        if not added:
+            return OwnBound("optimal", value, x)
+    return OwnBound(f"cut rounds exhausted (exact {exact:.10g})", value, x)
