@@ -38,6 +38,7 @@ from jerkplan.robot.vec3 import (
     scale3,
     sub3,
     sym_inverse3,
+    work,
 )
 
 Array = NDArray[np.float64]
@@ -129,7 +130,7 @@ def _local_rotation(ch: Chain, k: int, q: Array) -> M3:
     A = np.outer(ax, ax)
     K = np.array([[0.0, -ax[2], ax[1]], [ax[2], 0.0, -ax[0]], [-ax[1], ax[0], 0.0]])
     C0, C1, C2 = P @ A, P @ (np.eye(3) - A), P @ K
-    c, s = np.cos(q[k]), np.sin(q[k])
+    c, s = np.cos(q[k], out=work(q.shape[1])), np.sin(q[k], out=work(q.shape[1]))
 
     def entry(i: int, j: int) -> Entry:
         return lc((1.0, const(C0[i, j]), 1.0), (1.0, const(C1[i, j]), c), (1.0, const(C2[i, j]), s))

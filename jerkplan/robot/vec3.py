@@ -7,6 +7,9 @@ contiguous rows, which is what makes the batched dynamics fast in numpy.
 
 from __future__ import annotations
 
+import threading
+from sys import getrefcount
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -131,8 +134,58 @@ def const3(v: Array) -> V3:
     return const(v[0]), const(v[1]), const(v[2])
 
 
+class _Pool(threading.local):
+    """Per-thread recycled (B,) work arrays for entry expressions.
+
+    A computation at B = 10^4 samples makes thousands of 80 kB temporaries; fresh ones cost
+    page faults each call (the allocator returns the freed heap to the system), which
+    is as much time as the arithmetic. The pool keeps the arrays and hands one out again once
+    nothing but the pool refers to it (CPython reference count), so a buffer still referenced
+    (by a result, a view or a caller) is never reused. Arrays of the pool never leave the
+    module's callers as results: outputs are copied into fresh arrays.
+    """
+
+    def __init__(self) -> None:
+        self.B = -1
+        self.bufs: list[Array] = []
+        self.free: list[Array] = []
+
+    def take(self, B: int) -> Array:
+        if B != self.B:
+            self.B, self.bufs, self.free = B, [], []
+        if not self.free:
+            self.free = [b for b in self.bufs if getrefcount(b) == _FREE_REFS]
+            if len(self.free) < 8:
+                more = [np.empty(B) for _ in range(max(8, len(self.bufs) // 4))]
+                self.bufs.extend(more)
+                self.free.extend(more)
+        return self.free.pop()
+
+
+def _free_refs() -> int:
+    """The reference count of an unreferenced pooled array seen by the scan in ``take``
+    (the list, the loop name, the argument), measured the same way."""
+    (n,) = [getrefcount(b) for b in [np.empty(1)]]
+    return n
+
+
+_FREE_REFS = _free_refs()
+_POOL = _Pool()
+
+
+def work(B: int) -> Array:
+    """A (B,) float64 work array of this thread's pool (uninitialised)."""
+    return _POOL.take(B)
+
+
+def release_work() -> None:
+    """Drop this thread's pooled arrays."""
+    _POOL.B, _POOL.bufs, _POOL.free = -1, [], []
+
+
 def lc(*terms: Term) -> Entry:
-    """sum c x y over ``terms``, folding constants and zeros (fresh array unless one term)."""
+    """sum c x y over ``terms``, folding constants and zeros (a pooled array, or the input
+    itself for a single unit term)."""
     k = 0.0
     items: list[tuple[float, Array, Array | None]] = []
     for c, x, y in terms:
@@ -151,25 +204,32 @@ def lc(*terms: Term) -> Entry:
                 items.append((cy, x, None))
     if not items:
         return None if k == 0.0 else k
-    first = 0
+    first = -1
     for i, (c, _, y) in enumerate(items):
-        if c == 1.0:
+        if y is not None and (first < 0 or c == 1.0):
             first = i
-            if y is not None:
+            if c == 1.0:
                 break
+    if first < 0:
+        first = next((i for i, it in enumerate(items) if it[0] == 1.0), 0)
     c, x, y = items.pop(first)
+    if y is None and not items and k == 0.0 and c == 1.0:
+        return x
+    acc = _POOL.take(x.shape[0])
     if y is not None:
-        acc = x * y
+        np.multiply(x, y, out=acc)
         if c != 1.0:
             acc *= c
-    elif not items and k == 0.0 and c == 1.0:
-        return x
-    elif c == 1.0:
-        acc = x.copy()
+    elif c == 1.0 and items and items[0][2] is None and items[0][0] in (1.0, -1.0):
+        c2, x2, _ = items.pop(0)
+        (np.add if c2 == 1.0 else np.subtract)(x, x2, out=acc)
+    elif c == 1.0 and not items:
+        np.add(x, k, out=acc)
+        return acc
     elif c == -1.0:
-        acc = -x
+        np.negative(x, out=acc)
     else:
-        acc = x * c
+        np.multiply(x, c, out=acc)
     tmp: Array | None = None
     for c, x, y in items:
         if y is None:
@@ -179,15 +239,21 @@ def lc(*terms: Term) -> Entry:
             if c == -1.0:
                 acc -= x
                 continue
-            tmp = np.multiply(x, c, out=tmp)
+            if tmp is None:
+                tmp = _POOL.take(x.shape[0])
+            np.multiply(x, c, out=tmp)
         else:
-            tmp = np.multiply(x, y, out=tmp)
+            if tmp is None:
+                tmp = _POOL.take(x.shape[0])
+            np.multiply(x, y, out=tmp)
             if c == -1.0:
                 acc -= tmp
                 continue
             if c != 1.0:
                 tmp *= c
         acc += tmp
+    if tmp is not None:
+        _POOL.free.append(tmp)  # unreferenced from here on: reuse it while it is in cache
     if k != 0.0:
         acc += k
     return acc
@@ -212,7 +278,11 @@ def div(a: Entry, b: Entry) -> Entry:
     assert b is not None
     if not isinstance(a, np.ndarray) and not isinstance(b, np.ndarray):
         return a / b
-    return np.asarray(np.divide(a, b))
+    x = a if isinstance(a, np.ndarray) else b
+    assert isinstance(x, np.ndarray)
+    out = _POOL.take(x.shape[0])
+    np.divide(a, b, out=out)
+    return out
 
 
 def add3(a: V3, b: V3) -> V3:
