@@ -16,65 +16,6 @@ from numpy.typing import NDArray
 Array = NDArray[np.float64]
 
 
-def cross(a: Array, b: Array) -> Array:
-    """a x b for shapes (3, ...) (broadcasting); returns (3, ...)."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    np.multiply(a[1], b[2], out=out[0])
-    out[0] -= a[2] * b[1]
-    np.multiply(a[2], b[0], out=out[1])
-    out[1] -= a[0] * b[2]
-    np.multiply(a[0], b[1], out=out[2])
-    out[2] -= a[1] * b[0]
-    return out
-
-
-def dot(a: Array, b: Array) -> Array:
-    """a . b for shapes (3, ...); returns (...)."""
-    return np.asarray(a[0] * b[0] + a[1] * b[1] + a[2] * b[2])
-
-
-def matvec(R: Array, v: Array) -> Array:
-    """R v for R (3, 3, ...) and v (3, ...); returns (3, ...)."""
-    return np.asarray(R[:, 0] * v[0] + R[:, 1] * v[1] + R[:, 2] * v[2])
-
-
-def matmul(A: Array, B: Array) -> Array:
-    """A B for shapes (3, 3, ...); returns (3, 3, ...)."""
-    return np.asarray(A[:, 0:1] * B[0:1] + A[:, 1:2] * B[1:2] + A[:, 2:3] * B[2:3])
-
-
-def matmul_t(A: Array, B: Array) -> Array:
-    """A B^T for shapes (3, 3, ...); returns (3, 3, ...)."""
-    Bt = np.swapaxes(B, 0, 1)
-    return matmul(A, Bt)
-
-
-def sym_inverse(M: Array) -> Array:
-    """Inverse of a batch of symmetric 3x3 matrices (3, 3, ...), by the adjugate."""
-    a, b, c = M[0, 0], M[0, 1], M[0, 2]
-    d, e = M[1, 1], M[1, 2]
-    f = M[2, 2]
-    A = d * f - e * e
-    B = c * e - b * f
-    C = b * e - c * d
-    D = a * f - c * c
-    E = b * c - a * e
-    F = a * d - b * b
-    det = a * A + b * B + c * C
-    inv = np.stack((np.stack((A, B, C)), np.stack((B, D, E)), np.stack((C, E, F))))
-    return np.asarray(inv / det)
-
-
-def skew_sq_inertia(m: Array | float, c: Array) -> Array:
-    """m (|c|^2 E - c c^T), the parallel-axis term, for c (3, ...); returns (3, 3, ...)."""
-    cc = dot(c, c)
-    out = -m * (c[:, None] * c[None, :])
-    out[0, 0] += m * cc
-    out[1, 1] += m * cc
-    out[2, 2] += m * cc
-    return np.asarray(out)
-
-
 def exp_so3(w: Array) -> Array:
     """Rotation matrices exp([w]x) for rotation vectors w of shape (..., 3); returns (..., 3, 3).
 
