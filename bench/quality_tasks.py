@@ -8,14 +8,13 @@ kinematic LP is the certified global optimum.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from jerkplan.problem.loader import load_problem
-from jerkplan.problem.model import JointBounds, Problem
+from jerkplan.problem.model import Problem
 
 ROOT = Path(__file__).resolve().parent.parent
 TASKS = Path(__file__).resolve().parent / "tasks"
@@ -40,16 +39,10 @@ KINEMATIC_TASKS: tuple[KinematicTask, ...] = (
 
 
 def load_kinematic(path: Path) -> Problem:
-    """Load a problem file and remove its torque limit; fail if a base limit is set."""
+    """Load a problem file that must be kinematic-only (``tau: none``, no base limits)."""
     problem = load_problem(path)
-    limits = problem.limits
-    base = (limits.base_force, limits.base_moment, limits.base_attitude)
-    if any(np.isfinite(value) for value in base):
-        raise ValueError(f"{path}: a kinematic task must not set base limits")
-    n = problem.spline.n_joints
-    free = JointBounds(np.full(n, -np.inf), np.full(n, np.inf))
-    problem = dataclasses.replace(problem, limits=dataclasses.replace(limits, tau=free))
-    assert not problem.limits.needs_dynamics
+    if problem.limits.needs_dynamics:
+        raise ValueError(f"{path}: a kinematic task must set tau: none and no base limits")
     return problem
 
 

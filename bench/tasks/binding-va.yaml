@@ -10,6 +10,7 @@ task:
   knots: 2
   durations: [2, 2, 2]
 limits:
+  tau: none   # kinematic-only: lift the URDF's effort limit
   q: {lower: "-2*pi", upper: "2*pi"}
   v: 1.1
   a: 0.7

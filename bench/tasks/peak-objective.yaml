@@ -10,6 +10,7 @@ task:
   knots: 3
   durations: [1.5, 2.0, 2.0, 2.5]
 limits:
+  tau: none   # kinematic-only: lift the URDF's effort limit
   q: {lower: "-2*pi", upper: "2*pi"}
   v: 0.8
 objective: peak

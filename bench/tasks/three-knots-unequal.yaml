@@ -9,5 +9,6 @@ task:
   knots: 3
   durations: [1.0, 2.5, 1.5, 3.0]
 limits:
+  tau: none   # kinematic-only: lift the URDF's effort limit
   q: {lower: "-2*pi", upper: "2*pi"}
 objective: segment-peak-sum

@@ -7,6 +7,7 @@ task:
   knots: 1
   durations: [2.0, 2.5]
 limits:
+  tau: none   # kinematic-only: lift the URDF's effort limit
   v: 1.0
   a: 1.2
 objective: segment-peak-sum

@@ -8,6 +8,7 @@ task:
   knots: 2
   durations: [1.5, 2.0, 2.5]
 limits:
+  tau: none   # kinematic-only: lift the URDF's effort limit
   v: 1.0
   a: 1.2
 objective: segment-peak-sum

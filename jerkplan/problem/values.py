@@ -6,6 +6,7 @@ Each raises `SubfieldError` so that an error inside a list or mapping keeps its 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Annotated, Any
@@ -72,10 +73,16 @@ def _interval(value: object, path: Path = ()) -> Interval:
     raise SubfieldError(f"expected a mapping with 'lower' and/or 'upper', found {value!r}", path)
 
 
+NO_LIMIT = "none"
+"""Written as a limit, lifts a default the URDF would supply (``tau: none``)."""
+
+
 def _bound(value: object) -> Interval:
-    """A symmetric magnitude (scalar or per joint, >= 0) or an explicit interval."""
+    """A symmetric magnitude (scalar or per joint, > 0), an explicit interval, or ``none``."""
     if isinstance(value, dict | Interval):
         return _interval(value)
+    if isinstance(value, str) and value.strip().lower() == NO_LIMIT:
+        return Interval(lower=-math.inf, upper=math.inf, symmetric=True)
     magnitude = _per_joint(value)
     values = magnitude if isinstance(magnitude, tuple) else (magnitude,)
     for index, item in enumerate(values):
