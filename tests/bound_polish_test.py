@@ -115,3 +115,38 @@ def test_dynamic_constraints_agree_with_the_limit_checker() -> None:
     g = dynamic_constraints(problem, motion)
     dynamic = checker.violations(motion)[:, 3:]
     assert np.allclose(np.maximum(g.max(axis=1), 0.0), dynamic.max(axis=1), rtol=0, atol=1e-12)
+
+
+STALLED_START = np.array(
+    [
+        1.0598149842912168,
+        0.9771857468852172,
+        3.3105249399577783,
+        2.9645675608092965,
+        1.0033428791119434,
+        0.9358228426185649,
+        1.0151967148516092,
+        0.8936606485951326,
+    ]
+)
+"""The GA best of seed 2 on configs/planar2dof.yaml (objective 2.5083895370): a strict vertex
+with the joint-1 torque pinned to -3 N m at two adjacent samples; the SLP alone ends there."""
+
+BEST_KNOWN = 2.5083415072913
+"""The best known optimum of configs/planar2dof.yaml (GA seed 1 then polish; CMA-ES agrees):
+the neighbouring vertex, with the pin moved one sample earlier."""
+
+
+def test_polish_hops_from_a_stalled_vertex_to_the_better_neighbour() -> None:
+    problem = load_problem(CONFIG)
+    assert _max_violation(problem, STALLED_START) <= FEASIBILITY_TOLERANCE
+    slp_only = polish(problem, STALLED_START, sqp_iterations=0)
+    assert slp_only.objective_after > BEST_KNOWN * (1.0 + 1e-5)  # the SLP stops at the vertex
+    result = polish(problem, STALLED_START)
+    assert result.objective_after <= result.objective_before
+    assert result.objective_after == pytest.approx(BEST_KNOWN, rel=1e-6)
+    assert result.objective_after < slp_only.objective_after - 1e-5
+    assert _max_violation(problem, result.x) <= FEASIBILITY_TOLERANCE
+    exact = float(objective_values(problem.spline, result.x[None, :], problem.objective)[0])
+    assert exact == result.objective_after
+    assert "hop" in result.message
