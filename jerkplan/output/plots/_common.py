@@ -143,20 +143,35 @@ def plot_joints(
         ax.plot(t, v[:, i], color=colors[i], lw=lw, alpha=alpha, ls=linestyle, label=name + suffix)
 
 
-def draw_joint_limits(ax: Axes, limits: JointLimits | None, n: int) -> bool:
+OFF_SCALE = 5.0
+"""A limit more than this many times the largest |value| is named, not drawn: drawing it
+would squash the data into a flat line (a slow arm far from its torque limits)."""
+
+
+def draw_joint_limits(
+    ax: Axes, limits: JointLimits | None, n: int, values: FloatArray | None = None
+) -> bool:
     """Dashed horizontal lines at each joint's bounds, in the joint's colour.
 
     Joints that share a bound take turns along one dashed line (each its own dash), so that
-    every joint's colour shows. Returns True when any limit was drawn.
+    every joint's colour shows. With ``values`` (shape (N, n)), bounds beyond `OFF_SCALE`
+    times the largest |value| are left out and named in a corner note. Returns True when
+    any limit was drawn.
     """
     if limits is None:
         return False
     colors = joint_colors(n)
     drawn = False
+    reach = float(np.nanmax(np.abs(values))) * OFF_SCALE if values is not None else math.inf
+    off_scale: list[float] = []
     for bound in (limits.lower, limits.upper):
         done = np.zeros(n, dtype=bool)
         for i in range(n):
             if done[i] or not math.isfinite(float(bound[i])):
+                continue
+            if reach > 0.0 and abs(float(bound[i])) > reach:
+                off_scale.append(abs(float(bound[i])))
+                done[i] = True
                 continue
             same = [k for k in range(n) if not done[k] and np.isclose(bound[k], bound[i])]
             step = LIMIT_DASH + LIMIT_GAP
@@ -168,6 +183,17 @@ def draw_joint_limits(ax: Axes, limits: JointLimits | None, n: int) -> bool:
                 ax.axhline(float(bound[k]), color=colors[k], lw=1.1, ls=dash, zorder=1.5)
                 done[k] = True
             drawn = True
+    if off_scale:
+        ax.text(
+            0.01,
+            0.97,
+            f"limits up to ±{max(off_scale):.4g} off scale",
+            transform=ax.transAxes,
+            ha="left",
+            va="top",
+            fontsize=8,
+            color="0.35",
+        )
     return drawn
 
 

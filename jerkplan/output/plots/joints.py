@@ -77,7 +77,7 @@ def quantity_panel(ax: Axes, result: ResultData, quantity: JointQuantity) -> lis
     values = quantity.values(result)
     assert values is not None, "caller checks missing_columns first"
     plot_joints(ax, result, values)
-    limited = draw_joint_limits(ax, quantity.limits(result), result.n_joints)
+    limited = draw_joint_limits(ax, quantity.limits(result), result.n_joints, values)
     mark_knots(ax, result)
     ax.set_ylabel(quantity.ylabel)
     ax.set_xlabel("time [s]")
