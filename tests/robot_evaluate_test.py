@@ -21,6 +21,7 @@ from jerkplan.cli.app import app
 from jerkplan.problem.knots_file import load_knots
 from jerkplan.problem.loader import load_problem
 from jerkplan.robot.configuration import pin_configuration, pin_velocity
+from jerkplan.robot.model import Robot
 from jerkplan.robot.pinocchio_dynamics import generalized_jacobian
 from jerkplan.trajectory.baseline import baseline_knots
 from tests.robot_helpers import lagrangian_dynamics, mass_matrix
@@ -139,6 +140,19 @@ def _unique_rows(cols: dict[str, Array]) -> Array:
     return np.flatnonzero(np.diff(cols["time"], prepend=-1.0) > 0.0)
 
 
+def _csv_motion(
+    name: str, cols: dict[str, Array]
+) -> tuple[Robot, NDArray[np.int64], Array, Array, Array, Array]:
+    """The robot and the CSV's distinct-time rows: indices, t, q, qd, base pose (N, 7)."""
+    robot = load_problem(CONFIGS / f"{name}-spacecraft.yaml").robot
+    names = robot.joint_names
+    idx = _unique_rows(cols)
+    q, qd = _joint_block(cols, "q", names)[idx], _joint_block(cols, "qd", names)[idx]
+    columns = ("px", "py", "pz", "qx", "qy", "qz", "qw")
+    pose = np.stack([cols[f"base_{c}"] for c in columns], 1)[idx]
+    return robot, idx, cols["time"][idx], q, qd, pose
+
+
 def test_total_momentum_stays_zero_along_the_csv_motion(
     spacecraft_run: tuple[str, dict[str, Array]],
 ) -> None:
@@ -150,13 +164,7 @@ def test_total_momentum_stays_zero_along_the_csv_motion(
     # 2.5e-3 of it for the UR5, 2.7e-3 for the Panda; bound 1e-2). A base twist in the wrong
     # frame, or without the arm's coupling, leaves an error of order 1.
     name, cols = spacecraft_run
-    problem = load_problem(CONFIGS / f"{name}-spacecraft.yaml")
-    robot = problem.robot
-    names = robot.joint_names
-    idx = _unique_rows(cols)
-    t = cols["time"][idx]
-    q, qd = _joint_block(cols, "q", names)[idx], _joint_block(cols, "qd", names)[idx]
-    pose = np.stack([cols[f"base_{c}"] for c in ("px", "py", "pz", "qx", "qy", "qz", "qw")], 1)[idx]
+    robot, _, t, q, qd, pose = _csv_motion(name, cols)
     M = [pin.XYZQUATToSE3(p) for p in pose]
     model, data = robot.model, robot.model.createData()
     worst_l = worst_a = scale_l = scale_a = 0.0
@@ -192,13 +200,7 @@ def test_ee_column_velocity_matches_the_generalised_jacobian(
     # (observed 2.9e-3 of the peak speed for the UR5, 2.8e-3 for the Panda; bound 1e-2). The
     # fixed-base Jacobian J_m (no base term J_b H_b^-1 H_bm) misses by more, checked last.
     name, cols = spacecraft_run
-    problem = load_problem(CONFIGS / f"{name}-spacecraft.yaml")
-    robot = problem.robot
-    names = robot.joint_names
-    idx = _unique_rows(cols)
-    t = cols["time"][idx]
-    q, qd = _joint_block(cols, "q", names)[idx], _joint_block(cols, "qd", names)[idx]
-    pose = np.stack([cols[f"base_{c}"] for c in ("px", "py", "pz", "qx", "qy", "qz", "qw")], 1)[idx]
+    robot, idx, t, q, qd, pose = _csv_motion(name, cols)
     ee = np.stack([cols["ee_px"], cols["ee_py"], cols["ee_pz"]], 1)[idx]
     data = robot.model.createData()
     fd = np.empty((len(t) - 2, 3))

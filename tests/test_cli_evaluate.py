@@ -22,27 +22,20 @@ PAPER_V = np.array([[-1.2203, 0.0557], [3.8885, 2.0571]])
 DURATIONS = np.array([2.0, 2.0, 2.0])
 
 
+def _evaluate(knots: Path, out: Path) -> subprocess.CompletedProcess[str]:
+    """Run the real ``jerkplan evaluate`` on the paper's task."""
+    command = ["evaluate", str(CONFIG), "--knots", str(knots), "-o", str(out)]
+    return subprocess.run(
+        [sys.executable, "-m", "jerkplan", *command], capture_output=True, text=True, check=False
+    )
+
+
 @pytest.fixture(scope="module")
 def evaluated(
     tmp_path_factory: pytest.TempPathFactory,
 ) -> tuple[Path, subprocess.CompletedProcess[str]]:
     out = tmp_path_factory.mktemp("evaluate") / "paper.csv"
-    process = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "jerkplan",
-            "evaluate",
-            str(CONFIG),
-            "--knots",
-            str(KNOTS),
-            "-o",
-            str(out),
-        ],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+    process = _evaluate(KNOTS, out)
     return out, process
 
 
@@ -165,22 +158,7 @@ def test_evaluate_accepts_a_previous_result_json(
     evaluated: tuple[Path, subprocess.CompletedProcess[str]], tmp_path: Path
 ) -> None:
     again = tmp_path / "again.csv"
-    process = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "jerkplan",
-            "evaluate",
-            str(CONFIG),
-            "--knots",
-            str(evaluated[0].with_suffix(".json")),
-            "-o",
-            str(again),
-        ],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+    process = _evaluate(evaluated[0].with_suffix(".json"), again)
     assert process.returncode == 3, process.stderr
     assert again.read_text() == evaluated[0].read_text()
 
