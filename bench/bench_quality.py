@@ -314,9 +314,7 @@ def main(argv: list[str] | None = None) -> int:
         certified = sum(bool(r["certified"]) for r in records)
         paper = [results[("paper", task.name, s, 0)] for s in range(1, paper_seeds + 1)]
         paper_gaps = [_gap(r["ga"], optimum) for r in paper]
-        strict_missed += sum(
-            np.isfinite(r["ga"]) and not r["ga_strict"] for r in records
-        )
+        strict_missed += sum(np.isfinite(r["ga"]) and not r["ga_strict"] for r in records)
         ga_ok = sum(g <= WITHIN for g in ga_gaps)
         pol_ok = sum(g <= WITHIN for g in pol_gaps)
         line(
@@ -362,8 +360,8 @@ def main(argv: list[str] | None = None) -> int:
     )
     for s, r, c in zip(range(1, full_seeds + 1), full_records, cma_records, strict=True):
         line(
-            f"  {s:>4} {r['ga']:10.5g} {r['polish']:10.5g} {r['final']:10.5g} "
-            f"{c['best']:10.5g} {c['evaluations']:>9}"
+            f"  {s:>4} {r['ga']:10.8g} {r['polish']:10.8g} {r['final']:10.8g} "
+            f"{c['best']:10.8g} {c['evaluations']:>9}"
         )
     ga_med = _median([r["ga"] for r in full_records])
     pol_med = _median([r["polish"] for r in full_records])
@@ -385,6 +383,17 @@ def main(argv: list[str] | None = None) -> int:
     line(f"  default GA (no polish) feasible on every seed and median <= CMA-ES: {verdict}")
     if verdict == "NO":
         shortfalls.append("full task: default GA alone is not at least as good as CMA-ES")
+    final_med = _median([r["final"] for r in full_records])
+    feasible_final = sum(np.isfinite(r["final"]) for r in full_records)
+    line(
+        f"  solve (GA + polish) vs CMA-ES median, relative: {(final_med - cma_med) / cma_med:+.2e}"
+    )
+    verdict = "yes" if feasible_final == full_seeds and final_med <= cma_med else "NO"
+    line(
+        f"  jerkplan solve (default, polish on) feasible on every seed, median <= CMA-ES: {verdict}"
+    )
+    if verdict == "NO":
+        shortfalls.append("full task: jerkplan solve is not at least as good as CMA-ES")
     line(
         f"  CMA-ES: pycma, popsize {cma_records[0]['popsize']}, sigma0 0.3 of the box, "
         f"x0 = baseline knots, penalty weight {PENALTY_WEIGHT:g}, restarts from uniform x0 "
@@ -407,8 +416,10 @@ def main(argv: list[str] | None = None) -> int:
         + ", ".join(f"{key} = {value}" for key, value in cli_info.items() if key != "json")
     )
     line("")
-    line(f"total wall time {time.perf_counter() - wall:.0f} s (pool {pool_seconds:.0f} s, "
-         f"{args.workers} workers)")
+    line(
+        f"total wall time {time.perf_counter() - wall:.0f} s (pool {pool_seconds:.0f} s, "
+        f"{args.workers} workers)"
+    )
     if shortfalls:
         line("shortfalls:")
         out.extend(f"  - {text}" for text in shortfalls)
