@@ -170,7 +170,9 @@ def _cma_job(name: str, seed: int, budget: int) -> Record:
             if len(evaluation.objective) < len(X):  # last, partial generation: score only
                 Z = Z[: len(evaluation.objective)]
             total = evaluation.violation.sum(axis=1)
-            feasible = (evaluation.violation <= BENCH_TOLERANCE).all(axis=1)
+            # judged by the rule jerkplan's own results must meet: a penalty method hovers just
+            # outside a binding limit, and 1e-6 over the torque limit is worth ~1e-9 in jerk
+            feasible = (evaluation.violation <= FEASIBILITY_TOLERANCE).all(axis=1)
             if feasible.any():
                 best = min(best, float(evaluation.objective[feasible].min()))
             if len(Z) < es.popsize:
