@@ -10,14 +10,8 @@ import numpy as np
 from jerkplan.errors import InputError
 from jerkplan.problem.expressions import ExpressionError, parse_number
 from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.problem.schema_errors import format_field
 from jerkplan.problem.yaml_source import FieldPath, YamlDocument, read_yaml_mapping
-
-
-def _field(prefix: FieldPath, *parts: str | int) -> str:
-    text = ""
-    for part in (*prefix, *parts):
-        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
-    return text
 
 
 def _matrix(
@@ -36,7 +30,7 @@ def _matrix(
     def error(message: str, *parts: int) -> InputError:
         path = (*where, *parts)
         return InputError(
-            message, file=document.path, line=document.line_of(path), field=_field(path)
+            message, file=document.path, line=document.line_of(path), field=format_field(path)
         )
 
     if key not in container:
@@ -82,7 +76,7 @@ def load_knots(path: Path, problem: Problem) -> FloatArray:
             f"unknown key {unknown[0]!r} (expected 'q' and 'v')",
             file=document.path,
             line=document.line_of(where),
-            field=_field(where),
+            field=format_field(where),
         )
     m, n = problem.spline.n_knots, problem.spline.n_joints
     names = problem.joint_names
