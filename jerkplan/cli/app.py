@@ -12,7 +12,7 @@ import typer
 
 from jerkplan import __version__
 from jerkplan.cli.console import EXIT_INTERRUPTED, guarded, stderr, stdout
-from jerkplan.cli.describe import problem_tables, result_table
+from jerkplan.cli.describe import knots_table, problem_tables, result_table
 
 if TYPE_CHECKING:
     from jerkplan.ga.types import GenerationStats
@@ -183,6 +183,7 @@ def solve(
                     certified=outcome.certified,
                 )
             )
+            stdout.print(knots_table(problem, outcome.x, "inter-knots"))
         stdout.print(f"wrote {written.csv_path} and {written.json_path}")
         if plots and not outcome.interrupted:
             _plots(written.csv_path)
@@ -235,8 +236,6 @@ def bound(
     """Solve the kinematic relaxation exactly: a certified lower bound on any solve result."""
 
     def body() -> int:
-        from rich.table import Table
-
         from jerkplan.bound.lp import kinematic_bound
         from jerkplan.planning.pipeline import write_trajectory
         from jerkplan.problem.loader import load_problem
@@ -250,23 +249,7 @@ def bound(
             return 3 if result.status == "infeasible" else 1
         unit = OBJECTIVE_UNITS[problem.objective]
         stdout.print(f"lower bound {result.value:.10g} {unit} ({problem.objective})")
-        spline = problem.spline
-        knots = result.x.reshape(2, spline.n_knots, spline.n_joints)
-        table = Table(title="knots attaining the bound", title_justify="left")
-        table.add_column("knot")
-        table.add_column("time [s]")
-        for name in problem.joint_names:
-            table.add_column(f"q {name} [rad]")
-        for name in problem.joint_names:
-            table.add_column(f"v {name} [rad/s]")
-        for k in range(spline.n_knots):
-            table.add_row(
-                str(k + 1),
-                f"{spline.knot_times[k + 1]:.4g}",
-                *(f"{value:.6g}" for value in knots[0, k]),
-                *(f"{value:.6g}" for value in knots[1, k]),
-            )
-        stdout.print(table)
+        stdout.print(knots_table(problem, result.x, "knots attaining the bound"))
         if output is not None:
             from jerkplan.bound.lp import certified as meets_every_limit
 

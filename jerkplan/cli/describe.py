@@ -12,7 +12,7 @@ from jerkplan.trajectory.objectives import OBJECTIVE_UNITS
 
 if TYPE_CHECKING:
     from jerkplan.planning.report import TrajectoryReport
-    from jerkplan.problem.model import JointBounds, Problem
+    from jerkplan.problem.model import FloatArray, JointBounds, Problem
 
 
 def _g(value: float) -> str:
@@ -123,4 +123,25 @@ def result_table(
     for limit in report.limits:
         flag = "[red]violated[/]" if limit.violated else "met"
         table.add_row(f"margin {limit.kind}", f"{limit.worst_margin:.4g} {limit.unit} ({flag})")
+    return table
+
+
+def knots_table(problem: Problem, x: FloatArray, title: str) -> Table:
+    """The inter-knots of decision vector ``x`` (shape (D,)): time, q and v per joint."""
+    spline = problem.spline
+    knots = x.reshape(2, spline.n_knots, spline.n_joints)
+    table = Table(title=title, title_justify="left")
+    table.add_column("knot")
+    table.add_column("time [s]")
+    for name in problem.joint_names:
+        table.add_column(f"q {name} [rad]")
+    for name in problem.joint_names:
+        table.add_column(f"v {name} [rad/s]")
+    for k in range(spline.n_knots):
+        table.add_row(
+            str(k + 1),
+            f"{spline.knot_times[k + 1]:.4g}",
+            *(f"{value:.6g}" for value in knots[0, k]),
+            *(f"{value:.6g}" for value in knots[1, k]),
+        )
     return table
