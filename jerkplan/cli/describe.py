@@ -6,6 +6,7 @@ import math
 from typing import TYPE_CHECKING, Any
 
 from rich.console import Group
+from rich.markup import escape
 from rich.table import Table
 
 from jerkplan.trajectory.objectives import OBJECTIVE_UNITS
@@ -20,9 +21,13 @@ def _g(value: float) -> str:
 
 
 def _interval(bounds: JointBounds, j: int) -> str:
-    if not (math.isfinite(bounds.lower[j]) or math.isfinite(bounds.upper[j])):
+    """``±u`` for a symmetric bound, ``[l, u]`` otherwise, ``-`` for none."""
+    lower, upper = float(bounds.lower[j]), float(bounds.upper[j])
+    if not (math.isfinite(lower) or math.isfinite(upper)):
         return "-"
-    return f"[{_g(bounds.lower[j])}, {_g(bounds.upper[j])}]"
+    if lower == -upper:
+        return f"±{_g(upper)}"
+    return escape(f"[{_g(lower)}, {_g(upper)}]")
 
 
 def problem_tables(problem: Problem) -> Group:
@@ -43,7 +48,7 @@ def problem_tables(problem: Problem) -> Group:
     head.add_row("base moment limit", f"{_g(limits.base_moment)} N m")
     head.add_row("base attitude limit", f"{_g(limits.base_attitude)} rad")
     unit = OBJECTIVE_UNITS[problem.objective]
-    head.add_row("objective", f"{problem.objective} [{unit}]")
+    head.add_row("objective", escape(f"{problem.objective} [{unit}]"))
     head.add_row("decision vector", f"{problem.spline.dimension} knot parameters")
 
     joints = Table(title="joints", title_justify="left")
@@ -55,10 +60,10 @@ def problem_tables(problem: Problem) -> Group:
         "v [rad/s]",
         "a [rad/s^2]",
         "tau [N m]",
-        "search q",
-        "search v",
+        "search q [rad]",
+        "search v [rad/s]",
     ):
-        joints.add_column(column)
+        joints.add_column(escape(column))
     spline = problem.spline
     search_q, search_v = problem.search_q, problem.search_v
     for j, name in enumerate(problem.joint_names):
@@ -76,7 +81,7 @@ def problem_tables(problem: Problem) -> Group:
 
     segments = Table(title="segments", title_justify="left")
     for column in ("segment", "polynomial", "start [s]", "end [s]", "duration [s]"):
-        segments.add_column(column)
+        segments.add_column(escape(column))
     times = spline.knot_times
     for i in range(spline.n_segments):
         kind = "quintic" if i == spline.n_segments - 1 else "quartic"
@@ -127,21 +132,22 @@ def result_table(
 
 
 def knots_table(problem: Problem, x: FloatArray, title: str) -> Table:
-    """The inter-knots of decision vector ``x`` (shape (D,)): time, q and v per joint."""
+    """The inter-knots of decision vector ``x`` (shape (D,)): one row per knot and joint,
+    so that it stays readable for any number of joints."""
     spline = problem.spline
     knots = x.reshape(2, spline.n_knots, spline.n_joints)
     table = Table(title=title, title_justify="left")
-    table.add_column("knot")
-    table.add_column("time [s]")
-    for name in problem.joint_names:
-        table.add_column(f"q {name} [rad]")
-    for name in problem.joint_names:
-        table.add_column(f"v {name} [rad/s]")
+    for column in ("knot", "time [s]", "joint", "q [rad]", "v [rad/s]"):
+        table.add_column(escape(column))
     for k in range(spline.n_knots):
-        table.add_row(
-            str(k + 1),
-            f"{spline.knot_times[k + 1]:.4g}",
-            *(f"{value:.6g}" for value in knots[0, k]),
-            *(f"{value:.6g}" for value in knots[1, k]),
-        )
+        for j, name in enumerate(problem.joint_names):
+            first = j == 0
+            table.add_row(
+                str(k + 1) if first else "",
+                f"{spline.knot_times[k + 1]:.4g}" if first else "",
+                name,
+                f"{knots[0, k, j]:.6g}",
+                f"{knots[1, k, j]:.6g}",
+                end_section=j == spline.n_joints - 1,
+            )
     return table
