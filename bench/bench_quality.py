@@ -36,6 +36,7 @@ from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
+from numpy.typing import NDArray  # noqa: E402
 
 from bench.quality_lp import own_kinematic_lp  # noqa: E402
 from bench.quality_tasks import (  # noqa: E402
@@ -48,7 +49,7 @@ from bench.quality_tasks import (  # noqa: E402
 from jerkplan.bound.lp import kinematic_bound  # noqa: E402
 from jerkplan.ga import GASettings, run_ga  # noqa: E402
 from jerkplan.planning.fitness import ProblemFitness  # noqa: E402
-from jerkplan.planning.limits import FEASIBILITY_TOLERANCE  # noqa: E402
+from jerkplan.planning.limits import FEASIBILITY_TOLERANCE, LimitChecker  # noqa: E402
 from jerkplan.planning.solve import SolveOptions, solve_problem  # noqa: E402
 from jerkplan.problem.loader import load_problem  # noqa: E402
 from jerkplan.problem.model import FloatArray, Problem  # noqa: E402
@@ -93,6 +94,12 @@ def _strict(problem: Problem, x: FloatArray) -> bool:
     return bool((evaluation.violation <= FEASIBILITY_TOLERANCE).all())
 
 
+def _within_limits(problem: Problem, X: FloatArray) -> NDArray[np.bool_]:
+    """Each row of X (P, D) meets every limit with no allowance at all (margins >= 0)."""
+    checker = LimitChecker(problem)
+    return np.asarray((checker.margins(checker.motion(X)) >= 0.0).all(axis=1))
+
+
 def _solve_job(name: str, seed: int) -> Record:
     problem = _problem(name)
     start = time.perf_counter()
@@ -111,6 +118,7 @@ def _solve_job(name: str, seed: int) -> Record:
         "ga": ga_objective if ga_feasible else float("inf"),
         "polish": polish_objective if polish_feasible else float("inf"),
         "final": final_objective if final_feasible else float("inf"),
+        "final_exact": bool(_within_limits(problem, outcome.x[None, :])[0]),
         "ga_strict": _strict(problem, outcome.ga.best_x),
         "certified": outcome.certified,
         "source": outcome.source,
@@ -148,6 +156,7 @@ def _cma_job(name: str, seed: int, budget: int) -> Record:
     rng = np.random.default_rng(seed)
     z0: FloatArray = (baseline_knots(problem.spline) - lower) / width
     best = float("inf")
+    best_exact = float("inf")  # no allowance: every margin >= 0
     restarts = 0
     while fitness.evaluations < budget:
         es = cma.CMAEvolutionStrategy(
@@ -175,6 +184,11 @@ def _cma_job(name: str, seed: int, budget: int) -> Record:
             feasible = (evaluation.violation <= FEASIBILITY_TOLERANCE).all(axis=1)
             if feasible.any():
                 best = min(best, float(evaluation.objective[feasible].min()))
+                better = np.flatnonzero(feasible & (evaluation.objective < best_exact))
+                if better.size:
+                    exact = better[_within_limits(problem, X[better])]
+                    if exact.size:
+                        best_exact = min(best_exact, float(evaluation.objective[exact].min()))
             if len(Z) < es.popsize:
                 break
             es.tell(list(Z), list(evaluation.objective + PENALTY_WEIGHT * total))
@@ -182,6 +196,7 @@ def _cma_job(name: str, seed: int, budget: int) -> Record:
         z0 = np.asarray(rng.uniform(0.0, 1.0, dimension), dtype=np.float64)
     return {
         "best": best,
+        "best_exact": best_exact,
         "evaluations": fitness.evaluations,
         "restarts": restarts - 1,
         "popsize": 4 + int(3 * np.log(dimension)),
@@ -396,6 +411,13 @@ def main(argv: list[str] | None = None) -> int:
     )
     if verdict == "NO":
         shortfalls.append("full task: jerkplan solve is not at least as good as CMA-ES")
+    cma_exact = _median([c["best_exact"] for c in cma_records])
+    solve_exact = sum(r["final_exact"] for r in full_records)
+    line(
+        f"  with no allowance (every margin >= 0): solve within limits on {solve_exact}/"
+        f"{full_seeds} seeds; CMA-ES median best {cma_exact:.10g}, solve median {final_med:.10g}"
+        f" ({(final_med - cma_exact) / cma_exact:+.2e})"
+    )
     line(
         f"  CMA-ES: pycma, popsize {cma_records[0]['popsize']}, sigma0 0.3 of the box, "
         f"x0 = baseline knots, penalty weight {PENALTY_WEIGHT:g}, restarts from uniform x0 "
