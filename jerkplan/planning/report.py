@@ -86,14 +86,13 @@ def build_report(problem: Problem, x: FloatArray) -> TrajectoryReport:
     x = np.asarray(x, dtype=np.float64)
     checker = LimitChecker(problem)
     baseline = baseline_knots(spline)
-    both = np.stack([x, baseline])
-    motion = checker.motion(both)
+    motion = checker.motion(x[None, :])  # dynamics for x only: the baseline needs its jerk
     margins = checker.margins(motion)[0]
     violations = checker.violations(motion)[0]
-    objectives = objective_values(spline, both, problem.objective)
-    samples = motion.samples  # (2, 4, S, Ns, n)
+    objectives = objective_values(spline, np.stack([x, baseline]), problem.objective)
     n = spline.n_joints
-    kinematics = samples[0].reshape(4, -1, n)
+    kinematics = motion.samples[0].reshape(4, -1, n)
+    baseline_jerk = spline.samples(baseline[None, :])[0, 3].reshape(-1, n)
     times = spline.sample_times.ravel()
     segments = np.repeat(np.arange(spline.n_segments), spline.samples_per_segment)
     limits = tuple(
@@ -117,5 +116,5 @@ def build_report(problem: Problem, x: FloatArray) -> TrajectoryReport:
         extremes=trajectory_extremes(spline, x),
         baseline_x=baseline,
         baseline_objective=float(objectives[1]),
-        baseline_jerk=samples[1, 3].reshape(-1, n),
+        baseline_jerk=baseline_jerk,
     )

@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Annotated, Any
 
+import numpy as np
 from pydantic import BeforeValidator, PlainSerializer
 
 from jerkplan.problem.expressions import ExpressionError, parse_number
@@ -146,8 +147,6 @@ def _inertia(value: object) -> tuple[tuple[float, float, float], ...]:
 
 
 def _check_physical(matrix: Sequence[Sequence[float]]) -> None:
-    import numpy as np
-
     eigenvalues = np.linalg.eigvalsh(np.asarray(matrix, dtype=np.float64))
     a, b, c = sorted(float(v) for v in eigenvalues)
     if a <= 0.0 or a + b < c * (1.0 - 1e-9):
