@@ -61,3 +61,22 @@ def test_evaluate_plots_calls_the_same_figures(tmp_path: Path) -> None:
     assert result.exit_code == 3, result.output  # the paper's knots break |v| <= 1.2
     assert (tmp_path / "overview.png").stat().st_size > 10_000
     assert "skipped ga_convergence" in result.output  # no GA history in an evaluation
+
+
+@pytest.mark.parametrize("stage", ["kinematic_bound", "run_ga"])
+def test_ctrl_c_before_any_search_result_gives_the_baseline_marked_interrupted(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, stage: str
+) -> None:
+    import jerkplan.planning.solve as solve_module
+    from jerkplan.trajectory.baseline import baseline_knots
+
+    def interrupt(*args: object, **kwargs: object) -> None:
+        raise KeyboardInterrupt
+
+    path = tmp_path / "problem.yaml"
+    path.write_text(paper_task(LIMITS["kinematic"]))
+    problem = load_problem(path)
+    monkeypatch.setattr(solve_module, stage, interrupt)
+    outcome = solve_problem(problem, SolveOptions())
+    assert outcome.interrupted and outcome.ga is None and outcome.source == "baseline"
+    assert (outcome.x == baseline_knots(problem.spline)).all()

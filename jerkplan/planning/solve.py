@@ -80,10 +80,11 @@ def solve_problem(
 ) -> SolveOutcome:
     """Bound the problem, run the GA, polish its best, and certify when the bound is met."""
     settings = effective_settings(problem, options)
-    bound = kinematic_bound(problem)
     fitness = ProblemFitness(problem)
     baseline = baseline_knots(problem.spline)
-    if bound.status == "infeasible":
+
+    def baseline_outcome(bound: KinematicBound, interrupted: bool) -> SolveOutcome:
+        """No search result to give: the baseline, the best there is before the GA."""
         return SolveOutcome(
             x=np.clip(baseline, problem.search_lower, problem.search_upper),
             settings=settings,
@@ -91,19 +92,30 @@ def solve_problem(
             bound=bound,
             polished=None,
             certified=False,
-            interrupted=False,
+            interrupted=interrupted,
             source="baseline",
-            evaluations=0,
+            evaluations=fitness.evaluations,
         )
-    result = run_ga(
-        fitness,
-        problem.search_lower,
-        problem.search_upper,
-        settings,
-        seed=settings.seed,
-        initial=baseline[None, :],
-        on_generation=on_generation,
-    )
+
+    try:
+        bound = kinematic_bound(problem)
+    except KeyboardInterrupt:
+        unsolved = KinematicBound("unsupported", None, None, "interrupted before it was solved")
+        return baseline_outcome(unsolved, interrupted=True)
+    if bound.status == "infeasible":
+        return baseline_outcome(bound, interrupted=False)
+    try:
+        result = run_ga(
+            fitness,
+            problem.search_lower,
+            problem.search_upper,
+            settings,
+            seed=settings.seed,
+            initial=baseline[None, :],
+            on_generation=on_generation,
+        )
+    except KeyboardInterrupt:  # before the first population was judged: nothing better yet
+        return baseline_outcome(bound, interrupted=True)
     x, source = result.best_x, "ga"
     interrupted = result.stop_reason == "interrupted"
     polished = None
