@@ -99,6 +99,8 @@ def test_kinematically_infeasible_problem_exits_3_naming_the_limit(tmp_path: Pat
     process = _solve(problem, out)
     assert process.returncode == 3, process.stderr
     assert "v" in process.stderr and "infeasible" in process.stderr
+    assert "velocity limits" in process.stderr  # the family that makes it so, by name
+    assert json.loads(out.with_suffix(".json").read_text())["bound"]["binding_family"] == "v"
     summary = json.loads(out.with_suffix(".json").read_text())
     assert summary["status"] == "infeasible"
     assert summary["ga"] is None  # the GA was not run for nothing
