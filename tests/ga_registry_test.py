@@ -168,7 +168,8 @@ def test_register_in_process() -> None:
 
 def test_catalogue_lists_every_builtin_with_defaults() -> None:
     cat = registry.catalogue()
-    assert set(cat) == {"selection", "crossover", "mutation", "inversion"}
+    assert set(cat) == {"selection", "crossover", "mutation", "inversion", "survival"}
+    assert {"generational", "plus", "parent"} <= set(cat["survival"])
     assert cat["crossover"]["sbx"]["settings"] == {
         "probability": 0.9,
         "eta": 15.0,

@@ -1,14 +1,14 @@
 """The GA engine: one population array, one fitness call per generation.
 
 A generation: rank the population (Deb's rules or penalty), select parents, recombine,
-mutate, invert, decode, evaluate the offspring, then replace:
+mutate, invert, decode, evaluate the offspring, then let the survival operator
+(``replacement``: ``generational``, ``plus``, ``parent`` or a plug-in, see
+:mod:`jerkplan.ga.operators.survival`) choose the next population from parents and
+offspring, and tell every operator the :class:`~jerkplan.ga.operators.base.Outcome`.
 
-- ``generational``: the best ``max(P - offspring, elitism)`` parents survive and the best
-  offspring fill the rest (gap 1 and elitism 0 = the whole population replaced);
-- ``plus``: the best P of parents and offspring together, (mu + lambda).
-
-Every random draw comes from one ``numpy.random.Generator(seed)``, in a fixed order, so a
-seed fixes the whole run bit for bit.
+Every operator is started afresh for each run (:meth:`~jerkplan.ga.operators.base.Operator.start`),
+so stateful operators share nothing between runs. Every random draw comes from one
+``numpy.random.Generator(seed)``, in a fixed order, so a seed fixes the whole run bit for bit.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ from numpy.typing import NDArray
 
 from jerkplan.ga import ranking, registry
 from jerkplan.ga.encoding import Encoding
-from jerkplan.ga.operators.base import Context
+from jerkplan.ga.operators.base import Context, Instance, Outcome, Pool, RunInfo
 from jerkplan.ga.settings import GASettings
 from jerkplan.ga.types import (
     Evaluation,
@@ -131,13 +131,28 @@ def run_ga(
     handling = settings.constraint_handling
     weight = settings.penalty_weight
 
-    sel_op = registry.selection_op(settings.selection.name)
     cx_op = registry.crossover_op(settings.crossover.name)
-    mut_op = registry.mutation_op(settings.mutation.name)
-    inv_op = registry.inversion_op(settings.inversion.name)
-    sel_s, cx_s = settings.selection.settings, settings.crossover.settings
-    mut_s, inv_s = settings.mutation.settings, settings.inversion.settings
     matings = -(-n_off // cx_op.n_children)
+    run = RunInfo(
+        seed=seed,
+        population=P,
+        offspring=n_off,
+        generations=settings.generations,
+        encoding=settings.encoding,
+        length=encoding.length,
+        dims=encoding.dims,
+        constraint_handling=handling,
+        penalty_weight=weight,
+        elitism=settings.elitism,
+    )
+    select = registry.selection_op(settings.selection.name).start(run, settings.selection.settings)
+    cross = cx_op.start(run, settings.crossover.settings)
+    mutate = registry.mutation_op(settings.mutation.name).start(run, settings.mutation.settings)
+    invert = registry.inversion_op(settings.inversion.name).start(run, settings.inversion.settings)
+    survive = registry.survival_op(settings.replacement.name).start(
+        run, settings.replacement.settings
+    )
+    instances: tuple[Instance, ...] = (select, cross, mutate, invert, survive)
 
     genomes = encoding.random(rng, P)
     if initial is not None:
@@ -182,22 +197,25 @@ def run_ga(
                 break
             ranks = np.empty(P, dtype=np.intp)
             ranks[order] = np.arange(P, dtype=np.intp)
+            idx = select(rng, ranks, matings * cx_op.n_parents)
+            mates = idx.reshape(cx_op.n_parents, matings)
+            # the parent each child descends from: child c of a mating from its parent c
+            lineage = mates[np.minimum(np.arange(cx_op.n_children), cx_op.n_parents - 1)]
+            lineage = lineage.T.reshape(-1)[:n_off]
             ctx = Context(
                 population=pop.genomes,
                 ranks=ranks,
                 progress=generation / max(settings.generations - 1, 1),
                 encoding=settings.encoding,
+                objective=pop.objective,
+                violation=pop.total,
+                parents=mates,
+                lineage=lineage,
+                generation=generation,
             )
-            idx = sel_op(rng, ranks, matings * cx_op.n_parents, sel_s)
-            parents = pop.genomes[idx.reshape(cx_op.n_parents, matings)]
-            children = cx_op(rng, parents, ctx, cx_s)
+            children = cross(rng, pop.genomes[mates], ctx)
             kids = children.transpose(1, 0, 2).reshape(-1, encoding.length)[:n_off]
-            # the parent each child descends from: child c of a mating from its parent c
-            lineage = idx.reshape(cx_op.n_parents, matings)[
-                np.minimum(np.arange(cx_op.n_children), cx_op.n_parents - 1)
-            ]
-            lineage = lineage.T.reshape(-1)[:n_off]
-            kids = inv_op(rng, mut_op(rng, kids, ctx, mut_s), ctx, inv_s)
+            kids = invert(rng, mutate(rng, kids, ctx), ctx)
             off = evaluate(np.ascontiguousarray(kids))
 
             o_best = int(ranking.order(off.objective, off.total, handling, weight)[0])
@@ -226,8 +244,36 @@ def run_ga(
             else:
                 stall += 1
 
-            pop = _replace(pop, off, lineage, settings)
+            both = _Population.concat(pop, off)
+            pool = Pool(
+                genomes=both.genomes,
+                objective=both.objective,
+                violation=both.total,
+                lineage=lineage,
+                size=P,
+                constraint_handling=handling,
+                penalty_weight=weight,
+                elitism=settings.elitism,
+            )
+            survivors = survive(rng, pool)
             generation += 1
+            outcome = Outcome(
+                generation=generation,
+                population=pop.genomes,
+                objective=pop.objective,
+                violation=pop.total,
+                parents=mates,
+                lineage=lineage,
+                children=off.genomes,
+                child_objective=off.objective,
+                child_violation=off.total,
+                survivors=survivors,
+                constraint_handling=handling,
+                penalty_weight=weight,
+            )
+            for instance in instances:
+                instance.tell(rng, outcome)
+            pop = both.take(survivors)
             order = ranking.order(pop.objective, pop.total, handling, weight)
             history.append(_stats(pop, order, generation, evaluate.count))
             if on_generation is not None:
@@ -258,41 +304,3 @@ def _significant(obj: float, cv: float, best_obj: float, best_cv: float, tol: fl
     if best_cv > 0.0:
         return cv < best_cv * (1.0 - tol) or cv == 0.0
     return best_obj - obj > tol * max(abs(best_obj), 1e-300)
-
-
-def _replace(
-    pop: _Population, off: _Population, lineage: NDArray[np.intp], settings: GASettings
-) -> _Population:
-    """The next population (P individuals) from parents and evaluated offspring.
-
-    lineage: shape (n_off,), the population index of each child's own parent.
-    """
-    P = settings.population
-    h, w = settings.constraint_handling, settings.penalty_weight
-    if settings.replacement == "parent":
-        # each parent meets the best of its own children; the child wins unless worse
-        off_order = ranking.order(off.objective, off.total, h, w)
-        parents, first = np.unique(lineage[off_order], return_index=True)
-        kids = off_order[first]
-        a_obj, a_cv = off.objective[kids], off.total[kids]
-        b_obj, b_cv = pop.objective[parents], pop.total[parents]
-        if h == "penalty":
-            wins = a_obj + w * a_cv <= b_obj + w * b_cv
-        else:
-            wins = (a_cv < b_cv) | ((a_cv == b_cv) & (a_obj <= b_obj))
-        new = _Population(
-            pop.genomes.copy(), pop.objective.copy(), pop.violation.copy(), pop.total.copy()
-        )
-        tgt, src = parents[wins], kids[wins]
-        new.genomes[tgt] = off.genomes[src]
-        new.objective[tgt] = off.objective[src]
-        new.violation[tgt] = off.violation[src]
-        new.total[tgt] = off.total[src]
-        return new
-    if settings.replacement == "plus":
-        both = _Population.concat(pop, off)
-        return both.take(ranking.order(both.objective, both.total, h, w)[:P])
-    n_keep = min(P, max(P - off.genomes.shape[0], settings.elitism))
-    keep = pop.take(ranking.order(pop.objective, pop.total, h, w)[:n_keep])
-    new = off.take(ranking.order(off.objective, off.total, h, w)[: P - n_keep])
-    return _Population.concat(keep, new)

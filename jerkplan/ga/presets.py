@@ -1,5 +1,9 @@
 """Named GA configurations; a preset fills whatever the problem file's ``ga:`` leaves out.
 
+These dicts are the only source of GA defaults: every preset sets every ``GASettings`` field
+(checked on import), and ``GASettings``' field defaults are read from ``default``.
+``replacement`` names a survival operator (registry kind ``survival``).
+
 Both presets spend the same budget of 60,000 fitness evaluations
 (population + (generations - 1) * offspring per generation).
 

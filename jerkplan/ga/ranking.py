@@ -67,3 +67,37 @@ def is_better(
     if cv_a != cv_b:
         return bool(cv_a < cv_b)
     return bool(obj_a < obj_b)
+
+
+def better(
+    obj_a: NDArray[np.float64],
+    cv_a: NDArray[np.float64],
+    obj_b: NDArray[np.float64],
+    cv_b: NDArray[np.float64],
+    handling: ConstraintHandling = "deb",
+    weight: float = 1000.0,
+) -> NDArray[np.bool_]:
+    """Element-wise :func:`is_better`: a strictly better than b, all arrays of one shape."""
+    if handling == "penalty":
+        with np.errstate(invalid="ignore", over="ignore"):
+            out: NDArray[np.bool_] = obj_a + weight * cv_a < obj_b + weight * cv_b
+        return out
+    res: NDArray[np.bool_] = (cv_a < cv_b) | ((cv_a == cv_b) & (obj_a < obj_b))
+    return res
+
+
+def not_worse(
+    obj_a: NDArray[np.float64],
+    cv_a: NDArray[np.float64],
+    obj_b: NDArray[np.float64],
+    cv_b: NDArray[np.float64],
+    handling: ConstraintHandling = "deb",
+    weight: float = 1000.0,
+) -> NDArray[np.bool_]:
+    """Element-wise: a is at least as good as b (ties count), all arrays of one shape."""
+    if handling == "penalty":
+        with np.errstate(invalid="ignore", over="ignore"):
+            out: NDArray[np.bool_] = obj_a + weight * cv_a <= obj_b + weight * cv_b
+        return out
+    res: NDArray[np.bool_] = (cv_a < cv_b) | ((cv_a == cv_b) & (obj_a <= obj_b))
+    return res

@@ -2,11 +2,13 @@
 
 Built-in operators are registered on import. Third-party operators are published in the
 entry-point group ``jerkplan.operators``; each entry point's name is the operator's name and
-it loads to an operator object (a :class:`~jerkplan.ga.operators.base.SelectionOperator`,
-``CrossoverOperator``, ``MutationOperator`` or ``InversionOperator``). Entry points are read
-lazily: only when a name is not built in, or when the operators of a kind are listed.
+it loads to an operator declaration (a :class:`~jerkplan.ga.operators.base.SelectionOperator`,
+``CrossoverOperator``, ``MutationOperator``, ``InversionOperator`` or ``SurvivalOperator``),
+stateless (``function=``) or stateful (``factory=``, instantiated afresh for every run; see
+:mod:`jerkplan.ga.operators.base`). Entry points are read lazily: only when a name is not
+built in, or when the operators of a kind are listed.
 
-Example, in a plug-in's pyproject.toml::
+Example, in a plug-in's pyproject.toml (a complete one: plugins/jerkplan-example-operators)::
 
     [project.entry-points."jerkplan.operators"]
     arith = "my_plugin.ops:ARITHMETIC"   # a CrossoverOperator(name="arith", ...)
@@ -18,7 +20,7 @@ import importlib.metadata
 import warnings
 from typing import Any, TypeVar
 
-from jerkplan.ga.operators import crossover, inversion, mutation, selection
+from jerkplan.ga.operators import crossover, inversion, mutation, selection, shade, survival
 from jerkplan.ga.operators.base import (
     OPERATOR_KINDS,
     CrossoverOperator,
@@ -27,6 +29,7 @@ from jerkplan.ga.operators.base import (
     Operator,
     OperatorKind,
     SelectionOperator,
+    SurvivalOperator,
 )
 
 ENTRY_POINT_GROUP = "jerkplan.operators"
@@ -113,6 +116,11 @@ def inversion_op(name: str) -> InversionOperator[Any]:
     return _typed(get("inversion", name), InversionOperator)
 
 
+def survival_op(name: str) -> SurvivalOperator[Any]:
+    """The survival (replacement) operator called ``name`` (typed lookup)."""
+    return _typed(get("survival", name), SurvivalOperator)
+
+
 T = TypeVar("T", bound=Operator[Any])
 
 
@@ -151,6 +159,6 @@ def _reset_plugins() -> None:
     _LOADED_ENTRY_POINTS.clear()
 
 
-for _module in (selection, crossover, mutation, inversion):
+for _module in (selection, crossover, shade, mutation, inversion, survival):
     for _op in _module.OPERATORS:
         _BUILTIN[(_op.kind, _op.name)] = _op

@@ -1,5 +1,12 @@
 """``GASettings``: the ``ga:`` section of a problem file, with presets and operator settings.
 
+The presets (:mod:`jerkplan.ga.presets`) are the only source of defaults: every field's
+default is read from ``PRESETS["default"]``, and the preset validator fills whatever a
+problem file leaves out from the chosen preset, so ``GASettings()`` and ``{}`` give the
+default preset. ``replacement`` names a survival operator (registry kind ``survival``:
+``generational``, ``plus``, ``parent`` built in, or a plug-in), given as a name or as
+``{name: ..., <settings>}``; it is written back as the bare name when it has no settings.
+
 Validation happens here, once. Operator settings are checked against the named operator's
 own settings model inside the field validators, and pydantic keeps the nested location, so a
 bad value is reported at its dotted path, e.g. ``loc == ("crossover", "eta")`` (the problem
@@ -37,7 +44,9 @@ _OPERATOR_FIELDS: dict[str, OperatorKind] = {
     "crossover": "crossover",
     "mutation": "mutation",
     "inversion": "inversion",
+    "replacement": "survival",
 }
+_DEFAULT = PRESETS["default"]
 
 
 @dataclass(frozen=True)
@@ -57,10 +66,16 @@ class OperatorChoice:
         """``{"name": ..., <settings>}``, the form a problem file uses."""
         return {"name": self.name, **self.settings.model_dump(mode="json")}
 
+    def as_value(self) -> str | dict[str, Any]:
+        """The bare name when there are no settings, else :meth:`as_dict`."""
+        values = self.settings.model_dump(mode="json")
+        return {"name": self.name, **values} if values else self.name
+
 
 def _preset_choice(kind: OperatorKind) -> OperatorChoice:
     """The default preset's operator of this kind (the field default)."""
-    values = dict(PRESETS["default"][kind])
+    field = next(f for f, k in _OPERATOR_FIELDS.items() if k == kind)
+    values = _as_mapping(_DEFAULT[field]) or {}
     name = values.pop("name")
     return OperatorChoice(kind, name, registry.get(kind, name).settings(values))
 
@@ -91,7 +106,7 @@ def _merge_preset(data: dict[str, Any]) -> dict[str, Any]:
         user = _as_mapping(data[key])
         if user is None:
             continue  # the field validator reports the bad type
-        base = dict(preset[key])
+        base = _as_mapping(preset[key]) or {}
         name = user.get("name", base["name"])
         merged[key] = (
             {**base, **user, "name": name} if name == base["name"] else {**user, "name": name}
@@ -112,13 +127,20 @@ class GASettings(BaseModel):
     preset: PresetName = Field(
         "default", description="configuration that fills the fields left out"
     )
-    seed: int = Field(1, description="seed of the one random generator of a run")
-    population: int = Field(80, ge=2, le=1_000_000, description="individuals per generation")
-    generations: int = Field(
-        750, ge=1, le=10_000_000, description="generations, the initial population counting as 1"
+    seed: int = Field(_DEFAULT["seed"], description="seed of the one random generator of a run")
+    population: int = Field(
+        _DEFAULT["population"], ge=2, le=1_000_000, description="individuals per generation"
     )
-    encoding: EncodingName = Field("real", description="genome encoding")
-    bits: int = Field(16, ge=1, le=MAX_BITS, description="bits per parameter (binary, gray)")
+    generations: int = Field(
+        _DEFAULT["generations"],
+        ge=1,
+        le=10_000_000,
+        description="generations, the initial population counting as 1",
+    )
+    encoding: EncodingName = Field(_DEFAULT["encoding"], description="genome encoding")
+    bits: int = Field(
+        _DEFAULT["bits"], ge=1, le=MAX_BITS, description="bits per parameter (binary, gray)"
+    )
     selection: OperatorChoice = Field(
         _preset_choice("selection"),
         description="selection operator",
@@ -136,38 +158,45 @@ class GASettings(BaseModel):
         description="inversion operator",
     )
     elitism: int = Field(
-        1, ge=0, description="best individuals always kept (generational replacement)"
+        _DEFAULT["elitism"],
+        ge=0,
+        description="best individuals always kept (generational replacement)",
     )
     generation_gap: float = Field(
-        1.0,
+        _DEFAULT["generation_gap"],
         gt=0.0,
         le=1.0,
         description="fraction of the population produced as offspring per generation",
     )
-    replacement: Literal["generational", "plus", "parent"] = Field(
-        "parent",
+    replacement: OperatorChoice = Field(
+        _preset_choice("survival"),
         description=(
-            "generational: offspring replace the worst; plus: best of parents + offspring; "
-            "parent: each child replaces its own parent unless worse"
+            "survival operator; built in: generational (offspring replace the worst), plus "
+            "(best of parents + offspring), parent (each child replaces its own parent "
+            "unless worse)"
         ),
     )
     stall_generations: int | None = Field(
-        None, ge=1, description="stop after this many generations without improvement of the best"
+        _DEFAULT["stall_generations"],
+        ge=1,
+        description="stop after this many generations without improvement of the best",
     )
     stall_tolerance: float = Field(
-        0.0,
+        _DEFAULT["stall_tolerance"],
         ge=0.0,
         le=1.0,
         description="relative improvement below which a generation counts as stalled",
     )
     target: float | None = Field(
-        None, description="stop once a feasible objective <= target is found"
+        _DEFAULT["target"], description="stop once a feasible objective <= target is found"
     )
     constraint_handling: Literal["deb", "penalty"] = Field(
-        "deb",
+        _DEFAULT["constraint_handling"],
         description="deb: feasibility rules; penalty: objective + penalty_weight * total violation",
     )
-    penalty_weight: float = Field(1000.0, gt=0.0, description="weight of the static penalty")
+    penalty_weight: float = Field(
+        _DEFAULT["penalty_weight"], gt=0.0, description="weight of the static penalty"
+    )
 
     @model_validator(mode="before")
     @classmethod
@@ -178,7 +207,9 @@ class GASettings(BaseModel):
             return _merge_preset(data)
         return data
 
-    @field_validator("selection", "crossover", "mutation", "inversion", mode="before")
+    @field_validator(
+        "selection", "crossover", "mutation", "inversion", "replacement", mode="before"
+    )
     @classmethod
     def _operator(cls, value: Any, info: ValidationInfo) -> OperatorChoice:
         assert info.field_name is not None
@@ -247,6 +278,10 @@ class GASettings(BaseModel):
     def _serialize_operator(self, choice: OperatorChoice) -> dict[str, Any]:
         return choice.as_dict()
 
+    @field_serializer("replacement")
+    def _serialize_survival(self, choice: OperatorChoice) -> str | dict[str, Any]:
+        return choice.as_value()
+
     @property
     def offspring(self) -> int:
         """Offspring evaluated per generation after the first."""
@@ -260,6 +295,20 @@ class GASettings(BaseModel):
     def resolved(self) -> dict[str, Any]:
         """Every setting after the preset is applied, JSON-ready (`validate`, result.json)."""
         return self.model_dump(mode="json")
+
+
+def _check_presets() -> None:
+    """Every preset sets every field (the presets are the only source of defaults)."""
+    fields = set(GASettings.model_fields) - {"preset"}
+    for name, values in PRESETS.items():
+        if set(values) != fields:
+            raise RuntimeError(
+                f"preset '{name}' must set exactly the GASettings fields; "
+                f"missing {sorted(fields - set(values))}, unknown {sorted(set(values) - fields)}"
+            )
+
+
+_check_presets()
 
 
 def parse_ga_settings(data: Any, *, prefix: str = "ga", file: str | None = None) -> GASettings:

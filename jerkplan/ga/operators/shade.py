@@ -1,0 +1,3 @@
+"""SHADE (placeholder)."""
+
+OPERATORS = ()
