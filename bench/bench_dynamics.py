@@ -3,9 +3,11 @@
 Run: ``.venv/bin/python -m bench.bench_dynamics``. Workload: 100 trajectories x the samples of
 a 3-segment, 50-samples-per-segment trajectory (150 samples, knots repeated), for the planar
 2-DOF robot and a UR5 on a 500 kg spacecraft. "batched" is ``free_floating_dynamics`` (torques,
-base twist, base wrench) on the whole (100, 150, n) array; "bare" is only ``pin.crba`` +
-``pin.nonLinearEffects`` per sample (no solve, no wrench), a lower bound of any loop. Each is
-timed 7 times in the same run, alternating, on the same samples. CPU time
+base twist, base wrench) on the whole (100, 150, n) array with a ``DynamicsWorkspace`` kept
+across calls (as a planner keeps one per problem); "fresh" is the same without a workspace (new
+work arrays every call); "bare" is only ``pin.crba`` + ``pin.nonLinearEffects`` per sample (no
+solve, no wrench), a lower bound of any loop. Each is timed 7 times in the same run,
+alternating, on the same samples. CPU time
 (``time.process_time``) is the figure of merit, since the machine is shared and wall time is
 noisy; the wall-time medians are printed for reference.
 """
@@ -21,7 +23,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from jerkplan.robot.batch import free_floating_dynamics
+from jerkplan.robot.batch import DynamicsWorkspace, free_floating_dynamics
 from jerkplan.robot.configuration import pin_configuration
 from jerkplan.robot.examples import example_urdf
 from jerkplan.robot.loading import load_urdf
@@ -87,15 +89,22 @@ def main() -> None:
     print(
         f"{'robot':<12}{'batched cpu ms':>16}{'bare cpu ms':>13}{'ratio':>8}"
         f"{'batched wall ms':>17}{'bare wall ms':>14}{'ratio':>8}"
+        f"{'fresh cpu ms':>14}{'ratio':>8}"
     )
     for name, robot in cases:
         q, qd, qdd = _states(robot, rng)
-        (bc, bw), (pc, pw) = _median_times(
-            [partial(free_floating_dynamics, robot, q, qd, qdd), _bare_loop(robot, q, qd)]
+        ws = DynamicsWorkspace()
+        (bc, bw), (pc, pw), (fc, _) = _median_times(
+            [
+                partial(free_floating_dynamics, robot, q, qd, qdd, workspace=ws),
+                _bare_loop(robot, q, qd),
+                partial(free_floating_dynamics, robot, q, qd, qdd),
+            ]
         )
         print(
             f"{name:<12}{bc * 1e3:>16.2f}{pc * 1e3:>13.2f}{bc / pc:>8.3f}"
             f"{bw * 1e3:>17.2f}{pw * 1e3:>14.2f}{bw / pw:>8.3f}"
+            f"{fc * 1e3:>14.2f}{fc / pc:>8.3f}"
         )
 
 
