@@ -2,6 +2,7 @@
 
 from jerkplan.robot.batch import (
     BatchDynamics,
+    DynamicsWorkspace,
     base_attitude,
     base_velocity,
     free_floating_dynamics,
@@ -14,6 +15,7 @@ from jerkplan.robot.report import MotionReport, motion_report
 
 __all__ = [
     "BatchDynamics",
+    "DynamicsWorkspace",
     "MotionReport",
     "Robot",
     "RobotEntry",

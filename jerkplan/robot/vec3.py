@@ -3,6 +3,9 @@
 Layout: a batch of 3-vectors has shape (3, B), a batch of 3x3 matrices (3, 3, B); constants
 broadcast as (3, 1) and (3, 3, 1). Component-first keeps every elementwise operation on long
 contiguous rows, which is what makes the batched dynamics fast in numpy.
+
+The batched expressions draw their (B,) arrays from a caller-owned ``WorkArrays``: never reused
+within one computation, reused by the next one on the same object (see ``WorkArrays``).
 """
 
 from __future__ import annotations
