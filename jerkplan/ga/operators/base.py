@@ -240,7 +240,8 @@ class Stateful(Protocol):
     def __call__(self, rng: np.random.Generator, *inputs: Any) -> Any: ...
 
 
-Factory = Callable[[RunInfo, Any], Stateful]
+Factory = Callable[[RunInfo, Any], Callable[..., Any]]
+"""``factory(run, settings) -> instance``, the instance a :class:`Stateful`."""
 
 
 class Instance:
