@@ -104,3 +104,33 @@ def test_settings_are_frozen() -> None:
     s = GASettings()
     with pytest.raises(ValidationError):
         s.population = 3  # type: ignore[misc]
+
+
+def test_every_preset_sets_every_field_and_is_checked(monkeypatch: pytest.MonkeyPatch) -> None:
+    from jerkplan.ga import settings as settings_module
+
+    fields = set(GASettings.model_fields) - {"preset"}
+    assert all(set(values) == fields for values in PRESETS.values())
+    incomplete = {k: v for k, v in PRESETS["paper"].items() if k != "elitism"}
+    monkeypatch.setitem(settings_module.PRESETS, "paper", incomplete)
+    with pytest.raises(RuntimeError, match=r"preset 'paper' .* missing \['elitism'\]"):
+        settings_module._check_presets()
+
+
+def test_field_defaults_are_read_from_the_default_preset() -> None:
+    for name, info in GASettings.model_fields.items():
+        if name in ("preset", "selection", "crossover", "mutation", "inversion", "replacement"):
+            continue
+        assert info.default == PRESETS["default"][name], name
+
+
+def test_replacement_names_a_survival_operator() -> None:
+    s = GASettings.model_validate({"replacement": {"name": "plus"}})
+    assert s.replacement.kind == "survival" and s.replacement.name == "plus"
+    assert s.resolved()["replacement"] == "plus"  # written back as the bare name
+    assert GASettings().resolved()["replacement"] == "parent"
+    with pytest.raises(InputError) as err:
+        parse_ga_settings({"replacement": "best"})
+    assert err.value.field == "ga.replacement"
+    assert "unknown survival operator 'best'" in err.value.message
+    assert "generational, parent, plus" in err.value.message
