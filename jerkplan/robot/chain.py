@@ -59,6 +59,11 @@ def root_joint_id(base: BaseKind) -> int:
     return 0 if base == "fixed" else 1
 
 
+def base_dofs(base: BaseKind) -> int:
+    """Number of base velocity coordinates in Pinocchio's v: 6, 3 (planar) or 0 (fixed)."""
+    return {"free-flyer": 6, "planar": 3, "fixed": 0}[base]
+
+
 def build_chain(model: pin.Model, base: BaseKind) -> Chain:
     """Extract the arm's constants from ``model`` (whose arm joints are all 1-dof)."""
     root = root_joint_id(base)

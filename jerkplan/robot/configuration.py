@@ -7,6 +7,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from jerkplan.robot.model import Robot
+from jerkplan.robot.spec import BaseKind
 
 Array = NDArray[np.float64]
 
@@ -17,19 +18,34 @@ def pin_configuration(robot: Robot, q: Array, base_pose: pin.SE3 | None = None) 
     ``base_pose`` defaults to identity; for a planar root its x, y and yaw are used, for a
     fixed base it is ignored. Continuous joints become (cos, sin).
     """
-    model = robot.model
+    return configuration_of(robot.model, robot.base, robot.idx_q, robot.continuous, q, base_pose)
+
+
+def configuration_of(
+    model: pin.Model,
+    base: BaseKind,
+    idx_q: NDArray[np.int64],
+    continuous: NDArray[np.bool_],
+    q: Array,
+    base_pose: pin.SE3 | None = None,
+) -> Array:
+    """``pin_configuration`` from the pieces of a Robot (for use before one exists).
+
+    ``idx_q`` (n,): each arm joint's first index in Pinocchio's q; ``continuous`` (n,): joints
+    stored as (cos, sin).
+    """
     x = pin.neutral(model)
-    if base_pose is not None and robot.base == "free-flyer":
+    if base_pose is not None and base == "free-flyer":
         x[:7] = pin.SE3ToXYZQUAT(base_pose)
-    elif base_pose is not None and robot.base == "planar":
+    elif base_pose is not None and base == "planar":
         R = base_pose.rotation
         yaw = np.arctan2(R[1, 0], R[0, 0])
         x[:4] = [base_pose.translation[0], base_pose.translation[1], np.cos(yaw), np.sin(yaw)]
     qq = np.asarray(q, dtype=float)
-    cont = robot.continuous
-    x[robot.idx_q[~cont]] = qq[~cont]
-    x[robot.idx_q[cont]] = np.cos(qq[cont])
-    x[robot.idx_q[cont] + 1] = np.sin(qq[cont])
+    cont = continuous
+    x[idx_q[~cont]] = qq[~cont]
+    x[idx_q[cont]] = np.cos(qq[cont])
+    x[idx_q[cont] + 1] = np.sin(qq[cont])
     return np.asarray(x)
 
 

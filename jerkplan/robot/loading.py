@@ -14,9 +14,12 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from jerkplan.errors import InputError
-from jerkplan.robot.chain import build_chain, root_joint_id
+from jerkplan.robot.chain import base_dofs, build_chain, root_joint_id
+from jerkplan.robot.configuration import configuration_of
 from jerkplan.robot.examples import EXAMPLES, LOCKED, example_urdf
+from jerkplan.robot.manipulability import choose_task_rows
 from jerkplan.robot.model import Robot
+from jerkplan.robot.pinocchio_dynamics import generalized_jacobian_at
 from jerkplan.robot.spec import BaseKind, RobotSpec, SpacecraftSpec
 
 Array = NDArray[np.float64]
@@ -150,7 +153,11 @@ def load_urdf(
     vlim = _limit(np.array(model.velocityLimit, dtype=float)[idx_v])
     tlim = _limit(np.array(model.effortLimit, dtype=float)[idx_v])
 
-    robot = Robot(
+    def jacobian(q: Array) -> Array:
+        x = configuration_of(model, base, idx_q, continuous, q)
+        return generalized_jacobian_at(model, x, ee_id, base_dofs(base))[0]
+
+    return Robot(
         name=str(model.name),
         urdf_path=path,
         base=base,
@@ -166,12 +173,8 @@ def load_urdf(
         chain=build_chain(model, base),
         idx_q=idx_q,
         continuous=continuous,
-        task_rows=(),
+        task_rows=choose_task_rows(jacobian, lo, hi),
     )
-    from jerkplan.robot.manipulability import choose_task_rows
-
-    object.__setattr__(robot, "task_rows", choose_task_rows(robot))
-    return robot
 
 
 def _limit(x: Array) -> Array:

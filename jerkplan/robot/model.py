@@ -9,7 +9,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from jerkplan.robot.chain import Chain
+from jerkplan.robot.chain import Chain, base_dofs
 from jerkplan.robot.spec import BaseKind
 
 Array = NDArray[np.float64]
@@ -60,4 +60,4 @@ class Robot:
     @property
     def n_base(self) -> int:
         """Number of base velocity coordinates in Pinocchio's v: 6, 3 (planar) or 0 (fixed)."""
-        return {"free-flyer": 6, "planar": 3, "fixed": 0}[self.base]
+        return base_dofs(self.base)

@@ -99,28 +99,27 @@ def generalized_jacobian(
         end-effector velocity is J_g qd under zero momentum; and the frame's placement in the
         inertial frame.
     """
-    model = robot.model
-    data = model.createData() if data is None else data
     x = pin_configuration(robot, q, base_pose)
+    return generalized_jacobian_at(robot.model, x, robot.ee_frame_id, robot.n_base, data)
+
+
+def generalized_jacobian_at(
+    model: pin.Model, x: Array, frame_id: int, n_base: int, data: pin.Data | None = None
+) -> tuple[Array, pin.SE3]:
+    """``generalized_jacobian`` of frame ``frame_id`` at Pinocchio configuration x (nq,), for a
+    model whose first ``n_base`` velocity coordinates are the base's (usable before a Robot
+    exists)."""
+    data = model.createData() if data is None else data
     pin.computeJointJacobians(model, data, x)
     pin.updateFramePlacements(model, data)
     J = np.array(
-        pin.getFrameJacobian(model, data, robot.ee_frame_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        pin.getFrameJacobian(model, data, frame_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
     )
-    oMf = pin.SE3(data.oMf[robot.ee_frame_id])
-    nb = robot.n_base
+    oMf = pin.SE3(data.oMf[frame_id])
+    nb = n_base
     if nb == 0:
         return J, oMf
     M = np.array(pin.crba(model, data, x))
     M = np.triu(M) + np.triu(M, 1).T
     Jg = J[:, nb:] - J[:, :nb] @ np.linalg.solve(M[:nb, :nb], M[:nb, nb:])
     return Jg, oMf
-
-
-def __getattr__(name: str) -> object:
-    """``motion_report`` and ``MotionReport`` live in ``report`` (re-exported lazily)."""
-    if name in ("motion_report", "MotionReport"):
-        from jerkplan.robot import report
-
-        return getattr(report, name)
-    raise AttributeError(name)
