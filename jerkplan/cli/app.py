@@ -16,6 +16,7 @@ from jerkplan.cli.describe import knots_table, problem_tables, result_table
 
 if TYPE_CHECKING:
     from jerkplan.ga.types import GenerationStats
+    from jerkplan.output.result_data import ResultData
     from jerkplan.robot.catalog import RobotEntry
 
 app = typer.Typer(
@@ -50,12 +51,11 @@ def _main(
     """Plan minimum-jerk joint trajectories of an arm on a free-floating spacecraft."""
 
 
-def _plots(csv_path: Path, out_dir: Path | None = None) -> None:
+def _plots(result: ResultData, out_dir: Path | None = None) -> None:
+    """Draw ``result``'s figures into ``out_dir`` (default: its CSV's folder) and say so."""
     from jerkplan.output.plots import write_plots
-    from jerkplan.output.result_reader import read_result
 
-    result = read_result(csv_path)
-    report = write_plots(result, out_dir if out_dir is not None else csv_path.parent)
+    report = write_plots(result, out_dir if out_dir is not None else result.csv_path.parent)
     for path in report.written:
         stdout.print(f"wrote {path}")
     for name, reason in report.skipped:
@@ -134,7 +134,7 @@ def solve(
     """Search the knots with the GA, polish, and write the trajectory CSV and JSON summary."""
 
     def body() -> int:
-        from jerkplan.planning.pipeline import write_trajectory
+        from jerkplan.output.writer import write_trajectory
         from jerkplan.planning.solve import (
             SolveOptions,
             effective_settings,
@@ -167,7 +167,7 @@ def solve(
             certified=outcome.certified,
             extra=solve_extra(outcome),
         )
-        status = written.summary["status"]
+        status = written.summary.status
         if outcome.kinematically_infeasible:
             stderr.print(
                 f"infeasible: {outcome.bound.message} (the GA was not run; the baseline "
@@ -186,7 +186,7 @@ def solve(
             stdout.print(knots_table(problem, outcome.x, "inter-knots"))
         stdout.print(f"wrote {written.csv_path} and {written.json_path}")
         if plots and not outcome.interrupted:
-            _plots(written.csv_path)
+            _plots(written.result)
         if outcome.interrupted:
             return EXIT_INTERRUPTED
         return 0 if status == "feasible" else 3
@@ -207,7 +207,7 @@ def evaluate(
     """Judge a given knot set against every limit and write its CSV and JSON; no search."""
 
     def body() -> int:
-        from jerkplan.planning.pipeline import write_trajectory
+        from jerkplan.output.writer import write_trajectory
         from jerkplan.problem.knots_file import load_knots
         from jerkplan.problem.loader import load_problem
 
@@ -215,11 +215,11 @@ def evaluate(
         problem = load_problem(config)
         x = load_knots(knots, problem)
         written = write_trajectory(problem, x, output, command="evaluate", started=started)
-        status = written.summary["status"]
+        status = written.summary.status
         stdout.print(result_table(problem, written.report, status))
         stdout.print(f"wrote {written.csv_path} and {written.json_path}")
         if plots:
-            _plots(written.csv_path)
+            _plots(written.result)
         return 0 if status == "feasible" else 3
 
     guarded(body)
@@ -237,7 +237,7 @@ def bound(
 
     def body() -> int:
         from jerkplan.bound.lp import kinematic_bound
-        from jerkplan.planning.pipeline import write_trajectory
+        from jerkplan.output.writer import write_trajectory
         from jerkplan.problem.loader import load_problem
         from jerkplan.trajectory.objectives import OBJECTIVE_UNITS
 
@@ -286,7 +286,9 @@ def plot(
     """Draw a result's figures as PNGs (reads the JSON beside the CSV when present)."""
 
     def body() -> int:
-        _plots(result, output)
+        from jerkplan.output.result_reader import read_result
+
+        _plots(read_result(result), output)
         return 0
 
     guarded(body)

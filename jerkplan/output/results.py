@@ -3,25 +3,23 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 from jerkplan.output.atomic import write_files_atomically
-from jerkplan.output.summary import summary_json
+from jerkplan.output.result_data import ResultData
+from jerkplan.output.result_schema import ResultFile, result_json_bytes
 from jerkplan.output.trajectory_csv import trajectory_csv
-from jerkplan.planning.report import TrajectoryReport
 
 
 def summary_path(csv_path: Path) -> Path:
     """The JSON beside a CSV: same folder, same stem."""
-    return csv_path.with_suffix(".json")
+    return Path(csv_path).with_suffix(".json")
 
 
-def write_result(
-    csv_path: Path, report: TrajectoryReport, joint_names: tuple[str, ...], summary: dict[str, Any]
-) -> tuple[Path, Path]:
-    """Write ``csv_path`` and its JSON; both appear or neither does. Returns both paths."""
+def write_result(result: ResultData, document: ResultFile) -> tuple[Path, Path]:
+    """Write ``result.csv_path`` and the JSON beside it; both appear or neither does."""
+    csv_path = result.csv_path
     json_path = summary_path(csv_path)
     write_files_atomically(
-        [(csv_path, trajectory_csv(report, joint_names)), (json_path, summary_json(summary))]
+        [(csv_path, trajectory_csv(result)), (json_path, result_json_bytes(document))]
     )
     return csv_path, json_path

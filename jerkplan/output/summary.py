@@ -1,20 +1,20 @@
-"""The JSON summary of interfaces.md, beside the CSV with the same stem."""
+"""The JSON summary (result.json) of a judged trajectory, as a validated `ResultFile`."""
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 
 from jerkplan import __version__
+from jerkplan.output.result_schema import SCHEMA_VERSION, ResultFile, Status
 from jerkplan.planning.report import TrajectoryReport
 from jerkplan.problem.model import Problem
 from jerkplan.trajectory.baseline import BASELINE_DESCRIPTION
 
-Status = Literal["feasible", "infeasible", "interrupted"]
+__all__ = ["RunInfo", "Status", "build_summary"]
 
 
 @dataclass(frozen=True)
@@ -50,8 +50,25 @@ def _finite(value: float) -> float | None:
     return float(value) if math.isfinite(value) else None
 
 
-def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> dict[str, Any]:
-    """The summary dictionary (JSON-ready: no NaN or inf, only None)."""
+def _plain(value: Any) -> Any:
+    """``value`` with numpy scalars and tuples made plain Python, for the strict models."""
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _plain(value.tolist())
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> ResultFile:
+    """The validated summary of ``report`` (no NaN or inf anywhere: None instead).
+
+    Raises:
+        pydantic.ValidationError: the summary does not match its own schema (a bug).
+    """
     spline = problem.spline
     m, n = spline.n_knots, spline.n_joints
     knots = report.x.reshape(2, m, n)
@@ -72,6 +89,7 @@ def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> d
     if run.lower_bound is not None and run.lower_bound > 0:
         gap = (report.objective - run.lower_bound) / run.lower_bound
     summary: dict[str, Any] = {
+        "schema_version": SCHEMA_VERSION,
         "status": run.status,
         "command": run.command,
         "objective": {"kind": problem.objective, "value": report.objective},
@@ -96,9 +114,4 @@ def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> d
         "wall_time_s": run.wall_time_s,
     }
     summary.update(run.extra)
-    return summary
-
-
-def summary_json(summary: dict[str, Any]) -> bytes:
-    """Serialise a summary; refuses NaN and inf so that every reader can parse it."""
-    return (json.dumps(summary, indent=2, allow_nan=False) + "\n").encode("utf-8")
+    return ResultFile.model_validate(_plain(summary))

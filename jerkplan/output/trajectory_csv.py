@@ -1,4 +1,4 @@
-"""The trajectory CSV of interfaces.md: one row per sample, SI units, radians."""
+"""The trajectory CSV: one row per sample, SI units, radians; columns from `columns`."""
 
 from __future__ import annotations
 
@@ -6,72 +6,32 @@ import io
 
 import numpy as np
 
-from jerkplan.planning.report import TrajectoryReport
-from jerkplan.problem.model import FloatArray
+from jerkplan.output.columns import COLUMN_GROUPS, SEGMENT, csv_columns
+from jerkplan.output.result_data import ResultData
+
+__all__ = ["NUMBER_FORMAT", "csv_columns", "trajectory_csv"]
 
 NUMBER_FORMAT = "{:.15g}"
 """15 significant digits: round-trips every value to 1e-15 relative, stable across runs."""
 
 
-def csv_columns(joint_names: tuple[str, ...]) -> list[str]:
-    """Header of the trajectory CSV for these joints (model order)."""
-    per_joint = [
-        f"{prefix}_{name}" for prefix in ("q", "qd", "qdd", "jerk", "tau") for name in joint_names
-    ]
-    return [
-        "time",
-        "segment",
-        *per_joint,
-        "base_px",
-        "base_py",
-        "base_pz",
-        "base_qx",
-        "base_qy",
-        "base_qz",
-        "base_qw",
-        "base_force",
-        "base_moment",
-        "base_attitude",
-        "ee_px",
-        "ee_py",
-        "ee_pz",
-        "manipulability",
-        *(f"baseline_jerk_{name}" for name in joint_names),
-    ]
-
-
-def _table(report: TrajectoryReport) -> FloatArray:
-    motion = report.motion
-    k = report.kinematics
-    return np.column_stack(
-        [
-            report.times,
-            report.segments,
-            k[0],
-            k[1],
-            k[2],
-            k[3],
-            motion.tau,
-            motion.base_pose,
-            np.linalg.norm(motion.base_force, axis=1),
-            np.linalg.norm(motion.base_moment, axis=1),
-            motion.base_attitude,
-            motion.ee_position,
-            motion.manipulability,
-            report.baseline_jerk,
-        ]
-    )
-
-
-def trajectory_csv(report: TrajectoryReport, joint_names: tuple[str, ...]) -> bytes:
-    """The CSV text of ``report``, UTF-8, ``\\n`` line ends."""
-    table = _table(report)
-    header = csv_columns(joint_names)
+def trajectory_csv(result: ResultData) -> bytes:
+    """The CSV text of ``result``, UTF-8, ``\\n`` line ends; an absent group is written NaN."""
+    n_samples = result.time.shape[0]
+    blocks = []
+    for group in COLUMN_GROUPS:
+        width = len(group.columns(result.joint_names))
+        values = getattr(result, group.key)
+        if values is None:
+            values = np.full((n_samples, width), np.nan)
+        blocks.append(np.asarray(values, dtype=np.float64).reshape(n_samples, width))
+    table = np.hstack(blocks)
+    header = csv_columns(result.joint_names)
     if table.shape[1] != len(header):
         raise AssertionError(f"{table.shape[1]} columns for a header of {len(header)}")
+    segment_column = header.index(SEGMENT.patterns[0])
     out = io.StringIO()
     out.write(",".join(header) + "\n")
-    segment_column = 1
     for row in table:
         cells = [NUMBER_FORMAT.format(value) for value in row]
         cells[segment_column] = str(int(row[segment_column]))

@@ -35,7 +35,7 @@ from matplotlib.figure import Figure
 from jerkplan.errors import InputError
 from jerkplan.output.plots import base, joints, overview, search, task
 from jerkplan.output.plots._common import DPI, SIZE_DOUBLE, SIZE_OVERVIEW, SIZE_SINGLE, save_png
-from jerkplan.output.result_reader import ResultData
+from jerkplan.output.result_data import ResultData
 
 __all__ = ["FIGURES", "FigureSpec", "PlotReport", "pixel_size", "write_plots"]
 
@@ -116,7 +116,8 @@ def write_plots(
     never sees half a file. PNGs of skipped figures left by an earlier run are not touched.
 
     Args:
-        result: from :func:`jerkplan.output.result_reader.read_result`.
+        result: from :func:`jerkplan.output.result_reader.read_result`, or a command's
+            in-memory result (:attr:`jerkplan.output.writer.WrittenResult.result`).
         out_dir: the folder to write into.
         only: names of the figures to consider (default: all of :data:`FIGURES`); the others
             are neither drawn nor reported.

@@ -21,7 +21,7 @@ from matplotlib.lines import Line2D
 from numpy.typing import NDArray
 
 from jerkplan.output.atomic import write_files_atomically
-from jerkplan.output.result_reader import JointLimits, ResultData
+from jerkplan.output.result_data import JointLimits, ResultData
 
 FloatArray = NDArray[np.float64]
 

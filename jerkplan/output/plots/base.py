@@ -25,7 +25,7 @@ from jerkplan.output.plots._common import (
     set_title,
     side_legend,
 )
-from jerkplan.output.result_reader import ResultData
+from jerkplan.output.result_data import ResultData
 
 #: Base position components: colour-free (black, line style) so as not to look like joints.
 COMPONENT_STYLES = (("x", "-", INK), ("y", "-.", "0.35"), ("z", ":", "0.5"))

@@ -26,7 +26,7 @@ from jerkplan.output.plots._common import (
     set_title,
     side_legend,
 )
-from jerkplan.output.result_reader import JointLimits, ResultData
+from jerkplan.output.result_data import JointLimits, ResultData
 
 
 @dataclass(frozen=True)

@@ -36,7 +36,7 @@ from jerkplan.output.plots.joints import (
     quantity_panel,
 )
 from jerkplan.output.plots.search import convergence_panel, missing_history
-from jerkplan.output.result_reader import FloatArray, ResultData
+from jerkplan.output.result_data import FloatArray, ResultData
 
 #: A panel: its title and a function that draws it and says whether it drew a limit.
 Panel = tuple[str, Callable[[Axes], bool]]

@@ -17,7 +17,7 @@ from jerkplan.output.plots._common import (
     set_title,
     side_legend,
 )
-from jerkplan.output.result_reader import ResultData
+from jerkplan.output.result_data import ResultData
 
 MEAN_COLOR = "0.55"
 

@@ -22,7 +22,7 @@ from jerkplan.output.plots._common import (
     side_legend,
 )
 from jerkplan.output.plots.base import series_panel
-from jerkplan.output.result_reader import ResultData
+from jerkplan.output.result_data import ResultData
 
 #: A path whose z stays within this band [m] is drawn as a planar x-y motion.
 PLANAR_BAND = 1e-9

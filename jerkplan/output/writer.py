@@ -1,4 +1,9 @@
-"""The commands' work, without any terminal: judge a knot set and write its result."""
+"""Judge a knot set and write its result: the commands' work, without any terminal.
+
+This is the top of the result pipeline (planning below, output above): it judges ``x`` with
+:func:`jerkplan.planning.report.build_report`, builds the summary model, writes both files
+atomically and hands back the in-memory :class:`ResultData` the plots draw from.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +12,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from jerkplan.output.results import write_result
+from jerkplan.output.result_data import ResultData, result_from_report
+from jerkplan.output.result_schema import ResultFile
+from jerkplan.output.results import summary_path, write_result
 from jerkplan.output.summary import RunInfo, Status, build_summary
 from jerkplan.planning.report import TrajectoryReport, build_report
 from jerkplan.problem.model import FloatArray, Problem
@@ -15,10 +22,18 @@ from jerkplan.problem.model import FloatArray, Problem
 
 @dataclass(frozen=True)
 class WrittenResult:
-    """A result on disk: its report, its summary and where the two files are."""
+    """A result on disk and in memory.
+
+    Attributes:
+        report: the judged trajectory.
+        summary: the result.json written, as its model.
+        result: the same result as ``read_result(csv_path)`` gives (to 15 digits), for plots.
+        csv_path, json_path: the two files written.
+    """
 
     report: TrajectoryReport
-    summary: dict[str, Any]
+    summary: ResultFile
+    result: ResultData
     csv_path: Path
     json_path: Path
 
@@ -56,7 +71,13 @@ def write_trajectory(
         extra=extra or {},
     )
     summary = build_summary(problem, report, run)
-    csv_written, json_written = write_result(csv_path, report, problem.joint_names, summary)
+    csv_path = Path(csv_path)
+    result = result_from_report(report, summary, csv_path, summary_path(csv_path))
+    csv_written, json_written = write_result(result, summary)
     return WrittenResult(
-        report=report, summary=summary, csv_path=csv_written, json_path=json_written
+        report=report,
+        summary=summary,
+        result=result,
+        csv_path=csv_written,
+        json_path=json_written,
     )

@@ -1,0 +1,450 @@
+"""The schema of ``result.json``: pydantic models the writer builds and the reader validates.
+
+Version rule (:data:`SCHEMA_VERSION`): ``schema_version`` is an integer. A file without it was
+written before the key existed and reads as version 0; versions 0 to :data:`SCHEMA_VERSION`
+read with these same models. The version goes up only when a key is renamed, removed or
+changes meaning; adding a key does not change it (every object accepts keys it does not know,
+and keeps them). A file with a higher version than this jerkplan knows is refused.
+
+Strictness: every key the writer always writes is required, numbers must be finite (``null``
+where the writer has nothing finite to say), integers must be integers, strings strings, and
+per-joint lists must have one entry per joint of ``robot.joint_names``. Keys that only some
+commands write (``bound``, ``polish``, ``source``, ``evaluations`` from ``solve``) are
+optional; so are the ``ga`` keys beyond the search's settings, cost and history.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic_core import InitErrorDetails, PydanticCustomError
+
+from jerkplan.errors import InputError
+
+SCHEMA_VERSION = 1
+"""The version this jerkplan writes, and the highest it reads."""
+
+MAX_DEPTH = 32
+"""Deepest nesting of JSON objects and lists a result may have (the writer's is 5)."""
+
+MAX_MAGNITUDE = 1e100
+"""Largest magnitude of any number of a result (JSON or CSV): far beyond any physical value,
+and small enough that the plots' arithmetic (squares, norms) cannot overflow."""
+
+MAX_COUNT = 10**15
+"""Largest count (population, generations, evaluations, ...) taken as meaningful."""
+
+Status = Literal["feasible", "infeasible", "interrupted"]
+Count = Annotated[int, Field(ge=0, le=MAX_COUNT)]
+Name = Annotated[str, Field(min_length=1)]
+NonNegative = Annotated[float, Field(ge=0.0)]
+
+
+class _Part(BaseModel):
+    """Base of every object of result.json: strict types, finite numbers, unknown keys kept."""
+
+    model_config = ConfigDict(strict=True, allow_inf_nan=False, extra="allow", frozen=True)
+
+
+class Objective(_Part):
+    """The objective of the trajectory."""
+
+    kind: Name = Field(description="objective kind of the problem, e.g. segment-peak-sum")
+    value: float = Field(description="its exact value, in the kind's unit")
+
+
+class Knots(_Part):
+    """The m inter-knots: the trajectory's decision variables (``evaluate --knots`` reads them)."""
+
+    time: list[float] = Field(description="m inter-knot times [s]")
+    q: list[list[float]] = Field(description="m rows of n joint positions [rad]")
+    v: list[list[float]] = Field(description="m rows of n joint velocities [rad/s]")
+
+
+class LimitEntry(_Part):
+    """How the trajectory meets one limit kind of the problem."""
+
+    worst_margin: float | None = Field(
+        description="limit minus the worst sampled value, in unit; negative = violated; "
+        "null when not finite"
+    )
+    violated: bool = Field(description="whether the limit is broken beyond the tolerance")
+    violation: float = Field(description="normalised violation, 0 = met")
+    unit: str = Field(description="unit of worst_margin")
+
+
+class Extremes(_Part):
+    """Exact minimum and maximum of one quantity per joint, over the whole trajectory."""
+
+    min: list[float] = Field(description="n per-joint minima")
+    max: list[float] = Field(description="n per-joint maxima")
+
+
+class ExactExtremes(_Part):
+    """Exact extremes from the polynomials (not the samples)."""
+
+    q: Extremes = Field(description="joint position [rad]")
+    v: Extremes = Field(description="joint velocity [rad/s]")
+    a: Extremes = Field(description="joint acceleration [rad/s^2]")
+
+
+class Baseline(_Part):
+    """The non-optimised reference trajectory."""
+
+    objective: float = Field(description="its objective")
+    description: str = Field(description="how it is built")
+
+
+class History(_Part):
+    """Per generation of the search; null where a value was not finite."""
+
+    best: list[float | None] = Field(description="objective of the best individual")
+    mean: list[float | None] = Field(description="mean objective of the population")
+    best_violation: list[float | None] | None = Field(
+        None, description="total violation of the best individual"
+    )
+    feasible_fraction: list[float | None] | None = Field(
+        None, description="fraction of the population that meets every limit"
+    )
+
+
+class GaBlock(_Part):
+    """The genetic search that produced the knots."""
+
+    seed: Annotated[int, Field(ge=0)] = Field(description="seed of the run's random generator")
+    preset: str | None = Field(None, description="GA preset that filled the settings")
+    population: Count = Field(description="individuals per generation")
+    generations: Count = Field(description="generations asked for")
+    generations_run: Count | None = Field(None, description="generations actually run")
+    evaluations: Count = Field(description="fitness evaluations done")
+    stop_reason: str | None = Field(None, description="why the search stopped")
+    best_objective: float | None = Field(None, description="objective of the GA's best")
+    feasible: bool | None = Field(None, description="whether the GA's best meets every limit")
+    settings: dict[str, Any] | None = Field(None, description="every GA setting, resolved")
+    history: History
+
+
+class RobotInfo(_Part):
+    """The robot of the result."""
+
+    name: Name = Field(description="robot name")
+    joint_names: list[Name] = Field(min_length=1, description="the n joints, model order")
+
+
+class JointBounds(_Part):
+    """Per-joint bounds; null where a joint has none."""
+
+    lower: list[float | None]
+    upper: list[float | None]
+
+
+class ConfigRobot(_Part):
+    """The problem's robot, resolved."""
+
+    urdf: str | None
+    example: str | None
+    name: Name
+    base: str
+    end_effector: str | None
+    spacecraft: dict[str, Any] | None
+    joint_names: list[Name]
+
+
+class ConfigState(_Part):
+    """A boundary state: n positions [rad], velocities [rad/s], accelerations [rad/s^2]."""
+
+    q: list[float]
+    v: list[float]
+    a: list[float]
+
+
+class ConfigTask(_Part):
+    """The task: boundary states, inter-knot count and segment durations."""
+
+    start: ConfigState
+    goal: ConfigState
+    knots: Annotated[int, Field(ge=1)]
+    durations: list[Annotated[float, Field(gt=0.0)]] = Field(description="m+1 durations [s]")
+
+
+class ConfigLimits(_Part):
+    """Every limit of the problem; null (or all-null lists) = no limit."""
+
+    q: JointBounds = Field(description="joint position [rad]")
+    v: JointBounds = Field(description="joint velocity [rad/s]")
+    a: JointBounds = Field(description="joint acceleration [rad/s^2]")
+    tau: JointBounds = Field(description="joint torque [N m]")
+    base_force: float | None = Field(description="norm of the force on the base [N]")
+    base_moment: float | None = Field(description="norm of the moment on the base [N m]")
+    base_attitude: float | None = Field(description="base attitude change [rad]")
+
+
+class ConfigSearch(_Part):
+    """The box the search draws inter-knots from."""
+
+    q: JointBounds
+    v: JointBounds
+
+
+class ConfigSampling(_Part):
+    """The sampling of each segment."""
+
+    per_segment: Annotated[int, Field(ge=2)]
+
+
+class Config(_Part):
+    """The problem as jerkplan understood it (``jerkplan validate --json`` prints the same)."""
+
+    robot: ConfigRobot
+    task: ConfigTask
+    limits: ConfigLimits
+    objective: Name
+    search: ConfigSearch
+    ga: dict[str, Any] = Field(description="every GA setting, resolved")
+    sampling: ConfigSampling
+
+
+class Versions(_Part):
+    """Versions of the software that wrote the result."""
+
+    jerkplan: str
+    pinocchio: str
+    numpy: str
+
+
+class BoundInfo(_Part):
+    """The certified kinematic lower bound (``solve``)."""
+
+    status: str = Field(description="optimal, infeasible, or why there is no bound")
+    value: float | None = Field(description="the bound, when there is one")
+    message: str = Field(description="what the bound computation says")
+    binding_family: str | None = Field(
+        description="the limit family that makes the problem infeasible, if it is"
+    )
+
+
+class PolishInfo(_Part):
+    """The local refinement of the GA's best (``solve`` with polish)."""
+
+    objective_before: float = Field(description="objective of the GA's best")
+    objective_after: float = Field(description="objective after the refinement")
+    iterations: Count = Field(description="iterations run")
+    accepted: Count = Field(description="steps accepted")
+    message: str = Field(description="why it stopped")
+
+
+def _version_default() -> int:
+    return 0
+
+
+class ResultFile(_Part):
+    """The whole ``result.json``, beside the trajectory CSV with the same stem."""
+
+    model_config = ConfigDict(
+        strict=True,
+        allow_inf_nan=False,
+        extra="allow",
+        frozen=True,
+        title="jerkplan result",
+        json_schema_extra={"x-jerkplan-schema-version": SCHEMA_VERSION},
+    )
+
+    schema_version: Annotated[int, Field(ge=0, le=SCHEMA_VERSION)] = Field(
+        default_factory=_version_default,
+        description="format version; absent in files written before it existed (read as 0)",
+    )
+    status: Status = Field(description="feasible, infeasible, or interrupted (Ctrl-C)")
+    command: Name = Field(description="the command that wrote it: solve, evaluate or bound")
+    objective: Objective
+    knots: Knots
+    limits: dict[Name, LimitEntry] = Field(description="one entry per limit kind that is set")
+    exact_extremes: ExactExtremes
+    baseline: Baseline
+    lower_bound: float | None = Field(description="certified lower bound of the objective")
+    gap: float | None = Field(description="(objective - lower_bound) / lower_bound")
+    certified: bool = Field(description="whether the result is proved globally optimal")
+    ga: GaBlock | None = Field(description="the search; null when there was none")
+    robot: RobotInfo
+    config: Config
+    versions: Versions
+    wall_time_s: NonNegative = Field(description="seconds the command took")
+    bound: BoundInfo | None = Field(None, description="the lower bound's details (solve)")
+    polish: PolishInfo | None = Field(None, description="the refinement (solve); null if none")
+    source: str | None = Field(None, description="where the knots came from (solve)")
+    evaluations: Count | None = Field(None, description="fitness evaluations in all (solve)")
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """The n joints, model order."""
+        return tuple(self.robot.joint_names)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> ResultFile:
+        """Per-joint lists have n entries, per-knot lists m; the config agrees with robot."""
+        n = len(self.robot.joint_names)
+        m = len(self.knots.time)
+        errors: list[InitErrorDetails] = []
+
+        def length(
+            loc: tuple[str | int, ...], values: Sequence[object], size: int, what: str
+        ) -> None:
+            if len(values) != size:
+                found = len(values)
+                errors.append(_error(loc, f"expected {size} entries ({what}), found {found}"))
+
+        for key in ("q", "v"):
+            rows: list[list[float]] = getattr(self.knots, key)
+            length(("knots", key), rows, m, "one row per inter-knot time")
+            for i, row in enumerate(rows):
+                length(("knots", key, i), row, n, "one per joint")
+        for key in ("q", "v", "a"):
+            extremes: Extremes = getattr(self.exact_extremes, key)
+            for end in ("min", "max"):
+                length(("exact_extremes", key, end), getattr(extremes, end), n, "one per joint")
+        config = self.config
+        if config.robot.joint_names != self.robot.joint_names:
+            errors.append(
+                _error(("config", "robot", "joint_names"), "differs from robot.joint_names")
+            )
+        for state in ("start", "goal"):
+            for key in ("q", "v", "a"):
+                values = getattr(getattr(config.task, state), key)
+                length(("config", "task", state, key), values, n, "one per joint")
+        length(("config", "task", "durations"), config.task.durations, m + 1, "one per segment")
+        blocks = [("limits", k, getattr(config.limits, k)) for k in ("q", "v", "a", "tau")]
+        blocks += [("search", k, getattr(config.search, k)) for k in ("q", "v")]
+        for block, key, bounds in blocks:
+            for end in ("lower", "upper"):
+                length(("config", block, key, end), getattr(bounds, end), n, "one per joint")
+        if errors:
+            raise ValidationError.from_exception_data(type(self).__name__, errors[:1])
+        return self
+
+
+def _error(loc: tuple[str | int, ...], message: str) -> InitErrorDetails:
+    return InitErrorDetails(
+        type=PydanticCustomError("jerkplan_result", message), loc=loc, input=None
+    )
+
+
+# ------------------------------------------------------------------------------------ reading
+
+
+def dotted(loc: Sequence[str | int]) -> str:
+    """``("knots", "q", 1, 0)`` -> ``knots.q[1][0]``."""
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def _shown(value: object) -> str:
+    text = json.dumps(value) if isinstance(value, str | bool) or value is None else repr(value)
+    if isinstance(value, dict):
+        text = "an object"
+    elif isinstance(value, list):
+        text = f"a list of {len(value)}"
+    return text if len(text) <= 40 else text[:39] + "…"
+
+
+_STRING = re.compile(r'"(?:[^"\\]|\\.)*"')
+
+
+def check_depth(text: str, path: Path, limit: int = MAX_DEPTH) -> None:
+    """Refuse JSON nested deeper than ``limit`` before parsing it (no RecursionError)."""
+    depth = 0
+    for char in _STRING.sub("", text):
+        if char in "[{":
+            depth += 1
+            if depth > limit:
+                raise InputError(
+                    f"JSON nested deeper than {limit} levels: not a jerkplan result", file=path
+                )
+        elif char in "]}":
+            depth -= 1
+
+
+def _first_unusable(
+    value: object, loc: tuple[str | int, ...] = ()
+) -> tuple[tuple[str | int, ...], str] | None:
+    """Where the first NaN, infinity or absurdly large number of a parsed document is."""
+    if isinstance(value, bool):
+        return None
+    if isinstance(value, float) and not math.isfinite(value):
+        return loc, "expected a finite number, found NaN or infinity (or beyond a double's range)"
+    if isinstance(value, int | float) and abs(value) > MAX_MAGNITUDE:
+        return loc, f"expected a number of magnitude at most {MAX_MAGNITUDE:g}, found {value:.3g}"
+    items: list[tuple[str | int, object]] = []
+    if isinstance(value, dict):
+        items = [(str(key), item) for key, item in value.items()]
+    elif isinstance(value, list):
+        items = list(enumerate(value))
+    for key, item in items:
+        found = _first_unusable(item, (*loc, key))
+        if found is not None:
+            return found
+    return None
+
+
+def parse_result_json(text: str, path: Path) -> ResultFile:
+    """Validate the text of a result.json.
+
+    Raises:
+        InputError: not JSON (with its line), nested too deep, a NaN or infinity or a number
+            too large to hold, a ``schema_version`` this jerkplan does not read, or any key
+            missing or of the wrong type (``field`` = its dotted path).
+    """
+    check_depth(text, path)
+    try:
+        doc = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"not valid JSON: {exc.msg}", file=path, line=exc.lineno) from None
+    except (ValueError, RecursionError) as exc:  # e.g. an integer of more than 4300 digits
+        raise InputError(f"not a usable JSON document: {exc}", file=path) from None
+    return result_from_document(doc, path)
+
+
+def result_from_document(doc: object, path: Path) -> ResultFile:
+    """Validate a parsed result.json (see :func:`parse_result_json`)."""
+    if not isinstance(doc, dict):
+        raise InputError(f"expected a JSON object at the top level, found {_shown(doc)}", file=path)
+    version = doc.get("schema_version", 0)
+    if isinstance(version, bool) or not isinstance(version, int) or version < 0:
+        raise InputError(
+            f"expected a non-negative integer, found {_shown(version)}",
+            file=path,
+            field="schema_version",
+        )
+    if version > SCHEMA_VERSION:
+        raise InputError(
+            f"result format version {version} is newer than this jerkplan reads "
+            f"(up to {SCHEMA_VERSION}): upgrade jerkplan to read it",
+            file=path,
+            field="schema_version",
+        )
+    unusable = _first_unusable(doc)
+    if unusable is not None:
+        raise InputError(unusable[1], file=path, field=dotted(unusable[0]))
+    try:
+        return ResultFile.model_validate(doc)
+    except ValidationError as exc:
+        first = exc.errors(include_url=False)[0]
+        field = dotted(first["loc"]) or None
+        message = first["msg"]
+        if first["type"] == "missing":
+            message = "missing: a jerkplan result always has this key"
+        elif not str(first["type"]).startswith("jerkplan_"):
+            message = f"{message}, found {_shown(first.get('input'))}"
+        raise InputError(message, file=path, field=field) from None
+
+
+def result_json_bytes(document: ResultFile) -> bytes:
+    """The bytes of ``result.json``: two-space indent, no NaN or infinity, final newline."""
+    data = document.model_dump(mode="json", exclude_unset=True)
+    return (json.dumps(data, indent=2, allow_nan=False) + "\n").encode("utf-8")
