@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import time
 from collections.abc import Callable
+from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
@@ -289,6 +290,31 @@ def plot(
         from jerkplan.output.result_reader import read_result
 
         _plots(read_result(result), output)
+        return 0
+
+    guarded(body)
+
+
+class SchemaChoice(StrEnum):
+    """The files ``jerkplan schema`` describes."""
+
+    problem = "problem"
+    result = "result"
+
+
+@app.command()
+def schema(
+    which: Annotated[
+        SchemaChoice,
+        typer.Argument(help="problem: the problem file (YAML); result: result.json."),
+    ],
+) -> None:
+    """Print the JSON Schema of a problem file or of result.json, for editors and scripts."""
+
+    def body() -> int:
+        from jerkplan.output.json_schemas import schema_text
+
+        typer.echo(schema_text(which.value), nl=False)
         return 0
 
     guarded(body)
