@@ -12,7 +12,7 @@ from jerkplan.robot.pinocchio_dynamics import sample_dynamics
 from jerkplan.robot.report import motion_report
 from tests.robot_helpers import polynomial_motion, random_states, robot
 
-ROBOTS = ["planar", "ur5", "panda", "kinova", "double_pendulum_continuous"]
+ROBOTS = ["planar", "ur5", "panda_arm", "kinova", "double_pendulum_continuous"]
 
 
 def _rel(a: np.ndarray, b: np.ndarray) -> float:
@@ -54,7 +54,7 @@ def test_planar_and_free_flyer_roots_give_the_same_torques_for_the_planar_robot(
         np.testing.assert_allclose(sa.tau, sb.tau, rtol=1e-10, atol=1e-12)
 
 
-@pytest.mark.parametrize("name", ["planar", "ur5", "panda"])
+@pytest.mark.parametrize("name", ["planar", "ur5", "panda_arm"])
 def test_total_momentum_stays_zero_along_a_motion(name: str) -> None:
     r = robot(name)
     times = np.linspace(0.0, 2.0, 41)
@@ -98,7 +98,7 @@ def test_a_very_heavy_spacecraft_gives_the_fixed_base_torques() -> None:
 def test_arm_wrench_on_a_free_base_equals_the_base_momentum_rate() -> None:
     # Batch computes the wrench from the joints at the base; the reference from the base body's
     # momentum rate I a + v x* I v. Equal to rounding (rtol 1e-9) for a free-flying base.
-    r = robot("panda")
+    r = robot("panda_arm")
     q, qd, qdd = random_states(r.n_joints, 10, seed=4)
     b = free_floating_dynamics(r, q, qd, qdd)
     Y = r.model.inertias[1]

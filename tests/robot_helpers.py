@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from jerkplan.robot.examples import example_urdf
+from jerkplan.robot.examples import LOCKED, example_urdf
 from jerkplan.robot.loading import load_urdf
 from jerkplan.robot.model import Robot
 from jerkplan.robot.spec import BaseKind, SpacecraftSpec
@@ -25,7 +25,8 @@ SPACECRAFT = SpacecraftSpec(300.0, np.diag([60.0, 70.0, 50.0]), np.array([0.05, 
 
 
 def robot(name: str, base: BaseKind = "free-flyer", mass: float | None = None) -> Robot:
-    """``planar`` (the bundled URDF, no extra body) or an example on a 300 kg spacecraft."""
+    """``planar`` (the bundled URDF, no extra body) or an example on a 300 kg spacecraft
+    (with the example's locked joints welded, as a problem file naming it gets)."""
     if name == "planar":
         return load_urdf(PLANAR_URDF, base=base)
     sc = SPACECRAFT
@@ -33,7 +34,7 @@ def robot(name: str, base: BaseKind = "free-flyer", mass: float | None = None) -
         sc = SpacecraftSpec(mass, mass * np.eye(3), SPACECRAFT.com)
     path = example_urdf(name)
     assert path is not None
-    return load_urdf(path, base=base, spacecraft=sc)
+    return load_urdf(path, base=base, spacecraft=sc, locked=LOCKED.get(name))
 
 
 def polynomial_motion(

@@ -9,7 +9,8 @@ import pytest
 
 from jerkplan.errors import InputError
 from jerkplan.robot.catalog import list_robots
-from jerkplan.robot.loading import load_robot
+from jerkplan.robot.examples import example_urdf
+from jerkplan.robot.loading import load_robot, load_urdf
 from jerkplan.robot.model import Robot
 from jerkplan.robot.spec import RobotSpec, SpacecraftSpec
 from tests.robot_helpers import PLANAR_URDF
@@ -58,16 +59,18 @@ def test_spacecraft_body_is_added_to_the_root_link() -> None:
     assert r.n_joints == 6 and r.ee_frame_name == "tool0"
 
 
-@pytest.mark.parametrize(("base", "nv"), [("free-flyer", 15), ("planar", 12), ("fixed", 9)])
+@pytest.mark.parametrize(("base", "nv"), [("free-flyer", 13), ("planar", 10), ("fixed", 7)])
 def test_root_joint_kinds(base: str, nv: int) -> None:
-    r = load_robot(RobotSpec(urdf=None, example="panda", base=base))  # type: ignore[arg-type]
-    assert r.model.nv == nv and r.n_joints == 9
+    r = load_robot(RobotSpec(urdf=None, example="panda_arm", base=base))  # type: ignore[arg-type]
+    assert r.model.nv == nv and r.n_joints == 7
 
 
 def test_panda_arm_locks_the_fingers_and_keeps_their_mass() -> None:
     arm = load_robot(RobotSpec(urdf=None, example="panda_arm"))
-    full = load_robot(RobotSpec(urdf=None, example="panda"))
-    assert arm.n_joints == 7 and arm.joint_names == full.joint_names[:7]
+    path = example_urdf("panda")
+    assert path is not None  # finger joint 2 mimics joint 1: lock it to load the other 8
+    full = load_urdf(path, locked={"panda_finger_joint2": 0.04})
+    assert full.n_joints == 8 and arm.n_joints == 7 and arm.joint_names == full.joint_names[:7]
     assert arm.model.nv == 13 and arm.ee_frame_name == "panda_hand_tcp"
     mass = sum(Y.mass for Y in arm.model.inertias)
     assert mass == pytest.approx(sum(Y.mass for Y in full.model.inertias))
@@ -155,5 +158,17 @@ def test_a_massless_leaf_frame_is_fine(tmp_path: Path) -> None:
 def test_catalog_lists_bundled_and_example_robots() -> None:
     entries = {e.name: e for e in list_robots()}
     assert entries["planar2dof"].source == "bundled" and entries["planar2dof"].n_joints == 2
-    assert entries["ur5"].n_joints == 6 and entries["panda"].n_joints == 9
-    assert all(e.problem is None for e in entries.values())
+    assert entries["ur5"].n_joints == 6 and entries["panda_arm"].n_joints == 7
+    # the full panda is listed with the reason it does not load: its mimic finger joint
+    panda = entries["panda"]
+    assert panda.n_joints is None and panda.problem is not None
+    assert "'panda_finger_joint2'" in panda.problem and "mimic" in panda.problem
+    assert all(e.problem is None for e in entries.values() if e.name != "panda")
+
+
+def test_example_panda_is_refused_for_its_mimic_joint() -> None:
+    with pytest.raises(InputError) as e:
+        load_robot(RobotSpec(urdf=None, example="panda"), file=PROBLEM)
+    assert e.value.field == "robot.example" and e.value.exit_code == 2
+    assert "panda.urdf:" in e.value.message and "'panda_finger_joint2'" in e.value.message
+    assert "\n" not in str(e.value)

@@ -60,7 +60,7 @@ def test_report_pose_integration_converges_on_a_finer_grid() -> None:
 
 
 def test_batch_attitude_equals_the_report_attitude_and_handles_repeated_knots() -> None:
-    r = robot("panda")
+    r = robot("panda_arm")
     seg = np.linspace(0.0, 1.0, 30)
     times = np.concatenate([seg, seg + 1.0, seg + 2.0])  # knots repeated (dt = 0)
     q, qd, qdd = polynomial_motion(r.n_joints, times, seed=17)

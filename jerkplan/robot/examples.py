@@ -7,7 +7,9 @@ from functools import cache
 from pathlib import Path
 
 # name -> path under example-robot-data's ``robots/`` folder. Only fixed-base arms (or arm-like
-# chains) whose joints are all 1-dof revolute, continuous or prismatic and that load cleanly.
+# chains) whose joints are all 1-dof revolute, continuous or prismatic and that load cleanly,
+# except ``panda``: its finger joint 2 mimics finger joint 1, which jerkplan does not model, so
+# it is refused with that reason (``jerkplan robots`` lists it) and ``panda_arm`` is the Panda.
 EXAMPLES: dict[str, str] = {
     "ur3": "ur_description/urdf/ur3_robot.urdf",
     "ur5": "ur_description/urdf/ur5_robot.urdf",
@@ -31,7 +33,7 @@ EXAMPLES: dict[str, str] = {
 # Joints an example keeps rigid at a fixed position (m or rad): they are welded to their parent
 # link (``pin.buildReducedModel``), so their links' inertia stays but they are not planned.
 # ``panda_arm`` is the Panda's 7 arm joints with the two finger joints locked open (0.04 m each,
-# a pre-grasp hand); ``panda`` plans all 9 joints, fingers included.
+# a pre-grasp hand), which also welds the mimic joint away.
 LOCKED: dict[str, dict[str, float]] = {
     "panda_arm": {"panda_finger_joint1": 0.04, "panda_finger_joint2": 0.04},
 }

@@ -5,7 +5,6 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
-import xml.etree.ElementTree as ET
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 
@@ -21,6 +20,7 @@ from jerkplan.robot.manipulability import choose_task_rows
 from jerkplan.robot.model import Robot
 from jerkplan.robot.pinocchio_dynamics import generalized_jacobian_at
 from jerkplan.robot.spec import BaseKind, RobotSpec, SpacecraftSpec
+from jerkplan.robot.urdf_checks import read_urdf
 
 Array = NDArray[np.float64]
 
@@ -61,8 +61,10 @@ def load_robot(spec: RobotSpec, *, file: Path | None = None) -> Robot:
         file: the problem file, named in every ``InputError``.
 
     Raises:
-        InputError: a missing or unreadable URDF, an unknown example name, an unknown frame,
-            a joint jerkplan cannot plan, or a robot whose mass makes the dynamics singular.
+        InputError: a missing or unreadable URDF, a URDF failing the checks of
+            ``urdf_checks.read_urdf`` (bad numbers, zero axis, mimic joint, DOCTYPE), an
+            unknown example name, an unknown frame, a joint jerkplan cannot plan, or a robot
+            whose mass makes the dynamics singular.
     """
     if spec.example is not None:
         path = example_urdf(spec.example)
@@ -109,7 +111,7 @@ def load_urdf(
     """
     if not path.is_file():
         raise InputError(f"URDF file not found: {path}", file=file, field=field)
-    urdf_types = _urdf_joint_types(path, file=file, field=field)
+    urdf_types = read_urdf(path, locked=locked or (), file=file, field=field)
     model = _build_model(path, base, file=file, field=field)
     if locked:
         model = _lock_joints(model, locked, path=path, file=file, field=field)
@@ -180,26 +182,6 @@ def load_urdf(
 def _limit(x: Array) -> Array:
     """URDF |limit| values with none (0 or pinocchio's max double) turned into inf."""
     return np.where((x <= 0.0) | (x >= _HUGE), np.inf, x)
-
-
-def _urdf_joint_types(path: Path, *, file: Path | None, field: str) -> dict[str, str]:
-    """Joint name -> URDF type, from a plain XML parse (for line numbers in parse errors)."""
-    try:
-        root = ET.parse(path).getroot()
-    except ET.ParseError as exc:
-        line = exc.position[0]
-        raise InputError(
-            f"{path}:{line}: not well-formed XML ({exc})", file=file, field=field
-        ) from None
-    except OSError as exc:
-        raise InputError(f"cannot read {path}: {exc}", file=file, field=field) from None
-    if root.tag != "robot":
-        raise InputError(
-            f"{path} is not a URDF: root element <{root.tag}>, expected <robot>",
-            file=file,
-            field=field,
-        )
-    return {j.get("name", ""): j.get("type", "") for j in root.iter("joint")}
 
 
 def _lock_joints(
