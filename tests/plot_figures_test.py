@@ -23,7 +23,7 @@ from jerkplan.output.plots import (
 )
 from jerkplan.output.plots._common import save_png
 from jerkplan.output.result_reader import ResultData, read_result
-from tests.plot_data import write_result
+from tests.plot_data import evaluated, kinematic_only, solved
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 KINEMATIC = {"joint_position", "joint_velocity", "joint_acceleration", "joint_jerk", "overview"}
@@ -40,7 +40,7 @@ def png_size(path: Path) -> tuple[int, int]:
 
 @pytest.fixture(scope="module")
 def full_result(tmp_path_factory: pytest.TempPathFactory) -> ResultData:
-    return read_result(write_result(tmp_path_factory.mktemp("full")))
+    return read_result(solved(tmp_path_factory.mktemp("full")).csv_path)
 
 
 def test_figures_have_stable_names_in_a_stable_order() -> None:
@@ -78,7 +78,7 @@ def test_full_result_writes_the_figure_at_its_documented_pixel_size(
 def test_kinematic_result_without_json_draws_kinematics_and_says_why_it_skips(
     tmp_path: Path,
 ) -> None:
-    result = read_result(write_result(tmp_path, full=False, with_json=False))
+    result = read_result(kinematic_only(evaluated(tmp_path).csv_path))
 
     report = write_plots(result, tmp_path / "figures")
 
@@ -96,7 +96,7 @@ def test_kinematic_result_without_json_draws_kinematics_and_says_why_it_skips(
 
 
 def test_all_nan_columns_count_as_absent_and_say_so(tmp_path: Path) -> None:
-    csv_path = write_result(tmp_path)
+    csv_path = evaluated(tmp_path).csv_path
     lines = csv_path.read_text().splitlines()
     tau = [i for i, name in enumerate(lines[0].split(",")) if name.startswith("tau_")]
     rows = [row.split(",") for row in lines[1:]]
@@ -115,23 +115,23 @@ def test_all_nan_columns_count_as_absent_and_say_so(tmp_path: Path) -> None:
 def test_planar_base_yaw_from_quaternions_matches_the_attitude_column(
     full_result: ResultData,
 ) -> None:
-    # plot_data writes base_attitude = |yaw| and the quaternion of a rotation by yaw about z
-    assert full_result.base_attitude is not None
+    # the planar arm turns its free-floating base about z only: base_attitude = |yaw|
+    assert full_result.base_attitude is not None and full_result.base_quaternion is not None
     attitude = base.attitude_change(full_result)
 
     assert attitude is not None and attitude[0] == "base yaw change [deg]"
     np.testing.assert_allclose(
         np.abs(attitude[1]), np.rad2deg(full_result.base_attitude), atol=1e-9
     )
-    assert attitude[1][-1] < 0  # the synthetic base turns clockwise: the sign is kept
+    qz, qw = full_result.base_quaternion[-1, 2:]
+    assert np.sign(attitude[1][-1]) == np.sign(qz * qw)  # the sign of the turn is kept
 
 
-def test_evaluate_result_without_history_skips_convergence(full_result: ResultData) -> None:
-    assert full_result.summary is not None
-    summary = dataclasses.replace(full_result.summary, history_best=None, history_mean=None)
-    evaluated = dataclasses.replace(full_result, summary=summary)
+def test_evaluate_result_without_history_skips_convergence(tmp_path: Path) -> None:
+    result = read_result(evaluated(tmp_path).csv_path)
+    assert result.summary is not None and result.summary.history_best is None
 
-    reason = search.missing_history(evaluated)
+    reason = search.missing_history(result)
 
     assert reason is not None and "no GA history" in reason
 

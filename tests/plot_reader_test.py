@@ -13,13 +13,14 @@ import pytest
 
 from jerkplan.errors import InputError
 from jerkplan.output.result_reader import read_result
-from tests.plot_data import DURATIONS, JOINTS, PER_SEGMENT, write_result
+from tests.plot_data import DURATIONS, JOINTS, PER_SEGMENT, evaluated, kinematic_only, solved
 
 
 def test_full_result_reads_back_with_its_summary(tmp_path: Path) -> None:
-    result = read_result(write_result(tmp_path))
+    written = solved(tmp_path)
+    result = read_result(written.csv_path)
 
-    n_samples = len(DURATIONS) * (PER_SEGMENT + 1)
+    n_samples = len(DURATIONS) * PER_SEGMENT
     assert result.joint_names == JOINTS
     assert result.q.shape == result.jerk.shape == (n_samples, 2)
     assert result.tau is not None and result.tau.shape == (n_samples, 2)
@@ -29,15 +30,16 @@ def test_full_result_reads_back_with_its_summary(tmp_path: Path) -> None:
     np.testing.assert_allclose(result.q[0], [math.pi / 18, math.pi / 25], atol=1e-12)
     s = result.summary
     assert s is not None
-    assert (s.robot_name, s.status, s.objective_value) == ("planar2dof", "feasible", 2.513)
-    assert s.history_best is not None and s.history_best.size == 120
+    assert (s.robot_name, s.status) == ("planar2dof", written.summary.status)
+    assert s.objective_value == written.summary.objective.value
+    assert s.history_best is not None and s.history_best.size == 6
     q = s.joint_limits["q"]
-    assert q.upper[0] == pytest.approx(2 * math.pi) and math.isnan(q.upper[1])
-    assert s.base_force_limit == 30.0
+    assert q.upper == pytest.approx([2 * math.pi, 2 * math.pi])
+    assert s.base_force_limit == 5.0 and s.base_attitude_limit is None
 
 
 def test_kinematic_result_without_json_has_no_optional_parts(tmp_path: Path) -> None:
-    result = read_result(write_result(tmp_path, full=False, with_json=False))
+    result = read_result(kinematic_only(evaluated(tmp_path).csv_path))
 
     assert result.summary is None
     optional = (result.tau, result.base_force, result.ee_position, result.baseline_jerk)
@@ -47,7 +49,7 @@ def test_kinematic_result_without_json_has_no_optional_parts(tmp_path: Path) -> 
 def _lines(folder: Path) -> list[str]:
     """The lines of a valid kinematic CSV written into ``folder``."""
     folder.mkdir()
-    return write_result(folder, full=False, with_json=False).read_text().splitlines()
+    return kinematic_only(evaluated(folder).csv_path).read_text().splitlines()
 
 
 def _set_cell(lines: list[str], line: int, column: str, value: str) -> list[str]:
@@ -70,10 +72,19 @@ BAD_CSVS: list[tuple[str, Callable[[list[str]], str], str | None, int | None, st
     ("not a CSV", lambda lines: '{"status": "feasible"}\n', "time", 1, "not a jerkplan"),
     ("no segment", lambda lines: "\n".join(_drop_column(lines, "segment")), "segment", 1, ""),
     ("no q columns", lambda lines: "time,segment\n0,0\n", "q_<joint>", 1, "q_<joint>"),
-    ("no jerk column", lambda lines: "\n".join(_drop_column(lines, "jerk_elbow")), "jerk_elbow",
-     None, "jerk_elbow"),
-    ("non-numeric", lambda lines: "\n".join(_set_cell(lines, 5, "qd_elbow", "fast")), "qd_elbow",
+    ("no jerk column", lambda lines: "\n".join(_drop_column(lines, "jerk_joint2")), "jerk_joint2",
+     None, "jerk_joint2"),
+    ("no qdd group", lambda lines: "\n".join(
+        _drop_column(_drop_column(lines, "qdd_joint1"), "qdd_joint2")), "qdd_joint1", None,
+     "no column qdd_joint1"),
+    ("non-numeric", lambda lines: "\n".join(_set_cell(lines, 5, "qd_joint2", "fast")), "qd_joint2",
      5, "'fast'"),
+    ("infinite cell", lambda lines: "\n".join(_set_cell(lines, 6, "q_joint1", "inf")), "q_joint1",
+     6, "magnitude"),
+    ("absurd cell", lambda lines: "\n".join(_set_cell(lines, 7, "jerk_joint1", "1e300")),
+     "jerk_joint1", 7, "magnitude"),
+    ("another program's CSV", lambda lines: "date,open,close\n2024-01-02,1.0,2.0\n", "time", 1,
+     "not a jerkplan"),
     ("ragged row", lambda lines: "\n".join([*lines[:6], lines[6] + ",0.0", *lines[7:]]), None, 7,
      "cells"),
     ("time decreasing", lambda lines: "\n".join(_set_cell(lines, 9, "time", "0.0")), "time", 9,
@@ -121,7 +132,7 @@ def test_missing_file_and_binary_file_are_input_errors(tmp_path: Path) -> None:
 
 
 def test_malformed_json_beside_the_csv_is_an_input_error_with_its_line(tmp_path: Path) -> None:
-    csv_path = write_result(tmp_path)
+    csv_path = evaluated(tmp_path).csv_path
     json_path = csv_path.with_suffix(".json")
     json_path.write_text('{\n  "status": "feasible",\n  "objective": {"kind": }\n}\n')
 
@@ -132,7 +143,7 @@ def test_malformed_json_beside_the_csv_is_an_input_error_with_its_line(tmp_path:
 
 
 def test_json_limit_of_the_wrong_length_names_the_field(tmp_path: Path) -> None:
-    csv_path = write_result(tmp_path)
+    csv_path = evaluated(tmp_path).csv_path
     json_path = csv_path.with_suffix(".json")
     doc = json.loads(json_path.read_text())
     doc["config"]["limits"]["v"]["upper"] = [4.5, 4.5, 4.5]
