@@ -60,8 +60,9 @@ class DynamicsWorkspace(WorkArrays):
     """Work arrays for ``free_floating_dynamics``, ``base_velocity`` and ``base_attitude``.
 
     Create one per problem and thread, keep it, and pass it to every call: the (B,) work
-    arrays (about 10^3 for a 7-joint arm, 8 B kB each) are then allocated once and reused,
-    instead of being allocated (and page-faulted) on every call. The workspace holds no
+    arrays (a few hundred: about 450 for a UR5, 550 for panda_arm, 8 B bytes each) are then
+    allocated once and reused, instead of being allocated (and page-faulted) on every call,
+    which makes a call about twice as fast at B = 15000. The workspace holds no
     result: every returned array is a fresh copy, valid after any later call. Calls may
     switch robots and batch sizes freely; the arrays grow to the largest batch seen
     (``nbytes``; ``clear`` frees them). Not thread-safe: concurrent or nested use of one
@@ -99,14 +100,6 @@ class _Body:
     m: float
     c: V3
     J: M3
-
-
-def _apply(al: Algebra, b: _Body, v: Vec) -> Vec:
-    """I v = (p, c x p + J w), p = m (v + w x c)."""
-    lin, w = v
-    m, c = b.m, b.c
-    p = al.vec3([[(m, lin[i], 1.0), *cross_terms(w, c, i, m)] for i in range(3)])
-    return p, al.vec3([[*cross_terms(c, p, i), *matvec_terms(b.J, w, i)] for i in range(3)])
 
 
 @dataclass
@@ -321,6 +314,8 @@ def _velocities(al: Algebra, robot: Robot, kin: _Kinematics, qd: Array) -> _Velo
         VJ.append(vJ)
         v = vJ if P < 0 else (al.add3(vrel[P][0], vJ[0]), al.add3(vrel[P][1], vJ[1]))
         vrel.append(v)
+        if robot.base == "fixed":
+            continue  # no base to solve for: the momentum is not needed
         b = kin.body[k]
         # h = (p, c x p + J w), p = m (v + w x c): p is a named array, the sums are fused
         p = al.vec3([[(b.m, v[0][i], 1.0), *cross_terms(v[1], b.c, i, b.m)] for i in range(3)])
@@ -343,7 +338,8 @@ def _stack(vs: list[Entry], B: int) -> Array:
     return np.stack([dense(x, B) for x in vs])
 
 
-def _algebra(workspace: WorkArrays | None, B: int) -> WorkArrays:
+def _arrays(workspace: DynamicsWorkspace | None) -> WorkArrays:
+    """The caller's workspace, or fresh work arrays for this call only."""
     return DynamicsWorkspace() if workspace is None else workspace
 
 
@@ -356,7 +352,7 @@ def base_velocity(
     """
     lead, (qT, qdT) = _flatten(robot, q, qd)
     B = qT.shape[1]
-    with _algebra(workspace, B).begin(B) as al:
+    with _arrays(workspace).begin(B) as al:
         kin = _kinematics(al, robot.chain, qT)
         vel = _velocities(al, robot, kin, qdT)
         return _stack([*vel.vb[0], *vel.vb[1]], B).T.reshape(*lead, 6)
@@ -402,7 +398,7 @@ def free_floating_dynamics(
     """
     lead, (qT, qdT, qddT) = _flatten(robot, q, qd, qdd)
     B = qT.shape[1]
-    with _algebra(workspace, B).begin(B) as al:
+    with _arrays(workspace).begin(B) as al:
         return _dynamics(al, robot, lead, qT, qdT, qddT)
 
 
