@@ -71,10 +71,7 @@ def kinematic_only(csv_path: Path) -> Path:
     lines = csv_path.read_text().splitlines()
     header = lines[0].split(",")
     keep_names = {
-        name
-        for group in COLUMN_GROUPS
-        if group.required
-        for name in group.columns(JOINTS)
+        name for group in COLUMN_GROUPS if group.required for name in group.columns(JOINTS)
     }
     keep = [i for i, name in enumerate(header) if name in keep_names]
     rows = [[row.split(",")[i] for i in keep] for row in lines]
