@@ -163,6 +163,7 @@ def test_catalog_lists_bundled_and_example_robots() -> None:
     panda = entries["panda"]
     assert panda.n_joints is None and panda.problem is not None
     assert "'panda_finger_joint2'" in panda.problem and "mimic" in panda.problem
+    assert panda.problem.endswith("use example 'panda_arm'")
     assert all(e.problem is None for e in entries.values() if e.name != "panda")
 
 
@@ -171,4 +172,5 @@ def test_example_panda_is_refused_for_its_mimic_joint() -> None:
         load_robot(RobotSpec(urdf=None, example="panda"), file=PROBLEM)
     assert e.value.field == "robot.example" and e.value.exit_code == 2
     assert "panda.urdf:" in e.value.message and "'panda_finger_joint2'" in e.value.message
+    assert e.value.message.endswith("use example 'panda_arm'")
     assert "\n" not in str(e.value)

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Literal
 
 from jerkplan.errors import InputError
-from jerkplan.robot.examples import EXAMPLES, LOCKED, example_urdf
+from jerkplan.robot.examples import EXAMPLES, INSTEAD, LOCKED, example_urdf
 from jerkplan.robot.loading import load_urdf
 
 Source = Literal["bundled", "example-robot-data"]
@@ -42,7 +42,9 @@ def _entry(name: str, source: Source, path: Path) -> RobotEntry:
         locked = LOCKED.get(name) if source == "example-robot-data" else None
         robot = load_urdf(path, base="fixed", locked=locked)
     except InputError as exc:
-        return RobotEntry(name, source, path, None, exc.message)
+        instead = INSTEAD.get(name) if source == "example-robot-data" else None
+        hint = f"; use example {instead!r}" if instead else ""
+        return RobotEntry(name, source, path, None, exc.message + hint)
     return RobotEntry(name, source, path, robot.n_joints)
 
 

@@ -38,6 +38,9 @@ LOCKED: dict[str, dict[str, float]] = {
     "panda_arm": {"panda_finger_joint1": 0.04, "panda_finger_joint2": 0.04},
 }
 
+# Examples the loader refuses (see EXAMPLES), and the example to name instead.
+INSTEAD: dict[str, str] = {"panda": "panda_arm"}
+
 _MARKER = "share/example-robot-data/robots/"
 
 

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 from jerkplan.errors import InputError
 from jerkplan.robot.chain import base_dofs, build_chain, root_joint_id
 from jerkplan.robot.configuration import configuration_of
-from jerkplan.robot.examples import EXAMPLES, LOCKED, example_urdf
+from jerkplan.robot.examples import EXAMPLES, INSTEAD, LOCKED, example_urdf
 from jerkplan.robot.manipulability import choose_task_rows
 from jerkplan.robot.model import Robot
 from jerkplan.robot.pinocchio_dynamics import generalized_jacobian_at
@@ -83,15 +83,23 @@ def load_robot(spec: RobotSpec, *, file: Path | None = None) -> Robot:
         locked = None
     else:
         raise InputError("give either urdf or example", file=file, field="robot")
-    return load_urdf(
-        path,
-        base=spec.base,
-        end_effector=spec.end_effector,
-        spacecraft=spec.spacecraft,
-        file=file,
-        field=field,
-        locked=locked,
-    )
+    try:
+        return load_urdf(
+            path,
+            base=spec.base,
+            end_effector=spec.end_effector,
+            spacecraft=spec.spacecraft,
+            file=file,
+            field=field,
+            locked=locked,
+        )
+    except InputError as exc:
+        instead = INSTEAD.get(spec.example or "")
+        if instead is None:
+            raise
+        raise InputError(
+            f"{exc.message}; use example {instead!r}", file=file, field=field
+        ) from None
 
 
 def load_urdf(
