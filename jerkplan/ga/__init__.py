@@ -1,7 +1,9 @@
 """The GA core: a robot-agnostic genetic algorithm over a box with normalised constraints.
 
 Public API: :func:`run_ga`, :class:`GASettings`, the result types, and the operator
-registry (:mod:`jerkplan.ga.registry`).
+registry (:mod:`jerkplan.ga.registry`). Operators (selection, crossover, mutation, inversion,
+survival), stateless or created per run, follow the contract in
+:mod:`jerkplan.ga.operators.base`; docs/operators.md shows how to write and publish one.
 """
 
 from jerkplan.ga.encoding import Encoding

@@ -1,1 +1,1 @@
-"""GA operators, one module per kind; contracts in :mod:`jerkplan.ga.operators.base`."""
+"""GA operators, one module per kind, plus ``shade``; contracts in ``operators.base``."""
