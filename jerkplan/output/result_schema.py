@@ -392,6 +392,11 @@ def _first_unusable(
     return None
 
 
+def _integer(text: str) -> int | float:
+    """A JSON integer; one too long to be meaningful becomes inf, reported at its field."""
+    return int(text) if len(text) <= 100 else math.inf
+
+
 def parse_result_json(text: str, path: Path) -> ResultFile:
     """Validate the text of a result.json.
 
@@ -402,7 +407,7 @@ def parse_result_json(text: str, path: Path) -> ResultFile:
     """
     check_depth(text, path)
     try:
-        doc = json.loads(text)
+        doc = json.loads(text, parse_int=_integer)
     except json.JSONDecodeError as exc:
         raise InputError(f"not valid JSON: {exc.msg}", file=path, line=exc.lineno) from None
     except (ValueError, RecursionError) as exc:  # e.g. an integer of more than 4300 digits
