@@ -176,3 +176,4 @@ def test_catalogue_lists_every_builtin_with_defaults() -> None:
         "per_variable": 0.5,
     }
     assert cat["mutation"]["bit-flip"]["encodings"] == ["binary", "gray"]
+    assert cat["crossover"]["shade"]["stateful"] and not cat["crossover"]["de"]["stateful"]

@@ -139,7 +139,7 @@ def names(kind: OperatorKind) -> list[str]:
 
 
 def catalogue() -> dict[str, dict[str, dict[str, Any]]]:
-    """Every operator with its encodings, description and default settings (docs, `validate`)."""
+    """Every operator: encodings, description, whether stateful, default settings (docs)."""
     out: dict[str, dict[str, dict[str, Any]]] = {}
     for kind in OPERATOR_KINDS:
         out[kind] = {}
@@ -148,6 +148,7 @@ def catalogue() -> dict[str, dict[str, dict[str, Any]]]:
             out[kind][n] = {
                 "encodings": sorted(op.encodings),
                 "description": op.description,
+                "stateful": op.stateful,
                 "settings": op.settings().model_dump(),
             }
     return out
