@@ -174,3 +174,41 @@ def test_results_are_ordinary_files_not_private_temporaries(
     for path in (evaluated[0], evaluated[0].with_suffix(".json")):
         assert path.stat().st_mode & 0o777 == 0o666 & ~umask
     assert not list(evaluated[0].parent.glob(".*.tmp"))
+
+
+def test_evaluate_plots_from_memory_the_figures_plot_draws_from_the_files(
+    tmp_path: Path,
+) -> None:
+    run = tmp_path / "run"
+    command = ["evaluate", str(CONFIG), "--knots", str(KNOTS), "-o", str(run / "p.csv"), "--plots"]
+    evaluated = subprocess.run(
+        [sys.executable, "-m", "jerkplan", *command], capture_output=True, text=True, check=False
+    )
+    assert evaluated.returncode == 3, evaluated.stderr
+    plotted = subprocess.run(
+        [sys.executable, "-m", "jerkplan", "plot", str(run / "p.csv"), "-o", str(tmp_path / "p")],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert plotted.returncode == 0, plotted.stderr
+
+    from_memory = sorted(run.glob("*.png"))
+    assert [p.stem for p in from_memory] == sorted(p.stem for p in (tmp_path / "p").glob("*.png"))
+    assert "ga_convergence" not in {p.stem for p in from_memory}  # evaluate: no GA history
+    for png in from_memory:
+        assert png.read_bytes() == (tmp_path / "p" / png.name).read_bytes(), png.name
+
+
+def test_schema_command_prints_json_schemas() -> None:
+    for name in ("problem", "result"):
+        process = subprocess.run(
+            [sys.executable, "-m", "jerkplan", "schema", name],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        assert process.returncode == 0, process.stderr
+        schema = json.loads(process.stdout)
+        assert schema["$schema"] == "https://json-schema.org/draft/2020-12/schema"
+        assert schema["type"] == "object" and "properties" in schema
