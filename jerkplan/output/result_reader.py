@@ -70,6 +70,12 @@ def read_result(csv_path: Path) -> ResultData:
             match :class:`ResultFile` or the CSV's joints.
     """
     csv_path = Path(csv_path)
+    if csv_path.suffix.lower() == ".json" and csv_path.is_file():
+        raise InputError(
+            "a result.json: give the trajectory CSV beside it (same stem, .csv); the JSON is "
+            "read from there",
+            file=csv_path,
+        )
     header, rows, lines = _read_table(csv_path)
     columns = _parse_columns(csv_path, header)
     if not rows:

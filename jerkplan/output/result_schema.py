@@ -239,10 +239,6 @@ class PolishInfo(_Part):
     message: str = Field(description="why it stopped")
 
 
-def _version_default() -> int:
-    return 0
-
-
 class ResultFile(_Part):
     """The whole ``result.json``, beside the trajectory CSV with the same stem."""
 
@@ -256,7 +252,7 @@ class ResultFile(_Part):
     )
 
     schema_version: Annotated[int, Field(ge=0, le=SCHEMA_VERSION)] = Field(
-        default_factory=_version_default,
+        0,
         description="format version; absent in files written before it existed (read as 0)",
     )
     status: Status = Field(description="feasible, infeasible, or interrupted (Ctrl-C)")
