@@ -48,8 +48,8 @@ from bench.quality_tasks import (  # noqa: E402
 )
 from jerkplan.bound.lp import kinematic_bound  # noqa: E402
 from jerkplan.ga import GASettings, run_ga  # noqa: E402
+from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet  # noqa: E402
 from jerkplan.planning.fitness import ProblemFitness  # noqa: E402
-from jerkplan.planning.limits import FEASIBILITY_TOLERANCE, LimitChecker  # noqa: E402
 from jerkplan.planning.solve import SolveOptions, solve_problem  # noqa: E402
 from jerkplan.problem.loader import load_problem  # noqa: E402
 from jerkplan.problem.model import FloatArray, Problem  # noqa: E402
@@ -96,7 +96,7 @@ def _strict(problem: Problem, x: FloatArray) -> bool:
 
 def _within_limits(problem: Problem, X: FloatArray) -> NDArray[np.bool_]:
     """Each row of X (P, D) meets every limit with no allowance at all (margins >= 0)."""
-    checker = LimitChecker(problem)
+    checker = LimitSet(problem)
     return np.asarray((checker.margins(checker.motion(X)) >= 0.0).all(axis=1))
 
 

@@ -13,7 +13,7 @@ import pytest
 from scipy.optimize import linprog, minimize
 
 from jerkplan.bound.lp import certified, kinematic_bound
-from jerkplan.planning.limits import FEASIBILITY_TOLERANCE, LimitChecker
+from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
 from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots
@@ -167,7 +167,7 @@ def test_bound_is_attained_by_its_own_knots(objective: str, kinematic_problem: P
     assert bound.value <= exact
     tolerance = 1e-9 if objective != "squared-integral" else 1e-6
     assert exact - bound.value <= tolerance * max(1.0, exact)
-    checker = LimitChecker(problem)
+    checker = LimitSet(problem)
     violation = checker.violations(checker.motion(bound.x[None, :]))
     assert violation.max() <= FEASIBILITY_TOLERANCE
 
@@ -236,7 +236,7 @@ def test_bound_is_below_many_random_feasible_points(
     problem = _with(kinematic_problem, objective)
     bound = kinematic_bound(problem)
     assert bound.value is not None and bound.x is not None
-    checker = LimitChecker(problem)
+    checker = LimitSet(problem)
     lower, upper = problem.search_lower, problem.search_upper
     found = 0
     for seed in range(8):
@@ -256,7 +256,7 @@ def test_bound_is_below_the_baseline_when_the_baseline_is_feasible(free_problem:
     for objective in ("segment-peak-sum", "peak", "squared-integral"):
         problem = _with(free_problem, objective)
         x = baseline_knots(problem.spline)
-        checker = LimitChecker(problem)
+        checker = LimitSet(problem)
         assert checker.violations(checker.motion(x[None, :])).max() <= FEASIBILITY_TOLERANCE
         bound = kinematic_bound(problem)
         assert bound.value is not None
@@ -304,7 +304,7 @@ def test_the_torque_limit_of_the_shipped_config_is_not_certified() -> None:
     bound = kinematic_bound(problem)
     assert bound.status == "optimal"
     assert not certified(problem, bound)
-    checker = LimitChecker(problem)
+    checker = LimitSet(problem)
     motion = checker.motion(np.asarray(bound.x)[None, :])
     assert motion.tau is not None and np.abs(motion.tau).max() > 3.0
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from jerkplan.bound.lp import kinematic_bound
-from jerkplan.bound.polish import dynamic_constraints, polish
-from jerkplan.planning.limits import FEASIBILITY_TOLERANCE, LimitChecker
+from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
+from jerkplan.local import PolishSettings, polish
 from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots
@@ -25,7 +25,7 @@ best of 60,000 random draws (uniform in the box and around the baseline and the 
 
 
 def _max_violation(problem: Problem, x: FloatArray) -> float:
-    checker = LimitChecker(problem)
+    checker = LimitSet(problem)
     return float(checker.violations(checker.motion(np.asarray(x)[None, :])).max())
 
 
@@ -78,20 +78,20 @@ def test_polish_of_the_torque_bound_config_improves_and_stays_feasible() -> None
     assert bound.value is not None
     assert bound.value <= result.objective_after < 0.9 * result.objective_before
     # the torque limit is what stops it: some sample is within 1e-3 N m of 3 N m
-    motion = LimitChecker(problem).motion(result.x[None, :])
+    motion = LimitSet(problem).motion(result.x[None, :])
     assert motion.tau is not None and 3.0 - np.abs(motion.tau).max() < 1e-3
 
 
 def test_polish_never_worsens_random_feasible_starts() -> None:
     problem = load_problem(CONFIG)
-    checker = LimitChecker(problem)
+    checker = LimitSet(problem)
     rng = np.random.default_rng(11)
     X = FEASIBLE_START + 0.02 * rng.normal(size=(40, FEASIBLE_START.size))
     feasible = checker.violations(checker.motion(X)).max(axis=1) <= FEASIBILITY_TOLERANCE
     starts = X[feasible][:2]
     assert len(starts) >= 2
     for x0 in starts:
-        result = polish(problem, x0, max_iterations=10)
+        result = polish(problem, x0, PolishSettings(max_iterations=10))
         assert result.objective_after <= result.objective_before
         assert _max_violation(problem, result.x) <= FEASIBILITY_TOLERANCE
 
@@ -104,17 +104,7 @@ def test_an_infeasible_start_is_returned_unchanged() -> None:
     assert np.array_equal(result.x, x0)
     assert result.objective_after == result.objective_before
     assert result.accepted == 0
-
-
-def test_dynamic_constraints_agree_with_the_limit_checker() -> None:
-    problem = load_problem(CONFIG)
-    checker = LimitChecker(problem)
-    rng = np.random.default_rng(5)
-    X = FEASIBLE_START + 0.3 * rng.normal(size=(6, FEASIBLE_START.size))
-    motion = checker.motion(X)
-    g = dynamic_constraints(problem, motion)
-    dynamic = checker.violations(motion)[:, 3:]
-    assert np.allclose(np.maximum(g.max(axis=1), 0.0), dynamic.max(axis=1), rtol=0, atol=1e-12)
+    assert result.stop == "infeasible-start"
 
 
 STALLED_START = np.array(
@@ -140,7 +130,7 @@ the neighbouring vertex, with the pin moved one sample earlier."""
 def test_polish_hops_from_a_stalled_vertex_to_the_better_neighbour() -> None:
     problem = load_problem(CONFIG)
     assert _max_violation(problem, STALLED_START) <= FEASIBILITY_TOLERANCE
-    slp_only = polish(problem, STALLED_START, sqp_iterations=0)
+    slp_only = polish(problem, STALLED_START, PolishSettings(sqp_iterations=0))
     assert slp_only.objective_after > BEST_KNOWN * (1.0 + 1e-5)  # the SLP stops at the vertex
     result = polish(problem, STALLED_START)
     assert result.objective_after <= result.objective_before
@@ -149,4 +139,5 @@ def test_polish_hops_from_a_stalled_vertex_to_the_better_neighbour() -> None:
     assert _max_violation(problem, result.x) <= FEASIBILITY_TOLERANCE
     exact = float(objective_values(problem.spline, result.x[None, :], problem.objective)[0])
     assert exact == result.objective_after
+    assert result.hops >= 1
     assert "hop" in result.message

@@ -14,19 +14,11 @@ from typing import Literal
 
 import numpy as np
 
-from jerkplan.bound.program import LIMIT_FAMILIES, ConvexProgram
-from jerkplan.planning.limits import FEASIBILITY_TOLERANCE, LimitChecker
+from jerkplan.bound.program import ConvexProgram
+from jerkplan.limits import LimitSet
 from jerkplan.problem.model import FloatArray, Problem
 
 BoundStatus = Literal["optimal", "infeasible", "unsupported"]
-
-FAMILY_NAMES: dict[str, str] = {
-    "search box": "search box",
-    "q": "position",
-    "v": "velocity",
-    "a": "acceleration",
-}
-"""Human names of the families `KinematicBound.binding_family` can hold."""
 
 
 @dataclass(frozen=True)
@@ -41,10 +33,9 @@ class KinematicBound:
         value: the lower bound in the objective's unit (rad/s^3, or rad^2/s^5), or None.
         x: knots attaining it, shape (D,), or None.
         message: what happened.
-        binding_family: for "infeasible", the first family whose addition makes the
-            programme infeasible, adding them in the order q, v, a: "q", "v", "a", or
-            "search box" when the start or goal state itself breaks a limit ... see
-            `FAMILY_NAMES`. None otherwise.
+        binding_family: for "infeasible", the first affine limit kind whose addition makes
+            the programme infeasible, adding them in `LIMIT_KINDS` order ("q", "v", "a"), or
+            "search box" when the box alone admits nothing. None otherwise.
     """
 
     status: BoundStatus
@@ -55,9 +46,9 @@ class KinematicBound:
 
 
 def _binding_family(program: ConvexProgram) -> str:
-    """First family, added in the order q, v, a, that leaves no feasible knots."""
-    for count in range(1, len(LIMIT_FAMILIES) + 1):
-        families = LIMIT_FAMILIES[:count]
+    """First affine limit kind, added in `LIMIT_KINDS` order, that leaves no feasible knots."""
+    for count in range(1, len(program.families) + 1):
+        families = program.families[:count]
         if not program.feasible(families):
             return families[-1]
     return "search box"
@@ -79,7 +70,8 @@ def kinematic_bound(problem: Problem) -> KinematicBound:
     solution = program.solve()
     if solution.status == "infeasible":
         family = _binding_family(program)
-        name = FAMILY_NAMES[family]
+        names = {limit.kind: limit.quantity for limit in program.limit_set.affine}
+        name = names.get(family, family)
         return KinematicBound(
             status="infeasible",
             value=None,
@@ -101,11 +93,9 @@ def certified(problem: Problem, bound: KinematicBound) -> bool:
     """Whether the bound's knots meet every limit of ``problem``, dynamic ones included.
 
     If they do, the bound is attained by a feasible trajectory: it is the global optimum of
-    the whole problem. Judged exactly as the GA is judged (`LimitChecker.violations` at most
-    `FEASIBILITY_TOLERANCE`).
+    the whole problem. Judged exactly as the GA is judged (`LimitSet.feasible`).
     """
     if bound.status != "optimal" or bound.x is None:
         return False
-    checker = LimitChecker(problem)
-    violations = checker.violations(checker.motion(np.asarray(bound.x)[None, :]))
-    return bool(np.all(violations <= FEASIBILITY_TOLERANCE))
+    limit_set = LimitSet(problem)
+    return bool(limit_set.feasible(limit_set.motion(np.asarray(bound.x)[None, :]))[0])

@@ -1,4 +1,4 @@
-"""The kinematic problem as a convex programme in the knot parameters (method.md section 2).
+"""The kinematic problem as a convex programme in the knot parameters.
 
 Everything kinematic is affine in the decision vector ``x`` (shape (D,), layout of
 `jerkplan.trajectory.spline`): the jerk polynomials of every segment and the position,
@@ -17,7 +17,8 @@ velocity and acceleration at every grid sample. So:
   ``f(x) + min over the feasible set of grad f(x) . (z - x)`` (an LP), which is a lower bound
   of a convex ``f`` from any ``x``.
 
-The limits are those of the grid (`KnotSpline.sample_times`, both ends of every segment), and
+The limits are the affine ones of `jerkplan.limits` (each `Limit.affine_rows`), on the grid
+(`KnotSpline.sample_times`, both ends of every segment), and
 the search box of the problem is a variable bound: the programme is the problem as posed, box
 included. `ConvexProgram` also takes extra linear rows and a tighter box, which is how the
 polish adds linearised torque and base limits and its trust region.
@@ -31,7 +32,8 @@ from typing import Literal
 import numpy as np
 from scipy.optimize import linprog
 
-from jerkplan.problem.model import FloatArray, JointBounds, Problem
+from jerkplan.limits import LimitSet
+from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.objectives import objective_values, segment_peak_jerk
 
 CUT_TOLERANCE = 1e-10
@@ -42,9 +44,6 @@ MAX_CUT_ROUNDS = 60
 
 QP_TOLERANCE = 1e-6
 """Largest relative Frank-Wolfe gap accepted for a squared-integral optimum."""
-
-LIMIT_FAMILIES: tuple[str, ...] = ("q", "v", "a")
-"""Kinematic limit families, in the order they are added when looking for the binding one."""
 
 _HIGHS_OPTIONS: dict[str, float | bool] = {
     "primal_feasibility_tolerance": 1e-10,
@@ -94,11 +93,13 @@ class ConvexProgram:
         problem: the problem.
         dimension: D.
         lower, upper: the search box, shape (D,).
-        limit_A, limit_b: kinematic limit rows ``limit_A @ x <= limit_b``, shape (R, D), (R,),
-            in the units of each limit (rad, rad/s, rad/s^2).
-        limit_family: shape (R,), index into `LIMIT_FAMILIES` of each row.
-        constant_violation: families whose limit is broken by a sample that does not depend
-            on ``x`` at all (the start or goal state itself), in `LIMIT_FAMILIES` order.
+        limit_set: the problem's limits; its affine ones are this programme's rows.
+        families: the kinds of the affine limits that are set, in `LIMIT_KINDS` order.
+        limit_A, limit_b: their rows ``limit_A @ x <= limit_b``, shape (R, D), (R,), in the
+            units of each limit (rad, rad/s, rad/s^2), from `Limit.affine_rows`.
+        limit_family: shape (R,), index into ``families`` of each row.
+        constant_violation: kinds whose limit is broken by a sample that does not depend on
+            ``x`` at all (the start or goal state itself), in ``families`` order.
     """
 
     def __init__(self, problem: Problem) -> None:
@@ -113,46 +114,39 @@ class ConvexProgram:
         matrix, offset = spline.jerk_polynomial_map()
         self.jerk_matrix = matrix.reshape(self.dimension, S, n, 3)
         self.jerk_offset = offset.reshape(S, n, 3)
+        self.limit_set = LimitSet(problem)
         self._build_limit_rows()
 
     # -- kinematic limit rows ---------------------------------------------------------------
 
     def _build_limit_rows(self) -> None:
-        spline = self.spline
-        matrix, offset = spline.sample_map()
-        S, Ns, n = spline.n_segments, spline.samples_per_segment, spline.n_joints
-        matrix = matrix.reshape(self.dimension, 4, S * Ns, n)
-        offset = offset.reshape(4, S * Ns, n)
-        limits = self.problem.limits
+        """The rows of every affine limit (`LimitSet.affine`), less those no ``x`` moves."""
         rows: list[FloatArray] = []
         rhs: list[FloatArray] = []
         family: list[FloatArray] = []
         broken: list[str] = []
-        bounds: tuple[JointBounds, ...] = (limits.q, limits.v, limits.a)
-        for order, joint_bounds in enumerate(bounds):
-            A = np.moveaxis(matrix[:, order], 0, -1).reshape(-1, self.dimension)  # (S*Ns*n, D)
-            c = offset[order].reshape(-1)
-            upper = np.tile(joint_bounds.upper, S * Ns)
-            lower = np.tile(joint_bounds.lower, S * Ns)
+        for index, limit in enumerate(self.limit_set.affine):
+            A, b = limit.affine_rows(self.spline)
             constant = ~np.any(A != 0.0, axis=1)
-            slack = 1e-9 * np.maximum(1.0, np.abs(c))
-            if np.any(constant & ((c > upper + slack) | (c < lower - slack))):
-                broken.append(LIMIT_FAMILIES[order])
-            for sign, bound in ((1.0, upper), (-1.0, lower)):
-                keep = np.isfinite(bound) & ~constant
-                rows.append(sign * A[keep])
-                rhs.append(sign * (bound[keep] - c[keep]))
-                family.append(np.full(int(keep.sum()), order, dtype=np.float64))
+            # a sample fixed by the start or goal state: met or broken whatever x is
+            if np.any(constant & (b < -1e-9 * np.maximum(1.0, np.abs(b)))):
+                broken.append(limit.kind)
+            rows.append(A[~constant])
+            rhs.append(b[~constant])
+            family.append(np.full(int((~constant).sum()), index))
+        self.families = tuple(limit.kind for limit in self.limit_set.affine)
         self.limit_A = np.concatenate(rows) if rows else np.zeros((0, self.dimension))
         self.limit_b = np.concatenate(rhs) if rhs else np.zeros(0)
-        self.limit_family = np.concatenate(family).astype(np.int64)
+        self.limit_family = (
+            np.concatenate(family).astype(np.int64) if family else np.zeros(0, dtype=np.int64)
+        )
         self.constant_violation = tuple(broken)
 
-    def limit_rows(
-        self, families: tuple[str, ...] = LIMIT_FAMILIES
-    ) -> tuple[FloatArray, FloatArray]:
-        """Rows of the named limit families only, ``(A, b)`` with ``A @ x <= b``."""
-        keep = np.isin(self.limit_family, [LIMIT_FAMILIES.index(f) for f in families])
+    def limit_rows(self, families: tuple[str, ...] | None = None) -> tuple[FloatArray, FloatArray]:
+        """Rows of the named limit kinds only (default: all), ``(A, b)`` with ``A @ x <= b``."""
+        if families is None:
+            return self.limit_A, self.limit_b
+        keep = np.isin(self.limit_family, [self.families.index(f) for f in families])
         return self.limit_A[keep], self.limit_b[keep]
 
     # -- feasibility --------------------------------------------------------------------------

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from jerkplan.ga.types import Evaluation
-from jerkplan.planning.limits import FEASIBILITY_TOLERANCE, LimitChecker
+from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.objectives import objective_values
 
@@ -15,14 +15,14 @@ class ProblemFitness:
 
     def __init__(self, problem: Problem) -> None:
         self.problem = problem
-        self.checker = LimitChecker(problem)
+        self.limits = LimitSet(problem)
         self.evaluations = 0
 
     def __call__(self, X: FloatArray) -> Evaluation:
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
         self.evaluations += X.shape[0]
         objective = objective_values(self.problem.spline, X, self.problem.objective)
-        violation = self.checker.violations(self.checker.motion(X))
+        violation = self.limits.violations(self.limits.motion(X))
         # round-off on a limit that an optimum touches is no violation (as in the report)
         violation[violation <= FEASIBILITY_TOLERANCE] = 0.0
         return Evaluation(objective=objective, violation=violation)

@@ -6,13 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from jerkplan.planning.limits import (
-    FEASIBILITY_TOLERANCE,
-    LIMIT_KINDS,
-    LIMIT_UNITS,
-    LimitChecker,
-)
-from jerkplan.problem.model import FloatArray, JointBounds, Problem
+from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
+from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.robot.report import MotionReport, motion_report
 from jerkplan.trajectory.baseline import baseline_knots
 from jerkplan.trajectory.extremes import Extremes, trajectory_extremes
@@ -24,7 +19,7 @@ class LimitReport:
     """One limit kind of one trajectory.
 
     Attributes:
-        kind: one of `LIMIT_KINDS`.
+        kind: one of `jerkplan.limits.LIMIT_KINDS`.
         worst_margin: limit minus the worst sampled value, in ``unit``; negative = violated.
         violation: normalised violation (0 = met).
     """
@@ -50,7 +45,7 @@ class TrajectoryReport:
         segments: shape (N,), segment index of each sample.
         kinematics: shape (4, N, n): q, qd, qdd, jerk.
         motion: Pinocchio quantities along the samples.
-        limits: the limit kinds that are set, in `LIMIT_KINDS` order.
+        limits: the limit kinds that are set, in `jerkplan.limits.LIMIT_KINDS` order.
         extremes: exact per-segment extremes of q, qd, qdd.
         baseline_x, baseline_objective, baseline_jerk: the non-optimised reference,
             its objective and its jerk samples, shape (N, n).
@@ -73,22 +68,13 @@ class TrajectoryReport:
         return not any(limit.violated for limit in self.limits)
 
 
-def _is_set(problem: Problem, kind: str) -> bool:
-    value = getattr(problem.limits, kind)
-    if isinstance(value, JointBounds):
-        return value.is_set
-    return bool(np.isfinite(value))
-
-
 def build_report(problem: Problem, x: FloatArray) -> TrajectoryReport:
     """Judge decision vector ``x`` (shape (D,)) against every limit of ``problem``."""
     spline = problem.spline
     x = np.asarray(x, dtype=np.float64)
-    checker = LimitChecker(problem)
+    limit_set = LimitSet(problem)
     baseline = baseline_knots(spline)
-    motion = checker.motion(x[None, :])  # dynamics for x only: the baseline needs its jerk
-    margins = checker.margins(motion)[0]
-    violations = checker.violations(motion)[0]
+    motion = limit_set.motion(x[None, :])  # dynamics for x only: the baseline needs its jerk
     objectives = objective_values(spline, np.stack([x, baseline]), problem.objective)
     n = spline.n_joints
     kinematics = motion.samples[0].reshape(4, -1, n)
@@ -97,13 +83,12 @@ def build_report(problem: Problem, x: FloatArray) -> TrajectoryReport:
     segments = np.repeat(np.arange(spline.n_segments), spline.samples_per_segment)
     limits = tuple(
         LimitReport(
-            kind=kind,
-            worst_margin=float(margins[k]),
-            violation=float(violations[k]),
-            unit=LIMIT_UNITS[kind],
+            kind=limit.kind,
+            worst_margin=float(limit.margin(motion)[0]),
+            violation=float(limit.violation(motion)[0]),
+            unit=limit.unit,
         )
-        for k, kind in enumerate(LIMIT_KINDS)
-        if _is_set(problem, kind)
+        for limit in limit_set.active
     )
     return TrajectoryReport(
         x=x,

@@ -10,8 +10,8 @@ import numpy as np
 
 from jerkplan.bound.lp import KinematicBound, kinematic_bound
 from jerkplan.bound.lp import certified as meets_every_limit
-from jerkplan.bound.polish import PolishResult, polish
 from jerkplan.ga import GAResult, GASettings, GenerationStats, run_ga
+from jerkplan.local import PolishResult, polish
 from jerkplan.planning.fitness import ProblemFitness
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots
@@ -193,6 +193,9 @@ def solve_extra(outcome: SolveOutcome) -> dict[str, Any]:
             "objective_after": polished.objective_after,
             "iterations": polished.iterations,
             "accepted": polished.accepted,
+            "stop": polished.stop,
+            "hops": polished.hops,
+            "evaluations": polished.evaluations,
             "message": polished.message,
         },
         "source": outcome.source,

@@ -1,0 +1,224 @@
+"""The polish's final local phase: SLSQP on the epigraph form, then vertex hops.
+
+The dynamic limits hold at grid samples only, so an optimum typically pins a continuous limit
+between two adjacent samples, and the vertex with the pin one sample along is another strict
+local optimum that can be better (planar2dof: the joint-1 torque pinned at samples 79-80 gives
+2.5083895, at 78-79 2.5083415). Every candidate of this phase is judged exactly by the
+`Judge` and kept only when it improves.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import minimize
+
+from jerkplan.bound.program import ConvexProgram
+from jerkplan.local.judge import Judge
+from jerkplan.local.outcome import PolishSettings
+from jerkplan.problem.model import FloatArray
+from jerkplan.trajectory.objectives import segment_peak_jerk
+
+_ACTIVE = 1e-6
+"""A dynamic row within this (normalised) of its limit counts as active when hopping."""
+
+_HOP_GAIN = 1e-10
+"""Relative gain a hop must make: less is the same vertex again, to round-off."""
+
+
+def local_phase(
+    program: ConvexProgram, judge: Judge, x: FloatArray, f: float, settings: PolishSettings
+) -> tuple[FloatArray, float, bool, int]:
+    """SQP from the SLP's point, then hops between neighbouring vertices of the sample grid.
+
+    The torque and base limits hold at grid samples only, so the optimum usually pins the
+    continuous limit with two adjacent samples, a strict vertex (as many active rows as
+    variables, positive multipliers) the SLP stops at correctly. The neighbouring vertices,
+    the pin moved one sample along, are local optima too and can be better. A hop drops one
+    active dynamic row, re-solves (the peak slides off that sample and another row becomes
+    active), then restores the row and re-solves from there; the result is kept only when
+    the exact evaluation improves and meets every limit.
+
+    Returns:
+        ``(x, f, sqp_improved, hops)``.
+    """
+    step, max_iterations, reach = settings.step, settings.sqp_iterations, settings.hop_reach
+
+    def better(candidate: FloatArray | None, gain: float) -> float | None:
+        """Exact objective of a candidate that meets every limit and gains ``gain`` relative."""
+        if candidate is None:
+            return None
+        objective, feasible = judge(candidate[None, :])
+        value = float(objective[0])
+        return value if feasible[0] and value < f - gain * max(1.0, abs(f)) else None
+
+    sqp_improved = False
+    candidate = _sqp_phase(program, judge, x, step, max_iterations, reach)
+    value = better(candidate, 0.0)
+    if candidate is not None and value is not None:
+        x, f = candidate, value
+        sqp_improved = True
+    hops = 0
+    while hops < settings.max_hops:
+        g = judge.constraints(x[None, :])[0]
+        order = np.argsort(-g)
+        moved = False
+        for k in order[g[order] >= -_ACTIVE]:
+            relaxed = _sqp_phase(program, judge, x, step, max_iterations, reach, int(k))
+            if relaxed is None:
+                continue
+            candidate = _sqp_phase(program, judge, relaxed, step, max_iterations, reach)
+            value = better(candidate, _HOP_GAIN)
+            if candidate is not None and value is not None:
+                x, f = candidate, value
+                moved = True
+                break
+        if not moved:
+            break
+        hops += 1
+    return x, f, sqp_improved, hops
+
+
+def _sqp_phase(
+    program: ConvexProgram,
+    judge: Judge,
+    x: FloatArray,
+    step: float,
+    max_iterations: int,
+    reach: float,
+    dropped: int | None = None,
+) -> FloatArray | None:
+    """SLSQP (quasi-Newton Hessian of the Lagrangian) on the epigraph form, from ``x``.
+
+    Variables ``(x, s)``: ``s`` the per-segment peaks (one in all for ``peak``; none for
+    ``squared-integral``, whose quadratic is the objective itself), ``x`` kept within
+    ``reach`` of its start. Linear rows: the kinematic limits that can become active there,
+    and jerk at both ends of every segment ``|jerk_ij(0 or 1)| <= s_i``. Smooth nonlinear
+    rows: jerk at each parabola's clipped vertex (gradient by the envelope theorem, exact)
+    and the dynamic constraints ``g(x) <= 0`` that can become active there (second-order
+    estimate; the caller judges exactly), less the ``dropped`` one. Their values and Jacobian
+    come from the judge (`LimitSet.constraints`, `LimitSet.linearise`: ONE vectorised call on
+    ``x, x +- h e_d``), only where SLSQP asks for it.
+
+    Returns:
+        SLSQP's final knots (to be judged exactly by the caller), or None when it failed.
+    """
+    problem = program.problem
+    spline = problem.spline
+    kind = problem.objective
+    D = x.size
+    S, n = spline.n_segments, spline.n_joints
+    jerk_matrix = program.jerk_matrix  # (D, S, n, 3)
+    jerk_offset = program.jerk_offset  # (S, n, 3)
+    epigraph = kind != "squared-integral"
+    n_s = (S if kind == "segment-peak-sum" else 1) if epigraph else 0
+    per_segment = kind == "segment-peak-sum"
+    segment_column = np.arange(S) if per_segment else np.zeros(S, dtype=np.int64)
+    lower = np.maximum(program.lower, x - reach)
+    upper = np.minimum(program.upper, x + reach)
+
+    # linear rows A z <= b (scaled), z = (x, s): kinematic rows that can bind in the box
+    limit_A, limit_b = program.limit_A, program.limit_b
+    reachable = limit_A @ x - limit_b + np.abs(limit_A).sum(axis=1) * reach >= 0.0
+    n_reachable = int(reachable.sum())
+    rows: list[FloatArray] = [np.hstack([limit_A[reachable], np.zeros((n_reachable, n_s))])]
+    rhs: list[FloatArray] = [limit_b[reachable]]
+    if epigraph:
+        s_cols = np.zeros((S, n, n_s))
+        s_cols[np.arange(S), :, segment_column] = 1.0
+        for t in (0.0, 1.0):
+            basis = np.array([1.0, t, t * t])
+            row_x = np.moveaxis(jerk_matrix @ basis, 0, -1)  # (S, n, D)
+            c = jerk_offset @ basis  # (S, n)
+            for sign in (1.0, -1.0):
+                rows.append(np.concatenate([sign * row_x, -s_cols], axis=-1).reshape(-1, D + n_s))
+                rhs.append((-sign * c).reshape(-1))
+    A_lin = np.concatenate(rows)
+    b_lin = np.concatenate(rhs)
+    scale = np.abs(A_lin).max(axis=1)
+    scale = np.where(scale > 0.0, scale, 1.0)
+    A_lin, b_lin = A_lin / scale[:, None], b_lin / scale
+
+    # dynamic rows that can bind in the box (first- and second-order reach from x)
+    g0, jacobian, curvature = judge.linearise(x, step)
+    rows_kept = g0 + np.abs(jacobian).sum(axis=1) * reach + curvature.sum(axis=1) * reach**2
+    kept = rows_kept >= -_ACTIVE
+    if dropped is not None:
+        kept[dropped] = False
+
+    def dynamic_value(z: FloatArray) -> FloatArray:
+        return np.asarray(judge.constraints(z[None, :D])[0, kept])
+
+    def dynamic_jacobian(z: FloatArray) -> FloatArray:
+        return np.asarray(judge.linearise(z[:D], step)[1][kept])  # (C, D)
+
+    def vertex(z: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Jerk at each clipped parabola vertex, (S*n,), and its gradient in x, (S*n, D)."""
+        poly = np.einsum("d,dsjk->sjk", z[:D], jerk_matrix) + jerk_offset
+        p1, p2 = poly[..., 1], poly[..., 2]
+        safe = np.where(p2 != 0.0, p2, 1.0)
+        t = np.where(p2 != 0.0, np.clip(-p1 / (2.0 * safe), 0.0, 1.0), 0.0)
+        basis = np.stack([np.ones_like(t), t, t * t], axis=-1)  # (S, n, 3)
+        value = np.sum(poly * basis, axis=-1).reshape(-1)
+        grad = np.einsum("dsjk,sjk->sjd", jerk_matrix, basis).reshape(-1, D)
+        return value, grad
+
+    vertex_s = np.zeros((S * n, n_s))
+    if epigraph:
+        vertex_s[np.arange(S * n), np.repeat(segment_column, n)] = 1.0
+
+    def nonlinear(z: FloatArray) -> FloatArray:
+        parts = [-dynamic_value(z)]
+        if epigraph:
+            value, _ = vertex(z)
+            s_rep = vertex_s @ z[D:]
+            parts += [s_rep - value, s_rep + value]
+        return np.concatenate(parts)
+
+    def nonlinear_jac(z: FloatArray) -> FloatArray:
+        jac = dynamic_jacobian(z)
+        parts = [np.hstack([-jac, np.zeros((jac.shape[0], n_s))])]
+        if epigraph:
+            _, grad = vertex(z)
+            parts += [np.hstack([-grad, vertex_s]), np.hstack([grad, vertex_s])]
+        return np.concatenate(parts)
+
+    if epigraph:
+        peaks = segment_peak_jerk(spline.jerk_polynomials(x[None, :]))[0].max(axis=1)  # (S,)
+        s0 = peaks if per_segment else np.array([peaks.max()])
+        z0 = np.concatenate([x, s0])
+        cost = np.concatenate([np.zeros(D), np.ones(n_s)])
+
+        def fun(z: FloatArray) -> tuple[float, FloatArray]:
+            return float(cost @ z), cost
+
+    else:
+        H, g_lin, const = program.quadratic()
+        z0 = x.copy()
+
+        def fun(z: FloatArray) -> tuple[float, FloatArray]:
+            return float(0.5 * z @ H @ z + g_lin @ z + const), H @ z + g_lin
+
+    bounds: list[tuple[float, float | None]] = [
+        (float(lo), float(hi)) for lo, hi in zip(lower, upper, strict=True)
+    ]
+    bounds += [(0.0, None)] * n_s
+    constraints = [
+        {"type": "ineq", "fun": lambda z: b_lin - A_lin @ z, "jac": lambda z: -A_lin},
+        {"type": "ineq", "fun": nonlinear, "jac": nonlinear_jac},
+    ]
+    try:
+        result = minimize(
+            fun,
+            z0,
+            jac=True,
+            method="SLSQP",
+            bounds=bounds,
+            constraints=constraints,
+            options={"maxiter": max_iterations, "ftol": 1e-12},
+        )
+    except (ValueError, np.linalg.LinAlgError):  # pragma: no cover - solver failure
+        return None
+    z = np.asarray(result.x, dtype=np.float64)
+    if not np.all(np.isfinite(z)):
+        return None
+    return np.clip(z[:D], program.lower, program.upper)
