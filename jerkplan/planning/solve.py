@@ -25,6 +25,8 @@ class SolveOptions:
     generations: int | None = None
     population: int | None = None
     polish: bool = True
+    force_search: bool = False
+    """Run the GA even when the LP optimum already meets every limit (it is then the answer)."""
 
 
 @dataclass(frozen=True)
@@ -34,7 +36,9 @@ class SolveOutcome:
     Attributes:
         x: the chosen decision vector, shape (D,).
         settings: the GA settings actually used (overrides applied).
-        ga: the GA run, or None when the kinematic problem was proved infeasible first.
+        ga: the GA run, or None when none was needed: the kinematic problem was proved
+            infeasible, or the LP optimum meets every limit (``certified``, unless
+            ``force_search``).
         bound: the kinematic LP relaxation.
         polished: the polish step, or None when skipped.
         certified: ``x`` is the LP optimum and meets every limit: the global optimum.
@@ -78,7 +82,7 @@ def solve_problem(
     options: SolveOptions,
     on_generation: Callable[[GenerationStats], None] | None = None,
 ) -> SolveOutcome:
-    """Bound the problem, run the GA, polish its best, and certify when the bound is met."""
+    """Bound the problem; unless its LP optimum meets every limit, run the GA and polish it."""
     settings = effective_settings(problem, options)
     fitness = ProblemFitness(problem)
     baseline = baseline_knots(problem.spline)
@@ -104,6 +108,21 @@ def solve_problem(
         return baseline_outcome(unsolved, interrupted=True)
     if bound.status == "infeasible":
         return baseline_outcome(bound, interrupted=False)
+    # The LP optimum is below every feasible trajectory; if it is feasible itself, it is the
+    # global optimum and nothing can beat it: no search needed.
+    certified = meets_every_limit(problem, bound)
+    if certified and bound.x is not None and not options.force_search:
+        return SolveOutcome(
+            x=bound.x,
+            settings=settings,
+            ga=None,
+            bound=bound,
+            polished=None,
+            certified=True,
+            interrupted=False,
+            source="lower-bound",
+            evaluations=fitness.evaluations + 1,
+        )
     try:
         result = run_ga(
             fitness,
@@ -127,8 +146,7 @@ def solve_problem(
         else:
             if polished.objective_after < polished.objective_before:
                 x, source = polished.x, "polish"
-    # The LP optimum is below every feasible trajectory; if it is feasible itself, it wins.
-    certified = not interrupted and meets_every_limit(problem, bound)
+    certified = certified and not interrupted
     if certified and bound.x is not None:
         x, source = bound.x, "lower-bound"
     return SolveOutcome(
