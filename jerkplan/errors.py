@@ -2,13 +2,35 @@
 
 from __future__ import annotations
 
+from enum import IntEnum
 from pathlib import Path
 
 
-class JerkplanError(Exception):
-    """Base class of every error jerkplan raises on purpose."""
+class ExitCode(IntEnum):
+    """The exit codes of every command; scripts and CI jobs branch on them."""
 
-    exit_code: int = 1
+    OK = 0
+    """done, and the result meets every limit"""
+    BUG = 1
+    """an internal error: a bug in jerkplan"""
+    INPUT = 2
+    """bad input (problem file, URDF, knots file, result file, command line); nothing written"""
+    INFEASIBLE = 3
+    """solved, but no trajectory met every limit; files written, marked infeasible"""
+    INTERRUPTED = 130
+    """interrupted (Ctrl-C, SIGTERM); the best so far written, marked interrupted"""
+
+
+class JerkplanError(Exception):
+    """Base class of every error jerkplan raises on purpose.
+
+    Attributes:
+        exit_code: the command's exit code when this error ends it.
+        label: the word the console puts before the message.
+    """
+
+    exit_code: ExitCode = ExitCode.BUG
+    label: str = "error"
 
 
 class InputError(JerkplanError):
@@ -18,7 +40,7 @@ class InputError(JerkplanError):
     person can go straight to the mistake.
     """
 
-    exit_code = 2
+    exit_code = ExitCode.INPUT
 
     def __init__(
         self,
@@ -44,6 +66,18 @@ class InputError(JerkplanError):
 
 
 class InfeasibleProblemError(JerkplanError):
-    """The problem has no trajectory that meets its limits (proved, not guessed)."""
+    """No trajectory met every limit; raised after the least-violating one has been written.
 
-    exit_code = 3
+    The message says which limits stay violated (or, when the kinematic bound proves the
+    problem infeasible, which limit family makes it so).
+    """
+
+    exit_code = ExitCode.INFEASIBLE
+    label = "infeasible"
+
+
+class InterruptedRun(JerkplanError):
+    """The user or the scheduler stopped the run; raised after the best so far was written."""
+
+    exit_code = ExitCode.INTERRUPTED
+    label = "interrupted"
