@@ -28,7 +28,7 @@ def test_bound_is_below_ga_and_polish_and_polish_never_worsens(
     path = tmp_path / "problem.yaml"
     path.write_text(paper_task(LIMITS[limits], ga="  population: 16\n  generations: 15\n"))
     problem = load_problem(path)
-    outcome = solve_problem(problem, SolveOptions(seed=seed))
+    outcome = solve_problem(problem, SolveOptions(seed=seed, force_search=True))
     assert outcome.bound.status == "optimal" and outcome.bound.value is not None
     bound = outcome.bound.value
     assert outcome.ga is not None and outcome.polished is not None
@@ -74,7 +74,7 @@ def test_ctrl_c_before_any_search_result_gives_the_baseline_marked_interrupted(
         raise KeyboardInterrupt
 
     path = tmp_path / "problem.yaml"
-    path.write_text(paper_task(LIMITS["kinematic"]))
+    path.write_text(paper_task(LIMITS["paper limits"]))  # not certified: the GA must run
     problem = load_problem(path)
     monkeypatch.setattr(solve_module, stage, interrupt)
     outcome = solve_problem(problem, SolveOptions())

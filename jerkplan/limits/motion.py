@@ -8,7 +8,7 @@ import numpy as np
 
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.robot.attitude import attitude_angles
-from jerkplan.robot.batch import free_floating_dynamics
+from jerkplan.robot.batch import DynamicsWorkspace, free_floating_dynamics
 
 
 @dataclass(frozen=True)
@@ -79,6 +79,9 @@ class MotionSampler:
         problem: the problem.
         dynamics: compute torques and the base's motion (when some limit needs them).
         attitude: also integrate the base attitude (when an attitude limit is set).
+
+    The sampler owns the work arrays of the batched dynamics (one `DynamicsWorkspace`), so
+    one sampler serves one thread.
     """
 
     def __init__(self, problem: Problem, *, dynamics: bool, attitude: bool) -> None:
@@ -86,6 +89,7 @@ class MotionSampler:
         self.dynamics = dynamics
         self.attitude = attitude
         self._times = problem.spline.sample_times.ravel()  # (S*Ns,)
+        self._workspace = DynamicsWorkspace()
 
     def __call__(self, X: FloatArray) -> SampledMotion:
         """The motion of decision vectors ``X``, shape (P, D)."""
@@ -95,7 +99,7 @@ class MotionSampler:
             return SampledMotion(x=X, samples=samples)
         population = samples.shape[0]
         q, qd, qdd = samples[:, 0], samples[:, 1], samples[:, 2]
-        dynamics = free_floating_dynamics(self.problem.robot, q, qd, qdd)
+        dynamics = free_floating_dynamics(self.problem.robot, q, qd, qdd, workspace=self._workspace)
         attitude = None
         if self.attitude:
             # the same fourth-order scheme as the CSV, from the dynamics already computed

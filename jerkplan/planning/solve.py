@@ -166,12 +166,37 @@ def _finite_list(values: FloatArray) -> list[float | None]:
     return [float(v) if np.isfinite(v) else None for v in values]
 
 
-def ga_summary(outcome: SolveOutcome) -> dict[str, Any] | None:
-    """The ``ga`` block of result.json."""
+def _not_run_reason(outcome: SolveOutcome) -> str:
+    if outcome.certified:
+        return "certified"
+    if outcome.kinematically_infeasible:
+        return "kinematically-infeasible"
+    return "interrupted"
+
+
+def ga_summary(outcome: SolveOutcome) -> dict[str, Any]:
+    """The ``ga`` block of result.json; with the seed and settings also when the GA did not run.
+
+    A GA that was not needed has ``generations_run`` 0, empty histories and ``stop_reason``
+    ``certified`` (the LP optimum meets every limit), ``kinematically-infeasible`` or
+    ``interrupted`` (before its first population was judged).
+    """
     result = outcome.ga
     settings = outcome.settings
     if result is None:
-        return None
+        return {
+            "seed": settings.seed,
+            "preset": settings.preset,
+            "population": settings.population,
+            "generations": settings.generations,
+            "generations_run": 0,
+            "evaluations": 0,
+            "stop_reason": _not_run_reason(outcome),
+            "best_objective": None,
+            "feasible": None,
+            "settings": settings.resolved(),
+            "history": {"best": [], "mean": [], "best_violation": [], "feasible_fraction": []},
+        }
     history = result.history
     return {
         "seed": result.seed,
