@@ -76,7 +76,7 @@ class InfeasibleProblemError(JerkplanError):
     label = "infeasible"
 
 
-class InterruptedRun(JerkplanError):
+class RunInterruptedError(JerkplanError):
     """The user or the scheduler stopped the run; raised after the best so far was written."""
 
     exit_code = ExitCode.INTERRUPTED

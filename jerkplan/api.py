@@ -1,0 +1,155 @@
+"""The public Python API: what the commands do, for a notebook or another program.
+
+Example::
+
+    from jerkplan import load_problem, solve, evaluate
+
+    problem = load_problem("configs/planar2dof.yaml")
+    solution = solve(problem, seed=3)
+    print(solution.status, solution.objective)     # feasible 2.50834...
+    solution.write("out/planar2dof.csv")           # the CSV and result.json, as `jerkplan solve`
+
+    paper = evaluate(problem, "configs/paper-knots.yaml")
+    print(paper.status, paper.report.limits)
+
+The command line is built on these functions, so both give the same results, byte for byte.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+
+import numpy as np
+
+from jerkplan.bound.lp import KinematicBound, kinematic_bound
+from jerkplan.bound.lp import certified as meets_every_limit
+from jerkplan.ga.types import GenerationStats
+from jerkplan.output.writer import WrittenResult, write_trajectory
+from jerkplan.planning.report import TrajectoryReport, build_report
+from jerkplan.planning.solve import (
+    SolveOptions,
+    SolveOutcome,
+    ga_summary,
+    solve_extra,
+    solve_problem,
+)
+from jerkplan.problem.knots_file import load_knots
+from jerkplan.problem.loader import load_problem as _load_problem
+from jerkplan.problem.model import FloatArray, Problem
+
+__all__ = ["Solution", "evaluate", "load_problem", "lower_bound", "solve"]
+
+
+def load_problem(path: str | Path) -> Problem:
+    """A judged trajectory of one problem, from `solve` or `evaluate`.
+    return _load_problem(Path(path))
+
+
+@dataclass(frozen=True)
+class Solution:
+    """A judged trajectory of one problem, from `solve`, `evaluate` or `bound`.
+
+    Attributes:
+        problem: the problem.
+        x: the knots, shape (D,).
+        command: ``solve``, ``evaluate`` or ``bound``.
+        outcome: what the solve did (bound, GA, polish), or None for ``evaluate``.
+        bound: the kinematic lower bound, when computed.
+        started: ``time.perf_counter()`` when the work began (for ``wall_time_s``).
+    """
+
+    problem: Problem
+    x: FloatArray
+    command: str
+    outcome: SolveOutcome | None = None
+    bound: KinematicBound | None = None
+    started: float = field(default_factory=time.perf_counter)
+
+    @cached_property
+    def report(self) -> TrajectoryReport:
+        """Samples, dynamics, margins and exact extremes of ``x``."""
+        return build_report(self.problem, self.x)
+
+    @property
+    def interrupted(self) -> bool:
+        return self.outcome is not None and self.outcome.interrupted
+
+    @property
+    def certified(self) -> bool:
+        """``x`` is the LP optimum and meets every limit: the global optimum."""
+        if self.outcome is not None:
+            return self.outcome.certified
+        return self.bound is not None and meets_every_limit(self.problem, self.bound)
+
+    @property
+    def status(self) -> str:
+        """``feasible``, ``infeasible`` or ``interrupted``, as in result.json."""
+        if self.interrupted:
+            return "interrupted"
+        return "feasible" if self.report.feasible else "infeasible"
+
+    @property
+    def objective(self) -> float:
+        """The exact objective of ``x``, in the objective's unit."""
+        return self.report.objective
+
+    def write(self, csv_path: str | Path) -> WrittenResult:
+        """Write the trajectory CSV at ``csv_path`` and result.json beside it, atomically."""
+        outcome = self.outcome
+        lower_bound = self.bound.value if self.bound is not None else None
+        return write_trajectory(
+            self.problem,
+            self.x,
+            Path(csv_path),
+            command=self.command,
+            started=self.started,
+            interrupted=self.interrupted,
+            ga=ga_summary(outcome) if outcome is not None else None,
+            lower_bound=lower_bound,
+            certified=self.certified,
+            extra=solve_extra(outcome) if outcome is not None else None,
+        )
+
+
+def solve(
+    problem: Problem,
+    *,
+    seed: int | None = None,
+    generations: int | None = None,
+    population: int | None = None,
+    polish: bool = True,
+    force_search: bool = False,
+    on_generation: Callable[[GenerationStats], None] | None = None,
+) -> Solution:
+    """Bound, search, polish and certify, as ``jerkplan solve``; None keeps the file's value."""
+    started = time.perf_counter()
+    options = SolveOptions(
+        seed=seed,
+        generations=generations,
+        population=population,
+        polish=polish,
+        force_search=force_search,
+    )
+    outcome = solve_problem(problem, options, on_generation)
+    return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started)
+
+
+def evaluate(problem: Problem, knots: FloatArray | str | Path) -> Solution:
+    """Judge a knot set, as ``jerkplan evaluate``: an array of shape (D,) or a knots file."""
+    started = time.perf_counter()
+    if isinstance(knots, str | Path):
+        x = load_knots(Path(knots), problem)
+    else:
+        x = np.asarray(knots, dtype=np.float64)
+        if x.shape != (problem.spline.dimension,):
+            raise ValueError(f"knots of shape {x.shape}, expected ({problem.spline.dimension},)")
+    return Solution(problem, x, "evaluate", started=started)
+
+
+def lower_bound(problem: Problem) -> KinematicBound:
+    """The certified kinematic lower bound, as ``jerkplan bound``."""
+    return kinematic_bound(problem)
