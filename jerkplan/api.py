@@ -45,18 +45,18 @@ __all__ = ["Solution", "evaluate", "load_problem", "lower_bound", "solve"]
 
 
 def load_problem(path: str | Path) -> Problem:
-    """A judged trajectory of one problem, from `solve` or `evaluate`.
+    """Read, validate and resolve a problem file (raises `jerkplan.errors.InputError`)."""
     return _load_problem(Path(path))
 
 
 @dataclass(frozen=True)
 class Solution:
-    """A judged trajectory of one problem, from `solve`, `evaluate` or `bound`.
+    """A judged trajectory of one problem, from `solve` or `evaluate`.
 
     Attributes:
         problem: the problem.
         x: the knots, shape (D,).
-        command: ``solve``, ``evaluate`` or ``bound``.
+        command: ``solve`` or ``evaluate``.
         outcome: what the solve did (bound, GA, polish), or None for ``evaluate``.
         bound: the kinematic lower bound, when computed.
         started: ``time.perf_counter()`` when the work began (for ``wall_time_s``).
