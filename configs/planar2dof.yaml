@@ -1,5 +1,5 @@
 # The paper's task (Huang, Xu and Liang 2006, section 5) on the planar 2-DOF space robot,
-# with the limits jerkplan fixes in shared/design/method.md section 6.
+# with the limits jerkplan fixes in docs/method.md section 9.
 robot:
   urdf: ../robots/planar2dof.urdf
   base: free-flyer

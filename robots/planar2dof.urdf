@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!--
   Planar 2-DOF space robot of Huang, Xu and Liang (2006), Table 1, with the geometry
-  jerkplan fixes in shared/design/method.md section 6:
+  jerkplan fixes in docs/method.md section 9:
   - base: 40 kg, a 1 m square plate, izz 6.67 kg m^2, centroid at the base frame origin;
   - link1: 4 kg, 1 m, izz = iyy = 0.33 kg m^2 about its centre, joint1 about z at (0.5, 0, 0);
   - link2: 3 kg, 1 m, izz = iyy = 0.25 kg m^2 about its centre, joint2 about z at link1's tip;

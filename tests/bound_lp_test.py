@@ -137,7 +137,7 @@ def test_paper_task_without_limits_has_the_known_lp_optimum(free_problem: Proble
     bound = kinematic_bound(free_problem)
     assert bound.status == "optimal"
     assert bound.value is not None
-    # method.md section 2: "about 1.971 rad/s^3"
+    # docs/method.md section 3: "about 1.971 rad/s^3"
     assert bound.value == pytest.approx(1.971, abs=5e-4)
 
 

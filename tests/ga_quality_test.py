@@ -83,7 +83,7 @@ def test_default_preset_within_one_percent_of_lp_optimum(seed: int) -> None:
 
 
 def test_paper_preset_falls_short_of_default() -> None:
-    # method.md section 2: the paper's plain binary GA ends far from the optimum
+    # docs/method.md section 3: the paper's plain binary GA ends far from the optimum
     fitness, lower, upper, optimum = minimax_problem(100, D=8, S=6)
     paper = run_ga(fitness, lower, upper, GASettings(preset="paper"), seed=0)
     default = run_ga(fitness, lower, upper, GASettings(), seed=0)

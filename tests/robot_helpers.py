@@ -2,7 +2,7 @@
 hand-derived Lagrangian model of the planar 2-DOF space robot.
 
 The Lagrangian reference uses numpy only: generalised coordinates Q = (x, y, theta, q1, q2) of
-the 40 kg base and the two links (method.md section 6), the mass matrix from the kinetic energy
+the 40 kg base and the two links (docs/method.md section 9), the mass matrix from the kinetic energy
 of the three bodies, the Coriolis/centrifugal vector from the exact derivative of the mass matrix
 (complex-step differentiation, exact to rounding), and the zero-momentum solve.
 """

@@ -1,7 +1,7 @@
 """An independent construction of the 4-4-...-4-5 spline for tests: per-segment linear solves.
 
 Each segment's polynomial in real time is found by solving its boundary conditions as a small
-linear system (Vandermonde-like), instead of the closed forms of method.md that jerkplan uses.
+linear system (Vandermonde-like), instead of the closed forms of docs/method.md that jerkplan uses.
 """
 
 from __future__ import annotations

@@ -150,7 +150,7 @@ def test_exact_extremes_bound_every_dense_sample() -> None:
 
 
 def test_paper_knots_reproduce_the_published_objective() -> None:
-    # method.md section 2: the paper's own knots give about 29.8 rad/s^3 under eq. 25.
+    # docs/method.md section 3: the paper's own knots give about 29.8 rad/s^3 under eq. 25.
     pi = np.pi
     spline = KnotSpline(
         BoundaryState(np.array([pi / 18, pi / 25]), np.zeros(2), np.zeros(2)),

@@ -1,4 +1,4 @@
-"""The three jerk objectives of method.md section 3, computed exactly from the polynomials."""
+"""The three jerk objectives of docs/method.md section 4, computed exactly from the polynomials."""
 
 from __future__ import annotations
 

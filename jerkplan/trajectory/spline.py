@@ -1,4 +1,4 @@
-"""The 4-4-...-4-5 knot spline of method.md sections 1-2, as an affine map of the knots.
+"""The 4-4-...-4-5 knot spline of docs/method.md sections 2-3, as an affine map of the knots.
 
 Decision vector layout: ``x`` has ``D = 2 * m * n`` entries, ``x.reshape(2, m, n)``, where
 ``x[0, k, j]`` is the position (rad) and ``x[1, k, j]`` the velocity (rad/s) of joint ``j`` at
