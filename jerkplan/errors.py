@@ -81,3 +81,14 @@ class RunInterruptedError(JerkplanError):
 
     exit_code = ExitCode.INTERRUPTED
     label = "interrupted"
+
+
+class SolverError(JerkplanError):
+    """A solver ended with a status other than optimal or infeasible; its word is the message.
+
+    Not a bug in jerkplan and not the user's input as such: exit code 3, like any run that
+    ends without a trajectory that is known to meet every limit.
+    """
+
+    exit_code = ExitCode.INFEASIBLE
+    label = "solver"

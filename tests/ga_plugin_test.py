@@ -86,7 +86,17 @@ def test_cli_solve_with_plugin_operators(tmp_path: Path) -> None:
     )
     out = tmp_path / "out" / "result.csv"
     process = subprocess.run(
-        [sys.executable, "-m", "jerkplan", "solve", str(problem), "-o", str(out), "--quiet"],
+        [
+            sys.executable,
+            "-m",
+            "jerkplan",
+            "solve",
+            str(problem),
+            "-o",
+            str(out),
+            "--quiet",
+            "--force-search",  # the LP optimum is certified: the GA runs only when asked
+        ],
         capture_output=True,
         text=True,
         check=False,

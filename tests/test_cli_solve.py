@@ -74,7 +74,7 @@ def test_solve_writes_a_feasible_result_no_worse_than_its_bound(
 def test_same_seed_same_bytes_other_seed_other_search(kinematic: Path, tmp_path: Path) -> None:
     first, second, other = (tmp_path / f"{name}.csv" for name in ("a", "b", "c"))
     for out, seed in ((first, "5"), (second, "5"), (other, "6")):
-        process = _solve(kinematic, out, "--seed", seed, "--no-polish")
+        process = _solve(kinematic, out, "--seed", seed, "--no-polish", "--force-search")
         assert process.returncode in (0, 3), process.stderr
     assert first.read_bytes() == second.read_bytes()
     history = [json.loads(p.with_suffix(".json").read_text())["ga"] for p in (first, other)]
@@ -84,7 +84,9 @@ def test_same_seed_same_bytes_other_seed_other_search(kinematic: Path, tmp_path:
 
 def test_overrides_reach_the_result(kinematic: Path, tmp_path: Path) -> None:
     out = tmp_path / "r.csv"
-    process = _solve(kinematic, out, "--population", "12", "--generations", "7", "--no-polish")
+    process = _solve(
+        kinematic, out, "--population", "12", "--generations", "7", "--no-polish", "--force-search"
+    )
     assert process.returncode in (0, 3), process.stderr
     ga = json.loads(out.with_suffix(".json").read_text())["ga"]
     assert (ga["population"], ga["generations"], ga["generations_run"]) == (12, 7, 7)
@@ -103,7 +105,10 @@ def test_kinematically_infeasible_problem_exits_3_naming_the_limit(tmp_path: Pat
     assert json.loads(out.with_suffix(".json").read_text())["bound"]["binding_family"] == "v"
     summary = json.loads(out.with_suffix(".json").read_text())
     assert summary["status"] == "infeasible"
-    assert summary["ga"] is None  # the GA was not run for nothing
+    # the GA was not run for nothing, and the block still says why and with which seed
+    assert summary["ga"]["generations_run"] == 0 and summary["ga"]["evaluations"] == 0
+    assert summary["ga"]["stop_reason"] == "kinematically-infeasible"
+    assert summary["ga"]["seed"] == 1
     assert time.perf_counter() - started < 60
 
 
@@ -112,7 +117,17 @@ def test_ctrl_c_writes_the_best_so_far_marked_interrupted(kinematic: Path, tmp_p
     problem.write_text(KINEMATIC.replace("generations: 40", "generations: 1000000"))
     out = tmp_path / "long.csv"
     process = subprocess.Popen(
-        [sys.executable, "-m", "jerkplan", "solve", str(problem), "-o", str(out), "--quiet"],
+        [
+            sys.executable,
+            "-m",
+            "jerkplan",
+            "solve",
+            str(problem),
+            "-o",
+            str(out),
+            "--quiet",
+            "--force-search",  # its LP optimum is certified: without this there is no GA
+        ],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,

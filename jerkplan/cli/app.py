@@ -10,14 +10,18 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
 import typer
+from rich.markup import escape
 
-from jerkplan import __version__
-from jerkplan.cli.console import EXIT_INTERRUPTED, guarded, stderr, stdout
+from jerkplan.cli.console import guarded, stderr, stdout
 from jerkplan.cli.describe import knots_table, problem_tables, result_table
+from jerkplan.errors import ExitCode, InfeasibleProblemError, RunInterruptedError, SolverError
+from jerkplan.version import __version__
 
 if TYPE_CHECKING:
+    from jerkplan.api import Solution
     from jerkplan.ga.types import GenerationStats
     from jerkplan.output.result_data import ResultData
+    from jerkplan.planning.report import TrajectoryReport
     from jerkplan.robot.catalog import RobotEntry
 
 app = typer.Typer(
@@ -72,7 +76,7 @@ def validate(
 ) -> None:
     """Load the problem and its robot and print what was understood; nothing is solved."""
 
-    def body() -> int:
+    def body() -> None:
         from jerkplan.problem.loader import load_problem
 
         problem = load_problem(config)
@@ -81,7 +85,6 @@ def validate(
         else:
             stdout.print(problem_tables(problem))
             stdout.print(f"[green]{config} is valid[/]")
-        return 0
 
     guarded(body)
 
@@ -119,6 +122,47 @@ def _progress_callback(
     return update, progress.stop
 
 
+def _infeasible_message(report: TrajectoryReport) -> str:
+    """Which limits the written trajectory breaks, and by how much, in one line."""
+    broken = [
+        f"{limit.kind} by {-limit.worst_margin:.4g} {limit.unit}"
+        for limit in report.limits
+        if limit.violated
+    ]
+    return "no trajectory met every limit; the least-violating one breaks " + ", ".join(broken)
+
+
+def _finish(solution: Solution, output: Path, *, quiet: bool, plots: bool) -> None:
+    """Write ``solution``, print its table, draw its figures; raise the error its status names."""
+    written = solution.write(output)
+    problem, outcome = solution.problem, solution.outcome
+    lower_bound = solution.bound.value if solution.bound is not None else None
+    if not quiet:
+        stdout.print(
+            result_table(
+                problem,
+                written.report,
+                written.summary.status,
+                lower_bound=lower_bound,
+                certified=solution.certified,
+            )
+        )
+        if outcome is not None:
+            stdout.print(knots_table(problem, solution.x, "inter-knots"))
+    stdout.print(f"wrote {escape(str(written.csv_path))} and {escape(str(written.json_path))}")
+    if plots and not solution.interrupted:
+        _plots(written.result)
+    if solution.interrupted:
+        raise RunInterruptedError("the best trajectory so far is written, marked interrupted")
+    if outcome is not None and outcome.kinematically_infeasible:
+        raise InfeasibleProblemError(
+            f"{outcome.bound.message} (the GA was not run; the baseline trajectory is written, "
+            "marked infeasible)"
+        )
+    if written.summary.status != "feasible":
+        raise InfeasibleProblemError(_infeasible_message(written.report))
+
+
 @app.command()
 def solve(
     config: ConfigArg,
@@ -130,67 +174,41 @@ def solve(
     polish: Annotated[
         bool, typer.Option("--polish/--no-polish", help="Refine the GA's best by SLP.")
     ] = True,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    force_search: Annotated[
+        bool,
+        typer.Option(
+            "--force-search",
+            help="Run the GA even when the LP optimum meets every limit (it is then the answer).",
+        ),
+    ] = False,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", "-q", help="No progress bar, no tables.")
+    ] = False,
 ) -> None:
-    """Search the knots with the GA, polish, and write the trajectory CSV and JSON summary."""
+    """Bound, search the knots with the GA, polish; write the trajectory CSV and JSON summary."""
 
-    def body() -> int:
-        from jerkplan.output.writer import write_trajectory
-        from jerkplan.planning.solve import (
-            SolveOptions,
-            effective_settings,
-            ga_summary,
-            solve_extra,
-            solve_problem,
-        )
-        from jerkplan.problem.loader import load_problem
+    def body() -> None:
+        from jerkplan.api import load_problem
+        from jerkplan.api import solve as solve_problem
+        from jerkplan.planning.solve import SolveOptions, effective_settings
 
-        started = time.perf_counter()
         problem = load_problem(config)
-        options = SolveOptions(
-            seed=seed, generations=generations, population=population, polish=polish
-        )
+        options = SolveOptions(seed=seed, generations=generations, population=population)
         settings = effective_settings(problem, options)
         on_generation, stop = _progress_callback(quiet, settings.generations)
         try:
-            outcome = solve_problem(problem, options, on_generation)
+            solution = solve_problem(
+                problem,
+                seed=seed,
+                generations=generations,
+                population=population,
+                polish=polish,
+                force_search=force_search,
+                on_generation=on_generation,
+            )
         finally:
             stop()
-        written = write_trajectory(
-            problem,
-            outcome.x,
-            output,
-            command="solve",
-            started=started,
-            interrupted=outcome.interrupted,
-            ga=ga_summary(outcome),
-            lower_bound=outcome.bound.value,
-            certified=outcome.certified,
-            extra=solve_extra(outcome),
-        )
-        status = written.summary.status
-        if outcome.kinematically_infeasible:
-            stderr.print(
-                f"infeasible: {outcome.bound.message} (the GA was not run; the baseline "
-                "trajectory is written, marked infeasible)"
-            )
-        if not quiet:
-            stdout.print(
-                result_table(
-                    problem,
-                    written.report,
-                    status,
-                    lower_bound=outcome.bound.value,
-                    certified=outcome.certified,
-                )
-            )
-            stdout.print(knots_table(problem, outcome.x, "inter-knots"))
-        stdout.print(f"wrote {written.csv_path} and {written.json_path}")
-        if plots and not outcome.interrupted:
-            _plots(written.result)
-        if outcome.interrupted:
-            return EXIT_INTERRUPTED
-        return 0 if status == "feasible" else 3
+        _finish(solution, output, quiet=quiet, plots=plots)
 
     guarded(body)
 
@@ -204,24 +222,16 @@ def evaluate(
     ],
     output: OutputOpt = Path("result.csv"),
     plots: PlotsOpt = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No table.")] = False,
 ) -> None:
     """Judge a given knot set against every limit and write its CSV and JSON; no search."""
 
-    def body() -> int:
-        from jerkplan.output.writer import write_trajectory
-        from jerkplan.problem.knots_file import load_knots
-        from jerkplan.problem.loader import load_problem
+    def body() -> None:
+        from jerkplan.api import evaluate as evaluate_knots
+        from jerkplan.api import load_problem
 
-        started = time.perf_counter()
         problem = load_problem(config)
-        x = load_knots(knots, problem)
-        written = write_trajectory(problem, x, output, command="evaluate", started=started)
-        status = written.summary.status
-        stdout.print(result_table(problem, written.report, status))
-        stdout.print(f"wrote {written.csv_path} and {written.json_path}")
-        if plots:
-            _plots(written.result)
-        return 0 if status == "feasible" else 3
+        _finish(evaluate_knots(problem, knots), output, quiet=quiet, plots=plots)
 
     guarded(body)
 
@@ -236,42 +246,32 @@ def bound(
 ) -> None:
     """Solve the kinematic relaxation exactly: a certified lower bound on any solve result."""
 
-    def body() -> int:
-        from jerkplan.bound.lp import kinematic_bound
-        from jerkplan.output.writer import write_trajectory
-        from jerkplan.problem.loader import load_problem
+    def body() -> None:
+        from jerkplan.api import Solution, load_problem, lower_bound
         from jerkplan.trajectory.objectives import OBJECTIVE_UNITS
 
         started = time.perf_counter()
         problem = load_problem(config)
-        result = kinematic_bound(problem)
+        result = lower_bound(problem)
+        if result.status == "infeasible":
+            raise InfeasibleProblemError(result.message)
         if result.status != "optimal" or result.x is None or result.value is None:
-            stderr.print(f"{result.status}: {result.message}")
-            return 3 if result.status == "infeasible" else 1
+            raise SolverError(f"the bound could not be certified: {result.message}")
         unit = OBJECTIVE_UNITS[problem.objective]
         stdout.print(f"lower bound {result.value:.10g} {unit} ({problem.objective})")
         stdout.print(knots_table(problem, result.x, "knots attaining the bound"))
         if output is not None:
-            from jerkplan.bound.lp import certified as meets_every_limit
-
-            certified = meets_every_limit(problem, result)
-            written = write_trajectory(
-                problem,
-                result.x,
-                output,
-                command="bound",
-                started=started,
-                lower_bound=result.value,
-                certified=certified,
-            )
+            solution = Solution(problem, result.x, "bound", bound=result, started=started)
+            written = solution.write(output)
             verdict = (
                 "meets every limit: the global optimum"
-                if certified
+                if solution.certified
                 else ("breaks a torque or base limit: a bound, not a plan")
             )
             stdout.print(f"the bound's trajectory {verdict}")
-            stdout.print(f"wrote {written.csv_path} and {written.json_path}")
-        return 0
+            stdout.print(
+                f"wrote {escape(str(written.csv_path))} and {escape(str(written.json_path))}"
+            )
 
     guarded(body)
 
@@ -286,11 +286,10 @@ def plot(
 ) -> None:
     """Draw a result's figures as PNGs (reads the JSON beside the CSV when present)."""
 
-    def body() -> int:
+    def body() -> None:
         from jerkplan.output.result_reader import read_result
 
         _plots(read_result(result), output)
-        return 0
 
     guarded(body)
 
@@ -311,11 +310,10 @@ def schema(
 ) -> None:
     """Print the JSON Schema of a problem file or of result.json, for editors and scripts."""
 
-    def body() -> int:
+    def body() -> None:
         from jerkplan.output.json_schemas import schema_text
 
         typer.echo(schema_text(which.value), nl=False)
-        return 0
 
     guarded(body)
 
@@ -330,7 +328,7 @@ def _robot_reference(entry: RobotEntry) -> str:
 def robots() -> None:
     """List the bundled URDFs and the example-robot-data robots a problem file can name."""
 
-    def body() -> int:
+    def body() -> None:
         from rich.table import Table
 
         from jerkplan.robot.catalog import list_robots
@@ -342,7 +340,6 @@ def robots() -> None:
             joints = "-" if entry.n_joints is None else str(entry.n_joints)
             table.add_row(entry.name, _robot_reference(entry), joints, entry.source)
         stdout.print(table)
-        return 0
 
     guarded(body)
 
@@ -353,4 +350,4 @@ def main() -> None:
         app()
     except KeyboardInterrupt:
         stderr.print("interrupted")
-        raise SystemExit(130) from None
+        raise SystemExit(ExitCode.INTERRUPTED) from None

@@ -14,8 +14,6 @@ from jerkplan.errors import JerkplanError
 stdout = Console(highlight=False)
 stderr = Console(stderr=True, highlight=False, soft_wrap=True)
 
-EXIT_INTERRUPTED = 130
-
 
 @contextmanager
 def user_errors() -> Iterator[None]:
@@ -23,13 +21,11 @@ def user_errors() -> Iterator[None]:
     try:
         yield
     except JerkplanError as exc:
-        stderr.print(f"[bold red]error:[/] {escape(str(exc))}")
-        raise typer.Exit(exc.exit_code) from None
+        stderr.print(f"[bold red]{exc.label}:[/] {escape(str(exc))}")
+        raise typer.Exit(int(exc.exit_code)) from None
 
 
-def guarded(function: Callable[[], int]) -> None:
-    """Run a command body; its return value is the exit code."""
+def guarded(function: Callable[[], None]) -> None:
+    """Run a command body: a `JerkplanError` it raises becomes its message and exit code."""
     with user_errors():
-        code = function()
-    if code:
-        raise typer.Exit(code)
+        function()

@@ -1,4 +1,4 @@
-"""Per-sample free-floating dynamics with Pinocchio: the reference recipe of docs/method.md section 7.2.
+"""Per-sample free-floating dynamics with Pinocchio: the recipe of docs/method.md section 7.2.
 
 One Python call per sample: use it for reports and tests; the GA uses ``batch``.
 """
