@@ -8,11 +8,11 @@ from typing import Any
 
 import numpy as np
 
-from jerkplan import __version__
 from jerkplan.output.result_schema import SCHEMA_VERSION, ResultFile, Status
 from jerkplan.planning.report import TrajectoryReport
 from jerkplan.problem.model import Problem
 from jerkplan.trajectory.baseline import BASELINE_DESCRIPTION
+from jerkplan.version import __version__
 
 __all__ = ["RunInfo", "Status", "build_summary"]
 
