@@ -103,7 +103,7 @@ def _within_limits(problem: Problem, X: FloatArray) -> NDArray[np.bool_]:
 def _solve_job(name: str, seed: int) -> Record:
     problem = _problem(name)
     start = time.perf_counter()
-    outcome = solve_problem(problem, SolveOptions(seed=seed, polish=True))
+    outcome = solve_problem(problem, SolveOptions(seed=seed, polish=True, force_search=True))
     seconds = time.perf_counter() - start
     assert outcome.ga is not None
     ga_objective, ga_feasible = _assess(problem, outcome.ga.best_x)
