@@ -47,7 +47,7 @@ def missing_history(result: ResultData) -> str | None:
     if s is None:
         return f"no JSON summary beside the CSV ({result.csv_path.with_suffix('.json').name})"
     if s.history_best is None and s.history_mean is None:
-        return f"no GA history in {s.path.name} (an evaluate result has none)"
+        return f"no GA history in {s.path.name} (the GA did not run for this result)"
     return None
 
 
