@@ -1,1 +1,1 @@
-"""Planning: judging candidate trajectories against a problem, and the solve pipeline."""
+"""Planning: the GA's fitness of a problem, the report of one trajectory, the solve pipeline."""
