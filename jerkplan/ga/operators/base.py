@@ -322,8 +322,11 @@ class Operator(Generic[S]):
         return self.check(self.function(rng, *inputs), *inputs[:-1])
 
     def check(self, out: Any, *inputs: Any) -> Any:
-        """What the operator returned, checked against its inputs (raises TypeError)."""
-        raise NotImplementedError
+        """What the operator returned, checked against its inputs (raises TypeError).
+
+        Every operator kind (the subclasses below) defines it; a bare `Operator` has no kind.
+        """
+        raise TypeError(f"{type(self).__name__} is not an operator kind; it checks nothing")
 
 
 @dataclass(frozen=True, kw_only=True)
