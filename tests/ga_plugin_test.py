@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import importlib.metadata
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -18,6 +16,7 @@ from numpy.typing import NDArray
 
 from jerkplan.ga import Evaluation, GASettings, registry, run_ga
 from tests.problem_files import paper_task
+from tests.test_cli_solve import run_solve
 
 PLUGIN_GA = (
     "  population: 10\n"
@@ -85,23 +84,8 @@ def test_cli_solve_with_plugin_operators(tmp_path: Path) -> None:
         )
     )
     out = tmp_path / "out" / "result.csv"
-    process = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "jerkplan",
-            "solve",
-            str(problem),
-            "-o",
-            str(out),
-            "--quiet",
-            "--force-search",  # the LP optimum is certified: the GA runs only when asked
-        ],
-        capture_output=True,
-        text=True,
-        check=False,
-        timeout=300,
-    )
+    # the LP optimum is certified: the GA runs only when asked
+    process = run_solve(problem, out, "--force-search")
     assert process.returncode == 0, process.stderr
     ga = json.loads(out.with_suffix(".json").read_text())["ga"]
     assert ga["settings"]["crossover"] == {"name": "arithmetic", "probability": 0.9}

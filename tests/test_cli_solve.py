@@ -23,19 +23,25 @@ KINEMATIC = paper_task(
 )
 
 
-def _solve(problem: Path, out: Path, *extra: str) -> subprocess.CompletedProcess[str]:
+def solve_command(problem: Path, out: Path, *extra: str) -> list[str]:
+    """``jerkplan solve PROBLEM -o OUT --quiet EXTRA...`` as a subprocess argument list."""
+    return [
+        sys.executable,
+        "-m",
+        "jerkplan",
+        "solve",
+        str(problem),
+        "-o",
+        str(out),
+        "--quiet",
+        *extra,
+    ]
+
+
+def run_solve(problem: Path, out: Path, *extra: str) -> subprocess.CompletedProcess[str]:
+    """Run `solve_command` to completion, capturing its output."""
     return subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "jerkplan",
-            "solve",
-            str(problem),
-            "-o",
-            str(out),
-            "--quiet",
-            *extra,
-        ],
+        solve_command(problem, out, *extra),
         capture_output=True,
         text=True,
         check=False,
@@ -54,7 +60,7 @@ def test_solve_writes_a_feasible_result_no_worse_than_its_bound(
     kinematic: Path, tmp_path: Path
 ) -> None:
     out = tmp_path / "result.csv"
-    process = _solve(kinematic, out)
+    process = run_solve(kinematic, out)
     assert process.returncode == 0, process.stderr
     summary = json.loads(out.with_suffix(".json").read_text())
     assert summary["status"] == "feasible"
@@ -74,7 +80,7 @@ def test_solve_writes_a_feasible_result_no_worse_than_its_bound(
 def test_same_seed_same_bytes_other_seed_other_search(kinematic: Path, tmp_path: Path) -> None:
     first, second, other = (tmp_path / f"{name}.csv" for name in ("a", "b", "c"))
     for out, seed in ((first, "5"), (second, "5"), (other, "6")):
-        process = _solve(kinematic, out, "--seed", seed, "--no-polish", "--force-search")
+        process = run_solve(kinematic, out, "--seed", seed, "--no-polish", "--force-search")
         assert process.returncode in (0, 3), process.stderr
     assert first.read_bytes() == second.read_bytes()
     history = [json.loads(p.with_suffix(".json").read_text())["ga"] for p in (first, other)]
@@ -84,7 +90,7 @@ def test_same_seed_same_bytes_other_seed_other_search(kinematic: Path, tmp_path:
 
 def test_overrides_reach_the_result(kinematic: Path, tmp_path: Path) -> None:
     out = tmp_path / "r.csv"
-    process = _solve(
+    process = run_solve(
         kinematic, out, "--population", "12", "--generations", "7", "--no-polish", "--force-search"
     )
     assert process.returncode in (0, 3), process.stderr
@@ -98,7 +104,7 @@ def test_kinematically_infeasible_problem_exits_3_naming_the_limit(tmp_path: Pat
     problem.write_text(KINEMATIC.replace("  v: 1.2", "  v: 0.1"))
     out = tmp_path / "slow.csv"
     started = time.perf_counter()
-    process = _solve(problem, out)
+    process = run_solve(problem, out)
     assert process.returncode == 3, process.stderr
     assert "v" in process.stderr and "infeasible" in process.stderr
     assert "velocity limits" in process.stderr  # the family that makes it so, by name
@@ -117,17 +123,8 @@ def test_ctrl_c_writes_the_best_so_far_marked_interrupted(kinematic: Path, tmp_p
     problem.write_text(KINEMATIC.replace("generations: 40", "generations: 1000000"))
     out = tmp_path / "long.csv"
     process = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "jerkplan",
-            "solve",
-            str(problem),
-            "-o",
-            str(out),
-            "--quiet",
-            "--force-search",  # its LP optimum is certified: without this there is no GA
-        ],
+        # its LP optimum is certified: without --force-search there is no GA to interrupt
+        solve_command(problem, out, "--force-search"),
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
