@@ -67,7 +67,12 @@ def parse_number(value: object) -> float:
                 f"found {value!r}{detail}"
             ) from None
     else:
-        result = float(value)
+        try:
+            result = float(value)
+        except OverflowError:
+            raise ExpressionError(
+                f"expected a finite number, found an integer of {len(str(value))} digits"
+            ) from None
     if isinstance(result, complex) or not math.isfinite(result):
         raise ExpressionError(f"expected a finite number, found {value!r}")
     return float(result)

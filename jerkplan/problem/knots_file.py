@@ -62,7 +62,7 @@ def load_knots(path: Path, problem: Problem) -> FloatArray:
     Raises:
         InputError: a missing or malformed file, or knots of the wrong shape for the problem.
     """
-    document = read_yaml_mapping(Path(path), what="knots file")
+    document = read_yaml_mapping(Path(path), what="knots file", allow_large_json=True)
     prefix: FieldPath = ()
     data = document.data
     if "knots" in data and isinstance(data["knots"], dict):
