@@ -133,4 +133,4 @@ def test_replacement_names_a_survival_operator() -> None:
         parse_ga_settings({"replacement": "best"})
     assert err.value.field == "ga.replacement"
     assert "unknown survival operator 'best'" in err.value.message
-    assert "generational, parent, plus" in err.value.message
+    assert "generational, nsga2, parent, plus" in err.value.message

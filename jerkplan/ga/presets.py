@@ -20,13 +20,21 @@ Both presets spend the same budget of 60,000 fitness evaluations
   objectives). Measured on random minimax LPs with binding constraints, 20 seeds each: within
   1 % of the HiGHS optimum on 20/20 seeds for 4, 8 and 16 parameters, 4/20 for 30 parameters
   (median gap 1.8 %).
+- ``nsga2``: Deb, Pratap, Agarwal and Meyarivan (2002) as published, for multi-objective
+  problems: real coding, 100 individuals, binary crowded tournament, SBX (probability 0.9,
+  eta 20, each variable with probability 0.5), polynomial mutation (probability 1/D, eta 20),
+  NSGA-II survival of parents and offspring together; 600 generations (60,000 evaluations).
+- ``front``: the default for multi-objective problems: the same NSGA-II survival with
+  DE/current-to-pbest/1/bin variation (as ``default``, pbest among the best half by front
+  and crowding), 100 individuals, stopping when the front's hypervolume has grown by less
+  than 1e-4 (relative) for 60 generations, or after 600.
 """
 
 from __future__ import annotations
 
 from typing import Any, Literal
 
-PresetName = Literal["default", "paper"]
+PresetName = Literal["default", "paper", "nsga2", "front"]
 
 PRESETS: dict[str, dict[str, Any]] = {
     "paper": {
@@ -63,6 +71,44 @@ PRESETS: dict[str, dict[str, Any]] = {
         "replacement": "parent",
         "stall_generations": None,
         "stall_tolerance": 0.0,
+        "target": None,
+        "constraint_handling": "deb",
+        "penalty_weight": 1000.0,
+    },
+    "nsga2": {
+        "seed": 1,
+        "population": 100,
+        "generations": 600,
+        "encoding": "real",
+        "bits": 16,
+        "selection": {"name": "tournament", "size": 2},
+        "crossover": {"name": "sbx", "probability": 0.9, "eta": 20.0, "per_variable": 0.5},
+        "mutation": {"name": "polynomial", "probability": None, "eta": 20.0, "eta_final": None},
+        "inversion": {"name": "none"},
+        "elitism": 0,
+        "generation_gap": 1.0,
+        "replacement": "nsga2",
+        "stall_generations": None,
+        "stall_tolerance": 0.0,
+        "target": None,
+        "constraint_handling": "deb",
+        "penalty_weight": 1000.0,
+    },
+    "front": {
+        "seed": 1,
+        "population": 100,
+        "generations": 600,
+        "encoding": "real",
+        "bits": 16,
+        "selection": {"name": "tournament", "size": 2},
+        "crossover": {"name": "de", "f": 0.7, "f_spread": 0.3, "cr": 0.95, "p": 0.5},
+        "mutation": {"name": "none"},
+        "inversion": {"name": "none"},
+        "elitism": 0,
+        "generation_gap": 1.0,
+        "replacement": "nsga2",
+        "stall_generations": 60,
+        "stall_tolerance": 1e-4,
         "target": None,
         "constraint_handling": "deb",
         "penalty_weight": 1000.0,

@@ -20,7 +20,15 @@ import importlib.metadata
 import warnings
 from typing import Any, TypeVar
 
-from jerkplan.ga.operators import crossover, inversion, mutation, selection, shade, survival
+from jerkplan.ga.operators import (
+    crossover,
+    inversion,
+    mutation,
+    nsga2,
+    selection,
+    shade,
+    survival,
+)
 from jerkplan.ga.operators.base import (
     OPERATOR_KINDS,
     CrossoverOperator,
@@ -160,6 +168,6 @@ def _reset_plugins() -> None:
     _LOADED_ENTRY_POINTS.clear()
 
 
-for _module in (selection, crossover, shade, mutation, inversion, survival):
+for _module in (selection, crossover, shade, mutation, inversion, survival, nsga2):
     for _op in _module.OPERATORS:
         _BUILTIN[(_op.kind, _op.name)] = _op

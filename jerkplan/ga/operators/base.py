@@ -136,7 +136,8 @@ class Pool:
 
     genomes: shape (P + n, L). objective, violation: shape (P + n,), violation the total
     normalised one. lineage: shape (n,), the population index of each child's own parent.
-    size: P, the population size to return.
+    size: P, the population size to return. objectives: shape (P + n, M), every objective
+    of a multi-objective run (None in a single-objective one, where ``objective`` is all).
     """
 
     genomes: Genome
@@ -147,6 +148,7 @@ class Pool:
     constraint_handling: ConstraintHandling = "deb"
     penalty_weight: float = 1000.0
     elitism: int = 0
+    objectives: Floats | None = None
 
     def order(self, idx: Indices | None = None) -> Indices:
         """Indices (into the pool) of ``idx`` (default all), best first, ties by index."""

@@ -1,0 +1,348 @@
+"""The multi-objective GA: the engine's generation with a front in place of a best individual.
+
+A generation: order the population by Deb's constrained domination and crowding
+(:func:`jerkplan.ga.pareto.crowded_order`; the selection operators see those ranks, so a
+binary tournament is NSGA-II's crowded tournament), select, recombine, mutate, invert,
+evaluate the offspring, then the survival operator (``nsga2`` for fronts) picks the next
+population from parents and offspring, reading every objective from ``Pool.objectives``.
+The operators are the registry's, started afresh per run, with one Generator per run.
+
+Stop rules for a front: the generation limit, or the hypervolume's stall: ``stall_generations``
+generations in a row in which the feasible front's hypervolume grew by at most
+``stall_tolerance`` (relative) over the best front so far. Both are measured against one
+reference point (the larger, per objective, of the previous reference and the nadir of the
+two fronts plus 10 % of their range), so a growing front cannot look like progress through
+a moving reference. The run returns the final population's feasible non-dominated points (or, when
+none is feasible, its least-violating point).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from jerkplan.ga import pareto, ranking, registry
+from jerkplan.ga.encoding import Encoding
+from jerkplan.ga.operators.base import Context, Instance, Outcome, Pool, RunInfo
+from jerkplan.ga.settings import GASettings
+from jerkplan.ga.types import StopReason
+
+Floats = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class FrontEvaluation:
+    """The fitness of a population in a multi-objective run.
+
+    objectives: shape (P, M), every one minimised. violation: shape (P, K), >= 0, as in
+    :class:`~jerkplan.ga.types.Evaluation`.
+    """
+
+    objectives: Floats
+    violation: Floats
+
+
+FrontFitness = Callable[[Floats], FrontEvaluation]
+"""Maps decision vectors X, shape (P, D), to a :class:`FrontEvaluation`."""
+
+
+@dataclass(frozen=True)
+class FrontGenerationStats:
+    """One generation of a front run (``on_generation``'s argument and the history's rows).
+
+    hypervolume: of the feasible front against that generation's reference point (0 when
+    nothing is feasible); front_size: feasible non-dominated members of the population.
+    """
+
+    generation: int
+    evaluations: int
+    hypervolume: float
+    front_size: int
+    feasible_fraction: float
+    best_violation: float
+
+
+@dataclass(frozen=True)
+class FrontResult:
+    """Outcome of :func:`run_front_ga`.
+
+    x: shape (F, D), the final population's feasible non-dominated points, sorted by the
+        first objective (one least-violating point when none is feasible).
+    objectives: shape (F, M). violation: shape (F, K). feasible: whether ``x`` is a
+        feasible front. reference: shape (M,), the last generation's reference point.
+    """
+
+    x: Floats
+    objectives: Floats
+    violation: Floats
+    feasible: bool
+    history: tuple[FrontGenerationStats, ...]
+    evaluations: int
+    generations_run: int
+    stop_reason: StopReason
+    seed: int
+    reference: Floats
+
+
+@dataclass
+class _Members:
+    genomes: NDArray[Any]
+    objectives: Floats  # (P, M)
+    violation: Floats  # (P, K)
+    total: Floats  # (P,)
+
+    def take(self, idx: NDArray[np.intp]) -> _Members:
+        return _Members(
+            self.genomes[idx], self.objectives[idx], self.violation[idx], self.total[idx]
+        )
+
+    @staticmethod
+    def concat(a: _Members, b: _Members) -> _Members:
+        return _Members(
+            np.concatenate([a.genomes, b.genomes]),
+            np.concatenate([a.objectives, b.objectives]),
+            np.concatenate([a.violation, b.violation]),
+            np.concatenate([a.total, b.total]),
+        )
+
+
+class _Evaluator:
+    def __init__(self, fitness: FrontFitness, encoding: Encoding) -> None:
+        self.fitness = fitness
+        self.encoding = encoding
+        self.count = 0
+
+    def __call__(self, genomes: NDArray[Any]) -> _Members:
+        X = self.encoding.decode(genomes)
+        ev = self.fitness(X)
+        n = X.shape[0]
+        F = np.asarray(ev.objectives, dtype=np.float64)
+        viol = np.asarray(ev.violation, dtype=np.float64)
+        if F.ndim != 2 or F.shape[0] != n or viol.ndim != 2 or viol.shape[0] != n:
+            raise ValueError(
+                f"fitness returned objectives {F.shape} and violation {viol.shape}, "
+                f"expected ({n}, M) and ({n}, K)"
+            )
+        self.count += n
+        F = np.where(np.isnan(F), np.inf, F)
+        _, viol, total = ranking.clean(np.zeros(n), viol)
+        return _Members(genomes, F, viol, total)
+
+
+def feasible_front(objectives: Floats, total: Floats) -> NDArray[np.intp]:
+    """Indices of the feasible non-dominated points, sorted by the first objective. (F,)."""
+    feasible = np.flatnonzero((total == 0.0) & np.all(np.isfinite(objectives), axis=1))
+    if feasible.size == 0:
+        return feasible.astype(np.intp)
+    keep = feasible[pareto.non_dominated(objectives[feasible])]
+    # one copy of duplicated points
+    _, first = np.unique(objectives[keep], axis=0, return_index=True)
+    keep = keep[np.sort(first)]
+    return keep[np.lexsort(objectives[keep].T[::-1])].astype(np.intp)
+
+
+class _HypervolumeStall:
+    """Consecutive generations in which no front beat the best one's hypervolume by ``tolerance``.
+
+    NSGA-II's crowding does not keep the hypervolume monotone (it wanders by about 1e-3 of
+    itself on a converged front), so each front is compared with the best front so far, both
+    against the current reference point.
+    """
+
+    def __init__(self, tolerance: float) -> None:
+        self.tolerance = tolerance
+        self.reference: Floats | None = None
+        self.best: Floats | None = None
+        self.stalled = 0
+
+    def update(self, front: Floats) -> float:
+        """Take the new front (F, M); returns its hypervolume against the current reference."""
+        if front.shape[0] == 0:
+            self.stalled = 0 if self.best is None else self.stalled + 1
+            return 0.0
+        union = front if self.best is None else np.vstack([front, self.best])
+        nadir, ideal = union.max(axis=0), union.min(axis=0)
+        candidate = nadir + 0.1 * np.maximum(nadir - ideal, np.abs(nadir) * 1e-6 + 1e-12)
+        self.reference = (
+            candidate if self.reference is None else np.maximum(self.reference, candidate)
+        )
+        now = pareto.hypervolume(front, self.reference)
+        best = 0.0 if self.best is None else pareto.hypervolume(self.best, self.reference)
+        if self.best is None or now - best > self.tolerance * max(abs(best), 1e-300):
+            self.best = front
+            self.stalled = 0
+        else:
+            self.stalled += 1
+        return now
+
+
+def run_front_ga(
+    fitness: FrontFitness,
+    lower: Floats,
+    upper: Floats,
+    settings: GASettings,
+    *,
+    seed: int,
+    initial: Floats | None = None,
+    on_generation: Callable[[FrontGenerationStats], None] | None = None,
+) -> FrontResult:
+    """Approximate the Pareto front of ``fitness`` over the box [lower, upper] (each (D,)).
+
+    initial: shape (k, D), k <= population, placed first in the initial population (clipped
+        to the box). A KeyboardInterrupt after the initial population was evaluated ends the
+        run with the front so far and ``stop_reason="interrupted"``; before, it propagates.
+    """
+    encoding = Encoding(settings.encoding, np.asarray(lower), np.asarray(upper), settings.bits)
+    rng = np.random.default_rng(seed)
+    P, n_off = settings.population, settings.offspring
+    handling, weight = settings.constraint_handling, settings.penalty_weight
+    cx_op = registry.crossover_op(settings.crossover.name)
+    matings = -(-n_off // cx_op.n_children)
+    run = RunInfo(
+        seed=seed,
+        population=P,
+        offspring=n_off,
+        generations=settings.generations,
+        encoding=settings.encoding,
+        length=encoding.length,
+        dims=encoding.dims,
+        constraint_handling=handling,
+        penalty_weight=weight,
+        elitism=settings.elitism,
+    )
+    select = registry.selection_op(settings.selection.name).start(run, settings.selection.settings)
+    cross = cx_op.start(run, settings.crossover.settings)
+    mutate = registry.mutation_op(settings.mutation.name).start(run, settings.mutation.settings)
+    invert = registry.inversion_op(settings.inversion.name).start(run, settings.inversion.settings)
+    survive = registry.survival_op(settings.replacement.name).start(
+        run, settings.replacement.settings
+    )
+    instances: tuple[Instance, ...] = (select, cross, mutate, invert, survive)
+
+    genomes = encoding.random(rng, P)
+    if initial is not None:
+        init = np.atleast_2d(np.asarray(initial, dtype=np.float64))
+        if init.shape[1] != encoding.dims or init.shape[0] > P:
+            raise ValueError(
+                f"initial has shape {init.shape}, expected (k, {encoding.dims}) with k <= {P}"
+            )
+        genomes[: init.shape[0]] = encoding.encode(init)
+
+    evaluate = _Evaluator(fitness, encoding)
+    pop = evaluate(genomes)
+    stall = _HypervolumeStall(settings.stall_tolerance)
+    history: list[FrontGenerationStats] = []
+    stop: StopReason = "generations"
+    generation = 1
+
+    def record() -> None:
+        front = feasible_front(pop.objectives, pop.total)
+        hv = stall.update(pop.objectives[front])
+        history.append(
+            FrontGenerationStats(
+                generation=generation,
+                evaluations=evaluate.count,
+                hypervolume=hv,
+                front_size=int(front.size),
+                feasible_fraction=float(np.mean(pop.total == 0.0)),
+                best_violation=float(pop.total.min()),
+            )
+        )
+        if on_generation is not None:
+            on_generation(history[-1])
+
+    try:
+        order = pareto.crowded_order(pop.objectives, pop.total)
+        record()
+        while True:
+            patience = settings.stall_generations
+            if patience is not None and stall.stalled >= patience:
+                stop = "stall"
+                break
+            if generation >= settings.generations:
+                stop = "generations"
+                break
+            ranks = np.empty(P, dtype=np.intp)
+            ranks[order] = np.arange(P, dtype=np.intp)
+            idx = select(rng, ranks, matings * cx_op.n_parents)
+            mates = idx.reshape(cx_op.n_parents, matings)
+            lineage = mates[np.minimum(np.arange(cx_op.n_children), cx_op.n_parents - 1)]
+            lineage = lineage.T.reshape(-1)[:n_off]
+            scalar = ranks.astype(np.float64)  # single-objective operators see the crowded rank
+            ctx = Context(
+                population=pop.genomes,
+                ranks=ranks,
+                progress=generation / max(settings.generations - 1, 1),
+                encoding=settings.encoding,
+                objective=scalar,
+                violation=pop.total,
+                parents=mates,
+                lineage=lineage,
+                generation=generation,
+            )
+            children = cross(rng, pop.genomes[mates], ctx)
+            kids = children.transpose(1, 0, 2).reshape(-1, encoding.length)[:n_off]
+            kids = invert(rng, mutate(rng, kids, ctx), ctx)
+            off = evaluate(np.ascontiguousarray(kids))
+            both = _Members.concat(pop, off)
+            both_order = pareto.crowded_order(both.objectives, both.total)
+            both_rank = np.empty(both_order.shape[0])
+            both_rank[both_order] = np.arange(both_order.shape[0], dtype=np.float64)
+            pool = Pool(
+                genomes=both.genomes,
+                objective=both_rank,
+                violation=both.total,
+                lineage=lineage,
+                size=P,
+                constraint_handling=handling,
+                penalty_weight=weight,
+                elitism=settings.elitism,
+                objectives=both.objectives,
+            )
+            survivors = survive(rng, pool)
+            generation += 1
+            outcome = Outcome(
+                generation=generation,
+                population=pop.genomes,
+                objective=scalar,
+                violation=pop.total,
+                parents=mates,
+                lineage=lineage,
+                children=off.genomes,
+                child_objective=both_rank[P:],
+                child_violation=off.total,
+                survivors=survivors,
+                constraint_handling=handling,
+                penalty_weight=weight,
+            )
+            for instance in instances:
+                instance.tell(rng, outcome)
+            pop = both.take(survivors)
+            order = pareto.crowded_order(pop.objectives, pop.total)
+            record()
+    except KeyboardInterrupt:
+        stop = "interrupted"
+
+    front = feasible_front(pop.objectives, pop.total)
+    feasible = front.size > 0
+    if not feasible:
+        front = np.array([int(np.argmin(pop.total))], dtype=np.intp)
+    X = encoding.decode(pop.genomes[front])
+    return FrontResult(
+        x=X,
+        objectives=pop.objectives[front],
+        violation=pop.violation[front],
+        feasible=feasible,
+        history=tuple(history),
+        evaluations=evaluate.count,
+        generations_run=len(history),
+        stop_reason=stop,
+        seed=seed,
+        reference=stall.reference
+        if stall.reference is not None
+        else np.full(pop.objectives.shape[1], np.inf),
+    )
