@@ -18,7 +18,7 @@ The command line is built on these functions, so both give the same results, byt
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -40,13 +40,18 @@ from jerkplan.planning.solve import (
 from jerkplan.problem.knots_file import load_knots
 from jerkplan.problem.loader import load_problem as _load_problem
 from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.problem.overrides import parse_overrides
 
 __all__ = ["Solution", "evaluate", "load_problem", "lower_bound", "solve"]
 
 
-def load_problem(path: str | Path) -> Problem:
-    """Read, validate and resolve a problem file (raises `jerkplan.errors.InputError`)."""
-    return _load_problem(Path(path))
+def load_problem(path: str | Path, overrides: Sequence[str] = ()) -> Problem:
+    """Read, validate and resolve a problem file (raises `jerkplan.errors.InputError`).
+
+    ``overrides`` are ``PATH=VALUE`` edits of the file's data, as ``--set`` takes them
+    (``"task.knots=3"``, ``"limits.tau=[2, 2.5]"``); result.json records them.
+    """
+    return _load_problem(Path(path), parse_overrides(overrides))
 
 
 @dataclass(frozen=True)

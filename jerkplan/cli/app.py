@@ -39,6 +39,16 @@ OutputOpt = Annotated[
     Path, typer.Option("-o", "--output", help="Trajectory CSV to write; the JSON goes beside it.")
 ]
 PlotsOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Also write PNG figures.")]
+SetOpt = Annotated[
+    list[str] | None,
+    typer.Option(
+        "--set",
+        metavar="PATH=VALUE",
+        help="Override a field of the problem file (repeatable): task.knots=3, "
+        "limits.tau=[2, 2.5], limits.v.upper[1]=1.5, robot.spacecraft.mass=120.",
+        show_default=False,
+    ),
+]
 
 
 def _version(value: bool) -> None:
@@ -70,6 +80,7 @@ def _plots(result: ResultData, out_dir: Path | None = None) -> None:
 @app.command()
 def validate(
     config: ConfigArg,
+    overrides: SetOpt = None,
     as_json: Annotated[
         bool, typer.Option("--json", help="Print the filled-in problem as JSON instead.")
     ] = False,
@@ -77,9 +88,9 @@ def validate(
     """Load the problem and its robot and print what was understood; nothing is solved."""
 
     def body() -> None:
-        from jerkplan.problem.loader import load_problem
+        from jerkplan.api import load_problem
 
-        problem = load_problem(config)
+        problem = load_problem(config, overrides or ())
         if as_json:
             stdout.print_json(json.dumps(problem.config))
         else:
@@ -184,6 +195,7 @@ def solve(
     quiet: Annotated[
         bool, typer.Option("--quiet", "-q", help="No progress bar, no tables.")
     ] = False,
+    overrides: SetOpt = None,
 ) -> None:
     """Bound, search the knots with the GA, polish; write the trajectory CSV and JSON summary."""
 
@@ -192,7 +204,7 @@ def solve(
         from jerkplan.api import solve as solve_problem
         from jerkplan.planning.solve import SolveOptions, effective_settings
 
-        problem = load_problem(config)
+        problem = load_problem(config, overrides or ())
         options = SolveOptions(seed=seed, generations=generations, population=population)
         settings = effective_settings(problem, options)
         on_generation, stop = _progress_callback(quiet, settings.generations)
@@ -223,6 +235,7 @@ def evaluate(
     output: OutputOpt = Path("result.csv"),
     plots: PlotsOpt = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No table.")] = False,
+    overrides: SetOpt = None,
 ) -> None:
     """Judge a given knot set against every limit and write its CSV and JSON; no search."""
 
@@ -230,7 +243,7 @@ def evaluate(
         from jerkplan.api import evaluate as evaluate_knots
         from jerkplan.api import load_problem
 
-        problem = load_problem(config)
+        problem = load_problem(config, overrides or ())
         _finish(evaluate_knots(problem, knots), output, quiet=quiet, plots=plots)
 
     guarded(body)
@@ -243,6 +256,7 @@ def bound(
         Path | None,
         typer.Option("-o", "--output", help="Also write the bound's trajectory CSV and JSON."),
     ] = None,
+    overrides: SetOpt = None,
 ) -> None:
     """Solve the kinematic relaxation exactly: a certified lower bound on any solve result."""
 
@@ -251,7 +265,7 @@ def bound(
         from jerkplan.trajectory.objectives import OBJECTIVE_UNITS
 
         started = time.perf_counter()
-        problem = load_problem(config)
+        problem = load_problem(config, overrides or ())
         result = lower_bound(problem)
         if result.status == "infeasible":
             raise InfeasibleProblemError(result.message)

@@ -274,6 +274,9 @@ class ResultFile(_Part):
     polish: PolishInfo | None = Field(None, description="the refinement (solve); null if none")
     source: str | None = Field(None, description="where the knots came from (solve)")
     evaluations: Count | None = Field(None, description="fitness evaluations in all (solve)")
+    overrides: dict[str, Any] | None = Field(
+        None, description="the --set overrides applied to the problem file: PATH -> value"
+    )
 
     @property
     def joint_names(self) -> tuple[str, ...]:

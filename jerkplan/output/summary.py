@@ -110,6 +110,7 @@ def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> R
         "ga": run.ga,
         "robot": {"name": problem.robot.name, "joint_names": list(problem.joint_names)},
         "config": problem.config,
+        "overrides": problem.overrides,
         "versions": _versions(),
         "wall_time_s": run.wall_time_s,
     }

@@ -5,6 +5,7 @@ All checking happens here, once; everything downstream trusts a `Problem`.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +14,7 @@ from pydantic import ValidationError
 
 from jerkplan.errors import InputError
 from jerkplan.problem.model import FloatArray, JointBounds, Limits, Problem
+from jerkplan.problem.overrides import Override, apply_overrides, attribute_error, recorded
 from jerkplan.problem.schema import (
     LimitsBlock,
     ProblemFile,
@@ -250,14 +252,25 @@ def _config(
     }
 
 
-def load_problem(path: Path) -> Problem:
-    """Read, validate and resolve a problem file.
+def load_problem(path: Path, overrides: Sequence[Override] = ()) -> Problem:
+    """Read a problem file, apply ``overrides`` (``--set``) to its data, validate and resolve.
 
     Raises:
-        InputError: anything wrong with the file or its robot, with file, line and field.
+        InputError: anything wrong with the file, its overrides or its robot, with file, line
+            and field; an error that comes from an override names it instead of a line.
     """
     path = Path(path)
     document = read_yaml_mapping(path)
+    if not overrides:
+        return _resolve(path, document, ())
+    try:
+        return _resolve(path, apply_overrides(document, overrides), overrides)
+    except InputError as exc:
+        raise attribute_error(exc, overrides, path) from None
+
+
+def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) -> Problem:
+    """Validate the (edited) document and resolve it against its robot."""
     try:
         raw = ProblemFile.model_validate(document.data)
     except ValidationError as exc:
@@ -296,4 +309,5 @@ def load_problem(path: Path) -> Problem:
         search_v=v_box,
         ga=raw.ga,
         config=_config(raw, robot, spline, limits, q_box, v_box, ga_config),
+        overrides=recorded(overrides),
     )

@@ -76,6 +76,8 @@ class Problem:
             vector entry, shape (D,).
         ga: the GA settings as written (presets are resolved by the GA).
         config: the problem with every default filled in, JSON-ready.
+        overrides: the ``--set`` overrides applied to the file's data, canonical PATH ->
+            parsed VALUE, in the order given (empty when none).
     """
 
     path: Path
@@ -87,6 +89,7 @@ class Problem:
     search_v: JointBounds
     ga: GASettings
     config: dict[str, Any] = field(default_factory=dict)
+    overrides: dict[str, Any] = field(default_factory=dict)
 
     @property
     def joint_names(self) -> tuple[str, ...]:

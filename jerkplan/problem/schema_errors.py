@@ -37,7 +37,8 @@ def _unwrap_model(annotation: Any) -> type[BaseModel] | None:
     return None
 
 
-def _model_at(path: FieldPath) -> type[BaseModel] | None:
+def model_at(path: FieldPath) -> type[BaseModel] | None:
+    """The schema model of the block at ``path`` (``('robot', 'spacecraft')``), if it is one."""
     model: type[BaseModel] | None = ProblemFile
     for part in path:
         if model is None or not isinstance(part, str) or part not in model.model_fields:
@@ -66,7 +67,7 @@ def _schema_message(error: Any, path: FieldPath) -> tuple[FieldPath, str]:
     kind = error["type"]
     if kind == "extra_forbidden":
         key = str(path[-1]) if path else "?"
-        model = _model_at(path[:-1])
+        model = model_at(path[:-1])
         allowed = sorted(model.model_fields) if model is not None else []
         close = difflib.get_close_matches(key, allowed, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
