@@ -204,7 +204,9 @@ class Config(_Part):
     robot: ConfigRobot
     task: ConfigTask
     limits: ConfigLimits
-    objective: Name
+    objective: Name | list[Name] = Field(
+        description="the objective kind, or the list of a multi-objective problem"
+    )
     search: ConfigSearch
     ga: dict[str, Any] = Field(description="every GA setting, resolved")
     sampling: ConfigSampling

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from pydantic import ValidationError
@@ -16,6 +16,7 @@ from jerkplan.errors import InputError
 from jerkplan.problem.model import FloatArray, JointBounds, Limits, Problem
 from jerkplan.problem.overrides import Override, apply_overrides, attribute_error, recorded
 from jerkplan.problem.schema import (
+    JERK_OBJECTIVES,
     LimitsBlock,
     ProblemFile,
     RobotBlock,
@@ -29,6 +30,7 @@ from jerkplan.problem.yaml_source import FieldPath, YamlDocument, read_yaml_mapp
 from jerkplan.robot.loading import load_robot
 from jerkplan.robot.model import Robot
 from jerkplan.robot.spec import RobotSpec, SpacecraftSpec
+from jerkplan.trajectory.objectives import ObjectiveKind
 from jerkplan.trajectory.spline import BoundaryState, KnotSpline
 
 
@@ -304,10 +306,21 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         robot=robot,
         spline=spline,
         limits=limits,
-        objective=raw.objective,
+        objective=_jerk_objective(raw.objective_kinds),
         search_q=q_box,
         search_v=v_box,
         ga=raw.ga,
         config=_config(raw, robot, spline, limits, q_box, v_box, ga_config),
         overrides=recorded(overrides),
+        objectives=()
+        if isinstance(raw.objective, str) and raw.objective in JERK_OBJECTIVES
+        else raw.objective_kinds,
     )
+
+
+def _jerk_objective(kinds: tuple[str, ...]) -> ObjectiveKind:
+    """The first jerk objective of ``kinds``, or segment-peak-sum."""
+    for kind in kinds:
+        if kind in JERK_OBJECTIVES:
+            return cast(ObjectiveKind, kind)
+    return "segment-peak-sum"

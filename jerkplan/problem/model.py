@@ -70,7 +70,9 @@ class Problem:
         robot: the loaded robot.
         spline: start, goal, durations and sample grid.
         limits: every limit, SI units.
-        objective: the jerk objective minimised.
+        objective: the jerk objective minimised (the first jerk kind of a multi-objective
+            problem, or segment-peak-sum when it lists none): the one the LP bounds, the
+            polish minimises and the report states.
         search_q, search_v: per-joint box of knot positions and velocities the GA explores
             (the same at every knot); `search_lower` / `search_upper` give it per decision
             vector entry, shape (D,).
@@ -78,6 +80,8 @@ class Problem:
         config: the problem with every default filled in, JSON-ready.
         overrides: the ``--set`` overrides applied to the file's data, canonical PATH ->
             parsed VALUE, in the order given (empty when none).
+        objectives: every objective of a multi-objective problem (or one that is not a jerk
+            kind), in the file's order; empty when ``objective`` alone is minimised.
     """
 
     path: Path
@@ -90,6 +94,12 @@ class Problem:
     ga: GASettings
     config: dict[str, Any] = field(default_factory=dict)
     overrides: dict[str, Any] = field(default_factory=dict)
+    objectives: tuple[str, ...] = ()
+
+    @property
+    def has_front(self) -> bool:
+        """Whether solving this problem gives a Pareto front (not one jerk objective)."""
+        return bool(self.objectives)
 
     @property
     def joint_names(self) -> tuple[str, ...]:

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic_core import PydanticCustomError
 
 from jerkplan.ga.settings import GASettings
 from jerkplan.problem.values import (
@@ -22,6 +23,16 @@ from jerkplan.problem.values import (
 )
 
 ObjectiveKind = Literal["segment-peak-sum", "peak", "squared-integral"]
+DynamicObjectiveKind = Literal["base-attitude", "base-attitude-final", "base-moment", "effort"]
+JERK_OBJECTIVES: tuple[str, ...] = ("segment-peak-sum", "peak", "squared-integral")
+DYNAMIC_OBJECTIVES: tuple[str, ...] = (
+    "base-attitude",
+    "base-attitude-final",
+    "base-moment",
+    "effort",
+)
+ALL_OBJECTIVES: tuple[str, ...] = (*JERK_OBJECTIVES, *DYNAMIC_OBJECTIVES)
+MAX_OBJECTIVES = 3
 
 
 class _Strict(BaseModel):
@@ -89,10 +100,45 @@ class ProblemFile(_Strict):
     robot: RobotBlock
     task: TaskBlock
     limits: LimitsBlock = Field(default_factory=LimitsBlock)
-    objective: ObjectiveKind = "segment-peak-sum"
+    objective: str | list[str] = "segment-peak-sum"
+    """One objective kind, or a list of 1 to 3 distinct ones (the GA returns their front)."""
     search: SearchBlock = Field(default_factory=SearchBlock)
     ga: GASettings = Field(default_factory=GASettings)
     sampling: SamplingBlock = Field(default_factory=SamplingBlock)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _front_preset(cls, data: Any) -> Any:
+        """A problem with any objective but one jerk kind defaults to the ``front`` preset."""
+        if not isinstance(data, dict) or data.get("objective") in (None, *JERK_OBJECTIVES):
+            return data
+        ga = data.get("ga")
+        if ga is None:
+            return {**data, "ga": {"preset": "front"}}
+        if isinstance(ga, dict) and "preset" not in ga:
+            return {**data, "ga": {"preset": "front", **ga}}
+        return data
+
+    @field_validator("objective", mode="before")
+    @classmethod
+    def _objective(cls, value: Any) -> Any:
+        kinds = value if isinstance(value, list) else [value]
+        known = all(isinstance(k, str) and k in ALL_OBJECTIVES for k in kinds)
+        if isinstance(value, list) and known and 1 <= len(kinds) <= MAX_OBJECTIVES:
+            if len(set(kinds)) == len(kinds):
+                return value
+        elif known and not isinstance(value, list):
+            return value
+        raise PydanticCustomError(
+            "jerkplan_objective",
+            "expected one of {kinds}, or a list of 1 to {most} distinct ones",
+            {"kinds": ", ".join(ALL_OBJECTIVES), "most": MAX_OBJECTIVES},
+        )
+
+    @property
+    def objective_kinds(self) -> tuple[str, ...]:
+        """Every objective, in the file's order."""
+        return (self.objective,) if isinstance(self.objective, str) else tuple(self.objective)
 
 
 def describe_type(value: Any) -> str:
