@@ -49,6 +49,17 @@ def run_solve(problem: Path, out: Path, *extra: str) -> subprocess.CompletedProc
     )
 
 
+def start_solve(problem: Path, out: Path, *extra: str) -> subprocess.Popen[str]:
+    """Start `solve_command` in the background with piped, unbuffered output."""
+    return subprocess.Popen(
+        solve_command(problem, out, *extra),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+
+
 @pytest.fixture()
 def kinematic(tmp_path: Path) -> Path:
     path = tmp_path / "kinematic.yaml"
@@ -122,14 +133,8 @@ def test_ctrl_c_writes_the_best_so_far_marked_interrupted(kinematic: Path, tmp_p
     problem = tmp_path / "long.yaml"
     problem.write_text(KINEMATIC.replace("generations: 40", "generations: 1000000"))
     out = tmp_path / "long.csv"
-    process = subprocess.Popen(
-        # its LP optimum is certified: without --force-search there is no GA to interrupt
-        solve_command(problem, out, "--force-search"),
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        env={**os.environ, "PYTHONUNBUFFERED": "1"},
-    )
+    # its LP optimum is certified: without --force-search there is no GA to interrupt
+    process = start_solve(problem, out, "--force-search")
     time.sleep(8.0)  # imports, bound, then well into the GA
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=120)

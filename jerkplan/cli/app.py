@@ -14,7 +14,9 @@ from rich.markup import escape
 
 from jerkplan.cli.console import guarded, stderr, stdout
 from jerkplan.cli.describe import knots_table, problem_tables, result_table
+from jerkplan.cli.signals import Interrupts, handle_interrupts, ignore_from_now_on
 from jerkplan.errors import ExitCode, InfeasibleProblemError, RunInterruptedError, SolverError
+from jerkplan.output.paths import check_output_paths
 from jerkplan.version import __version__
 
 if TYPE_CHECKING:
@@ -143,8 +145,30 @@ def _infeasible_message(report: TrajectoryReport) -> str:
     return "no trajectory met every limit; the least-violating one breaks " + ", ".join(broken)
 
 
-def _finish(solution: Solution, output: Path, *, quiet: bool, plots: bool) -> None:
-    """Write ``solution``, print its table, draw its figures; raise the error its status names."""
+def _kept_message(
+    solution: Solution, interrupts: Interrupts, csv_path: Path, json_path: Path
+) -> str:
+    """What a stop signal left on disk, in one line."""
+    files = f"{csv_path} and {json_path}"
+    by = f"stopped by {interrupts.first or 'SIGINT'}"
+    if solution.interrupted:
+        return f"{by}: the best trajectory so far is kept in {files}, marked interrupted"
+    return f"{by} after the work was done: the complete result is kept in {files}"
+
+
+def _finish(
+    solution: Solution,
+    output: Path,
+    *,
+    quiet: bool,
+    plots: bool,
+    interrupts: Interrupts | None = None,
+) -> None:
+    """Write ``solution``, print its table, draw its figures; raise the error its status names.
+
+    Called outside `Interrupts.raising`: a stop signal cannot cut the write short.
+    """
+    interrupts = interrupts if interrupts is not None else Interrupts()
     written = solution.write(output)
     problem, outcome = solution.problem, solution.outcome
     lower_bound = solution.bound.value if solution.bound is not None else None
@@ -161,10 +185,13 @@ def _finish(solution: Solution, output: Path, *, quiet: bool, plots: bool) -> No
         if outcome is not None:
             stdout.print(knots_table(problem, solution.x, "inter-knots"))
     stdout.print(f"wrote {escape(str(written.csv_path))} and {escape(str(written.json_path))}")
-    if plots and not solution.interrupted:
+    stopped = solution.interrupted or interrupts.interrupted
+    if plots and not stopped:
         _plots(written.result)
-    if solution.interrupted:
-        raise RunInterruptedError("the best trajectory so far is written, marked interrupted")
+    if stopped:
+        raise RunInterruptedError(
+            _kept_message(solution, interrupts, written.csv_path, written.json_path)
+        )
     if outcome is not None and outcome.kinematically_infeasible:
         raise InfeasibleProblemError(
             f"{outcome.bound.message} (the GA was not run; the baseline trajectory is written, "
@@ -204,23 +231,26 @@ def solve(
         from jerkplan.api import solve as solve_problem
         from jerkplan.planning.solve import SolveOptions, effective_settings
 
-        problem = load_problem(config, overrides or ())
-        options = SolveOptions(seed=seed, generations=generations, population=population)
-        settings = effective_settings(problem, options)
-        on_generation, stop = _progress_callback(quiet, settings.generations)
-        try:
-            solution = solve_problem(
-                problem,
-                seed=seed,
-                generations=generations,
-                population=population,
-                polish=polish,
-                force_search=force_search,
-                on_generation=on_generation,
-            )
-        finally:
-            stop()
-        _finish(solution, output, quiet=quiet, plots=plots)
+        with handle_interrupts() as interrupts:
+            check_output_paths(output, inputs=(config,))
+            with interrupts.raising():
+                problem = load_problem(config, overrides or ())
+                options = SolveOptions(seed=seed, generations=generations, population=population)
+                settings = effective_settings(problem, options)
+                on_generation, stop = _progress_callback(quiet, settings.generations)
+                try:
+                    solution = solve_problem(
+                        problem,
+                        seed=seed,
+                        generations=generations,
+                        population=population,
+                        polish=polish,
+                        force_search=force_search,
+                        on_generation=on_generation,
+                    )
+                finally:
+                    stop()
+            _finish(solution, output, quiet=quiet, plots=plots, interrupts=interrupts)
 
     guarded(body)
 
@@ -243,8 +273,12 @@ def evaluate(
         from jerkplan.api import evaluate as evaluate_knots
         from jerkplan.api import load_problem
 
-        problem = load_problem(config, overrides or ())
-        _finish(evaluate_knots(problem, knots), output, quiet=quiet, plots=plots)
+        with handle_interrupts() as interrupts:
+            check_output_paths(output, inputs=(config, knots))
+            with interrupts.raising():
+                problem = load_problem(config, overrides or ())
+                solution = evaluate_knots(problem, knots)
+            _finish(solution, output, quiet=quiet, plots=plots, interrupts=interrupts)
 
     guarded(body)
 
@@ -265,6 +299,8 @@ def bound(
         from jerkplan.trajectory.objectives import OBJECTIVE_UNITS
 
         started = time.perf_counter()
+        if output is not None:
+            check_output_paths(output, inputs=(config,))
         problem = load_problem(config, overrides or ())
         result = lower_bound(problem)
         if result.status == "infeasible":
@@ -359,9 +395,17 @@ def robots() -> None:
 
 
 def main() -> None:
-    """Console entry point."""
+    """Console entry point: SIGINT and SIGTERM are handled for the whole command."""
     try:
-        app()
+        with handle_interrupts() as interrupts:
+            try:
+                app()
+            except SystemExit as exc:
+                if interrupts.interrupted and exc.code in (0, None):
+                    raise SystemExit(ExitCode.INTERRUPTED) from None  # a quick command
+                raise
     except KeyboardInterrupt:
-        stderr.print("interrupted")
+        stderr.print("[bold red]interrupted:[/] nothing written")
         raise SystemExit(ExitCode.INTERRUPTED) from None
+    finally:
+        ignore_from_now_on()

@@ -9,7 +9,7 @@ import typer
 from rich.console import Console
 from rich.markup import escape
 
-from jerkplan.errors import JerkplanError
+from jerkplan.errors import ExitCode, JerkplanError
 
 stdout = Console(highlight=False)
 stderr = Console(stderr=True, highlight=False, soft_wrap=True)
@@ -23,6 +23,11 @@ def user_errors() -> Iterator[None]:
     except JerkplanError as exc:
         stderr.print(f"[bold red]{exc.label}:[/] {escape(str(exc))}")
         raise typer.Exit(int(exc.exit_code)) from None
+    except KeyboardInterrupt:  # a stop signal before there was anything to keep
+        stderr.print(
+            "[bold red]interrupted:[/] stopped before a result was computed; nothing written"
+        )
+        raise typer.Exit(int(ExitCode.INTERRUPTED)) from None
 
 
 def guarded(function: Callable[[], None]) -> None:

@@ -5,14 +5,12 @@ from __future__ import annotations
 from pathlib import Path
 
 from jerkplan.output.atomic import write_files_atomically
+from jerkplan.output.paths import summary_path
 from jerkplan.output.result_data import ResultData
 from jerkplan.output.result_schema import ResultFile, result_json_bytes
 from jerkplan.output.trajectory_csv import trajectory_csv
 
-
-def summary_path(csv_path: Path) -> Path:
-    """The JSON beside a CSV: same folder, same stem."""
-    return Path(csv_path).with_suffix(".json")
+__all__ = ["summary_path", "write_result"]
 
 
 def write_result(result: ResultData, document: ResultFile) -> tuple[Path, Path]:

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from jerkplan.output.paths import check_output_paths
 from jerkplan.output.result_data import ResultData, result_from_report
 from jerkplan.output.result_schema import ResultFile
 from jerkplan.output.results import summary_path, write_result
@@ -56,7 +57,12 @@ def write_trajectory(
     Args:
         started: ``time.perf_counter()`` when the command began, for ``wall_time_s``.
         interrupted: mark the result ``interrupted`` whatever its feasibility.
+
+    Raises:
+        InputError: ``csv_path`` breaks a rule of `jerkplan.output.paths` (checked before
+            anything is judged or written), or the files cannot be written.
     """
+    check_output_paths(csv_path, inputs=(problem.path, problem.robot.urdf_path))
     report = build_report(problem, x)
     status: Status = "feasible" if report.feasible else "infeasible"
     if interrupted:
