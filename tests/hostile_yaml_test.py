@@ -60,10 +60,10 @@ def test_hostile_yaml_is_refused_in_one_line(
 ) -> None:
     path = tmp_path / "p.yaml"
     path.write_text(text)
-    started = time.perf_counter()
+    started = time.process_time()
     with pytest.raises(InputError) as caught:
         read_yaml_mapping(path)
-    assert time.perf_counter() - started < 2.0  # budget 1 s; twice that for a busy machine
+    assert time.process_time() - started < 2.0  # CPU time: budget 1 s, twice that for slack
     message = str(caught.value)
     assert phrase in message, message
     assert "\n" not in message
@@ -77,10 +77,10 @@ def test_the_alias_bomb_costs_no_memory_or_time(tmp_path: Path) -> None:
     path = tmp_path / "bomb.yaml"
     path.write_text(_bomb(9))
     before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    started = time.perf_counter()
+    started = time.process_time()
     with pytest.raises(InputError):
         read_yaml_mapping(path)
-    assert time.perf_counter() - started < 0.5
+    assert time.process_time() - started < 0.5
     grown_kb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before
     assert grown_kb < 50_000  # the old reader took 4.5 GB
 
@@ -89,10 +89,10 @@ def test_a_1_mb_file_of_junk_is_refused_quickly(tmp_path: Path) -> None:
     path = tmp_path / "junk.yaml"
     path.write_text("a: [" + ",".join(["1.5"] * (MAX_BYTES // 4 - 10)) + "]\n")
     assert path.stat().st_size <= MAX_BYTES
-    started = time.perf_counter()
+    started = time.process_time()
     with pytest.raises(InputError, match="more than"):
         read_yaml_mapping(path)
-    assert time.perf_counter() - started < 2.0
+    assert time.process_time() - started < 2.0
 
 
 def test_a_larger_file_is_refused_before_it_is_read(tmp_path: Path) -> None:
