@@ -57,6 +57,7 @@ def test_figures_have_stable_names_in_a_stable_order() -> None:
         "ga_convergence",
         "jerk_vs_baseline",
         "overview",
+        "motion",
     ]
 
 

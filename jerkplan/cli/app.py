@@ -41,6 +41,16 @@ OutputOpt = Annotated[
     Path, typer.Option("-o", "--output", help="Trajectory CSV to write; the JSON goes beside it.")
 ]
 PlotsOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Also write PNG figures.")]
+AnimateOpt = Annotated[
+    bool,
+    typer.Option("--animate", help="Also write motion.gif: the arm and spacecraft, animated."),
+]
+FramesOpt = Annotated[
+    int | None,
+    typer.Option(
+        "--frames", min=2, max=400, show_default=False, help="Frames of motion.gif (default 36)."
+    ),
+]
 SetOpt = Annotated[
     list[str] | None,
     typer.Option(
@@ -68,15 +78,35 @@ def _main(
     """Plan minimum-jerk joint trajectories of an arm on a free-floating spacecraft."""
 
 
-def _plots(result: ResultData, out_dir: Path | None = None) -> None:
-    """Draw ``result``'s figures into ``out_dir`` (default: its CSV's folder) and say so."""
+def _plots(
+    result: ResultData,
+    out_dir: Path | None = None,
+    *,
+    figures: bool = True,
+    animate: bool = False,
+    frames: int | None = None,
+) -> None:
+    """Draw ``result``'s figures (and with ``animate`` its motion.gif) into ``out_dir``
+    (default: its CSV's folder) and say so. A result that cannot feed the GIF raises
+    InputError before any file is written."""
     from jerkplan.output.plots import write_plots
+    from jerkplan.output.plots.motion_data import missing_motion
 
-    report = write_plots(result, out_dir if out_dir is not None else result.csv_path.parent)
-    for path in report.written:
-        stdout.print(f"wrote {path}")
-    for name, reason in report.skipped:
-        stdout.print(f"skipped {name}: {reason}")
+    folder = out_dir if out_dir is not None else result.csv_path.parent
+    if animate and (reason := missing_motion(result)) is not None:
+        from jerkplan.errors import InputError
+
+        raise InputError(f"--animate: cannot draw the motion: {reason}", file=result.csv_path)
+    if figures:
+        report = write_plots(result, folder)
+        for path in report.written:
+            stdout.print(f"wrote {path}")
+        for name, reason in report.skipped:
+            stdout.print(f"skipped {name}: {reason}")
+    if animate:
+        from jerkplan.output.plots.animation import write_result_gif
+
+        stdout.print(f"wrote {write_result_gif(result, folder, frames=frames)}")
 
 
 @app.command()
@@ -163,6 +193,8 @@ def _finish(
     quiet: bool,
     plots: bool,
     interrupts: Interrupts | None = None,
+    animate: bool = False,
+    frames: int | None = None,
 ) -> None:
     """Write ``solution``, print its table, draw its figures; raise the error its status names.
 
@@ -186,8 +218,8 @@ def _finish(
             stdout.print(knots_table(problem, solution.x, "inter-knots"))
     stdout.print(f"wrote {escape(str(written.csv_path))} and {escape(str(written.json_path))}")
     stopped = solution.interrupted or interrupts.interrupted
-    if plots and not stopped:
-        _plots(written.result)
+    if (plots or animate) and not stopped:
+        _plots(written.result, figures=plots, animate=animate, frames=frames)
     if stopped:
         raise RunInterruptedError(
             _kept_message(solution, interrupts, written.csv_path, written.json_path)
@@ -209,6 +241,8 @@ def solve(
     generations: Annotated[int | None, typer.Option(min=1, help="Override ga.generations.")] = None,
     population: Annotated[int | None, typer.Option(min=2, help="Override ga.population.")] = None,
     plots: PlotsOpt = False,
+    animate: AnimateOpt = False,
+    frames: FramesOpt = None,
     polish: Annotated[
         bool, typer.Option("--polish/--no-polish", help="Refine the GA's best by SLP.")
     ] = True,
@@ -250,7 +284,15 @@ def solve(
                     )
                 finally:
                     stop()
-            _finish(solution, output, quiet=quiet, plots=plots, interrupts=interrupts)
+            _finish(
+                solution,
+                output,
+                quiet=quiet,
+                plots=plots,
+                interrupts=interrupts,
+                animate=animate,
+                frames=frames,
+            )
 
     guarded(body)
 
@@ -264,6 +306,8 @@ def evaluate(
     ],
     output: OutputOpt = Path("result.csv"),
     plots: PlotsOpt = False,
+    animate: AnimateOpt = False,
+    frames: FramesOpt = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No table.")] = False,
     overrides: SetOpt = None,
 ) -> None:
@@ -278,7 +322,15 @@ def evaluate(
             with interrupts.raising():
                 problem = load_problem(config, overrides or ())
                 solution = evaluate_knots(problem, knots)
-            _finish(solution, output, quiet=quiet, plots=plots, interrupts=interrupts)
+            _finish(
+                solution,
+                output,
+                quiet=quiet,
+                plots=plots,
+                interrupts=interrupts,
+                animate=animate,
+                frames=frames,
+            )
 
     guarded(body)
 
@@ -333,13 +385,15 @@ def plot(
         Path | None,
         typer.Option("-o", "--output", help="Folder for the PNGs (default: the CSV's)."),
     ] = None,
+    animate: AnimateOpt = False,
+    frames: FramesOpt = None,
 ) -> None:
     """Draw a result's figures as PNGs (reads the JSON beside the CSV when present)."""
 
     def body() -> None:
         from jerkplan.output.result_reader import read_result
 
-        _plots(read_result(result), output)
+        _plots(read_result(result), output, animate=animate, frames=frames)
 
     guarded(body)
 

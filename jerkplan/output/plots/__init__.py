@@ -17,6 +17,7 @@ manipulability          1200 x 675    manipulability
 ga_convergence          1200 x 675    the JSON's ga.history
 jerk_vs_baseline        1200 x 675    baseline_jerk_<j>
 overview                1800 x 1650   q_<j> (always); adds panels as the result allows
+motion                  1800 x 1125   result.json (its robot), base_p* and base_q*
 ======================  ============  ====================================================
 
 Limits (dashed, in the joint's colour) and the title's robot, objective and status come from
@@ -33,7 +34,7 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from jerkplan.errors import InputError
-from jerkplan.output.plots import base, joints, overview, search, task
+from jerkplan.output.plots import base, joints, motion, motion_data, overview, search, task
 from jerkplan.output.plots._common import DPI, SIZE_DOUBLE, SIZE_OVERVIEW, SIZE_SINGLE, save_png
 from jerkplan.output.result_data import ResultData
 
@@ -86,6 +87,7 @@ FIGURES: tuple[FigureSpec, ...] = (
     FigureSpec("ga_convergence", SIZE_SINGLE, search.missing_history, search.convergence_figure),
     FigureSpec("jerk_vs_baseline", SIZE_SINGLE, joints.missing_baseline, joints.baseline_figure),
     FigureSpec("overview", SIZE_OVERVIEW, _always, overview.overview_figure),
+    FigureSpec("motion", motion.SIZE_MOTION, motion_data.missing_motion, motion.motion_figure),
 )
 
 
