@@ -27,8 +27,11 @@ import numpy as np
 
 from jerkplan.bound.lp import KinematicBound, kinematic_bound
 from jerkplan.bound.lp import certified as meets_every_limit
+from jerkplan.ga.moea import FrontGenerationStats
 from jerkplan.ga.types import GenerationStats
 from jerkplan.output.writer import WrittenResult, write_trajectory
+from jerkplan.planning.front import FrontOutcome
+from jerkplan.planning.front import solve_front as _solve_front
 from jerkplan.planning.report import TrajectoryReport, build_report
 from jerkplan.planning.solve import (
     SolveOptions,
@@ -42,7 +45,7 @@ from jerkplan.problem.loader import load_problem as _load_problem
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.problem.overrides import parse_overrides
 
-__all__ = ["Solution", "evaluate", "load_problem", "lower_bound", "solve"]
+__all__ = ["Solution", "evaluate", "load_problem", "lower_bound", "solve", "solve_front"]
 
 
 def load_problem(path: str | Path, overrides: Sequence[str] = ()) -> Problem:
@@ -141,6 +144,23 @@ def solve(
     )
     outcome = solve_problem(problem, options, on_generation)
     return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started)
+
+
+def solve_front(
+    problem: Problem,
+    *,
+    seed: int | None = None,
+    generations: int | None = None,
+    population: int | None = None,
+    polish: bool = True,
+    on_generation: Callable[[FrontGenerationStats], None] | None = None,
+) -> FrontOutcome:
+    """The Pareto front of a problem with several objectives, as ``jerkplan solve`` finds it.
+
+    Write it with `jerkplan.output.front.write_front` (the front CSV and the knee's result).
+    """
+    options = SolveOptions(seed=seed, generations=generations, population=population, polish=polish)
+    return _solve_front(problem, options, on_generation)
 
 
 def evaluate(problem: Problem, knots: FloatArray | str | Path) -> Solution:

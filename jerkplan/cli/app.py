@@ -24,6 +24,7 @@ if TYPE_CHECKING:
     from jerkplan.ga.types import GenerationStats
     from jerkplan.output.result_data import ResultData
     from jerkplan.planning.report import TrajectoryReport
+    from jerkplan.problem.model import FloatArray
     from jerkplan.robot.catalog import RobotEntry
 
 app = typer.Typer(
@@ -269,6 +270,23 @@ def solve(
             check_output_paths(output, inputs=(config,))
             with interrupts.raising():
                 problem = load_problem(config, overrides or ())
+            if problem.has_front:  # several objectives: a Pareto front (jerkplan/cli/front.py)
+                from jerkplan.cli.front import solve_front_command
+
+                solve_front_command(
+                    problem,
+                    output,
+                    seed=seed,
+                    generations=generations,
+                    population=population,
+                    polish=polish,
+                    quiet=quiet,
+                    plots=plots,
+                    draw_plots=_plots,
+                    interrupts=interrupts,
+                )
+                return
+            with interrupts.raising():
                 options = SolveOptions(seed=seed, generations=generations, population=population)
                 settings = effective_settings(problem, options)
                 on_generation, stop = _progress_callback(quiet, settings.generations)
@@ -297,19 +315,41 @@ def solve(
     guarded(body)
 
 
+def _knots_source(knots: Path | None, front: Path | None, pick: int | None) -> Path:
+    """Check that exactly one of --knots and --front (with --pick) is given."""
+    from jerkplan.errors import InputError
+
+    if (knots is None) == (front is None):
+        raise InputError(
+            "give exactly one of --knots FILE and --front FILE --pick K", field="--knots"
+        )
+    if front is not None and pick is None:
+        raise InputError("--front needs --pick K, the point to write", field="--pick")
+    if front is None and pick is not None:
+        raise InputError("--pick needs --front FILE", field="--front")
+    return knots if knots is not None else front  # type: ignore[return-value]
+
+
 @app.command()
 def evaluate(
     config: ConfigArg,
     knots: Annotated[
-        Path,
+        Path | None,
         typer.Option(help="Knots file: YAML/JSON with q and v (m rows of n), or a result.json."),
-    ],
+    ] = None,
     output: OutputOpt = Path("result.csv"),
     plots: PlotsOpt = False,
     animate: AnimateOpt = False,
     frames: FramesOpt = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No table.")] = False,
     overrides: SetOpt = None,
+    front: Annotated[
+        Path | None,
+        typer.Option(help="A front CSV written by solve (<stem>-front.csv); use with --pick."),
+    ] = None,
+    pick: Annotated[
+        int | None, typer.Option(min=0, help="The front's point to write (its 'point' column).")
+    ] = None,
 ) -> None:
     """Judge a given knot set against every limit and write its CSV and JSON; no search."""
 
@@ -317,11 +357,17 @@ def evaluate(
         from jerkplan.api import evaluate as evaluate_knots
         from jerkplan.api import load_problem
 
+        source = _knots_source(knots, front, pick)
         with handle_interrupts() as interrupts:
-            check_output_paths(output, inputs=(config, knots))
+            check_output_paths(output, inputs=(config, source))
             with interrupts.raising():
                 problem = load_problem(config, overrides or ())
-                solution = evaluate_knots(problem, knots)
+                chosen: Path | FloatArray = source
+                if front is not None and pick is not None:
+                    from jerkplan.output.front import pick_knots
+
+                    chosen = pick_knots(front, problem, pick)
+                solution = evaluate_knots(problem, chosen)
             _finish(
                 solution,
                 output,

@@ -49,6 +49,8 @@ def problem_tables(problem: Problem) -> Group:
     head.add_row("base attitude limit", f"{_g(limits.base_attitude)} rad")
     unit = OBJECTIVE_UNITS[problem.objective]
     head.add_row("objective", escape(f"{problem.objective} [{unit}]"))
+    if problem.has_front:
+        head.add_row("objectives (front)", escape(", ".join(problem.objectives)))
     head.add_row("decision vector", f"{problem.spline.dimension} knot parameters")
 
     joints = Table(title="joints", title_justify="left")

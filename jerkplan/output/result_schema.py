@@ -276,6 +276,11 @@ class ResultFile(_Part):
     polish: PolishInfo | None = Field(None, description="the refinement (solve); null if none")
     source: str | None = Field(None, description="where the knots came from (solve)")
     evaluations: Count | None = Field(None, description="fitness evaluations in all (solve)")
+    front: dict[str, Any] | None = Field(
+        None,
+        description="a multi-objective solve's front: objectives, units, file, size, pick, "
+        "knee, values, ends, hypervolume, reference, jerk bound and optimum, history",
+    )
     overrides: dict[str, Any] | None = Field(
         None, description="the --set overrides applied to the problem file: PATH -> value"
     )

@@ -1,0 +1,283 @@
+"""A Pareto front on disk: ``<stem>-front.csv``, its figure, and its knee as the usual result.
+
+``<stem>-front.csv`` (beside the trajectory CSV ``<stem>.csv`` given by ``-o``) has a header
+row, then one row per feasible non-dominated point, sorted by the first objective:
+
+- ``point``: the row's index, 0.., the number ``evaluate --front ... --pick K`` takes;
+- ``role``: ``knee``, ``end:<objective>`` (best in that objective; ``;``-joined when a
+  point has several roles), or empty;
+- ``<objective>``: one column per objective kind, in its SI unit
+  (``jerkplan.planning.objectives.UNITS``);
+- ``violation``: total normalised violation (0 on a feasible front);
+- ``q<k>_<j>``, ``v<k>_<j>``: the knots, position and velocity of joint ``<j>`` at
+  inter-knot ``k`` = 1..m.
+
+When no point met every limit, the file holds one row, the least-violating point.
+The knee (:func:`jerkplan.ga.pareto.knee_index`) is written as ``<stem>.csv`` and
+``<stem>.json`` exactly as ``solve`` writes a single-objective result, with a ``front`` block.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from jerkplan.errors import InputError
+from jerkplan.output.atomic import write_files_atomically
+from jerkplan.output.plots.front import FrontPicture, draw_front
+from jerkplan.output.writer import WrittenResult, write_trajectory
+from jerkplan.planning.front import FrontOutcome
+from jerkplan.planning.objectives import UNITS
+from jerkplan.problem.model import FloatArray, Problem
+
+
+def front_csv_path(csv_path: Path) -> Path:
+    """``<stem>-front.csv`` beside the trajectory CSV ``<stem>.csv``."""
+    csv_path = Path(csv_path)
+    return csv_path.with_name(f"{csv_path.stem}-front.csv")
+
+
+def front_png_path(csv_path: Path) -> Path:
+    """``<stem>-front.png`` beside the trajectory CSV."""
+    csv_path = Path(csv_path)
+    return csv_path.with_name(f"{csv_path.stem}-front.png")
+
+
+def knot_columns(joint_names: Sequence[str], n_knots: int) -> list[str]:
+    """``q1_<j>`` .. ``qm_<j>`` then ``v1_<j>`` .. ``vm_<j>``: the decision vector's layout."""
+    return [
+        f"{kind}{k}_{joint}"
+        for kind in ("q", "v")
+        for k in range(1, n_knots + 1)
+        for joint in joint_names
+    ]
+
+
+def roles(outcome: FrontOutcome) -> list[str]:
+    """The ``role`` column: knee and ends, per row."""
+    labels: list[list[str]] = [[] for _ in range(outcome.x.shape[0])]
+    if outcome.feasible:
+        labels[outcome.knee].append("knee")
+        for kind, row in outcome.ends().items():
+            labels[row].append(f"end:{kind}")
+    return [";".join(parts) for parts in labels]
+
+
+def front_csv_bytes(problem: Problem, outcome: FrontOutcome) -> bytes:
+    """The front CSV's content; see the module docstring."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    knots = knot_columns(problem.joint_names, problem.spline.n_knots)
+    writer.writerow(["point", "role", *outcome.kinds, "violation", *knots])
+    for i, (role, values, violation, x) in enumerate(
+        zip(roles(outcome), outcome.objectives, outcome.violation, outcome.x, strict=True)
+    ):
+        writer.writerow(
+            [
+                i,
+                role,
+                *(repr(float(v)) for v in values),
+                repr(float(violation)),
+                *(repr(float(v)) for v in x),
+            ]
+        )
+    return buffer.getvalue().encode()
+
+
+def _finite(value: float | None) -> float | None:
+    return None if value is None or not math.isfinite(value) else float(value)
+
+
+def front_block(problem: Problem, outcome: FrontOutcome, pick: int, file: Path) -> dict[str, Any]:
+    """The ``front`` block of the picked point's result.json."""
+    history = outcome.ga.history if outcome.ga is not None else ()
+    return {
+        "objectives": list(outcome.kinds),
+        "units": [UNITS[k] for k in outcome.kinds],
+        "file": file.name,
+        "size": int(outcome.x.shape[0]),
+        "feasible": outcome.feasible,
+        "pick": int(pick),
+        "knee": int(outcome.knee),
+        "values": [float(v) for v in outcome.objectives[pick]],
+        "ends": {
+            kind: {"point": row, "values": [float(v) for v in outcome.objectives[row]]}
+            for kind, row in outcome.ends().items()
+        },
+        "hypervolume": float(outcome.hypervolume),
+        "reference": [float(v) for v in outcome.reference],
+        "jerk_objective": problem.objective,
+        "jerk_lower_bound": _finite(outcome.bound.value),
+        "jerk_optimum": _finite(outcome.jerk_optimum),
+        "seeded": list(outcome.seeded),
+        "polished_jerk_end": outcome.polished,
+        "history": {
+            "hypervolume": [float(h.hypervolume) for h in history],
+            "front_size": [int(h.front_size) for h in history],
+            "evaluations": [int(h.evaluations) for h in history],
+        },
+    }
+
+
+def front_ga_summary(outcome: FrontOutcome) -> dict[str, Any]:
+    """The ``ga`` block of a front result (histories of a front live in the ``front`` block)."""
+    settings = outcome.settings
+    result = outcome.ga
+    return {
+        "seed": settings.seed,
+        "preset": settings.preset,
+        "population": settings.population,
+        "generations": settings.generations,
+        "generations_run": 0 if result is None else result.generations_run,
+        "evaluations": outcome.evaluations,
+        "stop_reason": "interrupted" if result is None else result.stop_reason,
+        "best_objective": None,
+        "feasible": outcome.feasible,
+        "settings": settings.resolved(),
+        "history": {"best": [], "mean": [], "best_violation": [], "feasible_fraction": []},
+    }
+
+
+@dataclass(frozen=True)
+class WrittenFront:
+    """The files of a front: the picked point's result, the front CSV and (maybe) figure."""
+
+    trajectory: WrittenResult
+    front_csv: Path
+    front_png: Path | None
+
+
+def write_front(
+    problem: Problem,
+    outcome: FrontOutcome,
+    csv_path: Path,
+    *,
+    started: float,
+    pick: int | None = None,
+) -> WrittenFront:
+    """Write the front CSV and the picked point (default: the knee) as ``csv_path`` + JSON."""
+    csv_path = Path(csv_path)
+    row = outcome.knee if pick is None else pick
+    front_file = front_csv_path(csv_path)
+    write_files_atomically([(front_file, front_csv_bytes(problem, outcome))])
+    lower = outcome.bound.value if outcome.bound.x is not None else None
+    written = write_trajectory(
+        problem,
+        outcome.x[row],
+        csv_path,
+        command="solve",
+        started=started,
+        interrupted=outcome.interrupted,
+        ga=front_ga_summary(outcome),
+        lower_bound=lower,
+        certified=False,
+        extra={
+            "front": front_block(problem, outcome, row, front_file),
+            "source": "front",
+            "evaluations": outcome.evaluations,
+        },
+    )
+    return WrittenFront(written, front_file, None)
+
+
+@dataclass(frozen=True)
+class FrontTable:
+    """A front CSV read back: objective kinds (M,), values (F, M), knots (F, D), roles (F,)."""
+
+    kinds: tuple[str, ...]
+    objectives: FloatArray
+    knots: FloatArray
+    roles: tuple[str, ...]
+
+
+def read_front(path: Path, problem: Problem) -> FrontTable:
+    """Read a front CSV for ``problem``; a mismatch is an InputError naming file and column."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise InputError(f"cannot read the front file ({err.strerror})", file=path) from None
+    rows = list(csv.reader(io.StringIO(text)))
+    if not rows or not rows[0]:
+        raise InputError("expected a header row, found an empty file", file=path)
+    header, body = rows[0], rows[1:]
+    needed = knot_columns(problem.joint_names, problem.spline.n_knots)
+    missing = [c for c in ("point", "role", "violation", *needed) if c not in header]
+    if missing:
+        raise InputError(
+            f"expected the column of a front of this problem ({len(needed)} knot columns for "
+            f"joints {', '.join(problem.joint_names)} and {problem.spline.n_knots} knots), "
+            "not found",
+            file=path,
+            field=missing[0],
+        )
+    first, last = header.index("role") + 1, header.index("violation")
+    kinds = tuple(header[first:last])
+    knot_index = [header.index(c) for c in needed]
+    values, knots, labels = [], [], []
+    for line, row in enumerate(body, start=2):
+        if len(row) != len(header):
+            raise InputError(
+                f"expected {len(header)} values, found {len(row)}", file=path, line=line
+            )
+        try:
+            values.append([float(v) for v in row[first:last]])
+            knots.append([float(row[i]) for i in knot_index])
+        except ValueError:
+            raise InputError("expected numbers", file=path, line=line) from None
+        labels.append(row[header.index("role")])
+    if not body:
+        raise InputError("expected at least one point, found none", file=path)
+    return FrontTable(
+        kinds,
+        np.array(values, dtype=np.float64).reshape(len(body), len(kinds)),
+        np.array(knots, dtype=np.float64),
+        tuple(labels),
+    )
+
+
+def pick_knots(path: Path, problem: Problem, pick: int) -> FloatArray:
+    """The knots of point ``pick`` of a front CSV, shape (D,)."""
+    table = read_front(path, problem)
+    if not 0 <= pick < table.knots.shape[0]:
+        raise InputError(
+            f"expected a point 0..{table.knots.shape[0] - 1} of {path}, found {pick}",
+            field="--pick",
+        )
+    return np.asarray(table.knots[pick])
+
+
+def front_picture(problem: Problem, outcome: FrontOutcome) -> FrontPicture:
+    """What the front figure shows, from a front solve."""
+    optimum, label = outcome.jerk_optimum, "single-objective optimum (LP-certified)"
+    if optimum is None and outcome.polished and problem.objective in outcome.kinds:
+        column = outcome.kinds.index(problem.objective)
+        optimum = float(outcome.objectives[:, column].min())
+        label = "single-objective jerk optimum (polished end)"
+    ends = outcome.ends()
+    return FrontPicture(
+        kinds=outcome.kinds,
+        units=tuple(UNITS[k] for k in outcome.kinds),
+        objectives=outcome.objectives,
+        knee=outcome.knee,
+        ends=tuple(ends[k] for k in outcome.kinds),
+        jerk_kind=problem.objective,
+        jerk_lower_bound=_finite(outcome.bound.value),
+        jerk_optimum=optimum,
+        optimum_label=label,
+        title=f"{problem.robot.name} · {problem.path.name}",
+    )
+
+
+def draw_front_figure(problem: Problem, outcome: FrontOutcome, csv_path: Path) -> Path | None:
+    """Write ``<stem>-front.png``; None (nothing drawn) for a single objective or no front."""
+    if len(outcome.kinds) < 2 or not outcome.feasible:
+        return None
+    return draw_front(front_picture(problem, outcome), front_png_path(csv_path))
