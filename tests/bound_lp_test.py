@@ -111,7 +111,13 @@ def _dense_lp(problem: Problem, points: int) -> float:
                 block[:, D + (i if per_segment else 0)] = -1.0
                 rows.append(block)
                 rhs.append(-sign * jerk_offset[:, j])
-    times = spline.sample_times.ravel()
+    # the limits hold at every instant: at the same dense times as the jerk
+    times = np.concatenate(
+        [
+            spline.knot_times[i] + spline.durations[i] * np.linspace(1e-12, 1 - 1e-12, points)
+            for i in range(S)
+        ]
+    )
     for order, bounds in enumerate((problem.limits.q, problem.limits.v, problem.limits.a)):
         lim_rows, lim_offset = _affine_by_evaluation(problem, times, order)
         for j in range(n):
@@ -154,6 +160,8 @@ def test_bound_equals_a_densely_sampled_lp_from_slightly_above(
     dense = _dense_lp(problem, 2001)
     # Sampling at spacing 1/2000 relaxes the quintic's peak: the dense LP is below, by at most
     # |p2| (spacing/2)^2 ~ 5 * 6e-8 rad/s^3; 1e-6 relative (plus LP round-off 1e-9) covers it.
+    # The same spacing relaxes a limit binding between samples by at most |f''| (spacing/2)^2/2
+    # of the limit, which moves the optimum by far less.
     assert dense <= bound.value + 1e-9
     assert bound.value - dense <= 1e-6 * bound.value
 
@@ -204,7 +212,15 @@ def test_squared_integral_bound_matches_an_independent_solution(
     # With v and a limits: SLSQP on the independent quadratic and the evaluate-built limits.
     problem = _with(kinematic_problem, "squared-integral")
     H, g, c = _independent_squared_integral(problem)
-    times = problem.spline.sample_times.ravel()
+    # the limits hold at every instant: dense times stand in for "every" (spacing 1/1000 of a
+    # segment relaxes a limit binding between them by |f''| (T/2000)^2 / 2, about 1e-7)
+    spline = problem.spline
+    times = np.concatenate(
+        [
+            spline.knot_times[i] + spline.durations[i] * np.linspace(1e-12, 1 - 1e-12, 1001)
+            for i in range(spline.n_segments)
+        ]
+    )
     rows_v, off_v = _affine_by_evaluation(problem, times, 1)
     rows_a, off_a = _affine_by_evaluation(problem, times, 2)
     A = np.concatenate([rows_v.reshape(-1, H.shape[0]), rows_a.reshape(-1, H.shape[0])])

@@ -85,7 +85,7 @@ def _reference(problem: Problem, X: FloatArray) -> dict[str, tuple[FloatArray, F
 
 def test_margins_and_violations_match_a_hand_written_reference(problem: Problem) -> None:
     X = _random_knots(problem, 12, seed=3)
-    limit_set = LimitSet(problem)
+    limit_set = LimitSet(problem, resolution="grid")
     motion = limit_set.motion(X)
     margins, violations = limit_set.margins(motion), limit_set.violations(motion)
     reference = _reference(problem, X)
@@ -106,7 +106,7 @@ def test_lp_rows_give_the_sampled_excess_of_every_affine_limit(problem: Problem)
     assert [limit.kind for limit in limit_set.affine] == ["q", "v", "a"]
     for limit in limit_set.affine:
         A, b = limit.affine_rows(problem.spline)
-        np.testing.assert_allclose(X @ A.T - b, limit.excess(motion), rtol=0, atol=1e-10)
+        np.testing.assert_allclose(X @ A.T - b, limit.grid_excess(motion), rtol=0, atol=1e-10)
 
 
 def test_the_normalised_constraint_is_met_exactly_when_the_margin_is_not_negative(
@@ -125,7 +125,7 @@ def test_linearisation_matches_the_affine_rows_and_one_sided_differences(
     problem: Problem,
 ) -> None:
     x = _random_knots(problem, 1, seed=6)[0]
-    limit_set = LimitSet(problem)
+    limit_set = LimitSet(problem, resolution="grid")
     step = 1e-5
     # affine limits: a central difference of an affine function is exact up to round-off
     for limit in limit_set.affine:

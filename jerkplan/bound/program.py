@@ -27,17 +27,25 @@ polish adds linearised torque and base limits and its trust region.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from scipy.optimize import linprog
 
 from jerkplan.limits import LimitSet
 from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.trajectory.extremes import segment_extremes
 from jerkplan.trajectory.objectives import objective_values, segment_peak_jerk
 
 CUT_TOLERANCE = 1e-10
 """Relative excess of the exact peak over its epigraph variable at which the cuts stop."""
+
+LIMIT_CUT_TOLERANCE = 1e-10
+"""Normalised excess of an exact q, v, a or jerk extreme over its bound at which the cuts
+stop: a tenth of `jerkplan.limits.FEASIBILITY_TOLERANCE`."""
+
+_LIMIT_CLUSTER = np.array([0.0, -1e-2, 1e-2])
+"""Offsets (normalised time) of the limit cuts added around a violated extreme."""
 
 MAX_CUT_ROUNDS = 60
 """Cutting-plane rounds before giving up (convergence takes a handful in practice)."""
@@ -141,6 +149,55 @@ class ConvexProgram:
             np.concatenate(family).astype(np.int64) if family else np.zeros(0, dtype=np.int64)
         )
         self.constant_violation = tuple(broken)
+
+    def limit_cuts(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Cutting planes of the affine limits that ``x`` (shape (D,)) breaks between samples.
+
+        For every limit, segment, joint and side whose exact extreme (`segment_extremes`)
+        exceeds the bound by more than `LIMIT_CUT_TOLERANCE` (normalised), the rows of that
+        side at the extreme's time and at a cluster of times around it (`Limit.point_rows`).
+        Each row is the bound at one instant, so it holds for every feasible trajectory: the
+        rows are added to the programme for good (``limit_A``, ``limit_b``).
+
+        Returns:
+            the new rows ``A`` (E, D) and ``b`` (E,), in each limit's unit; E = 0 when ``x``
+            meets every affine limit at every instant.
+        """
+        extremes = segment_extremes(self.spline, np.asarray(x)[None, :])
+        rows: list[FloatArray] = []
+        rhs: list[FloatArray] = []
+        family: list[FloatArray] = []
+        for index, limit in enumerate(self.limit_set.affine):
+            assert limit.order is not None
+            channel, sign, bound = limit.sides
+            scale = limit.scale[channel]
+            high = extremes.maximum[0, limit.order][:, channel]  # (S, K)
+            low = extremes.minimum[0, limit.order][:, channel]
+            excess = (np.where(sign > 0, high, -low) - bound) / scale
+            when = np.where(
+                sign > 0,
+                extremes.argmax[0, limit.order][:, channel],
+                extremes.argmin[0, limit.order][:, channel],
+            )
+            segment, side = np.nonzero(excess > LIMIT_CUT_TOLERANCE)
+            if segment.size == 0:
+                continue
+            t = np.clip(when[segment, side][:, None] + _LIMIT_CLUSTER, 0.0, 1.0).ravel()
+            repeat = _LIMIT_CLUSTER.size
+            A, b = limit.point_rows(
+                self.spline, np.repeat(segment, repeat), t, np.repeat(side, repeat)
+            )
+            live = np.any(A != 0.0, axis=1)
+            rows.append(A[live])
+            rhs.append(b[live])
+            family.append(np.full(int(live.sum()), index))
+        if not rows:
+            return np.zeros((0, self.dimension)), np.zeros(0)
+        A, b = np.concatenate(rows), np.concatenate(rhs)
+        self.limit_A = np.concatenate([self.limit_A, A])
+        self.limit_b = np.concatenate([self.limit_b, b])
+        self.limit_family = np.concatenate([self.limit_family, np.concatenate(family)])
+        return A, b
 
     def limit_rows(self, families: tuple[str, ...] | None = None) -> tuple[FloatArray, FloatArray]:
         """Rows of the named limit kinds only (default: all), ``(A, b)`` with ``A @ x <= b``."""
@@ -279,6 +336,14 @@ class ConvexProgram:
                 add_cuts(int(i), int(j), times)
                 cut_times[(int(i), int(j))].extend(times.tolist())
                 added = True
+            new_A, new_b = self.limit_cuts(x)
+            if new_A.shape[0]:
+                padded, padded_b = _scaled(
+                    np.hstack([new_A, np.zeros((new_A.shape[0], n_s))]), new_b
+                )
+                limit_rows = np.vstack([limit_rows, padded])
+                limit_rhs = np.concatenate([limit_rhs, padded_b])
+                added = True
             if not added:
                 break
         else:
@@ -330,10 +395,71 @@ class ConvexProgram:
                 None,
                 "squared-integral needs the QP solver of highspy (pip install highspy)",
             )
-        D = self.dimension
         H, g, const = self.quadratic()
+        x = np.zeros(self.dimension)
+        for _ in range(MAX_CUT_ROUNDS):
+            solved = self._qp_once(highspy, A, b, lo, hi, H, g)
+            if isinstance(solved, ProgramSolution):
+                return solved
+            x = solved
+            new_A, new_b = self.limit_cuts(x)
+            if new_A.shape[0] == 0:
+                break
+            A, b = np.concatenate([A, new_A]), np.concatenate([b, new_b])
+        else:
+            return ProgramSolution(
+                "unsupported",
+                x,
+                None,
+                None,
+                f"limit cuts did not converge in {MAX_CUT_ROUNDS} rounds",
+            )
         A_s, b_s = _scaled(A, b)
-        h = highspy.Highs()  # type: ignore[no-untyped-call]
+        exact = float(objective_values(self.spline, x[None, :], self.kind)[0])
+        # Frank-Wolfe certificate: f(z) >= f(x) + grad f(x) . (z - x) for every feasible z.
+        gradient = H @ x + g
+        result = linprog(
+            gradient,
+            A_ub=A_s if A_s.shape[0] else None,
+            b_ub=b_s if A_s.shape[0] else None,
+            bounds=np.stack([lo, hi], axis=1),
+            method="highs",
+            options=_HIGHS_OPTIONS,
+        )
+        if result.status != 0:
+            return ProgramSolution(
+                "unsupported", x, None, exact, f"certificate LP: {result.message}"
+            )
+        bound = min(exact, exact + float(result.fun) - float(gradient @ x))
+        model_value = float(0.5 * x @ H @ x + g @ x + const)
+        if abs(model_value - exact) > 1e-9 * max(1.0, abs(exact)):
+            return ProgramSolution(
+                "unsupported", x, None, exact, "quadratic model disagrees with objective"
+            )
+        if exact - bound > QP_TOLERANCE * max(abs(exact), 1e-12):
+            return ProgramSolution(
+                "unsupported",
+                x,
+                None,
+                exact,
+                f"QP optimum not certified: Frank-Wolfe gap {exact - bound:.3g}",
+            )
+        return ProgramSolution("optimal", x, bound, exact, "QP optimum, Frank-Wolfe certified")
+
+    def _qp_once(
+        self,
+        highspy: Any,
+        A: FloatArray,
+        b: FloatArray,
+        lo: FloatArray,
+        hi: FloatArray,
+        H: FloatArray,
+        g: FloatArray,
+    ) -> FloatArray | ProgramSolution:
+        """One HiGHS QP solve over the rows ``A x <= b`` and the box: its x, or why not."""
+        D = self.dimension
+        A_s, b_s = _scaled(A, b)
+        h = highspy.Highs()
         h.setOptionValue("output_flag", False)
         h.setOptionValue("primal_feasibility_tolerance", 1e-10)
         h.setOptionValue("dual_feasibility_tolerance", 1e-10)
@@ -365,34 +491,4 @@ class ConvexProgram:
             return ProgramSolution("infeasible", None, None, None, f"HiGHS QP: {status}")
         if h.getModelStatus() != highspy.HighsModelStatus.kOptimal:
             return ProgramSolution("unsupported", None, None, None, f"HiGHS QP: {status}")
-        x = np.clip(np.asarray(h.getSolution().col_value, dtype=np.float64), lo, hi)
-        exact = float(objective_values(self.spline, x[None, :], self.kind)[0])
-        # Frank-Wolfe certificate: f(z) >= f(x) + grad f(x) . (z - x) for every feasible z.
-        gradient = H @ x + g
-        result = linprog(
-            gradient,
-            A_ub=A_s if A_s.shape[0] else None,
-            b_ub=b_s if A_s.shape[0] else None,
-            bounds=np.stack([lo, hi], axis=1),
-            method="highs",
-            options=_HIGHS_OPTIONS,
-        )
-        if result.status != 0:
-            return ProgramSolution(
-                "unsupported", x, None, exact, f"certificate LP: {result.message}"
-            )
-        bound = min(exact, exact + float(result.fun) - float(gradient @ x))
-        model_value = float(0.5 * x @ H @ x + g @ x + const)
-        if abs(model_value - exact) > 1e-9 * max(1.0, abs(exact)):
-            return ProgramSolution(
-                "unsupported", x, None, exact, "quadratic model disagrees with objective"
-            )
-        if exact - bound > QP_TOLERANCE * max(abs(exact), 1e-12):
-            return ProgramSolution(
-                "unsupported",
-                x,
-                None,
-                exact,
-                f"QP optimum not certified: Frank-Wolfe gap {exact - bound:.3g}",
-            )
-        return ProgramSolution("optimal", x, bound, exact, "QP optimum, Frank-Wolfe certified")
+        return np.clip(np.asarray(h.getSolution().col_value, dtype=np.float64), lo, hi)

@@ -6,9 +6,12 @@ one for a norm), with a lower and an upper bound per channel (``+-inf`` where no
 ``sign_k = +1`` for an upper bound and ``-1`` for a lower one. Every consumer derives what it
 needs from those sides, and nothing restates them:
 
-- `excess`: ``sign * value - rhs`` per sample and side (its unit; ``<= 0`` is met);
+- `excess`: ``sign * value - rhs`` per side over time (its unit; ``<= 0`` is met): exact
+  per segment for q, v, a and jerk, per sample interval with located peaks for the dynamics,
+  or at the grid samples (`grid_excess`), depending on what the motion carries;
+- `peak`: the continuous-time maximum of each side's quantity, by the same rule;
 - `normalised`: the excess divided by the side's scale (the GA's, the polish's ``g <= 0``);
-- `margin` and `violation`: the worst of those over the grid;
+- `margin` and `violation`: the worst of those over the motion;
 - `affine_rows`: for a limit whose quantity is affine in the knots (q, v, a: derivative
   ``order`` of the spline), the same sides applied to the spline's affine map, the rows
   ``A x <= b`` of the kinematic LP.
@@ -21,6 +24,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
+from numpy.typing import NDArray
 
 from jerkplan.limits.motion import SampledMotion
 from jerkplan.problem.model import FloatArray, JointBounds
@@ -49,8 +53,8 @@ class Limit:
         lower, upper: shape (channels,), bounds per channel, ``+-inf`` where none.
         scale: shape (channels,), the normalisation of a violation (positive).
         source: reads the sampled quantity from a `SampledMotion`.
-        order: for a quantity that is the spline's derivative ``order`` (0 = position), the
-            order; None for a quantity that is not affine in the knots (dynamics).
+        order: for a quantity that is the spline's derivative ``order`` (0 = position .. 3 =
+            jerk), the order; None for a quantity that is not affine in the knots (dynamics).
     """
 
     kind: str
@@ -112,8 +116,8 @@ class Limit:
     def needs_dynamics(self) -> bool:
         return self.is_set and not self.affine
 
-    def excess(self, motion: SampledMotion) -> FloatArray:
-        """``sign * value - rhs`` of P motions, shape (P, N * K), in `unit`; <= 0 is met.
+    def grid_excess(self, motion: SampledMotion) -> FloatArray:
+        """``sign * value - rhs`` at every grid sample, shape (P, N * K), in `unit`.
 
         Layout: sample-major, sides within a sample. (P, 0) when the limit is not set or its
         quantity was not sampled.
@@ -125,6 +129,55 @@ class Limit:
         channel, sign, rhs, _ = self._sides
         return np.asarray((sign * values[..., channel] - rhs).reshape(population, -1))
 
+    def excess(self, motion: SampledMotion) -> FloatArray:
+        """``sign * value - rhs`` of P motions over time, in `unit`; <= 0 is met.
+
+        What "over time" means depends on what the motion carries (`SampledMotion`):
+
+        - an affine limit on a motion with `SampledMotion.extremes`: the exact maximum over
+          each closed segment, shape (P, S * K), segment-major;
+        - a dynamic limit on a motion with `SampledMotion.peaks` for its kind: the maximum
+          over each closed sample interval, located on the exact dynamics where it can come
+          near the bound (`jerkplan.limits.peaks`), shape (P, I * K), interval-major;
+        - otherwise the grid samples (`grid_excess`), shape (P, N * K).
+
+        Sides are always the innermost axis. (P, 0) when the limit is not set.
+        """
+        if not self.is_set:
+            return np.zeros((motion.population, 0))
+        channel, sign, rhs, _ = self._sides
+        if self.order is not None and motion.extremes is not None:
+            extremes = motion.extremes
+            high = extremes.maximum[:, self.order][..., channel]  # (P, S, K)
+            low = extremes.minimum[:, self.order][..., channel]
+            exact = np.where(sign > 0, high, -low) - rhs
+            # never below the grid's own samples of the same segment (round-off only)
+            grid = self.grid_excess(motion).reshape(motion.population, exact.shape[1], -1, rhs.size)
+            return np.asarray(np.maximum(exact, grid.max(axis=2)).reshape(motion.population, -1))
+        if motion.peaks is not None and self.kind in motion.peaks:
+            return np.asarray(motion.peaks[self.kind].excess.reshape(motion.population, -1))
+        return self.grid_excess(motion)
+
+    def peak(self, motion: SampledMotion) -> FloatArray:
+        """Largest ``sign * value`` of each side over the motion, shape (P, K), in `unit`.
+
+        The quantity's peak (its maximum for an upper side, minus its minimum for a lower
+        one) over time, by the rule of `excess`: exact for an affine limit, located on the
+        exact dynamics for a dynamic one, at the samples for a grid motion. Side order: the
+        finite upper bounds by channel, then the finite lower bounds (see `sides`).
+        """
+        _channel, _, rhs, _ = self._sides
+        excess = self.excess(motion)
+        if excess.shape[1] == 0:
+            return np.zeros((motion.population, 0))
+        return np.asarray(excess.reshape(motion.population, -1, rhs.size).max(axis=1) + rhs)
+
+    @property
+    def sides(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Per finite bound: channel index, sign (+1 upper, -1 lower) and right-hand side (K,)."""
+        channel, sign, rhs, _ = self._sides
+        return channel, sign, rhs
+
     def normalised(self, motion: SampledMotion) -> FloatArray:
         """`excess` divided by each side's scale, shape (P, N * K): the constraint ``g <= 0``."""
         excess = self.excess(motion)
@@ -134,14 +187,14 @@ class Limit:
         return np.asarray(excess / np.tile(scale, excess.shape[1] // scale.size))
 
     def margin(self, motion: SampledMotion) -> FloatArray:
-        """Worst margin over the grid, shape (P,), in `unit`: negative = violated; inf if unset."""
+        """Worst margin over the motion, shape (P,), in `unit`; negative = violated, inf unset."""
         excess = self.excess(motion)
         if excess.shape[1] == 0:
             return np.full(motion.population, np.inf)
         return np.asarray(-excess.max(axis=1))
 
     def violation(self, motion: SampledMotion) -> FloatArray:
-        """Worst normalised violation over the grid, shape (P,), >= 0 (0 = met)."""
+        """Worst normalised violation over the motion, shape (P,), >= 0 (0 = met)."""
         g = self.normalised(motion)
         if g.shape[1] == 0:
             return np.zeros(motion.population)
@@ -150,8 +203,8 @@ class Limit:
     def affine_rows(self, spline: KnotSpline) -> tuple[FloatArray, FloatArray]:
         """The sides as rows ``A x <= b`` on the spline's grid, shapes (N * K, D), (N * K,).
 
-        Rows are in `unit`, sample-major as in `excess`, so ``x @ A.T - b`` equals ``excess``
-        of the motion of ``x``. Only for an `affine` limit.
+        Rows are in `unit`, sample-major as in `grid_excess`, so ``x @ A.T - b`` equals
+        ``grid_excess`` of the motion of ``x``. Only for an `affine` limit.
         """
         if self.order is None:
             raise ValueError(f"the {self.quantity} limit is not affine in the knots")
@@ -162,4 +215,31 @@ class Limit:
         channel, sign, rhs, _ = self._sides
         A = np.moveaxis(A_order[:, :, channel] * sign, 0, -1).reshape(-1, D)
         b = (rhs - sign * c_order[:, channel]).reshape(-1)
+        return np.asarray(A), np.asarray(b)
+
+    def point_rows(
+        self,
+        spline: KnotSpline,
+        segments: NDArray[np.int64],
+        t: FloatArray,
+        sides: NDArray[np.int64],
+    ) -> tuple[FloatArray, FloatArray]:
+        """Rows ``A x <= b`` of chosen sides at arbitrary points: cutting planes for the LP.
+
+        Args:
+            spline: the problem's spline.
+            segments, t: shape (B,), segment and normalised time of each point.
+            sides: shape (B,), index of the side (into `sides`) each row enforces.
+
+        Returns:
+            A of shape (B, D) and b of shape (B,), in `unit`: the side's bound at that instant,
+            which every feasible trajectory meets (so each row is valid for every ``x``).
+        """
+        if self.order is None:
+            raise ValueError(f"the {self.quantity} limit is not affine in the knots")
+        channel, sign, rhs, _ = self._sides
+        matrix, offset = spline.point_map(segments, t, self.order)  # (B, n, D), (B, n)
+        rows = np.arange(segments.size)
+        A = matrix[rows, channel[sides]] * sign[sides, None]
+        b = rhs[sides] - sign[sides] * offset[rows, channel[sides]]
         return np.asarray(A), np.asarray(b)

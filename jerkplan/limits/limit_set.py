@@ -1,14 +1,23 @@
 """Every limit of one problem, and the measures the GA, the report, the LP and the polish share.
 
-The limits are checked at the sample times of the problem's grid (both ends of every segment
-included); the GA, the lower bound, the polish and the CSV all use that same grid, so a
-feasible result meets every limit at every CSV row.
+Limits hold in continuous time, not only at the samples (docs/method.md section 5). A
+`LimitSet` judges motions at one *resolution*:
+
+- ``exact`` (the default; the polish, the certificate, the report): q, v, a and jerk by the
+  exact extremes of their polynomials; torque and base quantities per sample interval, with
+  the interval's maximum located on the exact dynamics wherever the samples allow it to come
+  near the bound (`jerkplan.limits.peaks`);
+- ``screen`` (the GA): q, v, a and jerk exact as above, dynamic quantities by a bound from the
+  samples alone (the larger end of each interval plus ``M2 h^2 / 8``), which is cheap and not
+  below the located maximum, so a point the GA calls feasible is feasible for the polish too;
+- ``grid``: at the grid samples only (what jerkplan did before; kept for comparisons).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,7 +31,7 @@ from jerkplan.limits.motion import (
     base_moment,
     joint_torque,
 )
-from jerkplan.problem.model import FloatArray, Limits, Problem
+from jerkplan.problem.model import FloatArray, JointBounds, Limits, Problem
 
 LIMIT_KINDS: tuple[str, ...] = (
     "q",
@@ -32,11 +41,15 @@ LIMIT_KINDS: tuple[str, ...] = (
     "base_force",
     "base_moment",
     "base_attitude",
+    "jerk",
 )
 """Order of the limit kinds in every (P, K) margin or violation array."""
 
 FEASIBILITY_TOLERANCE = 1e-9
 """Largest normalised violation counted as met: round-off on a limit the optimum touches."""
+
+Resolution = Literal["exact", "screen", "grid"]
+"""How a `LimitSet` judges a motion between its samples (see the module docstring)."""
 
 
 def _kinematic(order: int, motion: SampledMotion) -> FloatArray:
@@ -45,6 +58,8 @@ def _kinematic(order: int, motion: SampledMotion) -> FloatArray:
 
 def problem_limits(limits: Limits) -> tuple[Limit, ...]:
     """One `Limit` per kind of `LIMIT_KINDS`, in that order, set or not."""
+    unset = np.full(limits.q.lower.shape, np.inf)
+    jerk = limits.jerk if limits.jerk is not None else JointBounds(-unset, unset)
     return (
         Limit.of_joints("q", "position", "rad", limits.q, partial(_kinematic, 0), order=0),
         Limit.of_joints("v", "velocity", "rad/s", limits.v, partial(_kinematic, 1), order=1),
@@ -53,6 +68,7 @@ def problem_limits(limits: Limits) -> tuple[Limit, ...]:
         Limit.of_norm("base_force", "base force", "N", limits.base_force, base_force),
         Limit.of_norm("base_moment", "base moment", "N m", limits.base_moment, base_moment),
         Limit.of_norm("base_attitude", "base attitude", "rad", limits.base_attitude, base_attitude),
+        Limit.of_joints("jerk", "jerk", "rad/s^3", jerk, partial(_kinematic, 3), order=3),
     )
 
 
@@ -74,24 +90,40 @@ class Linearisation:
 class LimitSet:
     """The limits of one problem, with the motion sampler they need.
 
+    Args:
+        problem: the problem.
+        resolution: how motions are judged between samples (module docstring).
+
     Attributes:
         problem: the problem.
+        resolution: ``exact``, ``screen`` or ``grid``.
         limits: one `Limit` per kind of `LIMIT_KINDS`, in that order.
         active: the limits that are set.
         dynamic: the set limits whose quantity is not affine in the knots.
         affine: the set limits whose quantity is affine in the knots (the LP's rows).
     """
 
-    def __init__(self, problem: Problem) -> None:
+    def __init__(self, problem: Problem, resolution: Resolution = "exact") -> None:
         self.problem = problem
+        self.resolution = resolution
         self.limits = problem_limits(problem.limits)
         self.active = tuple(limit for limit in self.limits if limit.is_set)
         self.dynamic = tuple(limit for limit in self.active if not limit.affine)
         self.affine = tuple(limit for limit in self.active if limit.affine)
         kinds = {limit.kind for limit in self.dynamic}
-        self.motion = MotionSampler(
-            problem, dynamics=bool(self.dynamic), attitude="base_attitude" in kinds
+        self.sampler = MotionSampler(
+            problem,
+            dynamics=bool(self.dynamic),
+            attitude="base_attitude" in kinds,
+            extremes=resolution != "grid" and bool(self.affine),
         )
+
+    def motion(self, X: FloatArray) -> SampledMotion:
+        """The motion of decision vectors ``X`` (P, D), judged at this set's resolution."""
+        motion = self.sampler(X)
+        if self.resolution == "grid" or not self.dynamic:
+            return motion
+        return replace(motion, peaks=None)
 
     @property
     def needs_dynamics(self) -> bool:

@@ -183,6 +183,7 @@ class ConfigLimits(_Part):
     base_force: float | None = Field(description="norm of the force on the base [N]")
     base_moment: float | None = Field(description="norm of the moment on the base [N m]")
     base_attitude: float | None = Field(description="base attitude change [rad]")
+    jerk: JointBounds | None = Field(None, description="joint jerk [rad/s^3]")
 
 
 class ConfigSearch(_Part):

@@ -15,7 +15,7 @@ class ProblemFitness:
 
     def __init__(self, problem: Problem) -> None:
         self.problem = problem
-        self.limits = LimitSet(problem)
+        self.limits = LimitSet(problem, resolution="screen")
         self.evaluations = 0
 
     def __call__(self, X: FloatArray) -> Evaluation:

@@ -121,6 +121,7 @@ class _Resolver:
             base_force=_or_inf(block.base_force),
             base_moment=_or_inf(block.base_moment),
             base_attitude=_or_inf(block.base_attitude),
+            jerk=self.bounds(block.jerk, ("limits", "jerk"), -infinite, infinite, "rad/s^3"),
         )
 
     def check_state_in_limits(self, state: BoundaryState, limits: Limits, path: FieldPath) -> None:
@@ -246,6 +247,7 @@ def _config(
             "base_force": _finite_or_none(limits.base_force),
             "base_moment": _finite_or_none(limits.base_moment),
             "base_attitude": _finite_or_none(limits.base_attitude),
+            "jerk": None if limits.jerk is None else _bounds_config(limits.jerk),
         },
         "objective": raw.objective,
         "search": {"q": _bounds_config(q_box), "v": _bounds_config(v_box)},

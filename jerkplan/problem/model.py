@@ -40,6 +40,7 @@ class Limits:
         base_force: N, norm of the force the arm applies to the base.
         base_moment: N m, norm of its moment about the base's centre of mass.
         base_attitude: rad, angle of the base rotation from its start.
+        jerk: joint jerk bounds (rad/s^3), or None when the problem file sets none.
     """
 
     q: JointBounds
@@ -49,6 +50,7 @@ class Limits:
     base_force: float = float("inf")
     base_moment: float = float("inf")
     base_attitude: float = float("inf")
+    jerk: JointBounds | None = None
 
     @property
     def needs_dynamics(self) -> bool:

@@ -83,6 +83,7 @@ class LimitsBlock(_Strict):
     base_force: PositiveNumber | None = None
     base_moment: PositiveNumber | None = None
     base_attitude: PositiveNumber | None = None
+    jerk: Bound | None = None
 
 
 class SearchBlock(_Strict):

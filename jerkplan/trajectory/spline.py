@@ -185,6 +185,26 @@ class KnotSpline:
         flat = jerk.reshape(-1, self.dimension + 1)
         return np.ascontiguousarray(flat[:, :-1].T), flat[:, -1].copy()
 
+    def point_map(
+        self, segments: NDArray[np.int64], t: FloatArray, order: int
+    ) -> tuple[FloatArray, FloatArray]:
+        """The affine map of derivative ``order`` at arbitrary points of the spline.
+
+        Args:
+            segments: shape (B,), segment index of each point.
+            t: shape (B,), normalised time of each point in its segment, in [0, 1].
+            order: 0..5.
+
+        Returns:
+            matrix of shape (B, n, D) and offset of shape (B, n): the derivative of joint
+            ``j`` at point ``b`` is ``matrix[b, j] @ x + offset[b, j]``, in rad/s^order.
+        """
+        forms = self._coefficient_forms[segments]  # (B, n, 6, D+1)
+        basis = derivative_basis(np.asarray(t, dtype=np.float64), order)  # (B, 6)
+        scale = self.durations[segments] ** (-order)
+        rows = np.einsum("bjkd,bk->bjd", forms, basis) * scale[:, None, None]
+        return np.ascontiguousarray(rows[..., :-1]), rows[..., -1].copy()
+
     def coefficients(self, X: FloatArray) -> FloatArray:
         """Normalised-time polynomial coefficients.
 
