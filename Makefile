@@ -10,7 +10,7 @@ OUT    := out
 $(STAMP): pyproject.toml plugins/jerkplan-example-operators/pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,dask]'
 	$(BIN)/python -m pip install --quiet -e plugins/jerkplan-example-operators
 	touch $(STAMP)
 

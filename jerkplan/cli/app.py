@@ -15,6 +15,7 @@ from rich.markup import escape
 from jerkplan.cli.console import guarded, stderr, stdout
 from jerkplan.cli.describe import knots_table, problem_tables, result_table
 from jerkplan.cli.signals import Interrupts, handle_interrupts, ignore_from_now_on
+from jerkplan.cli.sweep import sweep as _sweep_command
 from jerkplan.errors import ExitCode, InfeasibleProblemError, RunInterruptedError, SolverError
 from jerkplan.output.paths import check_output_paths
 from jerkplan.version import __version__
@@ -426,7 +427,9 @@ def bound(
 
 @app.command()
 def plot(
-    result: Annotated[Path, typer.Argument(help="A trajectory CSV written by jerkplan.")],
+    result: Annotated[
+        Path, typer.Argument(help="A trajectory CSV written by jerkplan, or a sweep's runs.csv.")
+    ],
     output: Annotated[
         Path | None,
         typer.Option("-o", "--output", help="Folder for the PNGs (default: the CSV's)."),
@@ -434,11 +437,21 @@ def plot(
     animate: AnimateOpt = False,
     frames: FramesOpt = None,
 ) -> None:
-    """Draw a result's figures as PNGs (reads the JSON beside the CSV when present)."""
+    """Draw a result's figures as PNGs (reads the JSON beside the CSV when present); for a
+    sweep's runs.csv, its summary figure sweep.png."""
 
     def body() -> None:
+        from jerkplan.batch.manifest import is_manifest, read_manifest
         from jerkplan.output.result_reader import read_result
 
+        if is_manifest(result):  # a sweep's runs.csv: its summary figure
+            from jerkplan.output.plots.sweep import write_sweep_figure
+
+            manifest = read_manifest(result)
+            folder = output if output is not None else result.parent
+            written = write_sweep_figure(manifest.axis_keys, list(manifest.rows), folder)
+            stdout.print(f"wrote {escape(str(written))}")
+            return
         _plots(read_result(result), output, animate=animate, frames=frames)
 
     guarded(body)
@@ -492,6 +505,9 @@ def robots() -> None:
         stdout.print(table)
 
     guarded(body)
+
+
+app.command()(_sweep_command)
 
 
 def main() -> None:

@@ -272,3 +272,31 @@ def attribute_error(error: InputError, overrides: Sequence[Override], file: Path
 def recorded(overrides: Sequence[Override]) -> dict[str, Any]:
     """The overrides as result.json records them: canonical PATH -> parsed VALUE, in order."""
     return {override.key: copy.deepcopy(override.value) for override in overrides}
+
+
+def value_text(value: Any) -> str:
+    """A plain value as one line of flow YAML that parses back to it: ``3``, ``pi/4``,
+    ``[2, 2.5]``, ``{lower: -1, upper: 1}``."""
+    text = yaml.safe_dump(value, default_flow_style=True, width=1_000_000, sort_keys=False)
+    text = text.strip()
+    if text.endswith("\n..."):
+        text = text[: -len("\n...")]
+    return text.removesuffix("...").strip()
+
+
+def override_from_value(path_text: str, value: Any, *, where: str) -> Override:
+    """An override from a PATH and an already parsed VALUE (a sweep file's axis).
+
+    Raises:
+        InputError: PATH is not a dotted field path or VALUE not a plain value; ``field`` is
+            ``where``.
+    """
+    path = parse_field_path(path_text)
+    if path is None:
+        raise InputError(
+            f"expected a dotted field path such as task.knots or limits.v.upper[1], "
+            f"found {path_text!r}",
+            field=where,
+        )
+    _check_plain(value, where)
+    return Override(text=f"{format_field(path)}={value_text(value)}", path=path, value=value)

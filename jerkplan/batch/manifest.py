@@ -1,0 +1,238 @@
+"""A sweep's records: ``runs.csv`` (one row per run), ``sweep.json`` (the sweep as
+understood) and each run folder's ``run.json`` (what `--resume` trusts).
+
+Every row of runs.csv can be rebuilt from its run folder (run.json and result.json), so a
+resumed or merged sweep writes the same manifest as one that ran straight through. The
+fields that depend on when, where and by what a run ran are `TIMING_AND_HOST_FIELDS`.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from jerkplan.errors import InputError
+from jerkplan.output.atomic import write_files_atomically
+
+RUNS_CSV = "runs.csv"
+SWEEP_JSON = "sweep.json"
+RUN_JSON = "run.json"
+RESULT_CSV = "result.csv"
+RESULT_JSON = "result.json"
+MANIFEST_VERSION = 1
+
+HEAD_COLUMNS = ("index", "run")
+"""runs.csv starts with these, then one column per axis (its canonical PATH), then
+`TAIL_COLUMNS`."""
+TAIL_COLUMNS = (
+    "seed",
+    "status",
+    "exit_code",
+    "objective",
+    "lower_bound",
+    "gap",
+    "certified",
+    "evaluations",
+    "wall_time_s",
+    "host",
+    "result_csv",
+    "result_json",
+    "problem_hash",
+    "error",
+)
+TIMING_AND_HOST_FIELDS = {
+    "runs.csv": ("wall_time_s", "host"),
+    "run.json": ("wall_time_s", "host"),
+    "result.json": ("wall_time_s",),
+    "sweep.json": ("run",),
+}
+"""What differs between two sweeps of the same file whichever executor ran them."""
+
+STATUSES = ("feasible", "infeasible", "failed", "interrupted", "pending")
+"""A run's status in the manifest: ``pending`` has not started, ``interrupted`` was running
+when the sweep was stopped, ``failed`` ended with an unexpected error."""
+
+
+@dataclass(frozen=True)
+class RunRecord:
+    """run.json: how one run ended (written with its result files, atomically)."""
+
+    run: str
+    index: int
+    status: str
+    exit_code: int
+    problem_hash: str
+    overrides: dict[str, Any]
+    seed: int
+    host: str
+    wall_time_s: float
+    error: str | None = None
+    schema_version: int = MANIFEST_VERSION
+
+    def to_bytes(self) -> bytes:
+        return (json.dumps(asdict(self), indent=2, allow_nan=False) + "\n").encode("utf-8")
+
+    @classmethod
+    def read(cls, path: Path) -> RunRecord | None:
+        """The record at ``path``; None if it is missing or not one jerkplan wrote."""
+        try:
+            data = json.loads(path.read_text(encoding="utf-8"))
+            return cls(**data)
+        except (OSError, ValueError, TypeError):
+            return None
+
+
+def _number(value: Any) -> str:
+    if value is None or isinstance(value, bool):
+        return "" if value is None else str(value).lower()
+    if isinstance(value, float) and not math.isfinite(value):
+        return ""
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+def axis_cell(value: Any) -> str:
+    """An axis value in runs.csv: its one-line YAML text (``3``, ``pi/4``, ``[2, 2.5]``)."""
+    from jerkplan.problem.overrides import value_text
+
+    return value_text(value)
+
+
+def run_row(
+    index: int,
+    name: str,
+    axis_values: Mapping[str, Any],
+    *,
+    seed: int,
+    status: str,
+    problem_hash: str,
+    record: RunRecord | None = None,
+    result: Mapping[str, Any] | None = None,
+) -> dict[str, str]:
+    """One row of runs.csv, from the run's record and result.json (either may be absent)."""
+    row = {"index": str(index), "run": name}
+    row.update({key: axis_cell(value) for key, value in axis_values.items()})
+    ga = (result or {}).get("ga") or {}
+    evaluations = (result or {}).get("evaluations", ga.get("evaluations"))
+    has_files = result is not None
+    row.update(
+        {
+            "seed": str(seed),
+            "status": status,
+            "exit_code": "" if record is None else str(record.exit_code),
+            "objective": _number((result or {}).get("objective", {}).get("value")),
+            "lower_bound": _number((result or {}).get("lower_bound")),
+            "gap": _number((result or {}).get("gap")),
+            "certified": _number((result or {}).get("certified")),
+            "evaluations": _number(evaluations),
+            "wall_time_s": "" if record is None else _number(record.wall_time_s),
+            "host": "" if record is None else record.host,
+            "result_csv": f"{name}/{RESULT_CSV}" if has_files else "",
+            "result_json": f"{name}/{RESULT_JSON}" if has_files else "",
+            "problem_hash": problem_hash,
+            "error": "" if record is None or record.error is None else record.error,
+        }
+    )
+    return row
+
+
+def runs_csv_bytes(axis_keys: Sequence[str], rows: Sequence[Mapping[str, str]]) -> bytes:
+    """runs.csv: header and one row per run, sorted by index, ``\\n`` line ends."""
+    columns = [*HEAD_COLUMNS, *axis_keys, *TAIL_COLUMNS]
+    stream = io.StringIO()
+    writer = csv.DictWriter(stream, fieldnames=columns, lineterminator="\n")
+    writer.writeheader()
+    for row in sorted(rows, key=lambda r: int(r["index"])):
+        writer.writerow({column: row.get(column, "") for column in columns})
+    return stream.getvalue().encode("utf-8")
+
+
+@dataclass(frozen=True)
+class Manifest:
+    """A runs.csv read back: its axis columns and rows (cells as text)."""
+
+    path: Path
+    axis_keys: tuple[str, ...]
+    rows: tuple[dict[str, str], ...]
+
+
+def is_manifest(path: Path) -> bool:
+    """Whether ``path`` starts like a runs.csv (``index,run,`` header)."""
+    try:
+        with open(path, encoding="utf-8", newline="") as stream:
+            first = stream.readline()
+    except (OSError, UnicodeDecodeError):
+        return False
+    return first.startswith(",".join(HEAD_COLUMNS) + ",")
+
+
+def read_manifest(path: Path) -> Manifest:
+    """Read a runs.csv.
+
+    Raises:
+        InputError: missing, unreadable, or without the columns jerkplan writes.
+    """
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError("manifest not found", file=path) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"cannot read the manifest: {exc}", file=path) from None
+    reader = csv.DictReader(io.StringIO(text))
+    header = tuple(reader.fieldnames or ())
+    head, tail = len(HEAD_COLUMNS), len(TAIL_COLUMNS)
+    if header[:head] != HEAD_COLUMNS or header[len(header) - tail :] != TAIL_COLUMNS:
+        raise InputError(
+            f"not a jerkplan runs.csv: expected the columns {', '.join(HEAD_COLUMNS)}, the "
+            f"axes, then {', '.join(TAIL_COLUMNS)}",
+            file=path,
+            line=1,
+        )
+    rows = []
+    for number, row in enumerate(reader, start=2):
+        if None in row or any(value is None for value in row.values()):
+            raise InputError("expected one cell per column", file=path, line=number)
+        rows.append(dict(row))
+    return Manifest(path=path, axis_keys=header[head : len(header) - tail], rows=tuple(rows))
+
+
+def json_bytes(document: Mapping[str, Any]) -> bytes:
+    return (json.dumps(document, indent=2, allow_nan=False) + "\n").encode("utf-8")
+
+
+def write_manifest(
+    folder: Path,
+    axis_keys: Sequence[str],
+    rows: Sequence[Mapping[str, str]],
+    sweep: Mapping[str, Any] | None = None,
+) -> None:
+    """Write runs.csv (and sweep.json when given) into ``folder``, atomically."""
+    files = [(folder / RUNS_CSV, runs_csv_bytes(axis_keys, rows))]
+    if sweep is not None:
+        files.append((folder / SWEEP_JSON, json_bytes(sweep)))
+    write_files_atomically(files)
+
+
+def read_sweep_json(folder: Path) -> dict[str, Any]:
+    """A sweep folder's sweep.json.
+
+    Raises:
+        InputError: missing or not a sweep.json jerkplan wrote.
+    """
+    path = folder / SWEEP_JSON
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InputError("not a sweep folder: no sweep.json", file=folder) from None
+    except (OSError, ValueError) as exc:
+        raise InputError(f"cannot read sweep.json: {exc}", file=path) from None
+    if not isinstance(data, dict) or data.get("schema_version") != MANIFEST_VERSION:
+        raise InputError(
+            f"expected a sweep.json of version {MANIFEST_VERSION} written by jerkplan", file=path
+        )
+    return data

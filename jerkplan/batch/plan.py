@@ -1,0 +1,111 @@
+"""Every run of a sweep validated before any starts, each with the hash `--resume` compares.
+
+A run's problem hash covers what decides its result: the resolved problem (``config``, GA
+settings and seed included), the overrides, the bytes of its URDF, the solve options and the
+jerkplan version. A run whose folder holds a complete result with the same hash is not run
+again by ``--resume``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from jerkplan.batch.spec import RunSpec, SweepSpec
+from jerkplan.errors import InputError
+from jerkplan.version import __version__
+
+if TYPE_CHECKING:
+    from jerkplan.problem.model import Problem
+
+
+@dataclass(frozen=True)
+class RunTask:
+    """What a worker needs to solve one run: no file is read on the worker's side.
+
+    Attributes:
+        index, name: the run's place and folder name.
+        problem: the resolved problem, its robot's Pinocchio model included (pickled as is).
+        solve: keyword options for `jerkplan.api.solve`.
+    """
+
+    index: int
+    name: str
+    problem: Problem
+    solve: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class PlannedRun:
+    """A validated run: its spec, its task and its problem hash."""
+
+    spec: RunSpec
+    task: RunTask
+    problem_hash: str
+
+    @property
+    def seed(self) -> int:
+        return int(self.task.problem.ga.seed)
+
+
+def _canonical(data: Any) -> bytes:
+    return json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False).encode()
+
+
+def problem_hash(problem: Problem, solve: dict[str, Any]) -> str:
+    """SHA-256 of the resolved problem, its URDF's bytes, the solve options and the version."""
+    urdf = problem.robot.urdf_path
+    urdf_digest = hashlib.sha256(Path(urdf).read_bytes()).hexdigest()
+    config = {**problem.config, "robot": dict(problem.config["robot"])}
+    del config["robot"]["urdf"]  # its bytes count, not where the checkout is: shards may
+    document = {  # run in different folders and still merge
+        "config": config,
+        "overrides": problem.overrides,
+        "urdf_sha256": urdf_digest,
+        "solve": solve,
+        "jerkplan": __version__,
+    }
+    return hashlib.sha256(_canonical(document)).hexdigest()
+
+
+def sweep_hash(runs: list[PlannedRun]) -> str:
+    """SHA-256 of every run's name and problem hash: shards of one sweep share it."""
+    return hashlib.sha256(
+        _canonical([[run.spec.name, run.problem_hash] for run in runs])
+    ).hexdigest()
+
+
+def plan_sweep(spec: SweepSpec) -> list[PlannedRun]:
+    """Load and validate the problem of every run of ``spec``, in order.
+
+    Raises:
+        InputError: the first run whose problem is bad, its message naming the run and the
+            override (``run knots=0: problem.yaml: --set task.knots=0: ...``).
+    """
+    from jerkplan.problem.loader import load_problem
+
+    planned = []
+    for run in spec.runs():
+        try:
+            problem = load_problem(spec.problem, run.overrides)
+        except InputError as exc:
+            raise InputError(f"run {run.name}: {exc}", file=spec.path, field=None) from None
+        planned.append(
+            PlannedRun(
+                spec=run,
+                task=RunTask(run.index, run.name, problem, dict(spec.solve)),
+                problem_hash=problem_hash(problem, spec.solve),
+            )
+        )
+    return planned
+
+
+def shard_of(runs: list[PlannedRun], shard: tuple[int, int] | None) -> list[PlannedRun]:
+    """Shard ``(i, n)`` (1-based) holds the runs whose index is ``i - 1`` modulo ``n``."""
+    if shard is None:
+        return runs
+    i, n = shard
+    return [run for run in runs if run.spec.index % n == i - 1]

@@ -1,0 +1,386 @@
+"""Drive a sweep: validate every run, skip what ``--resume`` finds done, run the rest on an
+executor, write each result as it comes back and keep the manifest current.
+
+A `KeyboardInterrupt` (Ctrl-C; the command line raises one for SIGTERM too, see
+`jerkplan.cli.signals`) stops the sweep: finished runs are kept, the runs in flight are marked
+``interrupted`` and those not started ``pending`` (``--resume`` runs both), the manifest is
+written and the sweep ends with exit code 130.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import datetime
+import signal
+import threading
+import time
+from collections import deque
+from collections.abc import Callable, Iterator
+from concurrent.futures import FIRST_COMPLETED, Future, wait
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from jerkplan.batch.executors import open_executor
+from jerkplan.batch.manifest import (
+    MANIFEST_VERSION,
+    RESULT_CSV,
+    RESULT_JSON,
+    RUN_JSON,
+    RunRecord,
+    run_row,
+    write_manifest,
+)
+from jerkplan.batch.plan import PlannedRun, plan_sweep, shard_of, sweep_hash
+from jerkplan.batch.spec import SweepSpec
+from jerkplan.batch.worker import COMPLETE, RunOutput, host_label, run_task
+from jerkplan.errors import ExitCode, InputError
+from jerkplan.output.atomic import write_files_atomically
+from jerkplan.problem.overrides import recorded
+from jerkplan.version import __version__
+
+
+@dataclass(frozen=True)
+class SweepOptions:
+    """How to run a sweep (the ``jerkplan sweep`` options).
+
+    Attributes:
+        output: the sweep's folder.
+        resume: reuse a folder, skipping runs whose result is complete and unchanged.
+        shard: ``(i, n)``: run only shard i of n (1-based).
+        workers: local worker processes (None: the number of cores; 1: this process).
+        scheduler: ``local`` or a Dask scheduler address; None for the local workers.
+    """
+
+    output: Path
+    resume: bool = False
+    shard: tuple[int, int] | None = None
+    workers: int | None = None
+    scheduler: str | None = None
+
+
+@dataclass
+class SweepOutcome:
+    """How a sweep ended."""
+
+    folder: Path
+    rows: list[dict[str, str]]
+    exit_code: int
+    interrupted: bool
+    skipped: int
+    executor: str
+    counts: dict[str, int] = field(default_factory=dict)
+
+
+ProgressCallback = Callable[[dict[str, str], int, int], None]
+"""Called with each finished run's row, the runs done so far and the total."""
+
+
+def parse_shard(text: str) -> tuple[int, int]:
+    """``"2/4"`` -> ``(2, 4)``.
+
+    Raises:
+        InputError: not ``I/N`` with 1 <= I <= N.
+    """
+    first, slash, second = text.partition("/")
+    if slash and first.strip().isdigit() and second.strip().isdigit():
+        i, n = int(first), int(second)
+        if 1 <= i <= n:
+            return i, n
+    raise InputError(f"expected I/N with 1 <= I <= N, such as 1/4, found {text!r}", field="--shard")
+
+
+def exit_code_of(rows: list[dict[str, str]], interrupted: bool) -> int:
+    """130 if interrupted; else 1 if a run failed unexpectedly; else 3 if a run is not
+    feasible; else 0."""
+    if interrupted:
+        return int(ExitCode.INTERRUPTED)
+    codes = {row["exit_code"] for row in rows}
+    if str(int(ExitCode.BUG)) in codes:
+        return int(ExitCode.BUG)
+    if any(row["status"] != "feasible" for row in rows):
+        return int(ExitCode.INFEASIBLE)
+    return int(ExitCode.OK)
+
+
+def _versions() -> dict[str, str]:
+    import numpy
+    import pinocchio
+
+    return {"jerkplan": __version__, "pinocchio": pinocchio.__version__, "numpy": numpy.__version__}
+
+
+def sweep_document(
+    spec: SweepSpec, runs: list[PlannedRun], shard: tuple[int, int] | None, run: dict[str, Any]
+) -> dict[str, Any]:
+    """sweep.json: the sweep as understood, every run's overrides, seed and hash."""
+    return {
+        "schema_version": MANIFEST_VERSION,
+        "sweep_file": str(spec.path.resolve()),
+        "problem": str(spec.problem),
+        "set": recorded(spec.fixed),
+        "dimensions": [
+            {
+                "kind": dimension.kind,
+                "paths": [spec_key for spec_key in _keys(dimension.paths)],
+                "values": [list(step) for step in dimension.values],
+            }
+            for dimension in spec.dimensions
+        ],
+        "axes": list(spec.axis_keys),
+        "solve": spec.solve,
+        "count": len(runs),
+        "sweep_hash": sweep_hash(runs),
+        "runs": [
+            {
+                "index": planned.spec.index,
+                "run": planned.spec.name,
+                "overrides": planned.task.problem.overrides,
+                "seed": planned.seed,
+                "problem_hash": planned.problem_hash,
+            }
+            for planned in runs
+        ],
+        "shard": None if shard is None else {"index": shard[0], "count": shard[1]},
+        "versions": _versions(),
+        "run": run,
+    }
+
+
+def _keys(paths: tuple[Any, ...]) -> list[str]:
+    from jerkplan.problem.schema_errors import format_field
+
+    return [format_field(path) for path in paths]
+
+
+def _utc_now() -> str:
+    return datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
+
+
+@contextlib.contextmanager
+def _uninterruptible() -> Iterator[None]:
+    """Ctrl-C and SIGTERM wait while the manifest is written after an interruption."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
+def _completed_row(planned: PlannedRun, folder: Path) -> dict[str, str] | None:
+    """The row of a run whose folder holds a complete result of the same problem, or None."""
+    run_folder = folder / planned.spec.name
+    record = RunRecord.read(run_folder / RUN_JSON)
+    if (
+        record is None
+        or record.status not in COMPLETE
+        or record.problem_hash != planned.problem_hash
+    ):
+        return None
+    import json
+
+    try:
+        result = json.loads((run_folder / RESULT_JSON).read_text(encoding="utf-8"))
+        if not (run_folder / RESULT_CSV).is_file() or result.get("status") != record.status:
+            return None
+    except (OSError, ValueError):
+        return None
+    return _row(planned, record.status, record, result)
+
+
+def _row(
+    planned: PlannedRun,
+    status: str,
+    record: RunRecord | None = None,
+    result: dict[str, Any] | None = None,
+) -> dict[str, str]:
+    return run_row(
+        planned.spec.index,
+        planned.spec.name,
+        planned.spec.axis_values,
+        seed=planned.seed,
+        status=status,
+        problem_hash=planned.problem_hash,
+        record=record,
+        result=result,
+    )
+
+
+def _store(planned: PlannedRun, output: RunOutput, folder: Path) -> dict[str, str]:
+    """Write what a worker returned into the run's folder; its manifest row."""
+    import json
+
+    run_folder = folder / planned.spec.name
+    record = RunRecord(
+        run=planned.spec.name,
+        index=planned.spec.index,
+        status=output.status,
+        exit_code=output.exit_code,
+        problem_hash=planned.problem_hash,
+        overrides=planned.task.problem.overrides,
+        seed=planned.seed,
+        host=output.host,
+        wall_time_s=output.wall_time_s,
+        error=output.error,
+    )
+    if output.csv is not None and output.json is not None:
+        write_files_atomically(
+            [
+                (run_folder / RESULT_CSV, output.csv),
+                (run_folder / RESULT_JSON, output.json),
+                (run_folder / RUN_JSON, record.to_bytes()),
+            ]
+        )
+        return _row(planned, output.status, record, json.loads(output.json))
+    for stale in (RESULT_CSV, RESULT_JSON):
+        with contextlib.suppress(FileNotFoundError):
+            (run_folder / stale).unlink()
+    write_files_atomically([(run_folder / RUN_JSON, record.to_bytes())])
+    return _row(planned, output.status, record)
+
+
+def _failure(planned: PlannedRun, error: BaseException) -> RunOutput:
+    """A run whose executor failed it (a worker died, a scheduler error)."""
+    return RunOutput(
+        index=planned.spec.index,
+        name=planned.spec.name,
+        status="failed",
+        exit_code=int(ExitCode.BUG),
+        csv=None,
+        json=None,
+        error=f"{type(error).__name__}: {error}",
+        host=host_label(),
+        wall_time_s=0.0,
+    )
+
+
+def _check_folder(folder: Path, resume: bool) -> None:
+    if folder.exists() and not folder.is_dir():
+        raise InputError("the sweep's output is not a folder", file=folder)
+    if not resume and folder.is_dir() and any(folder.iterdir()):
+        raise InputError(
+            "the output folder exists and is not empty; give --resume to continue the sweep "
+            "in it, or another -o",
+            file=folder,
+        )
+
+
+def run_sweep(
+    spec: SweepSpec,
+    options: SweepOptions,
+    on_run: ProgressCallback | None = None,
+    on_start: Callable[[int, int, str], None] | None = None,
+) -> SweepOutcome:
+    """Run the sweep ``spec`` as ``options`` say; see the module docstring.
+
+    Args:
+        on_run: told of each run as it finishes.
+        on_start: told the number of runs of this shard, how many are already done, and
+            the executor, before the first run starts.
+
+    Raises:
+        InputError: a bad sweep (any run's problem), a folder that exists without
+            ``--resume``, or a bad executor option; nothing is written then.
+    """
+    planned = plan_sweep(spec)
+    mine = shard_of(planned, options.shard)
+    folder = options.output
+    _check_folder(folder, options.resume)
+    rows: dict[int, dict[str, str]] = {}
+    todo: deque[PlannedRun] = deque()
+    for run in mine:
+        done = _completed_row(run, folder) if options.resume else None
+        if done is not None:
+            rows[run.spec.index] = done
+        else:
+            rows[run.spec.index] = _row(run, "pending")
+            todo.append(run)
+    skipped = len(mine) - len(todo)
+    started_utc, clock = _utc_now(), time.perf_counter()
+    interrupted = False
+
+    with open_executor(options.workers, options.scheduler, len(todo)) as opened:
+        run_block: dict[str, Any] = {
+            "executor": opened.description,
+            "client": host_label(),
+            "started_utc": started_utc,
+            "resumed": options.resume,
+            "skipped": skipped,
+        }
+        folder.mkdir(parents=True, exist_ok=True)
+        write_manifest(
+            folder,
+            spec.axis_keys,
+            list(rows.values()),
+            sweep_document(spec, planned, options.shard, run_block),
+        )
+        if on_start is not None:
+            on_start(len(mine), skipped, opened.description)
+        in_flight: dict[Future[RunOutput], PlannedRun] = {}
+        finished = skipped
+
+        def handle(future: Future[RunOutput], run: PlannedRun) -> bool:
+            """Store a finished run; False when it reports an interruption."""
+            nonlocal finished
+            try:
+                output = future.result()
+            except Exception as exc:
+                output = _failure(run, exc)
+            if output.status == "interrupted":
+                rows[run.spec.index] = _row(run, "interrupted")
+                return False
+            rows[run.spec.index] = _store(run, output, folder)
+            finished += 1
+            write_manifest(folder, spec.axis_keys, list(rows.values()))
+            if on_run is not None:
+                on_run(rows[run.spec.index], finished, len(mine))
+            return True
+
+        try:
+            while (todo or in_flight) and not interrupted:
+                while todo and len(in_flight) < opened.capacity:
+                    run = todo.popleft()
+                    in_flight[opened.executor.submit(run_task, run.task)] = run
+                finished_now, _ = wait(list(in_flight), return_when=FIRST_COMPLETED)
+                for future in finished_now:
+                    if not handle(future, in_flight[future]):
+                        interrupted = True
+                    del in_flight[future]
+        except KeyboardInterrupt:
+            interrupted = True
+        if interrupted:
+            with _uninterruptible():
+                for future, run in list(in_flight.items()):
+                    if future.done() and not future.cancelled():
+                        handle(future, run)
+                    else:
+                        rows[run.spec.index] = _row(run, "interrupted")
+                opened.stop()
+    ordered = [rows[run.spec.index] for run in mine]
+    run_block.update(
+        {
+            "finished_utc": _utc_now(),
+            "wall_time_s": time.perf_counter() - clock,
+            "interrupted": interrupted,
+        }
+    )
+    with _uninterruptible():
+        write_manifest(
+            folder, spec.axis_keys, ordered, sweep_document(spec, planned, options.shard, run_block)
+        )
+    counts: dict[str, int] = {}
+    for row in ordered:
+        counts[row["status"]] = counts.get(row["status"], 0) + 1
+    return SweepOutcome(
+        folder=folder,
+        rows=ordered,
+        exit_code=exit_code_of(ordered, interrupted),
+        interrupted=interrupted,
+        skipped=skipped,
+        executor=opened.description,
+        counts=counts,
+    )
