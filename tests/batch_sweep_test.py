@@ -74,6 +74,11 @@ BAD_SWEEPS = [
     ("seed in solve", "solve: {seed: 3}\n", "set it as an override"),
     ("a run's problem is bad", "grid:\n  task.knots: 0..1\n", "run knots=0"),
     ("unknown field in an axis", "grid:\n  task.knotz: [1]\n", "--set task.knotz=1"),
+    (
+        "several objectives",
+        "grid:\n  objective: [[segment-peak-sum, base-attitude]]\n",
+        "cannot be swept",
+    ),
 ]
 
 

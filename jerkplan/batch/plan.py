@@ -93,6 +93,12 @@ def plan_sweep(spec: SweepSpec) -> list[PlannedRun]:
             problem = load_problem(spec.problem, run.overrides)
         except InputError as exc:
             raise InputError(f"run {run.name}: {exc}", file=spec.path, field=None) from None
+        if problem.has_front:
+            raise InputError(
+                f"run {run.name}: a problem with several objectives (a Pareto front) cannot "
+                "be swept; sweep one objective at a time (--set objective=...)",
+                file=spec.path,
+            )
         planned.append(
             PlannedRun(
                 spec=run,
