@@ -195,6 +195,7 @@ def test_motion_from_knots_is_the_motion_of_the_written_result(
     # the same judged trajectory; the CSV keeps 15 significant digits
     np.testing.assert_allclose(from_knots.points, from_files.points, atol=1e-12)
     np.testing.assert_allclose(from_knots.base_rotation, from_files.base_rotation, atol=1e-12)
+    np.testing.assert_array_equal(from_knots.knot_times, from_files.knot_times)
 
 
 # --------------------------------------------------------------------------------- the box

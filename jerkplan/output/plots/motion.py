@@ -58,7 +58,7 @@ MAX_INSTANTS = 9
 BASE_PATH_COLOR = "0.55"
 COM_COLOR = "#b00000"
 ARM_WIDTH = 2.4
-BOX_ALPHA = 0.03
+BOX_ALPHA = 0.08  # the start's box only: later ones are outlines
 MARGIN = 0.08  # fraction of the window's larger side added on each side
 BOX_ZOOM = 1.5  # see extent()
 TURN_STYLES = ("-", "--", ":", "-.")
@@ -140,17 +140,20 @@ def box_xy(motion: RobotMotion, corners: FloatArray | None, sample: int, view: V
 
 
 def extent(motions: Sequence[RobotMotion], view: View) -> tuple[float, float, float, float]:
-    """(x0, x1, y0, y1) [m] of the window of ``view``: every point of the arm and the centre
-    of mass over every sample, with margin; and the base box too unless that would make the
-    window more than ``BOX_ZOOM`` times larger (a big spacecraft under a folded arm: the box
-    is then clipped, so the arm stays legible)."""
-    arm = np.concatenate([np.concatenate([m.points.reshape(-1, 3), m.com]) for m in motions])
+    """(x0, x1, y0, y1) [m] of the window of ``view``, with margin: every point of the arm
+    (base frame origin, joint frames, end effector) over every sample; then the base box and
+    the centre of mass, each only if it leaves the window at most ``BOX_ZOOM`` times larger
+    (a big spacecraft under a folded arm is clipped, so the arm stays legible)."""
+    arm = np.concatenate([m.points.reshape(-1, 3) for m in motions])[:, [view.i, view.j]]
+    window = _bounds(arm)
+    limit = BOX_ZOOM * _span(window)
     boxes = [c.reshape(-1, 3) for m in motions if (c := m.box_corners()) is not None]
-    window = _bounds(arm[:, [view.i, view.j]])
-    if boxes:
-        with_box = _bounds(np.concatenate([arm, *boxes])[:, [view.i, view.j]])
-        if _span(with_box) <= BOX_ZOOM * _span(window):
-            window = with_box
+    coms = np.concatenate([m.com for m in motions])
+    for extra in ([*boxes, coms], [coms]):
+        grown = _bounds(np.concatenate([arm, *(e[:, [view.i, view.j]] for e in extra)]))
+        if _span(grown) <= limit:
+            window = grown
+            break
     x0, x1, y0, y1 = window
     pad = MARGIN * _span(window)
     return x0 - pad, x1 + pad, y0 - pad, y1 + pad
@@ -171,22 +174,32 @@ def _span(window: tuple[float, float, float, float]) -> float:
     return max(x1 - x0, y1 - y0, 1e-3)
 
 
-def box_clipped(motion: RobotMotion, window: tuple[float, float, float, float], view: View) -> bool:
-    """True when some of the base box lies outside ``window`` on ``view``."""
-    corners = motion.box_corners()
-    if corners is None:
-        return False
+def _outside(xy: FloatArray, window: tuple[float, float, float, float]) -> bool:
     x0, x1, y0, y1 = window
-    xy = corners.reshape(-1, 3)[:, [view.i, view.j]]
-    return bool(xy[:, 0].min() < x0 or xy[:, 0].max() > x1 or xy[:, 1].min() < y0
-                or xy[:, 1].max() > y1)  # fmt: skip
+    return bool(
+        xy[:, 0].min() < x0 or xy[:, 0].max() > x1 or xy[:, 1].min() < y0 or xy[:, 1].max() > y1
+    )
 
 
-def box_note(motion: RobotMotion) -> str:
-    """The base box's size, e.g. "base box 1.49 x 1.49 x 1.52 m (clipped)"."""
-    assert motion.box is not None
-    a, b, c = (float(v) for v in motion.box.size)
-    return f"base box {a:.3g} × {b:.3g} × {c:.3g} m, clipped"
+def clip_note(motion: RobotMotion, window: tuple[float, float, float, float], view: View) -> str:
+    """What of the base lies outside ``window``, one line each: "base box 1.49 × 1.49 × 1.52 m
+    (clipped)", "centre of mass at x, z = 0.00, -0.75 m (out of view)"; "" when nothing."""
+    notes: list[str] = []
+    corners = motion.box_corners()
+    box = motion.box
+    if (
+        corners is not None
+        and box is not None
+        and _outside(corners.reshape(-1, 3)[:, [view.i, view.j]], window)
+    ):
+        a, b, c = (float(v) for v in box.size)
+        notes.append(f"base box {a:.3g} × {b:.3g} × {c:.3g} m (clipped)")
+    com = motion.com[:, [view.i, view.j]]
+    if _outside(com, window):
+        x, y = (float(v) + 0.0 for v in np.round(com[0], 2))
+        names = f"{AXIS_NAMES[view.i]}, {AXIS_NAMES[view.j]}"
+        notes.append(f"centre of mass at {names} = {x:.2f}, {y:.2f} m (out of view)")
+    return "\n".join(notes)
 
 
 def draw_background(ax: Axes, motion: RobotMotion, view: View, *, labels: bool = True) -> None:
@@ -220,14 +233,16 @@ def draw_pose(
     *,
     label: str | None = None,
     zorder: float = 4.0,
+    fill: bool = True,
 ) -> tuple[Line2D, Polygon | None]:
-    """The base box and the links at ``sample``; returns the artists (for animation)."""
+    """The base box (filled faintly, or outlined only) and the links at ``sample``; returns
+    the artists (for animation)."""
     outline = box_xy(motion, corners, sample, view)
     patch: Polygon | None = None
     if outline.shape[0] >= 2:
         patch = Polygon(outline, closed=True, facecolor=color, edgecolor=color, lw=1.0,
                         alpha=None, zorder=1.0)  # fmt: skip
-        patch.set_facecolor(to_rgba(color, BOX_ALPHA))
+        patch.set_facecolor(to_rgba(color, BOX_ALPHA if fill else 0.0))
         ax.add_patch(patch)
     x, y = chain_xy(motion, sample, view)
     (arm,) = ax.plot(x, y, "-o", color=color, lw=ARM_WIDTH, ms=3.5, mfc="white", mec=color,
@@ -273,14 +288,17 @@ def draw_motion(
         for k, (sample, color) in enumerate(zip(samples, colors, strict=True)):
             label = _time_label(float(motion.times[sample])) if labels and v == 0 else None
             draw_pose(ax, motion, corners, int(sample), view, color, label=label,
-                      zorder=4.0 + 0.01 * k)  # fmt: skip
+                      zorder=4.0 + 0.01 * k, fill=k == 0)  # fmt: skip
         draw_background(ax, motion, view, labels=labels and v == 0)
         window = limits[v] if limits is not None else extent([motion], view)
         ax.set_xlim(window[0], window[1])
         ax.set_ylim(window[2], window[3])
-        if box_clipped(motion, window, view):
-            ax.text(0.01, 0.01, box_note(motion), transform=ax.transAxes, ha="left",
-                    va="bottom", fontsize=8, color="0.35")  # fmt: skip
+        note = clip_note(motion, window, view)
+        if note:
+            ax.text(0.015, 0.015, note, transform=ax.transAxes, ha="left", va="bottom",
+                    fontsize=7, color="0.3", zorder=7.0,
+                    bbox={"facecolor": "white", "alpha": 0.85, "edgecolor": "none",
+                          "pad": 1.5})  # fmt: skip
         ax.set_aspect("equal", adjustable="box")
     return np.asarray(motion.times[samples])
 

@@ -265,7 +265,7 @@ def motion_from_knots(problem: Problem, x: FloatArray) -> RobotMotion:
     report = build_report(problem, np.asarray(x, dtype=np.float64))
     pose = report.motion.base_pose if problem.robot.base != "fixed" else None
     return robot_motion(
-        problem.robot, report.times, report.kinematics[0], pose, problem.spline.knot_times
+        problem.robot, report.times, report.kinematics[0], pose, problem.spline.knot_times[1:-1]
     )
 
 
