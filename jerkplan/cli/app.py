@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 import time
 from collections.abc import Callable
@@ -282,8 +283,11 @@ def solve(
                     population=population,
                     polish=polish,
                     quiet=quiet,
-                    plots=plots,
-                    draw_plots=_plots,
+                    # --animate alone also draws the front's figure (front.py draws on plots)
+                    plots=plots or animate,
+                    draw_plots=functools.partial(
+                        _plots, figures=plots, animate=animate, frames=frames
+                    ),
                     interrupts=interrupts,
                 )
                 return
