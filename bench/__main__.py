@@ -1,15 +1,18 @@
-"""``python -m bench``: every benchmark in one run (dynamics speed, then search quality).
+"""``python -m bench``: every benchmark in one run (dynamics speed, search quality, fronts).
 
-Pass ``--quick`` for a short quality run. Each module also runs alone:
-``python -m bench.bench_dynamics`` and ``python -m bench.bench_quality``.
+Pass ``--quick`` for short quality and front runs. Each module also runs alone:
+``python -m bench.bench_dynamics``, ``python -m bench.bench_quality`` and
+``python -m bench.bench_pareto``.
 """
 
 from __future__ import annotations
 
 import sys
 
-from bench import bench_dynamics, bench_quality
+from bench import bench_dynamics, bench_pareto, bench_quality
 
 if __name__ == "__main__":
     bench_dynamics.main()
-    sys.exit(bench_quality.main(sys.argv[1:]))
+    status = bench_quality.main(sys.argv[1:])
+    quick = ["--seeds", "3", "--evaluations", "4000"] if "--quick" in sys.argv[1:] else []
+    sys.exit(status or bench_pareto.main(quick))

@@ -14,7 +14,7 @@ from jerkplan.api import solve_front
 from jerkplan.bound.lp import certified, kinematic_bound
 from jerkplan.cli.app import app
 from jerkplan.ga import pareto
-from jerkplan.output.front import draw_front_figure
+from jerkplan.output.front_figures import draw_front_figure, draw_front_motion
 from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.problem.loader import load_problem
 from tests.problem_files import paper_task
@@ -114,6 +114,9 @@ def test_front_figure_is_drawn(tmp_path: Path) -> None:
     png = draw_front_figure(problem, outcome, tmp_path / "r.csv")
     assert png == tmp_path / "r-front.png"
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    motion = draw_front_motion(problem, outcome, tmp_path / "r.csv")
+    assert motion == tmp_path / "r-front-motion.png"
+    assert motion.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_bad_front_input_is_one_line_and_exit_2(tmp_path: Path) -> None:

@@ -83,8 +83,11 @@ def front_table(problem: Problem, outcome: FrontOutcome) -> Table:
     if outcome.jerk_optimum is not None:
         table.add_row(f"{problem.objective} optimum", f"{_g(outcome.jerk_optimum)} (LP-certified)")
     ga = outcome.ga
+    reasons = {"generations": "generation limit", "stall": "hypervolume stalled"}
     stop = (
-        "interrupted" if ga is None else f"{ga.stop_reason} after {ga.generations_run} generations"
+        "interrupted"
+        if ga is None
+        else f"{ga.generations_run} generations ({reasons.get(ga.stop_reason, ga.stop_reason)})"
     )
     table.add_row("search", f"{outcome.settings.preset}, {stop}, {outcome.evaluations} evaluations")
     if outcome.seeded:
@@ -107,7 +110,8 @@ def solve_front_command(
 ) -> None:
     """Solve for the front, write it and its knee, print the tables, raise the exit's error."""
     from jerkplan.api import solve_front
-    from jerkplan.output.front import draw_front_figure, write_front
+    from jerkplan.output.front import write_front
+    from jerkplan.output.front_figures import draw_front_figure, draw_front_motion
     from jerkplan.planning.solve import SolveOptions, effective_settings
 
     started = time.perf_counter()
@@ -143,9 +147,12 @@ def solve_front_command(
     )
     stopped = outcome.interrupted or interrupts.interrupted
     if plots and not stopped:
-        picture = draw_front_figure(problem, outcome, output)
-        if picture is not None:
-            stdout.print(f"wrote {escape(str(picture))}")
+        for picture in (
+            draw_front_figure(problem, outcome, output),
+            draw_front_motion(problem, outcome, output),
+        ):
+            if picture is not None:
+                stdout.print(f"wrote {escape(str(picture))}")
         draw_plots(trajectory.result)
     if stopped:
         raise RunInterruptedError("the front so far and its knee are written, marked interrupted")

@@ -31,7 +31,6 @@ import numpy as np
 
 from jerkplan.errors import InputError
 from jerkplan.output.atomic import write_files_atomically
-from jerkplan.output.plots.front import FrontPicture, draw_front
 from jerkplan.output.writer import WrittenResult, write_trajectory
 from jerkplan.planning.front import FrontOutcome
 from jerkplan.planning.objectives import UNITS
@@ -42,12 +41,6 @@ def front_csv_path(csv_path: Path) -> Path:
     """``<stem>-front.csv`` beside the trajectory CSV ``<stem>.csv``."""
     csv_path = Path(csv_path)
     return csv_path.with_name(f"{csv_path.stem}-front.csv")
-
-
-def front_png_path(csv_path: Path) -> Path:
-    """``<stem>-front.png`` beside the trajectory CSV."""
-    csv_path = Path(csv_path)
-    return csv_path.with_name(f"{csv_path.stem}-front.png")
 
 
 def knot_columns(joint_names: Sequence[str], n_knots: int) -> list[str]:
@@ -252,32 +245,3 @@ def pick_knots(path: Path, problem: Problem, pick: int) -> FloatArray:
             field="--pick",
         )
     return np.asarray(table.knots[pick])
-
-
-def front_picture(problem: Problem, outcome: FrontOutcome) -> FrontPicture:
-    """What the front figure shows, from a front solve."""
-    optimum, label = outcome.jerk_optimum, "single-objective optimum (LP-certified)"
-    if optimum is None and outcome.polished and problem.objective in outcome.kinds:
-        column = outcome.kinds.index(problem.objective)
-        optimum = float(outcome.objectives[:, column].min())
-        label = "single-objective jerk optimum (polished end)"
-    ends = outcome.ends()
-    return FrontPicture(
-        kinds=outcome.kinds,
-        units=tuple(UNITS[k] for k in outcome.kinds),
-        objectives=outcome.objectives,
-        knee=outcome.knee,
-        ends=tuple(ends[k] for k in outcome.kinds),
-        jerk_kind=problem.objective,
-        jerk_lower_bound=_finite(outcome.bound.value),
-        jerk_optimum=optimum,
-        optimum_label=label,
-        title=f"{problem.robot.name} · {problem.path.name}",
-    )
-
-
-def draw_front_figure(problem: Problem, outcome: FrontOutcome, csv_path: Path) -> Path | None:
-    """Write ``<stem>-front.png``; None (nothing drawn) for a single objective or no front."""
-    if len(outcome.kinds) < 2 or not outcome.feasible:
-        return None
-    return draw_front(front_picture(problem, outcome), front_png_path(csv_path))
