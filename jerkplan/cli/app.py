@@ -5,7 +5,7 @@ from __future__ import annotations
 import functools
 import json
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -13,20 +13,35 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 from rich.markup import escape
 
-from jerkplan.cli.console import guarded, stderr, stdout
+from jerkplan.cli.console import (
+    ClickException,
+    NoArgsIsHelpError,
+    UsageError,
+    guarded,
+    print_error,
+    stdout,
+)
 from jerkplan.cli.describe import knots_table, problem_tables, result_table
 from jerkplan.cli.signals import Interrupts, handle_interrupts, ignore_from_now_on
 from jerkplan.cli.sweep import sweep as _sweep_command
-from jerkplan.errors import ExitCode, InfeasibleProblemError, RunInterruptedError, SolverError
+from jerkplan.errors import (
+    ExitCode,
+    InfeasibleProblemError,
+    InputError,
+    RunInterruptedError,
+    SolverError,
+)
 from jerkplan.output.paths import check_output_paths
 from jerkplan.version import __version__
 
 if TYPE_CHECKING:
     from jerkplan.api import Solution
+    from jerkplan.ga.settings import GASettings
     from jerkplan.ga.types import GenerationStats
     from jerkplan.output.result_data import ResultData
     from jerkplan.planning.report import TrajectoryReport
-    from jerkplan.problem.model import FloatArray
+    from jerkplan.planning.solve import SolveOptions
+    from jerkplan.problem.model import FloatArray, Problem
     from jerkplan.robot.catalog import RobotEntry
 
 app = typer.Typer(
@@ -236,6 +251,21 @@ def _finish(
         raise InfeasibleProblemError(_infeasible_message(written.report))
 
 
+def _checked_settings(problem: Problem, options: SolveOptions) -> GASettings:
+    """The GA settings with the command-line options applied; a bad option is an InputError."""
+    from pydantic import ValidationError
+
+    from jerkplan.planning.solve import effective_settings
+
+    try:
+        return effective_settings(problem, options)
+    except ValidationError as exc:
+        error = exc.errors(include_url=False)[0]
+        name = str(error["loc"][0]) if error["loc"] else "option"
+        message = str(error["msg"]).replace("Input should be", "expected")
+        raise InputError(f"{message}, found {error.get('input')!r}", field=f"--{name}") from None
+
+
 @app.command()
 def solve(
     config: ConfigArg,
@@ -243,6 +273,13 @@ def solve(
     seed: Annotated[int | None, typer.Option(help="Override ga.seed.")] = None,
     generations: Annotated[int | None, typer.Option(min=1, help="Override ga.generations.")] = None,
     population: Annotated[int | None, typer.Option(min=2, help="Override ga.population.")] = None,
+    max_memory: Annotated[
+        str | None,
+        typer.Option(
+            help="Memory budget (512MB, 8GB); default $JERKPLAN_MAX_MEMORY, else 4GB or half "
+            "the machine's memory."
+        ),
+    ] = None,
     plots: PlotsOpt = False,
     animate: AnimateOpt = False,
     frames: FramesOpt = None,
@@ -266,12 +303,18 @@ def solve(
     def body() -> None:
         from jerkplan.api import load_problem
         from jerkplan.api import solve as solve_problem
-        from jerkplan.planning.solve import SolveOptions, effective_settings
+        from jerkplan.planning.solve import SolveOptions
+        from jerkplan.problem.budget import budget_from, check_memory
 
         with handle_interrupts() as interrupts:
             check_output_paths(output, inputs=(config,))
             with interrupts.raising():
                 problem = load_problem(config, overrides or ())
+            options = SolveOptions(seed=seed, generations=generations, population=population)
+            settings = _checked_settings(problem, options)
+            check_memory(
+                problem, budget_from(max_memory), population=settings.population, polish=polish
+            )
             if problem.has_front:  # several objectives: a Pareto front (jerkplan/cli/front.py)
                 from jerkplan.cli.front import solve_front_command
 
@@ -292,8 +335,6 @@ def solve(
                 )
                 return
             with interrupts.raising():
-                options = SolveOptions(seed=seed, generations=generations, population=population)
-                settings = effective_settings(problem, options)
                 on_generation, stop = _progress_callback(quiet, settings.generations)
                 try:
                     solution = solve_problem(
@@ -361,6 +402,7 @@ def evaluate(
     def body() -> None:
         from jerkplan.api import evaluate as evaluate_knots
         from jerkplan.api import load_problem
+        from jerkplan.problem.budget import budget_from, check_memory
 
         source = _knots_source(knots, front, pick)
         with handle_interrupts() as interrupts:
@@ -372,6 +414,7 @@ def evaluate(
                     from jerkplan.output.front import pick_knots
 
                     chosen = pick_knots(front, problem, pick)
+                check_memory(problem, budget_from(None), population=1, polish=False, bound=False)
                 solution = evaluate_knots(problem, chosen)
             _finish(
                 solution,
@@ -399,12 +442,14 @@ def bound(
 
     def body() -> None:
         from jerkplan.api import Solution, load_problem, lower_bound
+        from jerkplan.problem.budget import budget_from, check_memory
         from jerkplan.trajectory.objectives import OBJECTIVE_UNITS
 
         started = time.perf_counter()
         if output is not None:
             check_output_paths(output, inputs=(config,))
         problem = load_problem(config, overrides or ())
+        check_memory(problem, budget_from(None), population=0, polish=False)
         result = lower_bound(problem)
         if result.status == "infeasible":
             raise InfeasibleProblemError(result.message)
@@ -514,18 +559,36 @@ def robots() -> None:
 app.command()(_sweep_command)
 
 
+def run(args: Sequence[str] | None = None) -> int:
+    """The command line on ``args`` (default ``sys.argv[1:]``); returns the exit code.
+
+    SIGINT and SIGTERM are handled for the whole command (`jerkplan.cli.signals`), and a
+    command-line mistake is one line on stderr with exit 2, like any other bad input.
+    """
+    with handle_interrupts() as interrupts:
+        try:
+            result = app(args=args, prog_name="jerkplan", standalone_mode=False)
+        except NoArgsIsHelpError as exc:
+            if exc.ctx is not None:
+                stdout.print(exc.ctx.get_help(), markup=False, highlight=False)
+            return int(ExitCode.INPUT)
+        except ClickException as exc:
+            command = exc.ctx.command_path if isinstance(exc, UsageError) and exc.ctx else ""
+            hint = f" (see '{command} --help')" if command else ""
+            print_error("error", f"{exc.format_message()}{hint}")
+            return int(ExitCode.INPUT) if exc.exit_code == 2 else int(exc.exit_code)
+        except typer.Abort:
+            return int(ExitCode.INTERRUPTED)
+        code = result if isinstance(result, int) else 0
+        if interrupts.interrupted and code == 0:
+            return int(ExitCode.INTERRUPTED)  # a quick command that ran to its end
+        return code
+
+
 def main() -> None:
-    """Console entry point: SIGINT and SIGTERM are handled for the whole command."""
+    """Console entry point."""
     try:
-        with handle_interrupts() as interrupts:
-            try:
-                app()
-            except SystemExit as exc:
-                if interrupts.interrupted and exc.code in (0, None):
-                    raise SystemExit(ExitCode.INTERRUPTED) from None  # a quick command
-                raise
-    except KeyboardInterrupt:
-        stderr.print("[bold red]interrupted:[/] nothing written")
-        raise SystemExit(ExitCode.INTERRUPTED) from None
+        code = run()
     finally:
-        ignore_from_now_on()
+        ignore_from_now_on()  # the process is ending: a late signal has nothing to stop
+    raise SystemExit(code)

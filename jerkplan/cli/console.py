@@ -2,12 +2,20 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 import typer
 from rich.console import Console
-from rich.markup import escape
+from rich.text import Text
+
+try:  # typer from 0.2x carries its own copy of click
+    from typer._click.exceptions import ClickException, NoArgsIsHelpError, UsageError
+except ImportError:  # pragma: no cover - older typer, on click itself
+    from click.exceptions import ClickException, NoArgsIsHelpError, UsageError  # type: ignore[assignment]
+
+__all__ = ["ClickException", "NoArgsIsHelpError", "UsageError", "guarded", "print_error"]
 
 from jerkplan.errors import ExitCode, JerkplanError
 
@@ -15,19 +23,45 @@ stdout = Console(highlight=False)
 stderr = Console(stderr=True, highlight=False, soft_wrap=True)
 
 
+def print_error(label: str, message: str) -> None:
+    """``label: message`` on stderr in one line; the message is never read as markup."""
+    stderr.print(Text.assemble((f"{label}:", "bold red"), " ", message.replace("\n", " ")))
+
+
 @contextmanager
 def user_errors() -> Iterator[None]:
-    """Show a `JerkplanError` as one line on stderr and exit with its code; no traceback."""
+    """Show a `JerkplanError` as one line on stderr and exit with its code; no traceback.
+
+    A stop signal before there is anything to keep exits with 130; a `MemoryError` (a size
+    the memory budget let through) is exit 2 with what to lower; any other exception is a
+    bug in jerkplan: one line and exit 1 (``JERKPLAN_DEBUG=1`` shows the traceback).
+    """
     try:
         yield
     except JerkplanError as exc:
-        stderr.print(f"[bold red]{exc.label}:[/] {escape(str(exc))}")
+        print_error(exc.label, str(exc))
         raise typer.Exit(int(exc.exit_code)) from None
     except KeyboardInterrupt:  # a stop signal before there was anything to keep
-        stderr.print(
-            "[bold red]interrupted:[/] stopped before a result was computed; nothing written"
-        )
+        print_error("interrupted", "stopped before a result was computed; nothing written")
         raise typer.Exit(int(ExitCode.INTERRUPTED)) from None
+    except (typer.Exit, typer.Abort, ClickException):
+        raise
+    except MemoryError:
+        print_error(
+            "error",
+            "out of memory: lower ga.population, task.knots or sampling.per_segment, "
+            "or the memory budget (--max-memory, JERKPLAN_MAX_MEMORY); nothing written",
+        )
+        raise typer.Exit(int(ExitCode.INPUT)) from None
+    except Exception as exc:
+        if os.environ.get("JERKPLAN_DEBUG"):
+            raise
+        print_error(
+            "bug",
+            f"internal error {type(exc).__name__}: {exc} (a bug in jerkplan; please report "
+            "it with the command; JERKPLAN_DEBUG=1 shows the traceback)",
+        )
+        raise typer.Exit(int(ExitCode.BUG)) from None
 
 
 def guarded(function: Callable[[], None]) -> None:

@@ -122,12 +122,19 @@ class GASettings(BaseModel):
     with ``offspring = max(1, round(generation_gap * population))``.
     """
 
-    model_config = ConfigDict(extra="forbid", frozen=True, arbitrary_types_allowed=True)
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, arbitrary_types_allowed=True, allow_inf_nan=False
+    )
 
     preset: PresetName = Field(
         "default", description="configuration that fills the fields left out"
     )
-    seed: int = Field(_DEFAULT["seed"], description="seed of the one random generator of a run")
+    seed: int = Field(
+        _DEFAULT["seed"],
+        ge=0,
+        le=2**63 - 1,
+        description="seed of the one random generator of a run (0 to 2^63 - 1)",
+    )
     population: int = Field(
         _DEFAULT["population"], ge=2, le=1_000_000, description="individuals per generation"
     )

@@ -20,6 +20,8 @@ _UNARY: dict[type[ast.unaryop], Callable[[float], float]] = {
     ast.USub: operator.neg,
 }
 _MAX_LENGTH = 200
+MAX_MAGNITUDE = 1e12
+"""Largest magnitude of any number read (see `jerkplan.problem.values.MAX_MAGNITUDE`)."""
 
 
 class ExpressionError(ValueError):
@@ -75,4 +77,8 @@ def parse_number(value: object) -> float:
             ) from None
     if isinstance(result, complex) or not math.isfinite(result):
         raise ExpressionError(f"expected a finite number, found {value!r}")
+    if abs(result) > MAX_MAGNITUDE:
+        raise ExpressionError(
+            f"expected a number of magnitude at most {MAX_MAGNITUDE:g}, found {result:g}"
+        )
     return float(result)

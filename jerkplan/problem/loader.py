@@ -25,7 +25,13 @@ from jerkplan.problem.schema import (
     TaskBlock,
 )
 from jerkplan.problem.schema_errors import format_field, validation_error
-from jerkplan.problem.values import Interval, PerJointValue
+from jerkplan.problem.values import (
+    MAX_SEGMENT_S,
+    MIN_SEGMENT_S,
+    Interval,
+    PerJointValue,
+    first_bad_number,
+)
 from jerkplan.problem.yaml_source import FieldPath, YamlDocument, read_yaml_mapping
 from jerkplan.robot.loading import load_robot
 from jerkplan.robot.model import Robot
@@ -107,8 +113,19 @@ class _Resolver:
                     f"expected {n_segments} durations (knots + 1 = {task.knots} + 1 segments) "
                     f"or one total, found {len(task.durations)}",
                 )
-            return np.array(task.durations, dtype=np.float64)
-        return np.full(n_segments, float(task.durations) / n_segments)
+            durations = np.array(task.durations, dtype=np.float64)
+        else:
+            durations = np.full(n_segments, float(task.durations) / n_segments)
+        for index, duration in enumerate(durations):
+            if not MIN_SEGMENT_S <= duration <= MAX_SEGMENT_S:
+                where = (*path, index) if isinstance(task.durations, tuple) else path
+                each = "" if isinstance(task.durations, tuple) else f" ({n_segments} segments)"
+                raise self.error(
+                    where,
+                    f"a segment of {duration:g} s{each} is outside the range jerkplan plans "
+                    f"in, {MIN_SEGMENT_S:g} s to {MAX_SEGMENT_S:g} s per segment",
+                )
+        return durations
 
     def limits(self, block: LimitsBlock) -> Limits:
         robot = self.robot
@@ -275,6 +292,12 @@ def load_problem(path: Path, overrides: Sequence[Override] = ()) -> Problem:
 
 def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) -> Problem:
     """Validate the (edited) document and resolve it against its robot."""
+    bad = first_bad_number(document.data)
+    if bad is not None:
+        where, message = bad
+        raise InputError(
+            message, file=path, line=document.line_of(where), field=format_field(where)
+        )
     try:
         raw = ProblemFile.model_validate(document.data)
     except ValidationError as exc:

@@ -14,6 +14,7 @@ from typing import Annotated, Any
 import numpy as np
 from pydantic import BeforeValidator, PlainSerializer
 
+from jerkplan.problem.expressions import MAX_MAGNITUDE as EXPRESSION_MAX_MAGNITUDE
 from jerkplan.problem.expressions import ExpressionError, parse_number
 
 Path = tuple[str | int, ...]
@@ -35,6 +36,44 @@ def _number(value: object, path: Path = ()) -> float:
 
 
 PerJointValue = float | tuple[float, ...]
+
+MAX_MAGNITUDE = EXPRESSION_MAX_MAGNITUDE
+"""Largest magnitude of any number in a problem or knots file (1e12): beyond every physical
+quantity jerkplan handles (N, kg m^2, rad), and small enough that the sums and squares the
+planner forms stay finite."""
+MAX_INTEGER = 2**63 - 1
+"""Largest integer in a problem file (a seed is at most this)."""
+MIN_SEGMENT_S = 1e-3
+MAX_SEGMENT_S = 1e5
+"""Each segment of the spline lasts from 1 ms to 1e5 s (27.8 h): the range in which the
+spline's coefficients (up to 1/T^5) and the bound's LP stay well conditioned."""
+
+
+def first_bad_number(data: object) -> tuple[Path, str] | None:
+    """The first number anywhere in ``data`` that is not finite or is too large, and why.
+
+    Walks lists and mappings iteratively (no recursion); strings are left to the fields'
+    own validators (`parse_number`).
+    """
+    stack: list[tuple[object, Path]] = [(data, ())]
+    while stack:
+        value, path = stack.pop()
+        if isinstance(value, dict):
+            stack.extend((item, (*path, str(key))) for key, item in reversed(value.items()))
+        elif isinstance(value, list | tuple):
+            stack.extend((item, (*path, index)) for index, item in reversed(list(enumerate(value))))
+        elif isinstance(value, bool):
+            continue
+        elif isinstance(value, int) and abs(value) > MAX_INTEGER:
+            return path, f"expected an integer of magnitude at most 2^63 - 1, found {value:.3e}"
+        elif isinstance(value, float) and not math.isfinite(value):
+            return path, f"expected a finite number, found {value}"
+        elif isinstance(value, float) and abs(value) > MAX_MAGNITUDE:
+            return (
+                path,
+                f"expected a number of magnitude at most {MAX_MAGNITUDE:g}, found {value:g}",
+            )
+    return None
 
 
 def _per_joint(value: object, path: Path = ()) -> PerJointValue:
