@@ -25,6 +25,7 @@ from jerkplan.output.plots.motion import (
     default_instants,
     draw_motion,
     motion_side_by_side,
+    turn_summary,
     views_of,
 )
 from jerkplan.output.plots.motion_data import (
@@ -37,6 +38,7 @@ from jerkplan.output.result_reader import read_result
 from jerkplan.output.writer import WrittenResult, write_trajectory
 from jerkplan.problem.knots_file import load_knots
 from jerkplan.problem.loader import load_problem
+from jerkplan.problem.overrides import parse_overrides
 from jerkplan.trajectory.baseline import baseline_knots
 from tests.plot_data import CONFIG, PAPER_KNOTS, ROOT, evaluated, planar_problem
 from tests.robot_helpers import MASSES, mass_matrix
@@ -157,6 +159,21 @@ def test_planar_frames_are_the_hand_kinematics_at_the_momentum_conserving_base_p
     assert abs(float(theta[-1])) > 0.5  # the paper's knots turn the base by 47 deg: a real test
 
 
+def test_fixed_base_frames_are_the_hand_kinematics_and_no_box(tmp_path: Path) -> None:
+    problem = load_problem(CONFIG, parse_overrides(["robot.base=fixed"]))
+    x = load_knots(PAPER_KNOTS, problem)
+    written = write_trajectory(problem, x, tmp_path / "r.csv", command="evaluate", started=0.0)
+
+    motion = motion_from_result(read_result(written.csv_path))
+
+    q = read_result(written.csv_path).q
+    frames = _hand_frames(np.zeros(q.shape[0]), q)
+    np.testing.assert_allclose(motion.points[..., :2], frames, atol=1e-12)  # exact formulas
+    assert motion.fixed_base and motion.box is None and motion.box_corners() is None
+    np.testing.assert_allclose(motion.base_turn(), 0.0, atol=1e-12)
+    assert turn_summary(motion) == "fixed base"
+
+
 def test_3d_arm_links_stay_rigid_and_the_system_centre_of_mass_stays_put(
     ur5_result: WrittenResult,
 ) -> None:
@@ -222,6 +239,18 @@ def test_the_planar_base_is_its_one_metre_plate_and_the_ur5_spacecraft_a_cube() 
     np.testing.assert_allclose(cube.size, [1.5, 1.5, 1.5], rtol=1e-12)
     np.testing.assert_allclose(cube.axes, np.eye(3))
     assert inertia_box(0.0, np.zeros((3, 3)), np.zeros(3)) is None
+
+
+def test_a_near_cube_is_drawn_along_the_body_axes() -> None:
+    # 60 kg m^2 cube plus a small off-axis part: its principal axes are ill-conditioned (tilted
+    # by degrees), the box is drawn along the body axes, the edge lengths stay the exact ones
+    inertia = 60.0 * np.eye(3) + np.array([[0.3, 0.02, 0.1], [0.02, 0.0, 0.0], [0.1, 0.0, 0.2]])
+    box = inertia_box(250.0, inertia, np.zeros(3))
+    assert box is not None
+    np.testing.assert_array_equal(box.axes, np.eye(3))
+    moments = np.linalg.eigvalsh(inertia)
+    squares = 6.0 * (moments.sum() - 2.0 * moments) / 250.0
+    np.testing.assert_allclose(np.sort(box.size), np.sort(np.sqrt(squares)), rtol=1e-12)
 
 
 def test_box_of_a_random_body_has_its_mass_and_principal_inertias() -> None:

@@ -62,6 +62,7 @@ BOX_ALPHA = 0.08  # the start's box only: later ones are outlines
 MARGIN = 0.08  # fraction of the window's larger side added on each side
 BOX_ZOOM = 1.5  # see extent()
 TURN_STYLES = ("-", "--", ":", "-.")
+COM_STILL = 1e-3  # m: a centre of mass that moves more is drawn as a path
 
 
 @dataclass(frozen=True)
@@ -214,8 +215,14 @@ def draw_background(ax: Axes, motion: RobotMotion, view: View, *, labels: bool =
     ax.plot(ee[0, i], ee[0, j], "o", ms=7, mfc="white", mec=INK, mew=1.4, zorder=5.0,
             label=f"{tag}start")  # fmt: skip
     ax.plot(ee[-1, i], ee[-1, j], "*", ms=12, color=INK, zorder=5.0, label=f"{tag}goal")
-    ax.plot(motion.com[:, i], motion.com[:, j], "+", ms=11, mew=1.8, color=COM_COLOR,
-            zorder=6.0, label=f"{tag}system centre of mass")  # fmt: skip
+    com = motion.com
+    if float(np.ptp(com, axis=0).max()) > COM_STILL:  # a fixed base: the centre of mass moves
+        ax.plot(com[:, i], com[:, j], color=COM_COLOR, lw=1.0, ls=":", zorder=2.5,
+                label=f"{tag}centre of mass path")  # fmt: skip
+        ax.plot(com[0, i], com[0, j], "+", ms=11, mew=1.8, color=COM_COLOR, zorder=6.0)
+    else:
+        ax.plot(com[0, i], com[0, j], "+", ms=11, mew=1.8, color=COM_COLOR, zorder=6.0,
+                label=f"{tag}system centre of mass")  # fmt: skip
     ax.set_xlabel(f"{AXIS_NAMES[i]} [m]")
     ax.set_ylabel(f"{AXIS_NAMES[j]} [m]")
     ax.set_title(view.name, fontsize=10)
@@ -335,6 +342,8 @@ def draw_turn(
 
 def turn_summary(motion: RobotMotion) -> str:
     """One line: how far the base turned by the end, and at most."""
+    if motion.fixed_base:
+        return "fixed base"
     turn = motion.base_turn()
     peak = float(np.max(np.abs(turn)))
     if motion.planar:

@@ -133,6 +133,8 @@ class RobotMotion:
             None (a fixed base or a massless root).
         com: shape (N, 3), m, the system's centre of mass (fixed for a free-floating base).
         planar: the whole motion stays in the x-y plane and the base turns about z only.
+        fixed_base: the robot's base is welded to the inertial frame (no box, the centre of
+            mass moves with the arm).
     """
 
     robot_name: str
@@ -144,6 +146,7 @@ class RobotMotion:
     box: InertiaBox | None
     com: FloatArray
     planar: bool
+    fixed_base: bool = False
 
     @property
     def base_position(self) -> FloatArray:
@@ -253,6 +256,7 @@ def robot_motion(
         box=box,
         com=com,
         planar=z_still and about_z,
+        fixed_base=root == 0,
     )
 
 
