@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.markup import escape
+from rich.text import Text
 
 from jerkplan.cli.console import (
     ClickException,
@@ -118,13 +119,13 @@ def _plots(
     if figures:
         report = write_plots(result, folder)
         for path in report.written:
-            stdout.print(f"wrote {path}")
+            stdout.print(Text(f"wrote {path}"))
         for name, reason in report.skipped:
-            stdout.print(f"skipped {name}: {reason}")
+            stdout.print(Text(f"skipped {name}: {reason}"))
     if animate:
         from jerkplan.output.plots.animation import write_result_gif
 
-        stdout.print(f"wrote {write_result_gif(result, folder, frames=frames)}")
+        stdout.print(Text(f"wrote {write_result_gif(result, folder, frames=frames)}"))
 
 
 @app.command()
@@ -145,7 +146,7 @@ def validate(
             stdout.print_json(json.dumps(problem.config))
         else:
             stdout.print(problem_tables(problem))
-            stdout.print(f"[green]{config} is valid[/]")
+            stdout.print(Text(f"{config} is valid", style="green"))
 
     guarded(body)
 
@@ -550,7 +551,7 @@ def robots() -> None:
             table.add_column(column)
         for entry in list_robots():
             joints = "-" if entry.n_joints is None else str(entry.n_joints)
-            table.add_row(entry.name, _robot_reference(entry), joints, entry.source)
+            table.add_row(Text(entry.name), Text(_robot_reference(entry)), joints, entry.source)
         stdout.print(table)
 
     guarded(body)

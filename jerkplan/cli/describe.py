@@ -1,4 +1,8 @@
-"""Rich renderings of a problem (for ``validate``) and of a result (for ``solve``)."""
+"""Rich renderings of a problem (for ``validate``) and of a result (for ``solve``).
+
+Text that comes from the user (paths, robot, link and joint names) goes in as `Text`, never
+as a markup string, so that ``[/x]`` in a joint name prints as it is.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 from rich.console import Group
 from rich.markup import escape
 from rich.table import Table
+from rich.text import Text
 
 from jerkplan.trajectory.objectives import OBJECTIVE_UNITS
 
@@ -34,12 +39,12 @@ def problem_tables(problem: Problem) -> Group:
     """Robot, joints with limits, segments, objective and GA settings."""
     robot = problem.robot
     config = problem.config
-    head = Table(title=f"problem {problem.path}", show_header=False, title_justify="left")
+    head = Table(title=Text(f"problem {problem.path}"), show_header=False, title_justify="left")
     head.add_column("key", style="bold")
     head.add_column("value")
-    head.add_row("robot", f"{robot.name} ({robot.urdf_path})")
+    head.add_row("robot", Text(f"{robot.name} ({robot.urdf_path})"))
     head.add_row("base", robot.base)
-    head.add_row("end effector", robot.ee_frame_name)
+    head.add_row("end effector", Text(robot.ee_frame_name))
     spacecraft = config["robot"]["spacecraft"]
     if spacecraft is not None:
         head.add_row("spacecraft", f"{spacecraft['mass']:g} kg added to the root link")
@@ -70,7 +75,7 @@ def problem_tables(problem: Problem) -> Group:
     search_q, search_v = problem.search_q, problem.search_v
     for j, name in enumerate(problem.joint_names):
         joints.add_row(
-            name,
+            Text(name),
             _g(spline.start.q[j]),
             _g(spline.goal.q[j]),
             _interval(limits.q, j),
@@ -93,7 +98,7 @@ def problem_tables(problem: Problem) -> Group:
     ga.add_column("key", style="bold")
     ga.add_column("value")
     for key, value in problem.config["ga"].items():
-        ga.add_row(key, _format_setting(value))
+        ga.add_row(key, Text(_format_setting(value)))
     return Group(head, joints, segments, ga)
 
 
@@ -147,7 +152,7 @@ def knots_table(problem: Problem, x: FloatArray, title: str) -> Table:
             table.add_row(
                 str(k + 1) if first else "",
                 f"{spline.knot_times[k + 1]:.4g}" if first else "",
-                name,
+                Text(name),
                 f"{knots[0, k, j]:.6g}",
                 f"{knots[1, k, j]:.6g}",
                 end_section=j == spline.n_joints - 1,
