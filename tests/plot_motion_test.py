@@ -22,8 +22,10 @@ from jerkplan.cli.app import app
 from jerkplan.output.plots import write_plots
 from jerkplan.output.plots.animation import motion_gif_bytes, write_motion_gif
 from jerkplan.output.plots.motion import (
+    clip_note,
     default_instants,
     draw_motion,
+    extent,
     motion_side_by_side,
     turn_summary,
     views_of,
@@ -305,6 +307,22 @@ def test_side_by_side_shares_the_scale_of_both_motions(planar_result: WrittenRes
     assert pictures[0].get_xlim() == pictures[1].get_xlim()
     assert pictures[0].get_ylim() == pictures[1].get_ylim()
     assert "paper knots" in pictures[0].get_title() and "baseline" in pictures[1].get_title()
+
+
+def test_the_window_holds_the_whole_arm_and_clips_only_a_big_spacecraft(
+    planar_result: WrittenResult, ur5_result: WrittenResult
+) -> None:
+    for written, clipped in ((planar_result, False), (ur5_result, True)):
+        motion = motion_from_result(read_result(written.csv_path))
+        notes = []
+        for view in views_of(motion):
+            x0, x1, y0, y1 = extent([motion], view)
+            xy = motion.points.reshape(-1, 3)[:, [view.i, view.j]]
+            assert x0 < xy[:, 0].min() and xy[:, 0].max() < x1
+            assert y0 < xy[:, 1].min() and xy[:, 1].max() < y1
+            notes.append(clip_note(motion, (x0, x1, y0, y1), view))
+        # the planar base (1 m) fits; the UR5's 1.5 m spacecraft under the arm is clipped
+        assert any("clipped" in note for note in notes) == clipped, notes
 
 
 def test_draw_motion_wants_one_axes_per_view(ur5_result: WrittenResult) -> None:

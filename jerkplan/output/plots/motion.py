@@ -386,7 +386,8 @@ def motion_side_by_side(
 ) -> Figure:
     """Two (or more) motions of the same robot side by side, at the same scale.
 
-    One column per motion (its ``titles`` entry above it), one row per view, the snapshots at
+    One column per motion (its ``titles`` entry above it; the first line names its curve in
+    the strip), one row per view, the snapshots at
     the same ``instants`` (default: the first motion's :func:`default_instants`); the strip
     below overlays the base turns (solid, dashed, ...), so the trade-off reads at a glance.
     Size 6 in wide per motion (plus the legend), 7.5 in tall (3-D: 10 in).
@@ -407,7 +408,8 @@ def motion_side_by_side(
         column[0].set_title(f"{name}\n{column[0].get_title()}", fontsize=10)
         for ax, view in zip(column[1:], views[1:], strict=True):
             ax.set_title(view.name, fontsize=10)
-        draw_turn(strip, motion, times, style=TURN_STYLES[c % len(TURN_STYLES)], label=name)
+        style = TURN_STYLES[c % len(TURN_STYLES)]
+        draw_turn(strip, motion, times, style=style, label=name.splitlines()[0])
     side_legend(pictures[0][-1], _legend_handles(pictures[0][0]), own=False)
     strip.legend(fontsize=8, frameon=False, loc="best")
     if title:
