@@ -32,7 +32,7 @@ def write_sweep(folder: Path, body: str, base: str = BASE) -> Path:
 
 
 FOUR_RUNS = (
-    "grid:\n  task.knots: 1..2\n  ga.seed: [1, 2]\nsolve: {force_search: true, polish: false}\n"
+    "grid:\n  task.knots: 1..2\n  ga.seed: [1, 2]\nsolve: {force_search: true, polish: true}\n"
 )
 
 

@@ -251,3 +251,26 @@ def test_plot_draws_the_summary_of_a_runs_csv(tmp_path: Path) -> None:
     width, height = int.from_bytes(header[16:20], "big"), int.from_bytes(header[20:24], "big")
     assert (width, height) == (round((3.2 * 2 + 0.6) * 150), round(7.6 * 150))
     assert os.path.getsize(png) > 10_000
+
+
+def test_every_run_solves_with_one_blas_thread(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A multi-threaded BLAS sums in another order (the polish's last digits change with the
+    thread count), so every executor, this process included, runs with one thread."""
+    threadpoolctl = pytest.importorskip("threadpoolctl")
+    import jerkplan.api
+
+    real = jerkplan.api.solve
+    seen: list[int] = []
+
+    def recording(problem, **options):  # type: ignore[no-untyped-def]
+        blas = [pool for pool in threadpoolctl.threadpool_info() if pool["user_api"] == "blas"]
+        seen.extend(pool["num_threads"] for pool in blas)
+        return real(problem, **options)
+
+    monkeypatch.setattr(jerkplan.api, "solve", recording)
+    with threadpoolctl.threadpool_limits(limits=2):
+        sweep = write_sweep(tmp_path, "grid:\n  ga.seed: [1]\n")
+        run_sweep(read_sweep(sweep), SweepOptions(tmp_path / "out", workers=1))
+    assert seen and set(seen) == {1}

@@ -75,6 +75,8 @@ def host_label() -> str:
 
 def run_task(task: RunTask) -> RunOutput:
     """Solve ``task`` and return its files' bytes; an unexpected error becomes ``failed``."""
+    from threadpoolctl import threadpool_limits
+
     from jerkplan.api import solve
     from jerkplan.errors import ExitCode, JerkplanError
 
@@ -100,7 +102,10 @@ def run_task(task: RunTask) -> RunOutput:
         )
 
     try:
-        solution = solve(task.problem, **task.solve)
+        # one BLAS thread wherever the run is: a multi-threaded BLAS sums in another order, and
+        # the same seed would not give the same bytes on every executor
+        with threadpool_limits(limits=1):
+            solution = solve(task.problem, **task.solve)
         if solution.interrupted:
             return output("interrupted", int(ExitCode.INTERRUPTED))
         with tempfile.TemporaryDirectory(prefix="jerkplan-run-") as folder:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import time
@@ -60,6 +61,9 @@ OutputOpt = Annotated[
     Path, typer.Option("-o", "--output", help="Trajectory CSV to write; the JSON goes beside it.")
 ]
 PlotsOpt = Annotated[bool, typer.Option("--plots/--no-plots", help="Also write PNG figures.")]
+JsonOpt = Annotated[
+    bool, typer.Option("--json", help="Print the summary as one JSON document (no tables).")
+]
 AnimateOpt = Annotated[
     bool,
     typer.Option("--animate", help="Also write motion.gif: the arm and spacecraft, animated."),
@@ -143,7 +147,7 @@ def validate(
 
         problem = load_problem(config, overrides or ())
         if as_json:
-            stdout.print_json(json.dumps(problem.config))
+            typer.echo(json.dumps(problem.config, indent=2))
         else:
             stdout.print(problem_tables(problem))
             stdout.print(Text(f"{config} is valid", style="green"))
@@ -214,6 +218,7 @@ def _finish(
     interrupts: Interrupts | None = None,
     animate: bool = False,
     frames: int | None = None,
+    as_json: bool = False,
 ) -> None:
     """Write ``solution``, print its table, draw its figures; raise the error its status names.
 
@@ -223,7 +228,7 @@ def _finish(
     written = solution.write(output)
     problem, outcome = solution.problem, solution.outcome
     lower_bound = solution.bound.value if solution.bound is not None else None
-    if not quiet:
+    if not quiet and not as_json:
         stdout.print(
             result_table(
                 problem,
@@ -235,10 +240,28 @@ def _finish(
         )
         if outcome is not None:
             stdout.print(knots_table(problem, solution.x, "inter-knots"))
-    stdout.print(f"wrote {escape(str(written.csv_path))} and {escape(str(written.json_path))}")
+    if not as_json:
+        stdout.print(f"wrote {escape(str(written.csv_path))} and {escape(str(written.json_path))}")
     stopped = solution.interrupted or interrupts.interrupted
+    figures: list[str] = []
     if (plots or animate) and not stopped:
-        _plots(written.result, figures=plots, animate=animate, frames=frames)
+        with stdout.capture() if as_json else contextlib.nullcontext() as captured:
+            _plots(written.result, figures=plots, animate=animate, frames=frames)
+        if captured is not None:
+            lines = captured.get().splitlines()
+            figures = [line.removeprefix("wrote ") for line in lines if line.startswith("wrote ")]
+    if as_json:
+        from jerkplan.cli.json_output import emit, result_document
+
+        infeasible = written.summary.status != "feasible" or (
+            outcome is not None and outcome.kinematically_infeasible
+        )
+        code = (
+            ExitCode.INTERRUPTED
+            if stopped
+            else (ExitCode.INFEASIBLE if infeasible else ExitCode.OK)
+        )
+        emit(result_document(written, int(code), figures))
     if stopped:
         raise RunInterruptedError(
             _kept_message(solution, interrupts, written.csv_path, written.json_path)
@@ -298,6 +321,7 @@ def solve(
         bool, typer.Option("--quiet", "-q", help="No progress bar, no tables.")
     ] = False,
     overrides: SetOpt = None,
+    as_json: JsonOpt = False,
 ) -> None:
     """Bound, search the knots with the GA, polish; write the trajectory CSV and JSON summary."""
 
@@ -319,6 +343,11 @@ def solve(
             if problem.has_front:  # several objectives: a Pareto front (jerkplan/cli/front.py)
                 from jerkplan.cli.front import solve_front_command
 
+                if as_json:
+                    from jerkplan.errors import InputError
+
+                    raise InputError("--json is not available for a Pareto front", field="--json")
+
                 solve_front_command(
                     problem,
                     output,
@@ -336,7 +365,7 @@ def solve(
                 )
                 return
             with interrupts.raising():
-                on_generation, stop = _progress_callback(quiet, settings.generations)
+                on_generation, stop = _progress_callback(quiet or as_json, settings.generations)
                 try:
                     solution = solve_problem(
                         problem,
@@ -357,6 +386,7 @@ def solve(
                 interrupts=interrupts,
                 animate=animate,
                 frames=frames,
+                as_json=as_json,
             )
 
     guarded(body)
@@ -397,6 +427,7 @@ def evaluate(
     pick: Annotated[
         int | None, typer.Option(min=0, help="The front's point to write (its 'point' column).")
     ] = None,
+    as_json: JsonOpt = False,
 ) -> None:
     """Judge a given knot set against every limit and write its CSV and JSON; no search."""
 
@@ -425,6 +456,7 @@ def evaluate(
                 interrupts=interrupts,
                 animate=animate,
                 frames=frames,
+                as_json=as_json,
             )
 
     guarded(body)
@@ -438,6 +470,9 @@ def bound(
         typer.Option("-o", "--output", help="Also write the bound's trajectory CSV and JSON."),
     ] = None,
     overrides: SetOpt = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No knots table.")] = False,
+    as_json: JsonOpt = False,
+    plots: PlotsOpt = False,
 ) -> None:
     """Solve the kinematic relaxation exactly: a certified lower bound on any solve result."""
 
@@ -457,11 +492,28 @@ def bound(
         if result.status != "optimal" or result.x is None or result.value is None:
             raise SolverError(f"the bound could not be certified: {result.message}")
         unit = OBJECTIVE_UNITS[problem.objective]
-        stdout.print(f"lower bound {result.value:.10g} {unit} ({problem.objective})")
-        stdout.print(knots_table(problem, result.x, "knots attaining the bound"))
+        if not as_json:
+            stdout.print(f"lower bound {result.value:.10g} {unit} ({problem.objective})")
+        if not (quiet or as_json):
+            stdout.print(knots_table(problem, result.x, "knots attaining the bound"))
+        if output is None and as_json:
+            from jerkplan.cli.json_output import bound_document, emit
+
+            emit(bound_document(problem, result, unit, certified=None, files=None))
         if output is not None:
             solution = Solution(problem, result.x, "bound", bound=result, started=started)
             written = solution.write(output)
+            if plots:
+                with stdout.capture() if as_json else contextlib.nullcontext():
+                    _plots(written.result)
+            if as_json:
+                from jerkplan.cli.json_output import bound_document, emit
+
+                files = (written.csv_path, written.json_path)
+                emit(
+                    bound_document(problem, result, unit, certified=solution.certified, files=files)
+                )
+                return
             verdict = (
                 "meets every limit: the global optimum"
                 if solution.certified
@@ -538,13 +590,19 @@ def _robot_reference(entry: RobotEntry) -> str:
 
 
 @app.command()
-def robots() -> None:
+def robots(as_json: JsonOpt = False) -> None:
     """List the bundled URDFs and the example-robot-data robots a problem file can name."""
 
     def body() -> None:
         from rich.table import Table
 
         from jerkplan.robot.catalog import list_robots
+
+        if as_json:
+            from jerkplan.cli.json_output import emit, robots_document
+
+            emit(robots_document(list_robots(), _robot_reference))
+            return
 
         table = Table(title="robots", title_justify="left")
         for column in ("name", "problem file entry", "joints", "source"):

@@ -7,7 +7,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 import typer
-from rich.console import Console
+from rich.console import Console, ConsoleDimensions
 from rich.text import Text
 
 try:  # typer from 0.2x carries its own copy of click
@@ -19,8 +19,29 @@ __all__ = ["ClickException", "NoArgsIsHelpError", "UsageError", "guarded", "prin
 
 from jerkplan.errors import ExitCode, JerkplanError
 
-stdout = Console(highlight=False)
-stderr = Console(stderr=True, highlight=False, soft_wrap=True)
+PIPE_WIDTH = 10_000
+"""Columns of a console that is not a terminal (a pipe, a file, a CI log): tables keep their
+natural width instead of being cut to 80 columns. ``COLUMNS`` in the environment wins."""
+
+
+class _Console(Console):
+    """A console as wide as its terminal, and as wide as its content when not a terminal."""
+
+    @property
+    def size(self) -> ConsoleDimensions:
+        dimensions = super().size
+        if self.is_terminal or self._environ.get("COLUMNS") or self._width is not None:
+            return dimensions
+        return ConsoleDimensions(PIPE_WIDTH, dimensions.height)
+
+    @size.setter
+    def size(self, new_size: tuple[int, int]) -> None:
+        width, height = new_size
+        self._width, self._height = width, height
+
+
+stdout = _Console(highlight=False)
+stderr = _Console(stderr=True, highlight=False, soft_wrap=True)
 
 
 def print_error(label: str, message: str) -> None:

@@ -20,6 +20,8 @@ from jerkplan.output.plots._common import INK, new_figure, save_png
 SWEEP_FIGURE = "sweep.png"
 MAX_AXES = 6
 """Panels are drawn for the first this many axes."""
+MAX_TICKS = 12
+"""An axis with at most this many distinct numbers has a tick at each."""
 
 STATUS_COLORS = {
     "feasible": "#2a9d8f",
@@ -68,6 +70,8 @@ def _panel(
         ax.plot(ordered, [statistics.median(by_x[x]) for x in ordered], color=INK, lw=1.0)
     if labels is not None:
         ax.set_xticks(range(len(labels)), labels, rotation=30, ha="right", fontsize=7)
+    elif len(set(xs)) <= MAX_TICKS:
+        ax.set_xticks(sorted(set(xs)))  # the values swept, not a 0.2 grid between them
     ax.grid(True, alpha=0.3)
 
 
