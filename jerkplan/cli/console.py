@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from typing import Any
 
 import typer
 from rich.console import Console, ConsoleDimensions
@@ -26,6 +27,10 @@ natural width instead of being cut to 80 columns. ``COLUMNS`` in the environment
 
 class _Console(Console):
     """A console as wide as its terminal, and as wide as its content when not a terminal."""
+
+    def __init__(self, *args: Any, width: int | None = None, **kwargs: Any) -> None:
+        super().__init__(*args, width=width, **kwargs)
+        self._width = width  # not COLUMNS at import time: `size` reads it when it prints
 
     @property
     def size(self) -> ConsoleDimensions:
