@@ -18,6 +18,7 @@ from matplotlib.figure import Figure
 from PIL import Image
 from typer.testing import CliRunner
 
+from jerkplan.batch.manifest import HEAD_COLUMNS
 from jerkplan.cli.app import app
 from jerkplan.output.plots import write_plots
 from jerkplan.output.plots.animation import motion_gif_bytes, write_motion_gif
@@ -433,6 +434,16 @@ def test_a_robot_that_no_longer_loads_is_named_in_the_error(
     assert reason is not None and "config.robot.urdf" in reason and "moved.urdf" in reason
     assert run.exit_code == 2 and "config.robot.urdf" in run.stderr
     assert not (tmp_path / "f").exists()
+
+
+def test_animate_on_a_sweeps_runs_csv_exits_2(tmp_path: Path) -> None:
+    runs = tmp_path / "runs.csv"
+    runs.write_text(",".join(HEAD_COLUMNS) + ",status\n")
+
+    run = CliRunner().invoke(app, ["plot", str(runs), "--animate"])
+
+    assert run.exit_code == 2 and "--animate" in run.stderr and "runs.csv" in run.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["runs.csv"]
 
 
 @pytest.mark.parametrize("frames", ["1", "401", "many"])

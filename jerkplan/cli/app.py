@@ -117,8 +117,6 @@ def _plots(
 
     folder = out_dir if out_dir is not None else result.csv_path.parent
     if animate and (reason := missing_motion(result)) is not None:
-        from jerkplan.errors import InputError
-
         raise InputError(f"--animate: cannot draw the motion: {reason}", file=result.csv_path)
     if figures:
         report = write_plots(result, folder)
@@ -548,6 +546,13 @@ def plot(
 
         if is_manifest(result):  # a sweep's runs.csv: its summary figure
             from jerkplan.output.plots.sweep import write_sweep_figure
+
+            if animate:
+                raise InputError(
+                    "animates one trajectory: give a run's CSV, not a sweep's runs.csv",
+                    file=result,
+                    field="--animate",
+                )
 
             manifest = read_manifest(result)
             folder = output if output is not None else result.parent
