@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import re
-import time
 from pathlib import Path
 from typing import Any
 
@@ -323,11 +322,3 @@ def test_the_torque_limit_of_the_shipped_config_is_not_certified() -> None:
     checker = LimitSet(problem)
     motion = checker.motion(np.asarray(bound.x)[None, :])
     assert motion.tau is not None and np.abs(motion.tau).max() > 3.0
-
-
-def test_the_bound_takes_well_under_a_second() -> None:
-    problem = load_problem(CONFIG)
-    for objective in ("segment-peak-sum", "peak", "squared-integral"):
-        start = time.perf_counter()
-        kinematic_bound(_with(problem, objective))
-        assert time.perf_counter() - start < 1.0

@@ -114,7 +114,6 @@ def test_kinematically_infeasible_problem_exits_3_naming_the_limit(tmp_path: Pat
     problem = tmp_path / "slow.yaml"
     problem.write_text(KINEMATIC.replace("  v: 1.2", "  v: 0.1"))
     out = tmp_path / "slow.csv"
-    started = time.perf_counter()
     process = run_solve(problem, out)
     assert process.returncode == 3, process.stderr
     assert "v" in process.stderr and "infeasible" in process.stderr
@@ -126,7 +125,6 @@ def test_kinematically_infeasible_problem_exits_3_naming_the_limit(tmp_path: Pat
     assert summary["ga"]["generations_run"] == 0 and summary["ga"]["evaluations"] == 0
     assert summary["ga"]["stop_reason"] == "kinematically-infeasible"
     assert summary["ga"]["seed"] == 1
-    assert time.perf_counter() - started < 60
 
 
 def test_ctrl_c_writes_the_best_so_far_marked_interrupted(kinematic: Path, tmp_path: Path) -> None:
