@@ -53,7 +53,7 @@ TASKS = {
     "ur5": ROOT / "configs" / "ur5-spacecraft-tradeoff.yaml",
 }
 POPULATION = 100
-POLISH_RESERVE = 1500
+POLISH_RESERVE = 300
 Floats = NDArray[np.float64]
 
 
@@ -71,7 +71,7 @@ def _jerkplan(task: Path, preset: str, seed: int, evaluations: int) -> Run:
     generations = max(2, evaluations // POPULATION)
     if preset == "front":
         # seeding spends SEED_SHARE of the front run's budget per non-jerk objective and the
-        # polish of the jerk end up to ~1400 (measured on planar2dof-tradeoff): aim the front
+        # short polish of the jerk end about 300 (measured on planar2dof-tradeoff): aim the front
         # run at E / 2 minus those, so that every evaluation counted stays within E / 2
         share = 1.0 + SEED_SHARE * sum(k != problem.objective for k in problem.objectives)
         generations = max(2, int((evaluations / 2 - POLISH_RESERVE) / share) // POPULATION)

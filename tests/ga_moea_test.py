@@ -77,3 +77,19 @@ def test_nsga2_survival_in_the_single_objective_engine() -> None:
     settings = GASettings.model_validate({"preset": "nsga2", "population": 30, "generations": 80})
     result = run_ga(sphere, -np.ones(3), np.ones(3), settings, seed=5)
     assert result.best_objective < 1e-3
+
+
+def test_shuffled_tournament_enters_everyone_twice_and_the_better_wins() -> None:
+    from jerkplan.ga import registry
+
+    op = registry.selection_op("shuffled-tournament")
+    rng = np.random.default_rng(3)
+    ranks = rng.permutation(10).astype(np.intp)
+    # reproduce the draw to see the contestants: two permutations, consecutive pairs
+    twin = np.random.default_rng(3)
+    twin.permutation(10)
+    order = np.concatenate([twin.permutation(10), twin.permutation(10)])
+    winners = op(rng, ranks, 10, op.settings())
+    a, b = order[0::2], order[1::2]
+    assert np.array_equal(winners, np.where(ranks[a] <= ranks[b], a, b))
+    assert np.all(np.bincount(order, minlength=10) == 2)  # every individual, twice

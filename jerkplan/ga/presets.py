@@ -21,7 +21,8 @@ Both presets spend the same budget of 60,000 fitness evaluations
   1 % of the HiGHS optimum on 20/20 seeds for 4, 8 and 16 parameters, 4/20 for 30 parameters
   (median gap 1.8 %).
 - ``nsga2``: Deb, Pratap, Agarwal and Meyarivan (2002) as published, for multi-objective
-  problems: real coding, 100 individuals, binary crowded tournament, SBX (probability 0.9,
+  problems: real coding, 100 individuals, binary crowded tournaments over two shuffles of
+  the population (``shuffled-tournament``), SBX (probability 0.9,
   eta 20, each variable with probability 0.5), polynomial mutation (probability 1/D, eta 20),
   NSGA-II survival of parents and offspring together; 600 generations (60,000 evaluations).
 - ``front``: the default for multi-objective problems: the same NSGA-II survival with
@@ -81,7 +82,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "generations": 600,
         "encoding": "real",
         "bits": 16,
-        "selection": {"name": "tournament", "size": 2},
+        "selection": "shuffled-tournament",
         "crossover": {"name": "sbx", "probability": 0.9, "eta": 20.0, "per_variable": 0.5},
         "mutation": {"name": "polynomial", "probability": None, "eta": 20.0, "eta_final": None},
         "inversion": {"name": "none"},

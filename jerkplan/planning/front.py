@@ -4,9 +4,9 @@ With the ``front`` preset (the default for such problems) the search is helped i
 ways, every evaluation counted: the initial population holds the baseline, the LP optimum of
 the jerk objective (when one is listed) and, for each objective that is not a jerk kind,
 the best of a short single-objective run (the ``default`` preset's DE, a tenth of the
-budget each); after the front run, the jerk end is polished (SLP/SQP, every limit kept) and
-merged back. The ``nsga2`` preset gets none of this (Deb et al. 2002 as published, for a
-like-for-like comparison) and starts from a random population.
+budget each); after the front run, the jerk end is polished (a short SLP, `END_POLISH`,
+every limit kept) and merged back. The ``nsga2`` preset gets none of this (Deb et al. 2002
+as published, for a like-for-like comparison) and starts from a random population.
 
 The knee is the point of the front, normalised to [0, 1] per objective, farthest from the
 line through its two ends (for three objectives, the plane through its three ends):
@@ -25,7 +25,7 @@ from jerkplan.bound.lp import certified as meets_every_limit
 from jerkplan.ga import GASettings, pareto, run_ga
 from jerkplan.ga.moea import FrontGenerationStats, FrontResult, feasible_front, run_front_ga
 from jerkplan.ga.types import Evaluation
-from jerkplan.local import polish
+from jerkplan.local import PolishSettings, polish
 from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.planning.solve import SolveOptions, effective_settings
 from jerkplan.problem.model import FloatArray, Problem
@@ -37,6 +37,10 @@ SEED_SHARE = 0.1
 
 HELPED_PRESETS = frozenset({"front"})
 
+END_POLISH = PolishSettings(max_iterations=15, sqp_iterations=0, max_hops=0)
+"""The jerk end's polish: SLP only, 15 programmes (about 300 evaluations on the planar task,
+against about 1,400 for the full polish of ``solve``, which ends within 1e-4 of it there)."""
+
 
 @dataclass(frozen=True)
 class FrontOutcome:
@@ -47,7 +51,7 @@ class FrontOutcome:
             objective. objectives: shape (F, M). violation: total normalised, shape (F,)
             (all 0 when ``feasible``). feasible: the front is of feasible points; when
             False it is one least-violating point. knee: row of the knee in ``x``.
-        hypervolume: of the front against ``reference`` (M,) (the run's last reference).
+        hypervolume: of the front against ``reference`` (M,): `summary_reference`.
         bound: the jerk objective's kinematic LP (its value bounds any front's jerk end).
         jerk_optimum: the single-objective jerk optimum when the LP certified it, else None.
         ga: the front run, or None when interrupted before its first population.
@@ -111,6 +115,15 @@ def _seed_run(
     return result.best_x
 
 
+def summary_reference(objectives: FloatArray) -> FloatArray:
+    """The reference point of a front's summary hypervolume, shape (M,): per objective, the
+    front's nadir plus 10 % of its range (plus 1e-9 of the nadir's size, so that a front of
+    one point, or one flat in an objective, still has a positive hypervolume)."""
+    nadir = objectives.max(axis=0)
+    span = np.ptp(objectives, axis=0)
+    return np.asarray(nadir + 0.1 * span + 1e-9 * (1.0 + np.abs(nadir)))
+
+
 def solve_front(
     problem: Problem,
     options: SolveOptions,
@@ -172,7 +185,7 @@ def solve_front(
         jerk_column = kinds.index(problem.objective)
         start = X[int(np.argmin(np.where(total == 0.0, F[:, jerk_column], np.inf)))]
         try:
-            refined = polish(problem, start)
+            refined = polish(problem, start, END_POLISH)
         except KeyboardInterrupt:
             interrupted = True
         else:
@@ -188,12 +201,7 @@ def solve_front(
     if not feasible:
         keep = np.array([int(np.argmin(total))], dtype=np.intp)
     X, F, total = X[keep], F[keep], total[keep]
-    reference = (
-        result.reference
-        if result is not None and np.all(np.isfinite(result.reference))
-        else F.max(axis=0) + 0.1 * np.maximum(np.ptp(F, axis=0), 1e-12)
-    )
-    reference = np.maximum(reference, F.max(axis=0) + 1e-12 * (1.0 + np.abs(F.max(axis=0))))
+    reference = summary_reference(F)
     return FrontOutcome(
         kinds=kinds,
         x=X,

@@ -1,5 +1,12 @@
-"""NSGA-II survival (Deb, Pratap, Agarwal and Meyarivan 2002): fronts, then crowding.
+"""NSGA-II (Deb, Pratap, Agarwal and Meyarivan 2002): its survival and its mating selection.
 
+Selection ``shuffled-tournament``: binary tournaments whose contestants are consecutive
+pairs of random permutations of the population (as Deb's reference code does: every
+individual enters exactly two tournaments per generation of P parents), the smaller rank
+winning; in a front run the rank is the crowded-comparison order, so this is NSGA-II's
+crowded tournament selection.
+
+Survival ``nsga2``:
 The next population is the best P of parents and offspring together under Deb's
 constrained domination (:mod:`jerkplan.ga.pareto`): whole non-dominated fronts in turn, the
 front that does not fit cut by crowding distance. In a multi-objective run it reads every
@@ -19,6 +26,7 @@ from jerkplan.ga.operators.base import (
     Indices,
     NoSettings,
     Pool,
+    SelectionOperator,
     SurvivalOperator,
 )
 
@@ -38,7 +46,28 @@ def nsga2(rng: np.random.Generator, pool: Pool, settings: NoSettings) -> Indices
     return pareto.nsga2_select(F, cv, pool.size)
 
 
-OPERATORS = (
+def shuffled_tournament(
+    rng: np.random.Generator, ranks: Indices, n: int, settings: NoSettings
+) -> Indices:
+    """n winners of binary tournaments between consecutive entries of random permutations."""
+    P = ranks.shape[0]
+    if P == 1:
+        return np.zeros(n, dtype=np.intp)
+    needed = 2 * n
+    perms = -(-needed // P)
+    order = np.concatenate([rng.permutation(P) for _ in range(perms)])[:needed]
+    a, b = order[0::2], order[1::2]
+    return np.where(ranks[a] <= ranks[b], a, b).astype(np.intp)
+
+
+OPERATORS: tuple[SelectionOperator[NoSettings] | SurvivalOperator[NoSettings], ...] = (
+    SelectionOperator(
+        name="shuffled-tournament",
+        settings_model=NoSettings,
+        encodings=ALL_ENCODINGS,
+        function=shuffled_tournament,
+        description="binary tournaments over two random permutations (NSGA-II's mating)",
+    ),
     SurvivalOperator(
         name="nsga2",
         settings_model=NoSettings,
