@@ -134,3 +134,27 @@ def test_bad_front_input_is_one_line_and_exit_2(tmp_path: Path) -> None:
         assert run.exit_code == 2, (extra, run.output)
         assert "Traceback" not in run.output and len(run.output.strip().splitlines()) == 1
     assert not (tmp_path / "x.csv").exists()
+
+
+@pytest.mark.parametrize("stop_at", [3, 12])
+def test_ctrl_c_stops_seeding_and_front_run(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, stop_at: int
+) -> None:
+    # a KeyboardInterrupt at fitness call 3 (inside the attitude seeding run) or 12 (inside
+    # the front run) ends the solve at once, marked interrupted, with a front of what it has
+    ga = "  population: 10\n  generations: 200\n"
+    problem = load_problem(_write(tmp_path, "[segment-peak-sum, base-attitude]", ga))
+    calls = {"n": 0}
+    original = ObjectivesFitness.__call__
+
+    def counting(self: ObjectivesFitness, X: np.ndarray):  # type: ignore[no-untyped-def]
+        calls["n"] += 1
+        if calls["n"] == stop_at:
+            raise KeyboardInterrupt
+        return original(self, X)
+
+    monkeypatch.setattr(ObjectivesFitness, "__call__", counting)
+    outcome = solve_front(problem)
+    assert outcome.interrupted
+    assert calls["n"] < stop_at + 5  # nothing ran on after the interrupt (polish skipped)
+    assert outcome.x.shape[0] >= 1 and not outcome.polished

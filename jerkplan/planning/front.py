@@ -112,6 +112,8 @@ def _seed_run(
             None, :
         ],
     )
+    if result.stop_reason == "interrupted":  # run_ga keeps its best; the user asked to stop
+        raise KeyboardInterrupt
     return result.best_x
 
 
@@ -136,22 +138,26 @@ def solve_front(
     lower, upper = problem.search_lower, problem.search_upper
     helped = settings.preset in HELPED_PRESETS
     has_jerk = any(k in JERK_OBJECTIVES for k in kinds)
-    bound = (
-        kinematic_bound(problem)
-        if has_jerk
-        else KinematicBound("unsupported", None, None, "no jerk objective")
-    )
+    interrupted = False
+    try:
+        bound = (
+            kinematic_bound(problem)
+            if has_jerk
+            else KinematicBound("unsupported", None, None, "no jerk objective")
+        )
+    except KeyboardInterrupt:
+        bound = KinematicBound("unsupported", None, None, "interrupted before it was solved")
+        interrupted = True
     jerk_optimum = (
         bound.value
         if has_jerk and bound.x is not None and meets_every_limit(problem, bound)
         else None
     )
-    seeds: list[FloatArray] = []
+    seeds: list[FloatArray] = [np.clip(baseline_knots(problem.spline), lower, upper)]
     seeded: list[str] = []
-    interrupted = False
+    result: FrontResult | None = None
     try:
-        if helped:
-            seeds.append(np.clip(baseline_knots(problem.spline), lower, upper))
+        if helped and not interrupted:
             seeded.append("baseline")
             if has_jerk and bound.x is not None:
                 seeds.append(np.clip(bound.x, lower, upper))
@@ -160,22 +166,22 @@ def solve_front(
                 if kind not in JERK_OBJECTIVES:
                     seeds.append(_seed_run(fitness, m, settings, problem))
                     seeded.append(kind)
-        result: FrontResult | None = run_front_ga(
-            fitness,
-            lower,
-            upper,
-            settings,
-            seed=settings.seed,
-            initial=np.array(seeds) if seeds else None,
-            on_generation=on_generation,
-        )
+        if not interrupted:
+            result = run_front_ga(
+                fitness,
+                lower,
+                upper,
+                settings,
+                seed=settings.seed,
+                initial=np.array(seeds) if helped else None,
+                on_generation=on_generation,
+            )
     except KeyboardInterrupt:
-        result = None
         interrupted = True
-    if result is None:
-        x0 = np.clip(baseline_knots(problem.spline), lower, upper)[None, :]
-        ev = fitness(x0)
-        X, F, total = x0, ev.objectives, ev.violation.sum(axis=1)
+    if result is None:  # stopped before the front run judged its first population
+        X = np.array(seeds)
+        ev = fitness(X)
+        F, total = ev.objectives, ev.violation.sum(axis=1)
     else:
         interrupted = result.stop_reason == "interrupted"
         X, F, total = result.x, result.objectives, result.violation.sum(axis=1)
