@@ -49,9 +49,17 @@ stdout = _Console(highlight=False)
 stderr = _Console(stderr=True, highlight=False, soft_wrap=True)
 
 
+def _printable(text: str) -> str:
+    """``text`` with every control or other unprintable character written as an escape
+    (``\\x1b``): one line on any terminal, and no escape sequence from user text."""
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)
+
+
 def print_error(label: str, message: str) -> None:
     """``label: message`` on stderr in one line; the message is never read as markup."""
-    stderr.print(Text.assemble((f"{label}:", "bold red"), " ", message.replace("\n", " ")))
+    stderr.print(Text.assemble((f"{label}:", "bold red"), " ", _printable(message)))
 
 
 @contextmanager
