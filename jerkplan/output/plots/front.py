@@ -3,8 +3,9 @@
 Two objectives: the front's points joined in order, the knee and the two ends marked, and,
 when the first jerk objective is one of the axes, its kinematic lower bound (a dashed line:
 no trajectory meeting the limits has less) and its single-objective optimum (the LP-certified
-value, or else the front's polished jerk end). Three objectives: the three pair plots.
-Size 1200 x 675 px (two objectives) or 1800 x 600 px (three), at 150 dpi.
+value, or else the front's polished jerk end). Three objectives: the three pair plots
+(points only: a projection of a surface is no curve), one legend below them.
+Size 1200 x 675 px (two objectives) or 1800 x 675 px (three), at 150 dpi.
 """
 
 from __future__ import annotations
@@ -53,8 +54,9 @@ def _label(kind: str, unit: str) -> str:
 
 def _pair(ax: Axes, picture: FrontPicture, i: int, j: int, legend: bool) -> None:
     F = picture.objectives
-    order = np.argsort(F[:, i], kind="stable")
-    ax.plot(F[order, i], F[order, j], "-", color="0.75", lw=1.0, zorder=1)
+    if len(picture.kinds) == 2:  # a 2-D front is a curve; a projection of a 3-D one is not
+        order = np.argsort(F[:, i], kind="stable")
+        ax.plot(F[order, i], F[order, j], "-", color="0.75", lw=1.0, zorder=1)
     ax.plot(F[:, i], F[:, j], "o", color=INK, ms=3.5, zorder=2, label=f"front ({len(F)} points)")
     ends = sorted(set(picture.ends))
     ax.plot(
@@ -76,7 +78,7 @@ def _pair(ax: Axes, picture: FrontPicture, i: int, j: int, legend: bool) -> None
         color=KNEE_COLOR,
         ms=14,
         zorder=4,
-        label=f"knee ({F[k, i]:.4g}, {F[k, j]:.4g})",
+        label=f"knee ({', '.join(f'{v:.4g}' for v in F[k])})",
     )
     for axis, m in (("x", i), ("y", j)):
         if picture.kinds[m] != picture.jerk_kind:
@@ -103,18 +105,21 @@ def _pair(ax: Axes, picture: FrontPicture, i: int, j: int, legend: bool) -> None
     ax.grid(True, color="0.92", lw=0.6, zorder=0)
     ax.set_axisbelow(True)
     if legend:
-        ax.legend(fontsize=8, loc="best")
+        ax.legend(fontsize=8, loc="upper right")
 
 
 def draw_front(picture: FrontPicture, path: Path) -> Path:
     """Draw and write the figure at ``path`` (PNG, atomically); returns ``path``."""
     M = len(picture.kinds)
     pairs = [(0, 1)] if M == 2 else list(combinations(range(M), 2))
-    size = SIZE_SINGLE if len(pairs) == 1 else (12.0, 4.0)
+    size = SIZE_SINGLE if len(pairs) == 1 else (12.0, 4.5)
     fig = new_figure(size)
     axes = fig.subplots(1, len(pairs), squeeze=False)[0]
-    for n, (ax, (i, j)) in enumerate(zip(axes, pairs, strict=True)):
-        _pair(ax, picture, i, j, legend=n == 0)
+    for ax, (i, j) in zip(axes, pairs, strict=True):
+        _pair(ax, picture, i, j, legend=len(pairs) == 1)
+    if len(pairs) > 1:  # one legend for the pair plots, below them
+        handles, labels = axes[0].get_legend_handles_labels()
+        fig.legend(handles, labels, loc="outside lower center", ncols=5, fontsize=8)
     fig.suptitle(f"Pareto front — {picture.title}", fontsize=11)
     save_png(fig, path)
     return path
