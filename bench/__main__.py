@@ -1,19 +1,21 @@
-"""``python -m bench``: every benchmark in one run (dynamics speed, search quality, fronts).
+"""``python -m bench``: every benchmark in one run (dynamics speed, search quality, fronts, sweeps).
 
 Pass ``--quick`` for short quality and front runs. Each module also runs alone:
 ``python -m bench.bench_dynamics``, ``python -m bench.bench_quality``,
-``python -m bench.bench_pareto`` and ``python -m bench.bench_motion``.
+``python -m bench.bench_pareto``, ``python -m bench.bench_motion`` and
+``python -m bench.bench_sweep``.
 """
 
 from __future__ import annotations
 
 import sys
 
-from bench import bench_dynamics, bench_motion, bench_pareto, bench_quality
+from bench import bench_dynamics, bench_motion, bench_pareto, bench_quality, bench_sweep
 
 if __name__ == "__main__":
     bench_dynamics.main()
     bench_motion.main()
     status = bench_quality.main(sys.argv[1:])
     quick = ["--seeds", "3", "--evaluations", "4000"] if "--quick" in sys.argv[1:] else []
-    sys.exit(status or bench_pareto.main(quick))
+    status = status or bench_pareto.main(quick)
+    sys.exit(status or bench_sweep.main())

@@ -112,6 +112,9 @@ def _dask(scheduler: str, workers: int) -> Iterator[OpenExecutor]:
             )
             where = "local cluster"
             client = stack.enter_context(Client(cluster))  # type: ignore[no-untyped-call]
+            from jerkplan.batch.dask_plugin import IgnoreInterrupts
+
+            client.register_plugin(IgnoreInterrupts())
         else:
             if not _ADDRESS.fullmatch(scheduler):
                 raise InputError(

@@ -156,7 +156,7 @@ def sweep(
         typer.Option(
             metavar="ADDRESS",
             help="Run on Dask: tcp://HOST:PORT of a running scheduler, or 'local' for a "
-            "LocalCluster (needs jerkplan[dask]).",
+            "LocalCluster (needs the dask extra of jerkplan).",
         ),
     ] = None,
     plots: Annotated[
