@@ -119,7 +119,7 @@ class Solution:
             ga=ga_summary(outcome) if outcome is not None else None,
             lower_bound=lower_bound,
             certified=self.certified,
-            extra=solve_extra(outcome) if outcome is not None else None,
+            extra=solve_extra(outcome, self.problem) if outcome is not None else None,
         )
 
 
@@ -131,16 +131,29 @@ def solve(
     population: int | None = None,
     polish: bool = True,
     force_search: bool = False,
+    time_limit: float | None = None,
+    max_evaluations: int | None = None,
+    knots: FloatArray | str | Path | None = None,
     on_generation: Callable[[GenerationStats], None] | None = None,
 ) -> Solution:
-    """Bound, search, polish and certify, as ``jerkplan solve``; None keeps the file's value."""
+    """Bound, search, polish and certify, as ``jerkplan solve``; None keeps the file's value.
+
+    ``time_limit`` (seconds) and ``max_evaluations`` stop the solve early (see
+    `SolveOptions`); ``knots`` warm-starts it: an array of shape (D,) or a knots file.
+    """
     started = time.perf_counter()
+    warm = None
+    if knots is not None:
+        warm = load_knots(Path(knots), problem) if isinstance(knots, str | Path) else knots
     options = SolveOptions(
         seed=seed,
         generations=generations,
         population=population,
         polish=polish,
         force_search=force_search,
+        time_limit=time_limit,
+        max_evaluations=max_evaluations,
+        knots=None if warm is None else np.asarray(warm, dtype=np.float64),
     )
     outcome = solve_problem(problem, options, on_generation)
     return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started)

@@ -96,15 +96,19 @@ def test_polish_never_worsens_random_feasible_starts() -> None:
         assert _max_violation(problem, result.x) <= FEASIBILITY_TOLERANCE
 
 
-def test_an_infeasible_start_is_returned_unchanged() -> None:
+def test_an_infeasible_start_is_restored_then_polished() -> None:
     problem = load_problem(CONFIG)
     x0 = baseline_knots(problem.spline)  # breaks a and tau on this config
     assert _max_violation(problem, x0) > FEASIBILITY_TOLERANCE
     result = polish(problem, x0)
-    assert np.array_equal(result.x, x0)
-    assert result.objective_after == result.objective_before
-    assert result.accepted == 0
-    assert result.stop == "infeasible-start"
+    assert result.restoration is not None and result.restoration.feasible
+    assert result.feasible and _max_violation(problem, result.x) <= FEASIBILITY_TOLERANCE
+    # the polish starts at the restored point: never worse than it
+    restored = result.restoration.x
+    f_restored = float(objective_values(problem.spline, restored[None, :], problem.objective)[0])
+    assert result.objective_before == f_restored
+    assert result.objective_after <= result.objective_before
+    assert result.message.startswith("restored to feasibility")
 
 
 STALLED_START = np.array(

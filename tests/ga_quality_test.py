@@ -76,7 +76,8 @@ def minimax_problem(seed: int, D: int, S: int, J: int = 3, C: int = 3) -> Proble
 def test_default_preset_within_one_percent_of_lp_optimum(seed: int) -> None:
     fitness, lower, upper, optimum = minimax_problem(100 + seed, D=8, S=6)
     result = run_ga(fitness, lower, upper, GASettings(), seed=seed)
-    assert result.evaluations == 60_000
+    # the default stall rule ends the run once it has converged, within the 60,000 budget
+    assert result.stop_reason in {"stall", "generations"} and result.evaluations <= 60_000
     assert result.feasible
     assert result.best_objective >= optimum * (1 - 1e-9)  # the LP is a certified lower bound
     assert result.best_objective <= 1.01 * optimum, (result.best_objective, optimum)

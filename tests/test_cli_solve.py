@@ -129,7 +129,9 @@ def test_kinematically_infeasible_problem_exits_3_naming_the_limit(tmp_path: Pat
 
 def test_ctrl_c_writes_the_best_so_far_marked_interrupted(kinematic: Path, tmp_path: Path) -> None:
     problem = tmp_path / "long.yaml"
-    problem.write_text(KINEMATIC.replace("generations: 40", "generations: 1000000"))
+    # no stall rule: the run must still be going when Ctrl-C comes
+    long_run = "generations: 1000000\n  stall_generations: null"
+    problem.write_text(KINEMATIC.replace("generations: 40", long_run))
     out = tmp_path / "long.csv"
     # its LP optimum is certified: without --force-search there is no GA to interrupt
     process = start_solve(problem, out, "--force-search")

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
 from jerkplan.cli.app import app
-from jerkplan.planning.solve import SolveOptions, solve_problem
+from jerkplan.planning.solve import SolveOptions, SolveOutcome, solve_problem
 from jerkplan.problem.loader import load_problem
+from jerkplan.problem.model import Problem
 from jerkplan.trajectory.objectives import objective_values
 from tests.problem_files import KNOTS, paper_task
 
@@ -63,20 +65,38 @@ def test_evaluate_plots_calls_the_same_figures(tmp_path: Path) -> None:
     assert "skipped ga_convergence" in result.output  # no GA history in an evaluation
 
 
-@pytest.mark.parametrize("stage", ["kinematic_bound", "run_ga"])
-def test_ctrl_c_before_any_search_result_gives_the_baseline_marked_interrupted(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, stage: str
-) -> None:
+def _interrupted_at(
+    stage: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> tuple[Problem, SolveOutcome]:
+    """Solve the paper task (LP optimum breaks tau) with Ctrl-C raised in ``stage``."""
     import jerkplan.planning.solve as solve_module
-    from jerkplan.trajectory.baseline import baseline_knots
 
     def interrupt(*args: object, **kwargs: object) -> None:
         raise KeyboardInterrupt
 
     path = tmp_path / "problem.yaml"
     path.write_text(paper_task(LIMITS["paper limits"]))  # not certified: the GA must run
-    problem = load_problem(path)
     monkeypatch.setattr(solve_module, stage, interrupt)
-    outcome = solve_problem(problem, SolveOptions())
+    problem = load_problem(path)
+    return problem, solve_problem(problem, SolveOptions())
+
+
+def test_ctrl_c_before_the_bound_gives_the_baseline_marked_interrupted(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from jerkplan.trajectory.baseline import baseline_knots
+
+    problem, outcome = _interrupted_at("kinematic_bound", tmp_path, monkeypatch)
     assert outcome.interrupted and outcome.ga is None and outcome.source == "baseline"
     assert (outcome.x == baseline_knots(problem.spline)).all()
+    assert outcome.stop_reason == "interrupted"
+
+
+def test_ctrl_c_before_the_ga_keeps_the_polished_start_marked_interrupted(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    _, outcome = _interrupted_at("run_ga", tmp_path, monkeypatch)
+    assert outcome.interrupted and outcome.ga is None and outcome.stop_reason == "interrupted"
+    # the restored and polished LP optimum was already there: it is the best so far
+    assert outcome.source == "polish" and outcome.start is not None and outcome.start.feasible
+    assert np.array_equal(outcome.x, outcome.start.x)

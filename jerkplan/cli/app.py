@@ -196,6 +196,20 @@ def _infeasible_message(report: TrajectoryReport) -> str:
     return "no trajectory met every limit; the least-violating one breaks " + ", ".join(broken)
 
 
+_STOP_TEXT = {
+    "certified": "the LP optimum meets every limit (certified global optimum; no search)",
+    "kinematically-infeasible": "no knots meet the kinematic limits (no search)",
+    "target-gap": "within ga.target_gap of the certified lower bound",
+    "target": "reached ga.target",
+    "stall": "no improvement for ga.stall_generations generations",
+    "generations": "ran ga.generations generations",
+    "time-limit": "the --time-limit ran out",
+    "max-evaluations": "the --max-evaluations budget ran out",
+    "interrupted": "interrupted",
+}
+"""What each ``stop_reason`` of result.json means, for the table."""
+
+
 def _kept_message(
     solution: Solution, interrupts: Interrupts, csv_path: Path, json_path: Path
 ) -> str:
@@ -238,6 +252,7 @@ def _finish(
         )
         if outcome is not None:
             stdout.print(knots_table(problem, solution.x, "inter-knots"))
+            stdout.print(f"stopped: {_STOP_TEXT.get(outcome.stop_reason, outcome.stop_reason)}")
     if not as_json:
         stdout.print(f"wrote {escape(str(written.csv_path))} and {escape(str(written.json_path))}")
     stopped = solution.interrupted or interrupts.interrupted
@@ -315,6 +330,30 @@ def solve(
             help="Run the GA even when the LP optimum meets every limit (it is then the answer).",
         ),
     ] = False,
+    time_limit: Annotated[
+        float | None,
+        typer.Option(
+            "--time-limit",
+            min=0.0,
+            help="Stop after this many seconds (the result then depends on the machine).",
+        ),
+    ] = None,
+    max_evaluations: Annotated[
+        int | None,
+        typer.Option(
+            "--max-evaluations",
+            min=1,
+            help="Stop after this many trajectory evaluations (GA, restoration and polish).",
+        ),
+    ] = None,
+    knots: Annotated[
+        Path | None,
+        typer.Option(
+            "--knots",
+            dir_okay=False,
+            help="Warm start: a knots file (as for evaluate) to restore, polish and seed from.",
+        ),
+    ] = None,
     quiet: Annotated[
         bool, typer.Option("--quiet", "-q", help="No progress bar, no tables.")
     ] = False,
@@ -330,7 +369,7 @@ def solve(
         from jerkplan.problem.budget import budget_from, check_memory
 
         with handle_interrupts() as interrupts:
-            check_output_paths(output, inputs=(config,))
+            check_output_paths(output, inputs=(config,) if knots is None else (config, knots))
             with interrupts.raising():
                 problem = load_problem(config, overrides or ())
             options = SolveOptions(seed=seed, generations=generations, population=population)
@@ -372,6 +411,9 @@ def solve(
                         population=population,
                         polish=polish,
                         force_search=force_search,
+                        time_limit=time_limit,
+                        max_evaluations=max_evaluations,
+                        knots=knots,
                         on_generation=on_generation,
                     )
                 finally:

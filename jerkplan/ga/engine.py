@@ -13,6 +13,7 @@ so stateful operators share nothing between runs. Every random draw comes from o
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -113,12 +114,18 @@ def run_ga(
     seed: int,
     initial: NDArray[np.float64] | None = None,
     on_generation: Callable[[GenerationStats], None] | None = None,
+    deadline: float | None = None,
+    max_evaluations: int | None = None,
 ) -> GAResult:
     """Minimise ``fitness`` over the box [lower, upper] (each shape (D,)).
 
     initial: shape (k, D), k <= population, individuals placed first in the initial
         population (clipped to the box; binary codings round them to the nearest level).
     on_generation: called after every generation (the initial population is generation 1).
+    deadline: a ``time.perf_counter()`` value; no generation starts after it
+        (``stop_reason="time-limit"``; the one stop rule that is not reproducible).
+    max_evaluations: fitness evaluations allowed; no generation starts that would exceed
+        it (``stop_reason="max-evaluations"``). The initial population is always evaluated.
     seed: overrides ``settings.seed`` (the CLI passes the resolved one); it is returned in
         the result. A KeyboardInterrupt after the initial population has been evaluated ends
         the run with the best so far and ``stop_reason="interrupted"``; before that, it
@@ -194,6 +201,12 @@ def run_ga(
                 break
             if generation >= settings.generations:
                 stop = "generations"
+                break
+            if max_evaluations is not None and evaluate.count + n_off > max_evaluations:
+                stop = "max-evaluations"
+                break
+            if deadline is not None and time.perf_counter() >= deadline:
+                stop = "time-limit"
                 break
             ranks = np.empty(P, dtype=np.intp)
             ranks[order] = np.arange(P, dtype=np.intp)

@@ -19,7 +19,8 @@ Both presets spend the same budget of 60,000 fitness evaluations
   survival keeps the population diverse far longer than (mu + lambda) on these nonsmooth
   objectives). Measured on random minimax LPs with binding constraints, 20 seeds each: within
   1 % of the HiGHS optimum on 20/20 seeds for 4, 8 and 16 parameters, 4/20 for 30 parameters
-  (median gap 1.8 %).
+  (median gap 1.8 %). It stops early when the best has not improved by 1e-6 (relative) for
+  60 generations, or (``solve``) once within ``target_gap`` 1e-6 of the certified bound.
 - ``nsga2``: Deb, Pratap, Agarwal and Meyarivan (2002) as published, for multi-objective
   problems: real coding, 100 individuals, binary crowded tournaments over two shuffles of
   the population (``shuffled-tournament``), SBX (probability 0.9,
@@ -54,6 +55,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "stall_generations": None,
         "stall_tolerance": 0.0,
         "target": None,
+        "target_gap": None,
         "constraint_handling": "deb",
         "penalty_weight": 1000.0,
     },
@@ -70,9 +72,10 @@ PRESETS: dict[str, dict[str, Any]] = {
         "elitism": 1,
         "generation_gap": 1.0,
         "replacement": "parent",
-        "stall_generations": None,
-        "stall_tolerance": 0.0,
+        "stall_generations": 60,
+        "stall_tolerance": 1e-6,
         "target": None,
+        "target_gap": 1e-6,
         "constraint_handling": "deb",
         "penalty_weight": 1000.0,
     },
@@ -92,6 +95,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "stall_generations": None,
         "stall_tolerance": 0.0,
         "target": None,
+        "target_gap": None,
         "constraint_handling": "deb",
         "penalty_weight": 1000.0,
     },
@@ -111,6 +115,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "stall_generations": 60,
         "stall_tolerance": 1e-4,
         "target": None,
+        "target_gap": None,
         "constraint_handling": "deb",
         "penalty_weight": 1000.0,
     },

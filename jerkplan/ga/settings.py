@@ -197,6 +197,14 @@ class GASettings(BaseModel):
     target: float | None = Field(
         _DEFAULT["target"], description="stop once a feasible objective <= target is found"
     )
+    target_gap: float | None = Field(
+        _DEFAULT["target_gap"],
+        ge=0.0,
+        description=(
+            "stop (solve) once a feasible objective within this relative gap of the certified "
+            "lower bound is found: objective <= bound * (1 + target_gap)"
+        ),
+    )
     constraint_handling: Literal["deb", "penalty"] = Field(
         _DEFAULT["constraint_handling"],
         description="deb: feasibility rules; penalty: objective + penalty_weight * total violation",

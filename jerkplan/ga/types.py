@@ -13,7 +13,12 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-StopReason = Literal["generations", "stall", "target", "interrupted"]
+StopReason = Literal[
+    "generations", "stall", "target", "time-limit", "max-evaluations", "interrupted"
+]
+"""Why a run stopped: its generations were run; ``stall_generations`` without a significant
+improvement of the best; a feasible objective reached ``target``; the wall-clock deadline
+passed; the next generation would exceed the evaluation budget; the user pressed Ctrl-C."""
 
 
 @dataclass(frozen=True)

@@ -5,38 +5,80 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from jerkplan.limits import LimitSet
+from jerkplan.limits import Limit, LimitSet, Linearisation
+from jerkplan.local.budget import UNLIMITED, Budget
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.objectives import objective_values
+
+
+class BudgetSpentError(Exception):
+    """A judgement would exceed the judge's `Budget`; the local step stops with its best."""
 
 
 class Judge:
     """Exact objective and feasibility of P candidates in one vectorised call, counted.
 
+    Every call first charges its trajectories to ``budget`` and raises `BudgetSpentError`, having
+    computed nothing, when they would exceed it (or its deadline has passed); a call with
+    ``force`` (the judgement of a starting point) is counted but never refused.
+
     Attributes:
         evaluations: candidates judged so far, linearisations included.
+        budget: what the judge may spend in all.
     """
 
-    def __init__(self, problem: Problem, limit_set: LimitSet) -> None:
+    def __init__(self, problem: Problem, limit_set: LimitSet, budget: Budget = UNLIMITED) -> None:
         self.problem = problem
         self.limit_set = limit_set
+        self.budget = budget
         self.evaluations = 0
 
-    def __call__(self, X: FloatArray) -> tuple[FloatArray, NDArray[np.bool_]]:
+    def _charge(self, count: int, force: bool = False) -> None:
+        if not force and not self.budget.allows(self.evaluations, count):
+            raise BudgetSpentError
+        self.evaluations += count
+
+    def __call__(self, X: FloatArray, force: bool = False) -> tuple[FloatArray, NDArray[np.bool_]]:
         """Objectives, shape (P,), and feasibility, shape (P,), of ``X``, shape (P, D)."""
         X = np.atleast_2d(X)
-        self.evaluations += X.shape[0]
+        self._charge(X.shape[0], force)
         objective = objective_values(self.problem.spline, X, self.problem.objective)
         return objective, self.limit_set.feasible(self.limit_set.motion(X))
 
     def constraints(self, X: FloatArray) -> FloatArray:
         """Dynamic constraints ``g <= 0`` of ``X`` (P, D), shape (P, C) (`LimitSet.constraints`)."""
         X = np.atleast_2d(X)
-        self.evaluations += X.shape[0]
+        self._charge(X.shape[0])
         return self.limit_set.constraints(self.limit_set.motion(X))
 
-    def linearise(self, x: FloatArray, step: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """``(g, dg/dx, |d2g/dx2|)`` of the dynamic constraints at ``x`` (`LimitSet.linearise`)."""
-        self.evaluations += 2 * x.size + 1
-        lin = self.limit_set.linearise(x, step)
-        return lin.values, lin.jacobian, lin.curvature
+    def limit_constraints(
+        self, X: FloatArray, limits: tuple[Limit, ...], force: bool = False
+    ) -> list[FloatArray]:
+        """Normalised constraints ``g <= 0`` of each limit at ``X`` (P, D): (P, C_l) each."""
+        X = np.atleast_2d(X)
+        self._charge(X.shape[0], force)
+        motion = self.limit_set.motion(X)
+        return [self.limit_set.constraints(motion, (limit,)) for limit in limits]
+
+    def merit(self, X: FloatArray) -> FloatArray:
+        """Largest normalised constraint over every set limit, shape (P,); <= 0 is met.
+
+        ``merit <= FEASIBILITY_TOLERANCE`` is exactly `LimitSet.feasible`; -inf when no
+        limit is set.
+        """
+        X = np.atleast_2d(X)
+        self._charge(X.shape[0])
+        g = self.limit_set.constraints(self.limit_set.motion(X), self.limit_set.active)
+        if g.shape[1] == 0:
+            return np.full(X.shape[0], -np.inf)
+        return np.asarray(g.max(axis=1))
+
+    def linearise(
+        self, x: FloatArray, step: float, limits: tuple[Limit, ...] | None = None
+    ) -> Linearisation:
+        """Linearisation of the constraints of ``limits`` (default: the dynamic ones) at ``x``.
+
+        `LimitSet.linearise`: ``2 D + 1`` trajectories, all counted.
+        """
+        self._charge(2 * x.size + 1)
+        return self.limit_set.linearise(x, step, limits)

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
+from jerkplan.local.restore import DEFAULT_RESTORE, RestoreResult, RestoreSettings
 from jerkplan.problem.model import FloatArray
 
 PolishStop = Literal[
@@ -14,18 +15,22 @@ PolishStop = Literal[
     "trust-region",
     "no-progress",
     "iterations",
+    "budget",
 ]
-"""Why the polish stopped: its start breaks a limit (returned unchanged); without dynamic
-limits, the kinematic optimum was taken or the start is it already; the trust region fell
-below ``min_radius``; three steps gained nothing; ``max_iterations`` programmes were solved."""
+"""Why the polish stopped: its start breaks a limit and no feasible point was found near it
+(the least-violating one found is returned); without dynamic limits, the kinematic optimum
+was taken or the start is it already; the trust region fell below ``min_radius``; three
+steps gained nothing; ``max_iterations`` programmes were solved; the time or evaluation
+budget ran out."""
 
 _STOP_TEXT: dict[PolishStop, str] = {
-    "infeasible-start": "x0 violates a limit; returned unchanged",
+    "infeasible-start": "x0 violates a limit and no feasible point was found near it",
     "kinematic-optimum": "kinematic optimum (exact)",
     "at-kinematic-optimum": "x0 is already the kinematic optimum",
     "trust-region": "trust region below its minimum",
     "no-progress": "no further progress",
     "iterations": "stopped at the iteration limit",
+    "budget": "stopped when the time or evaluation budget ran out",
 }
 
 
@@ -42,6 +47,7 @@ class PolishSettings:
         sqp_iterations: SLSQP iterations per solve of the final local phase; 0 skips it.
         max_hops: vertex hops of the final local phase at most.
         hop_reach: each SLSQP solve keeps x within this of its start.
+        restore: settings of the feasibility restoration of an infeasible start.
     """
 
     max_iterations: int = 60
@@ -52,6 +58,7 @@ class PolishSettings:
     sqp_iterations: int = 100
     max_hops: int = 20
     hop_reach: float = 0.1
+    restore: RestoreSettings = field(default_factory=lambda: DEFAULT_RESTORE)
 
 
 @dataclass(frozen=True)
@@ -59,15 +66,18 @@ class PolishResult:
     """Outcome of `jerkplan.local.polish`.
 
     Attributes:
-        x: the polished decision vector, shape (D,); ``x0`` itself when nothing improved.
-        objective_before, objective_after: exact objectives of ``x0`` and ``x``
-            (objective unit); ``objective_after <= objective_before`` always.
+        x: the polished decision vector, shape (D,); its start itself when nothing improved.
+        objective_before, objective_after: exact objectives of the start and of ``x``
+            (objective unit); ``objective_after <= objective_before`` always. The start is
+            ``x0``, or its restoration when ``x0`` broke a limit.
         iterations: SLP programmes solved.
         accepted: steps accepted (SLP steps, SQP improvement and hops).
         stop: why the SLP stopped.
         sqp_improved: whether the final SQP phase improved on the SLP's point.
         hops: hops to a better neighbouring vertex of the sample grid.
-        evaluations: trajectories whose motion (and dynamics) the polish computed.
+        evaluations: trajectories whose motion (and dynamics) the polish computed, the
+            restoration's included.
+        restoration: the feasibility restoration of an ``x0`` that broke a limit, else None.
     """
 
     x: FloatArray
@@ -79,6 +89,12 @@ class PolishResult:
     sqp_improved: bool = False
     hops: int = 0
     evaluations: int = 0
+    restoration: RestoreResult | None = None
+
+    @property
+    def feasible(self) -> bool:
+        """Whether ``x`` meets every limit (False only when a restoration failed)."""
+        return self.stop != "infeasible-start"
 
     @property
     def improved(self) -> bool:
@@ -88,6 +104,8 @@ class PolishResult:
     def message(self) -> str:
         """What happened, in words."""
         text = _STOP_TEXT[self.stop]
+        if self.restoration is not None and self.restoration.feasible:
+            text = f"restored to feasibility, then {text}"
         if self.sqp_improved:
             text += "; SQP phase improved it"
         if self.hops:

@@ -21,74 +21,146 @@ The SLP stops, correctly, at a vertex (as many active rows as variables, positiv
 multipliers). A final local phase (`jerkplan.local.sqp`) then runs SLSQP on the epigraph
 form and hops between neighbouring vertices of the sample grid.
 
-The result is never worse than ``x0``. An infeasible ``x0`` is returned unchanged (the polish
-improves feasible points). On a problem without dynamic limits the kinematic programme is the
-whole problem and its optimum (restricted to the search box) is returned directly when it
-improves on ``x0``.
+The result is never worse than its start. An ``x0`` that breaks a limit is first taken to a
+nearby feasible point by `jerkplan.local.restore.restore_feasibility`, and the polish starts
+from there (``PolishResult.restoration``); when no feasible point is found near it, the
+least-violating point found is returned (stop ``infeasible-start``). On a problem without
+dynamic limits the kinematic programme is the whole problem and its optimum (restricted to
+the search box) is returned directly when it improves on the start.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from jerkplan.bound.program import ConvexProgram
-from jerkplan.local.judge import Judge
+from jerkplan.local.budget import UNLIMITED, Budget
+from jerkplan.local.judge import BudgetSpentError, Judge
 from jerkplan.local.outcome import PolishResult, PolishSettings, PolishStop
+from jerkplan.local.restore import RestoreResult, restore_feasibility
 from jerkplan.local.sqp import local_phase
 from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.trajectory.objectives import objective_values
 
 DEFAULT_SETTINGS = PolishSettings()
 
 
 def polish(
-    problem: Problem, x0: FloatArray, settings: PolishSettings = DEFAULT_SETTINGS
+    problem: Problem,
+    x0: FloatArray,
+    settings: PolishSettings = DEFAULT_SETTINGS,
+    budget: Budget = UNLIMITED,
 ) -> PolishResult:
-    """Improve a feasible ``x0`` (shape (D,)) locally, never making it worse or infeasible.
+    """Improve ``x0`` (shape (D,)) locally, never making it worse or infeasible.
 
     Args:
         problem: the problem, every limit of it.
-        x0: the starting knots, shape (D,).
+        x0: the starting knots, shape (D,); restored to feasibility first if it breaks a limit.
         settings: iteration limits, trust region and finite-difference step.
+        budget: time and evaluations it may spend, restoration included (the judgement of
+            ``x0`` is always made); when spent it stops (stop ``budget``) with the best
+            feasible point so far.
 
     Returns:
         the polished result; see the module docstring for the method.
     """
     program = ConvexProgram(problem)
-    judge = Judge(problem, program.limit_set)
-    lower, upper = program.lower, program.upper
+    judge = Judge(problem, program.limit_set, budget)
     x = np.asarray(x0, dtype=np.float64).copy()
+    restoration: RestoreResult | None = None
 
     def result(
         x: FloatArray, f: float, iterations: int, accepted: int, stop: PolishStop
     ) -> PolishResult:
-        return PolishResult(x, f0, f, iterations, accepted, stop, evaluations=judge.evaluations)
+        return PolishResult(
+            x,
+            f0,
+            f,
+            iterations,
+            accepted,
+            stop,
+            evaluations=judge.evaluations,
+            restoration=restoration,
+        )
 
-    objective, feasible = judge(x[None, :])
+    objective, feasible = judge(x[None, :], force=True)
     f0 = float(objective[0])
     if not feasible[0]:
-        return result(x, f0, 0, 0, "infeasible-start")
+        restoration = restore_feasibility(
+            problem, x, settings.restore, judge=judge, program=program
+        )
+        x = restoration.x
+        f0 = float(objective_values(problem.spline, x[None, :], problem.objective)[0])
+        if not restoration.feasible:
+            return result(x, f0, 0, 0, "infeasible-start")
 
     if not program.limit_set.needs_dynamics:
         solution = program.solve()
         if solution.status == "optimal" and solution.x is not None:
-            candidate = np.clip(solution.x, lower, upper)
-            objective, feasible = judge(candidate[None, :])
+            candidate = np.clip(solution.x, program.lower, program.upper)
+            try:
+                objective, feasible = judge(candidate[None, :])
+            except BudgetSpentError:
+                return result(x, f0, 1, 0, "budget")
             if feasible[0] and objective[0] < f0:
                 return result(candidate, float(objective[0]), 1, 1, "kinematic-optimum")
         return result(x, f0, 1, 0, "at-kinematic-optimum")
 
-    f = f0
+    state = _SLPState(x, f0)
+    try:
+        stop = _slp(program, judge, state, settings)
+    except BudgetSpentError:
+        stop = "budget"
+    x, f = state.x, state.f
+    hops = 0
+    sqp_improved = False
+    if settings.sqp_iterations > 0 and stop != "budget":
+        x, f, sqp_improved, hops = local_phase(program, judge, x, f, settings)
+        state.accepted += int(sqp_improved) + hops
+    return PolishResult(
+        x,
+        f0,
+        f,
+        state.iterations,
+        state.accepted,
+        stop,
+        sqp_improved,
+        hops,
+        judge.evaluations,
+        restoration,
+    )
+
+
+@dataclass
+class _SLPState:
+    """The SLP's incumbent ``x`` (D,) and objective ``f``, with its counters."""
+
+    x: FloatArray
+    f: float
+    iterations: int = 0
+    accepted: int = 0
+
+
+def _slp(
+    program: ConvexProgram, judge: Judge, state: _SLPState, settings: PolishSettings
+) -> PolishStop:
+    """The trust-region SLP from the feasible ``state.x`` (module docstring), in place.
+
+    Returns why it stopped; `BudgetSpentError` from the judge leaves ``state`` at the last
+    accepted point.
+    """
+    lower, upper = program.lower, program.upper
     radius = settings.radius
-    accepted = 0
-    iterations = 0
     stalls = 0
-    stop: PolishStop = "iterations"
-    while iterations < settings.max_iterations:
+    while state.iterations < settings.max_iterations:
         if radius < settings.min_radius:
-            stop = "trust-region"
-            break
-        iterations += 1
-        g0, jacobian, curvature = judge.linearise(x, settings.step)  # (C,), (C, D), (C, D)
+            return "trust-region"
+        x, f = state.x, state.f
+        lin = judge.linearise(x, settings.step)
+        state.iterations += 1
+        g0, jacobian, curvature = lin.values, lin.jacobian, lin.curvature  # (C,), (C, D) x2
         backoff = 0.5 * curvature.sum(axis=1) * radius**2
         reach = g0 + np.abs(jacobian).sum(axis=1) * radius
         near = reach >= -backoff
@@ -111,17 +183,11 @@ def polish(
             continue
         best = int(np.argmin(np.where(improving, objective, np.inf)))
         gain = f - float(objective[best])
-        x, f = candidates[best], float(objective[best])
-        accepted += 1
+        state.x, state.f = candidates[best], float(objective[best])
+        state.accepted += 1
         if best == 0:
             radius = min(2.0 * radius, settings.max_radius)
-        stalls = stalls + 1 if gain < 1e-10 * max(1.0, abs(f)) else 0
+        stalls = stalls + 1 if gain < 1e-10 * max(1.0, abs(state.f)) else 0
         if stalls >= 3:
-            stop = "no-progress"
-            break
-    hops = 0
-    sqp_improved = False
-    if settings.sqp_iterations > 0:
-        x, f, sqp_improved, hops = local_phase(program, judge, x, f, settings)
-        accepted += int(sqp_improved) + hops
-    return PolishResult(x, f0, f, iterations, accepted, stop, sqp_improved, hops, judge.evaluations)
+            return "no-progress"
+    return "iterations"

@@ -13,7 +13,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from jerkplan.bound.program import ConvexProgram
-from jerkplan.local.judge import Judge
+from jerkplan.local.judge import BudgetSpentError, Judge
 from jerkplan.local.outcome import PolishSettings
 from jerkplan.problem.model import FloatArray
 from jerkplan.trajectory.objectives import segment_peak_jerk
@@ -26,7 +26,11 @@ _HOP_GAIN = 1e-10
 
 
 def local_phase(
-    program: ConvexProgram, judge: Judge, x: FloatArray, f: float, settings: PolishSettings
+    program: ConvexProgram,
+    judge: Judge,
+    x: FloatArray,
+    f: float,
+    settings: PolishSettings,
 ) -> tuple[FloatArray, float, bool, int]:
     """SQP from the SLP's point, then hops between neighbouring vertices of the sample grid.
 
@@ -39,7 +43,7 @@ def local_phase(
     the exact evaluation improves and meets every limit.
 
     Returns:
-        ``(x, f, sqp_improved, hops)``.
+        ``(x, f, sqp_improved, hops)``; when the judge's budget runs out, those reached.
     """
     step, max_iterations, reach = settings.step, settings.sqp_iterations, settings.hop_reach
 
@@ -52,29 +56,32 @@ def local_phase(
         return value if feasible[0] and value < f - gain * max(1.0, abs(f)) else None
 
     sqp_improved = False
-    candidate = _sqp_phase(program, judge, x, step, max_iterations, reach)
-    value = better(candidate, 0.0)
-    if candidate is not None and value is not None:
-        x, f = candidate, value
-        sqp_improved = True
     hops = 0
-    while hops < settings.max_hops:
-        g = judge.constraints(x[None, :])[0]
-        order = np.argsort(-g)
-        moved = False
-        for k in order[g[order] >= -_ACTIVE]:
-            relaxed = _sqp_phase(program, judge, x, step, max_iterations, reach, int(k))
-            if relaxed is None:
-                continue
-            candidate = _sqp_phase(program, judge, relaxed, step, max_iterations, reach)
-            value = better(candidate, _HOP_GAIN)
-            if candidate is not None and value is not None:
-                x, f = candidate, value
-                moved = True
+    try:
+        candidate = _sqp_phase(program, judge, x, step, max_iterations, reach)
+        value = better(candidate, 0.0)
+        if candidate is not None and value is not None:
+            x, f = candidate, value
+            sqp_improved = True
+        while hops < settings.max_hops:
+            g = judge.constraints(x[None, :])[0]
+            order = np.argsort(-g)
+            moved = False
+            for k in order[g[order] >= -_ACTIVE]:
+                relaxed = _sqp_phase(program, judge, x, step, max_iterations, reach, int(k))
+                if relaxed is None:
+                    continue
+                candidate = _sqp_phase(program, judge, relaxed, step, max_iterations, reach)
+                value = better(candidate, _HOP_GAIN)
+                if candidate is not None and value is not None:
+                    x, f = candidate, value
+                    moved = True
+                    break
+            if not moved:
                 break
-        if not moved:
-            break
-        hops += 1
+            hops += 1
+    except BudgetSpentError:  # the budget ran out: the best judged so far stands
+        pass
     return x, f, sqp_improved, hops
 
 
@@ -139,7 +146,8 @@ def _sqp_phase(
     A_lin, b_lin = A_lin / scale[:, None], b_lin / scale
 
     # dynamic rows that can bind in the box (first- and second-order reach from x)
-    g0, jacobian, curvature = judge.linearise(x, step)
+    lin = judge.linearise(x, step)
+    g0, jacobian, curvature = lin.values, lin.jacobian, lin.curvature
     rows_kept = g0 + np.abs(jacobian).sum(axis=1) * reach + curvature.sum(axis=1) * reach**2
     kept = rows_kept >= -_ACTIVE
     if dropped is not None:
@@ -149,7 +157,7 @@ def _sqp_phase(
         return np.asarray(judge.constraints(z[None, :D])[0, kept])
 
     def dynamic_jacobian(z: FloatArray) -> FloatArray:
-        return np.asarray(judge.linearise(z[:D], step)[1][kept])  # (C, D)
+        return np.asarray(judge.linearise(z[:D], step).jacobian[kept])  # (C, D)
 
     def vertex(z: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Jerk at each clipped parabola vertex, (S*n,), and its gradient in x, (S*n, D)."""

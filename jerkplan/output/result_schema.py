@@ -242,6 +242,27 @@ class PolishInfo(_Part):
     message: str = Field(description="why it stopped")
 
 
+class RestorationInfo(_Part):
+    """The feasibility restoration of the solve's start (``solve``)."""
+
+    feasible: bool = Field(description="whether it reached a point that meets every limit")
+    violation_before: NonNegative = Field(description="largest normalised violation before")
+    violation_after: NonNegative = Field(description="largest normalised violation after")
+    iterations: Count = Field(description="linear programmes solved")
+    evaluations: Count = Field(description="trajectories evaluated")
+    message: str = Field(description="why it stopped")
+
+
+class BrokenLimit(_Part):
+    """A limit the written (least-violating) trajectory breaks."""
+
+    kind: Name = Field(description="limit kind, e.g. tau or base_moment")
+    quantity: str = Field(description="what it bounds, in words")
+    violation: NonNegative = Field(description="largest normalised violation")
+    excess: float = Field(description="worst sampled value beyond the limit, in unit")
+    unit: str = Field(description="unit of excess")
+
+
 class ResultFile(_Part):
     """The whole ``result.json``, beside the trajectory CSV with the same stem."""
 
@@ -284,6 +305,13 @@ class ResultFile(_Part):
     )
     overrides: dict[str, Any] | None = Field(
         None, description="the --set overrides applied to the problem file: PATH -> value"
+    )
+    stop_reason: str | None = Field(None, description="why the solve stopped (solve)")
+    restoration: RestorationInfo | None = Field(
+        None, description="the feasibility restoration of the start (solve); null if none"
+    )
+    infeasible_limits: list[BrokenLimit] | None = Field(
+        None, description="the limits an infeasible result breaks, worst first (solve)"
     )
 
     @property

@@ -1,9 +1,29 @@
-"""``jerkplan solve``: bound, search, polish, certify — without any terminal."""
+"""``jerkplan solve``: bound, restore, search, polish, certify — without any terminal.
+
+The pipeline (docs/method.md, "Pipeline"):
+
+1. the kinematic LP bound; if its optimum meets every limit it is the certified global
+   optimum and is returned at once (stop ``certified``);
+2. the *start*: the warm-start knots (``SolveOptions.knots``) or else the LP optimum, made
+   feasible by `restore_feasibility` and polished (`polish`); if that is within
+   ``ga.target_gap`` of the bound, the search is not needed (stop ``target-gap``);
+3. the GA, its initial population seeded with the polished start, the restored point, the
+   LP optimum, the warm-start knots and the baseline; it stops on the first rule that fires:
+   ``stall``, ``target`` / ``target-gap``, ``time-limit``, ``max-evaluations`` or its
+   ``generations``;
+4. the polish of the GA's best, when it beats the incumbent.
+
+Every step's point is judged exactly; the answer is the best feasible point seen (the least
+violating one if none is feasible). Every trajectory whose motion is computed counts as an
+evaluation, the polish's and the restoration's included. ``force_search`` runs the search as
+if no bound were known: no certified shortcut, no LP start or seed, no target gap.
+"""
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -11,10 +31,12 @@ import numpy as np
 from jerkplan.bound.lp import KinematicBound, kinematic_bound
 from jerkplan.bound.lp import certified as meets_every_limit
 from jerkplan.ga import GAResult, GASettings, GenerationStats, run_ga
-from jerkplan.local import PolishResult, polish
+from jerkplan.limits import FEASIBILITY_TOLERANCE, LIMIT_KINDS, LimitSet
+from jerkplan.local import Budget, PolishResult, RestoreResult, polish, restore_feasibility
 from jerkplan.planning.fitness import ProblemFitness
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots
+from jerkplan.trajectory.objectives import objective_values
 
 
 @dataclass(frozen=True)
@@ -26,7 +48,34 @@ class SolveOptions:
     population: int | None = None
     polish: bool = True
     force_search: bool = False
-    """Run the GA even when the LP optimum already meets every limit (it is then the answer)."""
+    """Search as if no bound were known: run the GA even when the LP optimum meets every
+    limit (it is then still the answer), without the LP start, seed or target gap."""
+    time_limit: float | None = None
+    """Seconds from the start of the solve after which no new step (GA generation, polish
+    iteration) starts; the one stop rule whose result depends on the machine."""
+    max_evaluations: int | None = None
+    """Trajectory evaluations (every motion computed, polish included) the solve may spend."""
+    knots: FloatArray | None = field(default=None, compare=False)
+    """Warm start, shape (D,): knots to restore, polish and seed the GA with (a knots file)."""
+
+
+@dataclass(frozen=True)
+class Incumbent:
+    """The best answer so far, each time it improved.
+
+    Attributes:
+        evaluations: evaluations spent when it was found.
+        seconds: time since the solve started (``time.perf_counter``; not reproducible).
+        objective: its exact objective.
+        violation: its largest normalised violation (0 = feasible).
+        source: the step that produced it.
+    """
+
+    evaluations: int
+    seconds: float
+    objective: float
+    violation: float
+    source: str
 
 
 @dataclass(frozen=True)
@@ -37,13 +86,19 @@ class SolveOutcome:
         x: the chosen decision vector, shape (D,).
         settings: the GA settings actually used (overrides applied).
         ga: the GA run, or None when none was needed: the kinematic problem was proved
-            infeasible, or the LP optimum meets every limit (``certified``, unless
-            ``force_search``).
+            infeasible, the LP optimum meets every limit (``certified``, unless
+            ``force_search``), the start reached the target gap, or the budget ran out.
         bound: the kinematic LP relaxation.
-        polished: the polish step, or None when skipped.
+        polished: the polish that produced ``x``, or else the last one run; None when none.
         certified: ``x`` is the LP optimum and meets every limit: the global optimum.
         interrupted: the user stopped the run; ``x`` is the best found so far.
-        source: which step produced ``x`` (``ga``, ``polish``, ``lower-bound``, ``baseline``).
+        source: which step produced ``x`` (``lower-bound``, ``restored``, ``knots``,
+            ``polish``, ``ga``, ``baseline``).
+        evaluations: trajectories evaluated in all (GA, restoration, polish, certification).
+        stop_reason: why the solve stopped (`ga_summary` lists the values).
+        restoration: the feasibility restoration of the start, when it broke a limit.
+        start: the polish of the start (the LP optimum or the warm-start knots), or None.
+        trace: every improvement of the incumbent, in order.
     """
 
     x: FloatArray
@@ -55,6 +110,10 @@ class SolveOutcome:
     interrupted: bool
     source: str
     evaluations: int
+    stop_reason: str = "generations"
+    restoration: RestoreResult | None = None
+    start: PolishResult | None = None
+    trace: tuple[Incumbent, ...] = ()
 
     @property
     def kinematically_infeasible(self) -> bool:
@@ -77,88 +136,249 @@ def effective_settings(problem: Problem, options: SolveOptions) -> GASettings:
     return GASettings.model_validate({**problem.ga.resolved(), **overrides})
 
 
+class _Tracker:
+    """Counts evaluations, keeps the best point seen (feasible first) and its history."""
+
+    def __init__(self, problem: Problem, fitness: ProblemFitness, started: float) -> None:
+        self.problem = problem
+        self.fitness = fitness
+        self.started = started
+        self.local_evaluations = 1  # the certification check of the LP optimum
+        self.best: tuple[FloatArray, float, float, str] | None = None
+        self.trace: list[Incumbent] = []
+
+    @property
+    def evaluations(self) -> int:
+        return self.fitness.evaluations + self.local_evaluations
+
+    def offer(self, x: FloatArray, source: str, violation: float | None = None) -> None:
+        """Judge ``x`` (shape (D,)) exactly and keep it if it beats the best so far."""
+        objective = float(
+            objective_values(self.problem.spline, x[None, :], self.problem.objective)[0]
+        )
+        if violation is None:
+            limits = self.fitness.limits
+            self.local_evaluations += 1
+            violation = float(limits.violations(limits.motion(x[None, :])).max(initial=0.0))
+        violation = 0.0 if violation <= FEASIBILITY_TOLERANCE else violation
+        if self.best is not None:
+            _, best_objective, best_violation, _ = self.best
+            if (violation, objective) >= (best_violation, best_objective):
+                return
+        self.best = (np.asarray(x, dtype=np.float64).copy(), objective, violation, source)
+        self.trace.append(
+            Incumbent(
+                self.evaluations, time.perf_counter() - self.started, objective, violation, source
+            )
+        )
+
+    def remaining(self, options: SolveOptions) -> Budget:
+        """What the next local step may spend."""
+        left = None
+        if options.max_evaluations is not None:
+            left = max(options.max_evaluations - self.evaluations, 0)
+        deadline = None if options.time_limit is None else self.started + options.time_limit
+        return Budget(deadline=deadline, evaluations=left)
+
+    def spent(self, options: SolveOptions) -> str | None:
+        """The budget rule that has fired, if any."""
+        if options.max_evaluations is not None and self.evaluations >= options.max_evaluations:
+            return "max-evaluations"
+        if (
+            options.time_limit is not None
+            and time.perf_counter() >= self.started + options.time_limit
+        ):
+            return "time-limit"
+        return None
+
+
+_POLISH_GAIN = 1e-9
+"""Relative gain of the GA's best over the polished start below which it is not polished again
+(it sits in the same vertex, to round-off)."""
+
+
 def solve_problem(
     problem: Problem,
     options: SolveOptions,
     on_generation: Callable[[GenerationStats], None] | None = None,
 ) -> SolveOutcome:
-    """Bound the problem; unless its LP optimum meets every limit, run the GA and polish it."""
+    """Bound; unless the LP optimum meets every limit, restore, search and polish (module doc)."""
+    started = time.perf_counter()
     settings = effective_settings(problem, options)
     fitness = ProblemFitness(problem)
-    baseline = baseline_knots(problem.spline)
+    tracker = _Tracker(problem, fitness, started)
+    baseline = np.clip(baseline_knots(problem.spline), problem.search_lower, problem.search_upper)
 
-    def baseline_outcome(bound: KinematicBound, interrupted: bool) -> SolveOutcome:
-        """No search result to give: the baseline, the best there is before the GA."""
+    def outcome(
+        bound: KinematicBound,
+        stop_reason: str,
+        *,
+        ga: GAResult | None = None,
+        polished: PolishResult | None = None,
+        start: PolishResult | None = None,
+        restoration: RestoreResult | None = None,
+        interrupted: bool = False,
+        certified: bool = False,
+    ) -> SolveOutcome:
+        if tracker.best is None:
+            tracker.offer(baseline, "baseline")
+        assert tracker.best is not None
+        x, _, _, source = tracker.best
+        if certified and bound.x is not None:
+            x, source = bound.x, "lower-bound"
         return SolveOutcome(
-            x=np.clip(baseline, problem.search_lower, problem.search_upper),
+            x=x,
             settings=settings,
-            ga=None,
+            ga=ga,
             bound=bound,
-            polished=None,
-            certified=False,
+            polished=polished,
+            certified=certified,
             interrupted=interrupted,
-            source="baseline",
-            evaluations=fitness.evaluations,
+            source=source,
+            evaluations=tracker.evaluations,
+            stop_reason="interrupted" if interrupted else stop_reason,
+            restoration=restoration,
+            start=start,
+            trace=tuple(tracker.trace),
         )
 
     try:
         bound = kinematic_bound(problem)
     except KeyboardInterrupt:
         unsolved = KinematicBound("unsupported", None, None, "interrupted before it was solved")
-        return baseline_outcome(unsolved, interrupted=True)
+        tracker.local_evaluations = 0
+        return outcome(unsolved, "interrupted", interrupted=True)
     if bound.status == "infeasible":
-        return baseline_outcome(bound, interrupted=False)
+        tracker.local_evaluations = 0
+        return outcome(bound, "kinematically-infeasible")
     # The LP optimum is below every feasible trajectory; if it is feasible itself, it is the
     # global optimum and nothing can beat it: no search needed.
     certified = meets_every_limit(problem, bound)
     if certified and bound.x is not None and not options.force_search:
-        return SolveOutcome(
-            x=bound.x,
-            settings=settings,
-            ga=None,
-            bound=bound,
-            polished=None,
-            certified=True,
-            interrupted=False,
-            source="lower-bound",
-            evaluations=fitness.evaluations + 1,
-        )
+        tracker.offer(bound.x, "lower-bound", violation=0.0)
+        return outcome(bound, "certified", certified=True)
+    use_bound = not options.force_search and bound.x is not None and bound.value is not None
+    target = settings.target
+    if use_bound and settings.target_gap is not None and bound.value is not None:
+        gap_target = bound.value * (1.0 + settings.target_gap) if bound.value > 0 else 0.0
+        target = gap_target if target is None else min(target, gap_target)
+
+    def reached(value: float) -> bool:
+        return target is not None and value <= target
+
+    def target_reason() -> str:
+        gap_fired = settings.target is None or (target is not None and target < settings.target)
+        return "target-gap" if use_bound and gap_fired else "target"
+
+    # -- 2. the start: warm-start knots, else the LP optimum; restored, then polished ----------
+    seeds: list[FloatArray] = []
+    start: PolishResult | None = None
+    restoration: RestoreResult | None = None
+    origin = "knots" if options.knots is not None else "lower-bound"
+    x_start = options.knots if options.knots is not None else (bound.x if use_bound else None)
+    try:
+        if x_start is not None:
+            x_start = np.clip(
+                np.asarray(x_start, dtype=np.float64), problem.search_lower, problem.search_upper
+            )
+            tracker.offer(x_start, origin)
+            if options.polish:
+                start = polish(problem, x_start, budget=tracker.remaining(options))
+                tracker.local_evaluations += start.evaluations
+                restoration = start.restoration
+                if restoration is not None:
+                    tracker.offer(restoration.x, "restored", restoration.violation_after)
+                    seeds.append(restoration.x)
+                if start.feasible:
+                    tracker.offer(start.x, "polish", 0.0)
+                    seeds.insert(0, start.x)
+            else:
+                restoration = restore_feasibility(
+                    problem, x_start, budget=tracker.remaining(options)
+                )
+                tracker.local_evaluations += restoration.evaluations
+                tracker.offer(restoration.x, "restored", restoration.violation_after)
+                seeds.append(restoration.x)
+            seeds.append(x_start)
+        if use_bound and bound.x is not None and options.knots is not None:
+            seeds.append(bound.x)
+    except KeyboardInterrupt:
+        return outcome(bound, "interrupted", start=start, restoration=restoration, interrupted=True)
+    seeds.append(baseline)
+    if tracker.best is not None and tracker.best[2] == 0.0 and reached(tracker.best[1]):
+        return outcome(bound, target_reason(), polished=start, start=start, restoration=restoration)
+    fired = tracker.spent(options)
+    if fired is None and not tracker.remaining(options).allows(0, settings.population):
+        fired = "max-evaluations"  # not even the GA's initial population fits in what is left
+    if fired is not None:
+        return outcome(bound, fired, polished=start, start=start, restoration=restoration)
+
+    # -- 3. the GA, seeded ------------------------------------------------------------------------
+    ga_settings = (
+        settings if target == settings.target else settings.model_copy(update={"target": target})
+    )
+    initial = np.unique(np.asarray(seeds[: settings.population]), axis=0)
+    budget = tracker.remaining(options)
     try:
         result = run_ga(
             fitness,
             problem.search_lower,
             problem.search_upper,
-            settings,
+            ga_settings,
             seed=settings.seed,
-            initial=baseline[None, :],
+            initial=initial,
             on_generation=on_generation,
+            deadline=budget.deadline,
+            max_evaluations=None
+            if budget.evaluations is None
+            else fitness.evaluations + budget.evaluations,
         )
     except KeyboardInterrupt:  # before the first population was judged: nothing better yet
-        return baseline_outcome(bound, interrupted=True)
-    x, source = result.best_x, "ga"
+        return outcome(
+            bound,
+            "interrupted",
+            polished=start,
+            start=start,
+            restoration=restoration,
+            interrupted=True,
+        )
     interrupted = result.stop_reason == "interrupted"
-    polished = None
-    if options.polish and not interrupted:
+    stop_reason = target_reason() if result.stop_reason == "target" else str(result.stop_reason)
+    ga_violation = float(result.best_violation.sum()) if result.best_violation.size else 0.0
+    tracker.offer(
+        result.best_x,
+        "ga",
+        0.0 if result.feasible else max(ga_violation, 2 * FEASIBILITY_TOLERANCE),
+    )
+
+    # -- 4. the polish of the GA's best, when it is the incumbent ------------------------------
+    polished = start
+    assert tracker.best is not None
+    ga_improved = tracker.best[3] == "ga" and (
+        start is None
+        or not start.feasible
+        or start.objective_after - tracker.best[1] > _POLISH_GAIN * abs(start.objective_after)
+    )
+    if options.polish and not interrupted and ga_improved and tracker.spent(options) is None:
         try:
-            polished = polish(problem, x)
+            final = polish(problem, result.best_x, budget=tracker.remaining(options))
         except KeyboardInterrupt:
             interrupted = True
         else:
-            if polished.objective_after < polished.objective_before:
-                x, source = polished.x, "polish"
+            tracker.local_evaluations += final.evaluations
+            polished = final
+            if final.feasible:
+                tracker.offer(final.x, "polish", 0.0)
     certified = certified and not interrupted
-    if certified and bound.x is not None:
-        x, source = bound.x, "lower-bound"
-    return SolveOutcome(
-        x=x,
-        settings=settings,
+    return outcome(
+        bound,
+        stop_reason,
         ga=result,
-        bound=bound,
         polished=polished,
-        certified=certified,
+        start=start,
+        restoration=restoration,
         interrupted=interrupted,
-        source=source,
-        evaluations=fitness.evaluations,
+        certified=certified,
     )
 
 
@@ -166,20 +386,15 @@ def _finite_list(values: FloatArray) -> list[float | None]:
     return [float(v) if np.isfinite(v) else None for v in values]
 
 
-def _not_run_reason(outcome: SolveOutcome) -> str:
-    if outcome.certified:
-        return "certified"
-    if outcome.kinematically_infeasible:
-        return "kinematically-infeasible"
-    return "interrupted"
-
-
 def ga_summary(outcome: SolveOutcome) -> dict[str, Any]:
     """The ``ga`` block of result.json; with the seed and settings also when the GA did not run.
 
     A GA that was not needed has ``generations_run`` 0, empty histories and ``stop_reason``
-    ``certified`` (the LP optimum meets every limit), ``kinematically-infeasible`` or
-    ``interrupted`` (before its first population was judged).
+    ``certified`` (the LP optimum meets every limit), ``kinematically-infeasible``,
+    ``target-gap`` (the polished start was within ``ga.target_gap`` of the bound),
+    ``time-limit`` or ``max-evaluations`` (spent before the GA), or ``interrupted`` (before
+    its first population was judged). A GA that ran stops on ``generations``, ``stall``,
+    ``target``, ``target-gap``, ``time-limit``, ``max-evaluations`` or ``interrupted``.
     """
     result = outcome.ga
     settings = outcome.settings
@@ -191,7 +406,7 @@ def ga_summary(outcome: SolveOutcome) -> dict[str, Any]:
             "generations": settings.generations,
             "generations_run": 0,
             "evaluations": 0,
-            "stop_reason": _not_run_reason(outcome),
+            "stop_reason": outcome.stop_reason,
             "best_objective": None,
             "feasible": None,
             "settings": settings.resolved(),
@@ -205,7 +420,7 @@ def ga_summary(outcome: SolveOutcome) -> dict[str, Any]:
         "generations": settings.generations,
         "generations_run": result.generations_run,
         "evaluations": result.evaluations,
-        "stop_reason": result.stop_reason,
+        "stop_reason": outcome.stop_reason,
         "best_objective": result.best_objective,
         "feasible": result.feasible,
         "settings": settings.resolved(),
@@ -218,29 +433,75 @@ def ga_summary(outcome: SolveOutcome) -> dict[str, Any]:
     }
 
 
-def solve_extra(outcome: SolveOutcome) -> dict[str, Any]:
-    """Further result.json keys: the bound's details, the polish, where ``x`` came from."""
-    bound = outcome.bound
-    polished = outcome.polished
+def _polish_block(polished: PolishResult | None) -> dict[str, Any] | None:
+    if polished is None:
+        return None
     return {
+        "objective_before": polished.objective_before,
+        "objective_after": polished.objective_after,
+        "iterations": polished.iterations,
+        "accepted": polished.accepted,
+        "stop": polished.stop,
+        "hops": polished.hops,
+        "evaluations": polished.evaluations,
+        "message": polished.message,
+    }
+
+
+def infeasibility(problem: Problem, x: FloatArray) -> list[dict[str, Any]]:
+    """The limits ``x`` (shape (D,)) breaks, worst first: kind, normalised violation, excess.
+
+    ``excess`` is the worst sampled value beyond the limit, in the limit's unit.
+    """
+    limit_set = LimitSet(problem)
+    motion = limit_set.motion(np.asarray(x)[None, :])
+    violations = limit_set.violations(motion)[0]
+    margins = limit_set.margins(motion)[0]
+    broken = [
+        {
+            "kind": kind,
+            "quantity": limit.quantity,
+            "violation": float(violation),
+            "excess": float(-margin),
+            "unit": limit.unit,
+        }
+        for kind, limit, violation, margin in zip(
+            LIMIT_KINDS, limit_set.limits, violations, margins, strict=True
+        )
+        if violation > FEASIBILITY_TOLERANCE
+    ]
+    return sorted(broken, key=lambda entry: -float(entry["violation"]))
+
+
+def solve_extra(outcome: SolveOutcome, problem: Problem | None = None) -> dict[str, Any]:
+    """Further result.json keys: the bound, the restoration, the polish, where ``x`` came from,
+    why the solve stopped and, for an infeasible result (given ``problem``), what it breaks."""
+    bound = outcome.bound
+    restoration = outcome.restoration
+    extra: dict[str, Any] = {
         "bound": {
             "status": bound.status,
             "value": bound.value,
             "message": bound.message,
             "binding_family": bound.binding_family,
         },
-        "polish": None
-        if polished is None
+        "polish": _polish_block(outcome.polished),
+        "restoration": None
+        if restoration is None
         else {
-            "objective_before": polished.objective_before,
-            "objective_after": polished.objective_after,
-            "iterations": polished.iterations,
-            "accepted": polished.accepted,
-            "stop": polished.stop,
-            "hops": polished.hops,
-            "evaluations": polished.evaluations,
-            "message": polished.message,
+            "feasible": restoration.feasible,
+            "violation_before": restoration.violation_before,
+            "violation_after": restoration.violation_after,
+            "iterations": restoration.iterations,
+            "evaluations": restoration.evaluations,
+            "message": restoration.message,
         },
         "source": outcome.source,
         "evaluations": outcome.evaluations,
+        "stop_reason": outcome.stop_reason,
     }
+    if problem is not None:
+        broken = infeasibility(problem, outcome.x)
+        if broken:
+            extra["infeasible_limits"] = broken
+    return extra
