@@ -1,16 +1,24 @@
-"""``python -m bench``: every benchmark in one run (dynamics speed, search quality, fronts, sweeps).
+"""``python -m bench``: every benchmark in one run (dynamics speed, search quality, fronts,
+sweeps, speed to the optimum).
 
-Pass ``--quick`` for short quality and front runs. Each module also runs alone:
+Pass ``--quick`` for short quality, front and speed runs. Each module also runs alone:
 ``python -m bench.bench_dynamics``, ``python -m bench.bench_quality``,
-``python -m bench.bench_pareto``, ``python -m bench.bench_motion`` and
-``python -m bench.bench_sweep``.
+``python -m bench.bench_pareto``, ``python -m bench.bench_motion``,
+``python -m bench.bench_sweep`` and ``python -m bench.bench_speed``.
 """
 
 from __future__ import annotations
 
 import sys
 
-from bench import bench_dynamics, bench_motion, bench_pareto, bench_quality, bench_sweep
+from bench import (
+    bench_dynamics,
+    bench_motion,
+    bench_pareto,
+    bench_quality,
+    bench_speed,
+    bench_sweep,
+)
 
 if __name__ == "__main__":
     bench_dynamics.main()
@@ -18,4 +26,5 @@ if __name__ == "__main__":
     status = bench_quality.main(sys.argv[1:])
     quick = ["--seeds", "3", "--evaluations", "4000"] if "--quick" in sys.argv[1:] else []
     status = status or bench_pareto.main(quick)
-    sys.exit(status or bench_sweep.main())
+    status = status or bench_sweep.main()
+    sys.exit(status or bench_speed.main(["--quick"] if "--quick" in sys.argv[1:] else []))

@@ -20,7 +20,8 @@ from jerkplan.planning import solve as solve_module
 from tests.problem_files import KNOTS
 from tests.test_cli_solve import KINEMATIC, start_solve
 
-LONG = KINEMATIC.replace("generations: 40", "generations: 1000000")
+# no stall rule: the run must still be going when the signals come
+LONG = KINEMATIC.replace("generations: 40", "generations: 1000000\n  stall_generations: null")
 
 
 def test_only_the_first_signal_inside_raising_interrupts() -> None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -25,13 +27,27 @@ class Judge:
     Attributes:
         evaluations: candidates judged so far, linearisations included.
         budget: what the judge may spend in all.
+        on_improvement: told ``(objective, evaluations)`` each time the local step using this
+            judge accepts a better feasible point (`improved`), or None.
     """
 
-    def __init__(self, problem: Problem, limit_set: LimitSet, budget: Budget = UNLIMITED) -> None:
+    def __init__(
+        self,
+        problem: Problem,
+        limit_set: LimitSet,
+        budget: Budget = UNLIMITED,
+        on_improvement: Callable[[float, int], None] | None = None,
+    ) -> None:
         self.problem = problem
         self.limit_set = limit_set
         self.budget = budget
+        self.on_improvement = on_improvement
         self.evaluations = 0
+
+    def improved(self, objective: float) -> None:
+        """A better feasible point of ``objective`` was accepted: tell `on_improvement`."""
+        if self.on_improvement is not None:
+            self.on_improvement(objective, self.evaluations)
 
     def _charge(self, count: int, force: bool = False) -> None:
         if not force and not self.budget.allows(self.evaluations, count):

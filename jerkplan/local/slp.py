@@ -31,6 +31,7 @@ the search box) is returned directly when it improves on the start.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -52,6 +53,7 @@ def polish(
     x0: FloatArray,
     settings: PolishSettings = DEFAULT_SETTINGS,
     budget: Budget = UNLIMITED,
+    on_improvement: Callable[[float, int], None] | None = None,
 ) -> PolishResult:
     """Improve ``x0`` (shape (D,)) locally, never making it worse or infeasible.
 
@@ -62,12 +64,14 @@ def polish(
         budget: time and evaluations it may spend, restoration included (the judgement of
             ``x0`` is always made); when spent it stops (stop ``budget``) with the best
             feasible point so far.
+        on_improvement: told ``(objective, evaluations so far)`` at the feasible start and at
+            every improvement (for a caller that follows the incumbent as it goes).
 
     Returns:
         the polished result; see the module docstring for the method.
     """
     program = ConvexProgram(problem)
-    judge = Judge(problem, program.limit_set, budget)
+    judge = Judge(problem, program.limit_set, budget, on_improvement)
     x = np.asarray(x0, dtype=np.float64).copy()
     restoration: RestoreResult | None = None
 
@@ -95,6 +99,7 @@ def polish(
         f0 = float(objective_values(problem.spline, x[None, :], problem.objective)[0])
         if not restoration.feasible:
             return result(x, f0, 0, 0, "infeasible-start")
+    judge.improved(f0)
 
     if not program.limit_set.needs_dynamics:
         solution = program.solve()
@@ -105,6 +110,7 @@ def polish(
             except BudgetSpentError:
                 return result(x, f0, 1, 0, "budget")
             if feasible[0] and objective[0] < f0:
+                judge.improved(float(objective[0]))
                 return result(candidate, float(objective[0]), 1, 1, "kinematic-optimum")
         return result(x, f0, 1, 0, "at-kinematic-optimum")
 
@@ -185,6 +191,7 @@ def _slp(
         gain = f - float(objective[best])
         state.x, state.f = candidates[best], float(objective[best])
         state.accepted += 1
+        judge.improved(state.f)
         if best == 0:
             radius = min(2.0 * radius, settings.max_radius)
         stalls = stalls + 1 if gain < 1e-10 * max(1.0, abs(state.f)) else 0

@@ -63,6 +63,7 @@ def local_phase(
         if candidate is not None and value is not None:
             x, f = candidate, value
             sqp_improved = True
+            judge.improved(f)
         while hops < settings.max_hops:
             g = judge.constraints(x[None, :])[0]
             order = np.argsort(-g)
@@ -76,6 +77,7 @@ def local_phase(
                 if candidate is not None and value is not None:
                     x, f = candidate, value
                     moved = True
+                    judge.improved(f)
                     break
             if not moved:
                 break

@@ -166,11 +166,43 @@ class _Tracker:
             if (violation, objective) >= (best_violation, best_objective):
                 return
         self.best = (np.asarray(x, dtype=np.float64).copy(), objective, violation, source)
-        self.trace.append(
-            Incumbent(
-                self.evaluations, time.perf_counter() - self.started, objective, violation, source
-            )
-        )
+        self.note(objective, violation, source)
+
+    def note(
+        self, objective: float, violation: float, source: str, evaluations: int | None = None
+    ) -> None:
+        """Add an improvement to the trace (the GA's generation by generation, the polish's
+        step by step), with the evaluations spent (default: so far)."""
+        if self.trace and (violation, objective) >= (
+            self.trace[-1].violation,
+            self.trace[-1].objective,
+        ):
+            return
+        seconds = time.perf_counter() - self.started
+        spent = self.evaluations if evaluations is None else evaluations
+        self.trace.append(Incumbent(spent, seconds, objective, violation, source))
+
+    def polish_progress(self) -> Callable[[float, int], None]:
+        """An ``on_improvement`` for a polish starting now: traces its steps as they come."""
+        base = self.evaluations
+
+        def step(objective: float, evaluations: int) -> None:
+            self.note(objective, 0.0, "polish", base + evaluations)
+
+        return step
+
+    def watch(
+        self, on_generation: Callable[[GenerationStats], None] | None
+    ) -> Callable[[GenerationStats], None]:
+        """An ``on_generation`` that also traces the GA's progress, then calls the caller's."""
+
+        def progress(stats: GenerationStats) -> None:
+            violation = stats.best_violation if stats.best_violation > 0.0 else 0.0
+            self.note(stats.best_objective, violation, "ga")
+            if on_generation is not None:
+                on_generation(stats)
+
+        return progress
 
     def remaining(self, options: SolveOptions) -> Budget:
         """What the next local step may spend."""
@@ -283,7 +315,12 @@ def solve_problem(
             )
             tracker.offer(x_start, origin)
             if options.polish:
-                start = polish(problem, x_start, budget=tracker.remaining(options))
+                start = polish(
+                    problem,
+                    x_start,
+                    budget=tracker.remaining(options),
+                    on_improvement=tracker.polish_progress(),
+                )
                 tracker.local_evaluations += start.evaluations
                 restoration = start.restoration
                 if restoration is not None:
@@ -327,7 +364,7 @@ def solve_problem(
             ga_settings,
             seed=settings.seed,
             initial=initial,
-            on_generation=on_generation,
+            on_generation=tracker.watch(on_generation),
             deadline=budget.deadline,
             max_evaluations=None
             if budget.evaluations is None
@@ -361,7 +398,12 @@ def solve_problem(
     )
     if options.polish and not interrupted and ga_improved and tracker.spent(options) is None:
         try:
-            final = polish(problem, result.best_x, budget=tracker.remaining(options))
+            final = polish(
+                problem,
+                result.best_x,
+                budget=tracker.remaining(options),
+                on_improvement=tracker.polish_progress(),
+            )
         except KeyboardInterrupt:
             interrupted = True
         else:

@@ -1,0 +1,387 @@
+"""Speed to the optimum, every number in one run: ``python -m bench.bench_speed``.
+
+On each task, for each method and seed (20 by default), from the start of the method (after
+loading the problem) the incumbent is followed: the best point so far that is feasible under
+jerkplan's rule (every normalised violation <= 1e-9, `ProblemFitness`). Every trajectory whose
+motion (and dynamics) is computed counts as an evaluation, the polish's and the
+restoration's included. "Best known" is the best feasible objective any method reached on the
+task in this run; a method reaches "1 %" / "0.1 %" when its incumbent is within that of it.
+
+Methods, all on the same `ProblemFitness` and the same evaluation budget (the task's
+``ga`` population x generations):
+
+- ``solve``: `solve_problem` as shipped (LP bound, restoration and polish of the LP optimum,
+  seeded GA with its stop rules, polish of the GA's best); its incumbent trace.
+- ``ga``: the GA engine alone, `run_ga` with the task's settings, the baseline in its
+  initial population, no LP seed, no polish.
+- ``cma``: CMA-ES (pycma) in the unit box mapped onto the search box, from the baseline with
+  sigma 0.3, IPOP restarts (population doubled, random start) while budget remains, on
+  objective + 1000 * total normalised violation; each generation is one fitness call.
+- ``de``: scipy's ``differential_evolution`` (its defaults: best1bin, population 15 D,
+  Latin hypercube start, tol 0.01) on the same penalised objective, vectorised
+  (``updating="deferred"``), no final L-BFGS-B polish, ``maxiter`` set by the budget.
+
+Tasks: the paper task (configs/planar2dof.yaml, D = 8, joint-1 torque binding), a UR5 on a
+light spacecraft (bench/tasks/ur5-light.yaml, D = 24) and a Panda on a light spacecraft
+(bench/tasks/panda-light.yaml, D = 28); on both, the LP optimum breaks the base-moment and
+attitude limits (checked and printed).
+
+Then ``jerkplan solve`` against ``jerkplan bound`` (subprocess wall time, median of 3,
+alternated) on the two example configs whose LP optimum meets every limit.
+
+Runs go through a pool of 2 worker processes (one BLAS thread each); times are in-process
+wall times, so a loaded machine slows every method alike (``uptime`` is printed).
+``--seeds N`` and ``--tasks`` shorten a run; ``--quick`` is 3 seeds.
+"""
+
+from __future__ import annotations
+
+import os
+
+for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_variable, "1")
+
+import argparse  # noqa: E402
+import multiprocessing  # noqa: E402
+import statistics  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
+from functools import cache  # noqa: E402
+from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from jerkplan.bound.lp import kinematic_bound  # noqa: E402
+from jerkplan.ga import Evaluation, run_ga  # noqa: E402
+from jerkplan.limits import LIMIT_KINDS, LimitSet  # noqa: E402
+from jerkplan.planning.fitness import ProblemFitness  # noqa: E402
+from jerkplan.planning.solve import SolveOptions, solve_problem  # noqa: E402
+from jerkplan.problem.loader import load_problem  # noqa: E402
+from jerkplan.problem.model import FloatArray, Problem  # noqa: E402
+from jerkplan.trajectory.baseline import baseline_knots  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+TASKS: dict[str, Path] = {
+    "paper": ROOT / "configs" / "planar2dof.yaml",
+    "ur5-light": ROOT / "bench" / "tasks" / "ur5-light.yaml",
+    "panda-light": ROOT / "bench" / "tasks" / "panda-light.yaml",
+}
+CERTIFIED_CONFIGS = (
+    ROOT / "configs" / "ur5-spacecraft.yaml",
+    ROOT / "configs" / "panda-spacecraft.yaml",
+)
+METHODS = ("solve", "ga", "cma", "de")
+TARGETS = (0.01, 0.001)
+PENALTY_WEIGHT = 1e3
+"""CMA-ES's and DE's fitness: objective + PENALTY_WEIGHT * sum of the normalised violations."""
+
+Point = tuple[float, int, float]
+"""(seconds since the method started, evaluations spent, feasible objective)."""
+
+
+@cache
+def _problem(task: str) -> Problem:
+    return load_problem(TASKS[task])
+
+
+class Recorder:
+    """`ProblemFitness` that records every improvement of the best feasible objective."""
+
+    def __init__(self, problem: Problem) -> None:
+        self.fitness = ProblemFitness(problem)
+        self.started = time.perf_counter()
+        self.best = float("inf")
+        self.trace: list[Point] = []
+
+    @property
+    def evaluations(self) -> int:
+        return self.fitness.evaluations
+
+    def __call__(self, X: FloatArray) -> Evaluation:
+        evaluation = self.fitness(X)
+        feasible = ~np.any(evaluation.violation > 0.0, axis=1)  # ProblemFitness zeroes <= 1e-9
+        if feasible.any():
+            value = float(evaluation.objective[feasible].min())
+            if value < self.best:
+                self.best = value
+                elapsed = time.perf_counter() - self.started
+                self.trace.append((elapsed, self.evaluations, value))
+        return evaluation
+
+    def penalised(self, X: FloatArray) -> FloatArray:
+        """objective + PENALTY_WEIGHT * total violation of X (P, D), shape (P,)."""
+        evaluation = self(X)
+        total = evaluation.violation.sum(axis=1)
+        return np.asarray(evaluation.objective + PENALTY_WEIGHT * total)
+
+
+def _solve(task: str, seed: int) -> dict[str, Any]:
+    problem = _problem(task)
+    outcome = solve_problem(problem, SolveOptions(seed=seed))
+    trace = [(i.seconds, i.evaluations, i.objective) for i in outcome.trace if i.violation == 0.0]
+    return {
+        "trace": trace,
+        "evaluations": outcome.evaluations,
+        "seconds": outcome.trace[-1].seconds if outcome.trace else 0.0,
+        "stop": outcome.stop_reason,
+    }
+
+
+def _ga(task: str, seed: int) -> dict[str, Any]:
+    problem = _problem(task)
+    recorder = Recorder(problem)
+    result = run_ga(
+        recorder,
+        problem.search_lower,
+        problem.search_upper,
+        problem.ga,
+        seed=seed,
+        initial=baseline_knots(problem.spline)[None, :],
+    )
+    return {
+        "trace": recorder.trace,
+        "evaluations": recorder.evaluations,
+        "seconds": time.perf_counter() - recorder.started,
+        "stop": result.stop_reason,
+    }
+
+
+def _cma(task: str, seed: int) -> dict[str, Any]:
+    import cma
+
+    problem = _problem(task)
+    budget = problem.ga.budget
+    lower, upper = problem.search_lower, problem.search_upper
+    width = upper - lower
+    dimension = lower.shape[0]
+    recorder = Recorder(problem)
+    rng = np.random.default_rng(seed)
+    z0: FloatArray = np.clip((baseline_knots(problem.spline) - lower) / width, 0.0, 1.0)
+    popsize = 4 + int(3 * np.log(dimension))
+    restarts = 0
+    while recorder.evaluations + popsize <= budget:
+        es = cma.CMAEvolutionStrategy(
+            z0,
+            0.3,
+            {
+                "bounds": [0.0, 1.0],
+                "popsize": popsize,
+                "seed": seed * 1000 + restarts,
+                "verbose": -9,
+            },
+        )
+        while not es.stop() and recorder.evaluations + es.popsize <= budget:
+            Z = np.asarray(es.ask(), dtype=np.float64)
+            es.tell(list(Z), list(recorder.penalised(lower + Z * width)))
+        restarts += 1
+        popsize *= 2
+        z0 = rng.uniform(0.0, 1.0, dimension)
+    return {
+        "trace": recorder.trace,
+        "evaluations": recorder.evaluations,
+        "seconds": time.perf_counter() - recorder.started,
+        "stop": f"{restarts - 1} restarts",
+    }
+
+
+def _de(task: str, seed: int) -> dict[str, Any]:
+    from scipy.optimize import differential_evolution
+
+    problem = _problem(task)
+    budget = problem.ga.budget
+    lower, upper = problem.search_lower, problem.search_upper
+    width = upper - lower
+    dimension = lower.shape[0]
+    recorder = Recorder(problem)
+    population = 15 * dimension
+    result = differential_evolution(
+        lambda Z: recorder.penalised(lower + np.asarray(Z).T * width),
+        [(0.0, 1.0)] * dimension,
+        maxiter=max(budget // population - 1, 1),
+        seed=seed,
+        polish=False,
+        vectorized=True,
+        updating="deferred",
+    )
+    return {
+        "trace": recorder.trace,
+        "evaluations": recorder.evaluations,
+        "seconds": time.perf_counter() - recorder.started,
+        "stop": "converged" if result.success else "maxiter",
+    }
+
+
+RUNNERS = {"solve": _solve, "ga": _ga, "cma": _cma, "de": _de}
+Job = tuple[str, str, int]
+
+
+def run_job(job: Job) -> tuple[Job, dict[str, Any]]:
+    task, method, seed = job
+    return job, RUNNERS[method](task, seed)
+
+
+@dataclass(frozen=True)
+class Reach:
+    """When one run first came within a target of the best known: seconds and evaluations."""
+
+    seconds: float
+    evaluations: int
+
+
+def _reach(trace: list[Point], level: float) -> Reach | None:
+    for seconds, evaluations, value in trace:
+        if value <= level:
+            return Reach(seconds, evaluations)
+    return None
+
+
+def _median(values: list[float]) -> float:
+    return float(statistics.median(values)) if values else float("inf")
+
+
+def _fmt(value: float, digits: int = 3) -> str:
+    return "-" if not np.isfinite(value) else f"{value:.{digits}g}"
+
+
+def _lp_breaks(task: str) -> str:
+    """Which limits the task's LP optimum breaks, by how much (normalised)."""
+    problem = _problem(task)
+    bound = kinematic_bound(problem)
+    assert bound.x is not None and bound.value is not None
+    limit_set = LimitSet(problem)
+    violation = limit_set.violations(limit_set.motion(bound.x[None, :]))[0]
+    broken = [f"{k} +{100 * v:.0f}%" for k, v in zip(LIMIT_KINDS, violation, strict=True) if v > 0]
+    return f"LP bound {bound.value:.6g}, its optimum breaks " + (", ".join(broken) or "nothing")
+
+
+def _cli_seconds(arguments: list[str]) -> float:
+    started = time.perf_counter()
+    subprocess.run(
+        [sys.executable, "-m", "jerkplan", *arguments],
+        check=False,
+        capture_output=True,
+        cwd=ROOT,
+    )
+    return time.perf_counter() - started
+
+
+def _certified_section(runs: int, out: list[str]) -> None:
+    out.append("")
+    out.append("LP optimum meets every limit: `jerkplan solve` vs `jerkplan bound`, wall s, median")
+    out.append(f"of {runs}, alternated:")
+    out.append("")
+    out.append("| config | bound | solve | solve / bound |")
+    out.append("|---|---|---|---|")
+    scratch = Path("/tmp") / f"jerkplan-bench-speed-{os.getpid()}"
+    for config in CERTIFIED_CONFIGS:
+        bound_times, solve_times = [], []
+        for _ in range(runs):
+            bound_times.append(_cli_seconds(["bound", str(config)]))
+            csv = scratch / f"{config.stem}.csv"
+            solve_times.append(_cli_seconds(["solve", str(config), "-o", str(csv), "--quiet"]))
+        b, s = _median(bound_times), _median(solve_times)
+        out.append(f"| {config.name} | {b:.2f} | {s:.2f} | {s / b:.2f} |")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m bench.bench_speed", description=__doc__)
+    parser.add_argument("--seeds", type=int, default=None, help="seeds per task (default 20)")
+    parser.add_argument("--quick", action="store_true", help="3 seeds, one CLI timing")
+    parser.add_argument("--tasks", nargs="+", choices=list(TASKS), default=list(TASKS))
+    parser.add_argument("--methods", nargs="+", choices=METHODS, default=list(METHODS))
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args(argv)
+    seeds = args.seeds or (3 if args.quick else 20)
+    wall = time.perf_counter()
+    load = os.getloadavg()
+    jobs: list[Job] = [
+        (task, method, seed)
+        for task in args.tasks
+        for seed in range(1, seeds + 1)
+        for method in args.methods
+    ]
+    results: dict[Job, dict[str, Any]] = {}
+    context = multiprocessing.get_context("fork")
+    with context.Pool(args.workers) as pool:
+        for done, (job, record) in enumerate(pool.imap_unordered(run_job, jobs), start=1):
+            results[job] = record
+            print(f"\r  {done}/{len(jobs)} runs", end="", file=sys.stderr, flush=True)
+    print(file=sys.stderr)
+
+    out: list[str] = []
+    line = out.append
+    line(f"bench_speed: {seeds} seeds per task and method, {args.workers} workers")
+    line(f"load average before the runs: {load[0]:.1f} {load[1]:.1f} {load[2]:.1f} (2 cores)")
+    for task in args.tasks:
+        problem = _problem(task)
+        finals = {
+            (method, seed): min(
+                (p[2] for p in results[(task, method, seed)]["trace"]), default=np.inf
+            )
+            for method in args.methods
+            for seed in range(1, seeds + 1)
+        }
+        best = min(finals.values())
+        line("")
+        line(
+            f"## {task}: D = {problem.spline.dimension}, budget {problem.ga.budget} evaluations, "
+            f"best known {best:.10g}"
+        )
+        line(_lp_breaks(task))
+        line("")
+        header = "| method | final: median, worst | feasible |"
+        rule = "|---|---|---|"
+        for target in TARGETS:
+            pct = f"{100 * target:g}%"
+            header += f" reached {pct} | evals to {pct} | s to {pct} | x CMA-ES s {pct} |"
+            rule += "---|---|---|---|"
+        line(header + " s in all | stop |")
+        line(rule + "---|---|")
+        medians: dict[tuple[str, float], tuple[float, float]] = {}
+        for method in args.methods:
+            for target in TARGETS:
+                reaches = [
+                    _reach(results[(task, method, s)]["trace"], best * (1 + target))
+                    for s in range(1, seeds + 1)
+                ]
+                secs = [r.seconds if r else np.inf for r in reaches]
+                evals = [float(r.evaluations) if r else np.inf for r in reaches]
+                medians[(method, target)] = (_median(evals), _median(secs))
+        for method in args.methods:
+            values = [finals[(method, s)] for s in range(1, seeds + 1)]
+            feasible = sum(np.isfinite(v) for v in values)
+            final = f"{_fmt(_median(values), 8)}, {_fmt(max(values), 8)}"
+            row = f"| {method} | {final} | {feasible}/{seeds} |"
+            for target in TARGETS:
+                reached = sum(
+                    _reach(results[(task, method, s)]["trace"], best * (1 + target)) is not None
+                    for s in range(1, seeds + 1)
+                )
+                evals, secs = medians[(method, target)]
+                cma_secs = medians.get(("cma", target), (np.inf, np.inf))[1]
+                ratio = secs / cma_secs if np.isfinite(secs) and np.isfinite(cma_secs) else np.inf
+                row += f" {reached}/{seeds} | {_fmt(evals, 4)} | {_fmt(secs)} | {_fmt(ratio, 2)} |"
+            total = _median([results[(task, method, s)]["seconds"] for s in range(1, seeds + 1)])
+            stops = sorted({str(results[(task, method, s)]["stop"]) for s in range(1, seeds + 1)})
+            line(row + f" {total:.3g} | {', '.join(stops)[:40]} |")
+        line("")
+        if "cma" in args.methods:
+            ratios = [
+                f"{m} {_fmt(medians[(m, t)][0] / medians[('cma', t)][0], 2)} at {100 * t:g}%"
+                for m in args.methods
+                if m != "cma"
+                for t in TARGETS
+            ]
+            line("evaluations to target, median, as a multiple of CMA-ES's: " + ", ".join(ratios))
+    _certified_section(1 if args.quick else 3, out)
+    line("")
+    line(f"total {time.perf_counter() - wall:.0f} s")
+    print("\n".join(out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
