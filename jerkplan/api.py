@@ -133,18 +133,17 @@ def solve(
     force_search: bool = False,
     time_limit: float | None = None,
     max_evaluations: int | None = None,
-    knots: FloatArray | str | Path | None = None,
+    knots: str | Path | None = None,
     on_generation: Callable[[GenerationStats], None] | None = None,
 ) -> Solution:
     """Bound, search, polish and certify, as ``jerkplan solve``; None keeps the file's value.
 
     ``time_limit`` (seconds) and ``max_evaluations`` stop the solve early (see
-    `SolveOptions`); ``knots`` warm-starts it: an array of shape (D,) or a knots file.
+    `SolveOptions`); ``knots``, a knots file (as for `evaluate`, or a result.json),
+    warm-starts it (`SolveOptions.knots` takes an array).
     """
     started = time.perf_counter()
-    warm = None
-    if knots is not None:
-        warm = load_knots(Path(knots), problem) if isinstance(knots, str | Path) else knots
+    warm = None if knots is None else load_knots(Path(knots), problem)
     options = SolveOptions(
         seed=seed,
         generations=generations,
@@ -153,7 +152,7 @@ def solve(
         force_search=force_search,
         time_limit=time_limit,
         max_evaluations=max_evaluations,
-        knots=None if warm is None else np.asarray(warm, dtype=np.float64),
+        knots=warm,
     )
     outcome = solve_problem(problem, options, on_generation)
     return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started)

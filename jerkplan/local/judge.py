@@ -67,23 +67,14 @@ class Judge:
         self._charge(X.shape[0])
         return self.limit_set.constraints(self.limit_set.motion(X))
 
-    def limit_constraints(
-        self, X: FloatArray, limits: tuple[Limit, ...], force: bool = False
-    ) -> list[FloatArray]:
-        """Normalised constraints ``g <= 0`` of each limit at ``X`` (P, D): (P, C_l) each."""
-        X = np.atleast_2d(X)
-        self._charge(X.shape[0], force)
-        motion = self.limit_set.motion(X)
-        return [self.limit_set.constraints(motion, (limit,)) for limit in limits]
-
-    def merit(self, X: FloatArray) -> FloatArray:
+    def merit(self, X: FloatArray, force: bool = False) -> FloatArray:
         """Largest normalised constraint over every set limit, shape (P,); <= 0 is met.
 
         ``merit <= FEASIBILITY_TOLERANCE`` is exactly `LimitSet.feasible`; -inf when no
         limit is set.
         """
         X = np.atleast_2d(X)
-        self._charge(X.shape[0])
+        self._charge(X.shape[0], force)
         g = self.limit_set.constraints(self.limit_set.motion(X), self.limit_set.active)
         if g.shape[1] == 0:
             return np.full(X.shape[0], -np.inf)

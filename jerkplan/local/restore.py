@@ -8,21 +8,23 @@ from there, by sequential linear programming on the *violation*:
 - the measure is the largest normalised constraint ``m(x) = max_c g_c(x)`` over every set
   limit (`LimitSet.constraints` of `LimitSet.active`, kinematic and dynamic alike), so
   ``m(x) <= FEASIBILITY_TOLERANCE`` is exactly `LimitSet.feasible`;
-- each iteration linearises all of them at ``x`` (`LimitSet.linearise`: central differences,
-  ``2 D + 1`` trajectories in ONE vectorised motion call; exact for the affine kinematic
-  limits), with the back-off ``1/2 sum_d |d2g_c/dx_d^2| r^2`` that keeps the model
-  conservative to second order inside the trust region ``|z - x| <= r``, and solves two
-  linear programmes:
+- each iteration linearises the dynamic limits at ``x`` (`LimitSet.linearise`: central
+  differences, ``2 D + 1`` trajectories in ONE vectorised motion call), with the back-off
+  ``1/2 sum_d |d2g_c/dx_d^2| r^2`` that keeps the model conservative to second order inside
+  the trust region ``|z - x| <= r``, takes the kinematic (affine) limits as their exact
+  linear rows at the grid samples (`Limit.affine_rows`, normalised), and solves two linear
+  programmes:
 
   1. the *elastic* one, ``min t + proximity * mean_d |z_d - x_d| / width_d`` subject to
      ``g_c(x) + dg_c/dx (z - x) + backoff_c <= t``, ``t >= -margin``, the region and the
      search box: ``t*`` is the least violation the model can reach in the region, and its
      ``z_v`` the shortest step that reaches it;
   2. the *objective* one: the problem's own convex kinematic programme (`ConvexProgram`, the
-     kinematic limits exact) with the dynamic rows held at the level ``tau = 0`` when
-     ``t* <= 0`` (the region holds a feasible point: take the one of least objective) and else
-     ``tau = t* + relax (m - t*)``: the least objective among the steps that make most of the
-     possible progress. This keeps the objective near the LP optimum's instead of wandering.
+     kinematic limits exact in continuous time) with the dynamic rows held at the level
+     ``tau = 0`` when ``t* <= 0`` (the region holds a feasible point: take the one of least
+     objective) and else ``tau = t* + relax (m - t*)``: the least objective among the steps
+     that make most of the possible progress. This keeps the objective near the LP
+     optimum's instead of wandering.
 
 - both steps are judged exactly in one call (``z_o``, and ``z_v`` at fractions 1, 1/2, 1/4):
   ``z_o`` is taken when it achieves at least a quarter of the intended decrease of ``m``,
@@ -41,11 +43,10 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from numpy.typing import NDArray
 from scipy.optimize import linprog
 
 from jerkplan.bound.program import ConvexProgram
-from jerkplan.limits import FEASIBILITY_TOLERANCE
+from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
 from jerkplan.local.budget import UNLIMITED, Budget
 from jerkplan.local.judge import BudgetSpentError, Judge
 from jerkplan.problem.model import FloatArray, Problem
@@ -154,8 +155,6 @@ def restore_feasibility(
     if judge is None:
         judge = Judge(problem, program.limit_set, budget)
     start = judge.evaluations
-    limit_set = judge.limit_set
-    limits = limit_set.active
     lower, upper = program.lower, program.upper
     width = np.maximum(upper - lower, 1e-12)
     x = np.clip(np.asarray(x0, dtype=np.float64), lower, upper)
@@ -171,17 +170,10 @@ def restore_feasibility(
             evaluations=judge.evaluations - start,
         )
 
-    blocks = judge.limit_constraints(x[None, :], limits, force=True)
-    m0 = max((float(b.max()) for b in blocks if b.size), default=-np.inf)
+    m0 = float(judge.merit(x[None, :], force=True)[0])
     if m0 <= FEASIBILITY_TOLERANCE:
         return result(x, m0, 0, "already-feasible")
-    # which columns of the stacked constraints are dynamic (held by the objective programme)
-    dynamic = np.concatenate(
-        [
-            np.full(b.shape[1], limit in limit_set.dynamic)
-            for b, limit in zip(blocks, limits, strict=True)
-        ]
-    )
+    kinematic = _kinematic_rows(judge.limit_set)
     m = m0
     radius = settings.radius
     stop: RestoreStop = "iterations"
@@ -192,7 +184,7 @@ def restore_feasibility(
             if radius < settings.min_radius:
                 stop = "stationary" if stationary else "trust-region"
                 break
-            step = _iteration(judge, program, x, m, radius, dynamic, width, settings)
+            step = _iteration(judge, program, kinematic, x, m, radius, width, settings)
             iterations += 1
             stationary = step is _STATIONARY
             if step is None or step is _STATIONARY:
@@ -213,26 +205,57 @@ _STATIONARY = (np.zeros(0), np.inf, False)
 """`_iteration`'s answer when the model itself cannot reduce the violation in the region."""
 
 
+def _kinematic_rows(limit_set: LimitSet) -> tuple[FloatArray, FloatArray]:
+    """The affine limits at the grid samples as normalised rows ``A x - b <= 0`` (R, D), (R,).
+
+    Exact linear rows for the elastic programme (a relaxation of the continuous-time limits,
+    which the objective programme and the exact judgement hold); rows no ``x`` moves dropped.
+    """
+    spline = limit_set.problem.spline
+    rows: list[FloatArray] = []
+    rhs: list[FloatArray] = []
+    for limit in limit_set.affine:
+        A, b = limit.affine_rows(spline)
+        channel, _, _ = limit.sides
+        scale = np.tile(limit.scale[channel], A.shape[0] // max(channel.size, 1))
+        moves = np.any(A != 0.0, axis=1)
+        rows.append(A[moves] / scale[moves, None])
+        rhs.append(b[moves] / scale[moves])
+    if not rows:
+        return np.zeros((0, spline.dimension)), np.zeros(0)
+    return np.concatenate(rows), np.concatenate(rhs)
+
+
 def _iteration(
     judge: Judge,
     program: ConvexProgram,
+    kinematic: tuple[FloatArray, FloatArray],
     x: FloatArray,
     m: float,
     radius: float,
-    dynamic: NDArray[np.bool_],
     width: FloatArray,
     settings: RestoreSettings,
 ) -> tuple[FloatArray, float, bool] | None:
     """One step from ``x`` (D,) of violation ``m`` in the region of ``radius``.
 
-    ``dynamic``: shape (C,), which stacked constraints are dynamic (held by the objective
-    programme). Returns ``(x, m, full)`` of the step taken (``full``: a full step), None when
-    no candidate reduced ``m``, or `_STATIONARY`.
+    ``kinematic``: `_kinematic_rows`. The dynamic limits are linearised by central differences
+    (their back-off keeps the model conservative); the elastic programme sees both, the
+    objective programme holds the dynamic rows (its own kinematic limits are exact). Returns
+    ``(x, m, full)`` of the step taken (``full``: a full step), None when no candidate reduced
+    ``m``, or `_STATIONARY`.
     """
     lower, upper = program.lower, program.upper
-    lin = judge.linearise(x, settings.step, judge.limit_set.active)
-    g0, jacobian = lin.values, lin.jacobian  # (C,), (C, D)
-    level = g0 + 0.5 * lin.curvature.sum(axis=1) * radius**2  # backed-off model value at x
+    limit_set = judge.limit_set
+    kinematic_A, kinematic_b = kinematic
+    if limit_set.dynamic:
+        lin = judge.linearise(x, settings.step, limit_set.dynamic)
+        dynamic_level = lin.values + 0.5 * lin.curvature.sum(axis=1) * radius**2  # backed off
+        dynamic_J = lin.jacobian  # (C, D)
+    else:
+        dynamic_level, dynamic_J = np.zeros(0), np.zeros((0, x.size))
+    jacobian = np.concatenate([dynamic_J, kinematic_A])
+    level = np.concatenate([dynamic_level, kinematic_A @ x - kinematic_b])
+    dynamic = np.arange(level.size) < dynamic_level.size
     reach = level + np.abs(jacobian).sum(axis=1) * radius
     near = reach >= -settings.margin
     box_lower = np.maximum(lower, x - radius)
