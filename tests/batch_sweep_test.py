@@ -274,3 +274,30 @@ def test_every_run_solves_with_one_blas_thread(
         sweep = write_sweep(tmp_path, "grid:\n  ga.seed: [1]\n")
         run_sweep(read_sweep(sweep), SweepOptions(tmp_path / "out", workers=1))
     assert seen and set(seen) == {1}
+
+
+def test_an_executor_that_refuses_runs_fails_them_and_the_manifest_says_so(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A broken pool (a worker died) refuses new runs: each is failed, none crashes the sweep."""
+    import contextlib
+    from concurrent.futures import Executor
+
+    import jerkplan.batch.sweep as sweep_module
+    from jerkplan.batch.executors import OpenExecutor
+
+    class Refusing(Executor):
+        def submit(self, fn, /, *args, **kwargs):  # type: ignore[no-untyped-def]
+            raise RuntimeError("the pool is broken")
+
+    @contextlib.contextmanager
+    def refusing(*_: object):  # type: ignore[no-untyped-def]
+        yield OpenExecutor(Refusing(), 2, "refusing", lambda: None)
+
+    monkeypatch.setattr(sweep_module, "open_executor", refusing)
+    sweep = write_sweep(tmp_path, "grid:\n  ga.seed: 1..3\n")
+    outcome = run_sweep(read_sweep(sweep), SweepOptions(tmp_path / "out", workers=2))
+    assert outcome.exit_code == 1
+    rows = runs_table(tmp_path / "out")
+    assert [r["status"] for r in rows] == ["failed"] * 3
+    assert all("RuntimeError: the pool is broken" in r["error"] for r in rows)

@@ -16,7 +16,7 @@ import threading
 import time
 from collections import deque
 from collections.abc import Callable, Iterator
-from concurrent.futures import FIRST_COMPLETED, Future, wait
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -258,6 +258,16 @@ def _failure(planned: PlannedRun, error: BaseException) -> RunOutput:
     )
 
 
+def _submit(executor: Executor, run: PlannedRun) -> Future[RunOutput]:
+    """Submit ``run``; an executor that refuses it (a broken pool) fails that run only."""
+    try:
+        return executor.submit(run_task, run.task)
+    except Exception as exc:
+        future: Future[RunOutput] = Future()
+        future.set_exception(exc)
+        return future
+
+
 def _check_folder(folder: Path, resume: bool) -> None:
     if folder.exists() and not folder.is_dir():
         raise InputError("the sweep's output is not a folder", file=folder)
@@ -344,7 +354,7 @@ def run_sweep(
             while (todo or in_flight) and not interrupted:
                 while todo and len(in_flight) < opened.capacity:
                     run = todo.popleft()
-                    in_flight[opened.executor.submit(run_task, run.task)] = run
+                    in_flight[_submit(opened.executor, run)] = run
                 finished_now, _ = wait(list(in_flight), return_when=FIRST_COMPLETED)
                 for future in finished_now:
                     if not handle(future, in_flight[future]):
