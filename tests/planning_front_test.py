@@ -81,6 +81,12 @@ def test_cli_front_files_and_evaluate_pick(tmp_path: Path) -> None:
     assert summary["objective"]["value"] == pytest.approx(
         float(rows[block["knee"]]["segment-peak-sum"])
     )
+    # --json: one document on stdout, the knee's summary with the front block
+    again = runner.invoke(app, ["solve", str(path), "-o", str(tmp_path / "j.csv"), "--json"])
+    assert again.exit_code == 0, again.output
+    document = json.loads(again.stdout)
+    assert document["front"]["knee"] == block["knee"] and "history" not in document["front"]
+    assert document["files"]["front"] == str(tmp_path / "j-front.csv")
     # any other point, written by evaluate: its jerk is the front's value for it
     k = len(rows) - 1
     picked = tmp_path / "picked.csv"

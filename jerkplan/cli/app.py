@@ -380,11 +380,6 @@ def solve(
             if problem.has_front:  # several objectives: a Pareto front (jerkplan/cli/front.py)
                 from jerkplan.cli.front import solve_front_command
 
-                if as_json:
-                    from jerkplan.errors import InputError
-
-                    raise InputError("--json is not available for a Pareto front", field="--json")
-
                 solve_front_command(
                     problem,
                     output,
@@ -399,6 +394,7 @@ def solve(
                         _plots, figures=plots, animate=animate, frames=frames
                     ),
                     interrupts=interrupts,
+                    as_json=as_json,
                 )
                 return
             with interrupts.raising():

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from collections.abc import Callable
@@ -13,7 +14,7 @@ from rich.table import Table
 
 from jerkplan.cli.console import stdout
 from jerkplan.cli.describe import result_table
-from jerkplan.errors import InfeasibleProblemError, RunInterruptedError
+from jerkplan.errors import ExitCode, InfeasibleProblemError, RunInterruptedError
 
 if TYPE_CHECKING:
     from jerkplan.cli.signals import Interrupts
@@ -107,8 +108,14 @@ def solve_front_command(
     plots: bool,
     draw_plots: Callable[[ResultData], None],
     interrupts: Interrupts,
+    as_json: bool = False,
 ) -> None:
-    """Solve for the front, write it and its knee, print the tables, raise the exit's error."""
+    """Solve for the front, write it and its knee, print the tables, raise the exit's error.
+
+    ``as_json``: no progress, tables or "wrote" lines; one JSON document on stdout instead
+    (the knee's summary as for any solve, with ``front``: the front block of result.json
+    without its history, and ``files.front``).
+    """
     from jerkplan.api import solve_front
     from jerkplan.output.front import write_front
     from jerkplan.output.front_figures import draw_front_figure, draw_front_motion
@@ -117,7 +124,8 @@ def solve_front_command(
     started = time.perf_counter()
     with interrupts.raising():
         options = SolveOptions(seed=seed, generations=generations, population=population)
-        on_generation, stop = _progress(quiet, effective_settings(problem, options).generations)
+        generations_total = effective_settings(problem, options).generations
+        on_generation, stop = _progress(quiet or as_json, generations_total)
         try:
             outcome = solve_front(
                 problem,
@@ -131,7 +139,7 @@ def solve_front_command(
             stop()
     written = write_front(problem, outcome, output, started=started)
     trajectory = written.trajectory
-    if not quiet:
+    if not (quiet or as_json):
         stdout.print(front_table(problem, outcome))
         stdout.print(
             result_table(
@@ -141,19 +149,39 @@ def solve_front_command(
                 lower_bound=outcome.bound.value,
             )
         )
-    stdout.print(
-        f"wrote {escape(str(written.front_csv))}, {escape(str(trajectory.csv_path))} and "
-        f"{escape(str(trajectory.json_path))}"
-    )
+    if not as_json:
+        stdout.print(
+            f"wrote {escape(str(written.front_csv))}, {escape(str(trajectory.csv_path))} and "
+            f"{escape(str(trajectory.json_path))}"
+        )
     stopped = outcome.interrupted or interrupts.interrupted
+    figures: list[str] = []
     if plots and not stopped:
-        for picture in (
-            draw_front_figure(problem, outcome, output),
-            draw_front_motion(problem, outcome, output),
-        ):
-            if picture is not None:
-                stdout.print(f"wrote {escape(str(picture))}")
-        draw_plots(trajectory.result)
+        with stdout.capture() if as_json else contextlib.nullcontext() as captured:
+            for picture in (
+                draw_front_figure(problem, outcome, output),
+                draw_front_motion(problem, outcome, output),
+            ):
+                if picture is not None:
+                    stdout.print(f"wrote {escape(str(picture))}")
+            draw_plots(trajectory.result)
+        if captured is not None:
+            lines = captured.get().splitlines()
+            figures = [line.removeprefix("wrote ") for line in lines if line.startswith("wrote ")]
+    if as_json:
+        from jerkplan.cli.json_output import emit, result_document
+
+        code = (
+            ExitCode.INTERRUPTED
+            if stopped
+            else (ExitCode.OK if outcome.feasible else ExitCode.INFEASIBLE)
+        )
+        document = result_document(trajectory, int(code), figures)
+        front = dict(trajectory.summary.front or {})
+        front.pop("history", None)
+        document["front"] = front
+        document["files"]["front"] = str(written.front_csv)
+        emit(document)
     if stopped:
         raise RunInterruptedError("the front so far and its knee are written, marked interrupted")
     if not outcome.feasible:
