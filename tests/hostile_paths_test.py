@@ -13,6 +13,7 @@ from typer.testing import CliRunner
 from jerkplan.cli.app import app
 from jerkplan.errors import InputError
 from jerkplan.output.paths import check_output_paths
+from tests.hostile_helpers import invoke
 from tests.problem_files import KNOTS, paper_task
 
 PROBLEM = paper_task("  v: 1.2\n")
@@ -158,3 +159,34 @@ def test_the_rules_directly() -> None:
     assert paths.json == Path("some/where/r.json")
     with pytest.raises(InputError, match="--output"):
         check_output_paths("r.csv.json")
+
+
+@pytest.mark.parametrize("command", ["validate", "plot", "evaluate-knots"])
+@pytest.mark.parametrize("kind", ["device", "fifo", "folder"])
+def test_an_input_that_is_not_a_regular_file_is_refused_without_reading(
+    tmp_path: Path, command: str, kind: str
+) -> None:
+    """/dev/zero never ends and a FIFO blocks on open: neither may be read."""
+    if kind == "device":
+        odd = Path("/dev/zero")
+    elif kind == "fifo":
+        odd = tmp_path / "pipe.csv"
+        os.mkfifo(odd)
+    else:
+        odd = tmp_path / "folder.csv"
+        odd.mkdir()
+    args = {
+        "validate": ["validate", str(odd)],
+        "plot": ["plot", str(odd)],
+        "evaluate-knots": [
+            "evaluate",
+            str(_problem(tmp_path)),
+            "--knots",
+            str(odd),
+            "-o",
+            str(tmp_path / "e.csv"),
+        ],
+    }[command]
+    outcome = invoke(args)
+    assert outcome.code == 2, outcome
+    assert len(outcome.stderr.strip().splitlines()) == 1, outcome

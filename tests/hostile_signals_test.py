@@ -17,6 +17,7 @@ from jerkplan.cli.app import app
 from jerkplan.cli.signals import handle_interrupts
 from jerkplan.output import results
 from jerkplan.planning import solve as solve_module
+from tests.hostile_helpers import invoke
 from tests.problem_files import KNOTS
 from tests.test_cli_solve import KINEMATIC, start_solve
 
@@ -132,3 +133,23 @@ def test_sigterm_writes_the_best_so_far_marked_interrupted(tmp_path: Path) -> No
 def test_a_burst_of_ctrl_c_writes_the_best_so_far_marked_interrupted(tmp_path: Path) -> None:
     """Ten Ctrl-C 30 ms apart: the later ones land while the best so far is judged and written."""
     _assert_best_so_far_kept(*_stop(tmp_path, *([signal.SIGINT] * 10), gap=0.03))
+
+
+def test_a_command_without_a_best_so_far_stops_on_sigterm(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Through the entry point every command is armed: a stuck validate stops with 130."""
+    from jerkplan import api
+
+    def stuck(*_: Any) -> None:
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(30.0)  # the handler raises here
+
+    monkeypatch.setattr(api, "load_problem", stuck)
+    problem = tmp_path / "p.yaml"
+    problem.write_text(KINEMATIC)
+    started = time.perf_counter()
+    outcome = invoke(["validate", problem])
+    assert outcome.code == 130, outcome
+    assert "nothing written" in outcome.stderr
+    assert time.perf_counter() - started < 20.0

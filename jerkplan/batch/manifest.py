@@ -164,8 +164,10 @@ class Manifest:
 def is_manifest(path: Path) -> bool:
     """Whether ``path`` starts like a runs.csv (``index,run,`` header)."""
     try:
+        if not Path(path).is_file():  # a device or a pipe: never read (it may not end)
+            return False
         with open(path, encoding="utf-8", newline="") as stream:
-            first = stream.readline()
+            first = stream.readline(4096)
     except (OSError, UnicodeDecodeError):
         return False
     return first.startswith(",".join(HEAD_COLUMNS) + ",")

@@ -669,7 +669,8 @@ def run(args: Sequence[str] | None = None) -> int:
     """
     with handle_interrupts() as interrupts:
         try:
-            result = app(args=args, prog_name="jerkplan", standalone_mode=False)
+            with interrupts.raising():  # a command with its own block narrows this down
+                result = app(args=args, prog_name="jerkplan", standalone_mode=False)
         except NoArgsIsHelpError as exc:
             if exc.ctx is not None:
                 stdout.print(exc.ctx.get_help(), markup=False, highlight=False)

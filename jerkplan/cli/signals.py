@@ -7,10 +7,12 @@ the polish turn into "the best so far". Every signal outside that block, and eve
 one, is only recorded, so that writing the best so far runs to its end (atomically) however
 many times the user presses Ctrl-C; the command then exits with 130 and says what it kept.
 
-`handle_interrupts` blocks nest: an inner one shares the outer one's `Interrupts`, so the
-console entry point can hold the handlers for the whole process (a signal after the
-command's work, while Python shuts down, is then recorded instead of raised) and a sweep's
-runs can each use their own block.
+`handle_interrupts` blocks nest: an inner one shares the outer one's `Interrupts` and is
+not armed until its own `raising` block. The console entry point holds the handlers for
+the whole process and arms them for the command (so that SIGTERM stops any command, a
+`validate` stuck on a slow disk included); a command that keeps something on a signal
+opens its own block, inside which only its `raising` blocks are interrupted. A signal
+after the command's work, while Python shuts down, is recorded instead of raised.
 
 Usage (one run, or a loop of runs in a sweep)::
 
@@ -97,7 +99,12 @@ def handle_interrupts() -> Iterator[Interrupts]:
     """
     global _current
     if _current is not None:
-        yield _current
+        outer_armed = _current._armed
+        _current._armed = False  # this block decides where it may be interrupted
+        try:
+            yield _current
+        finally:
+            _current._armed = outer_armed
         return
     interrupts = Interrupts()
     if threading.current_thread() is not threading.main_thread():

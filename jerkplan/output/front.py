@@ -31,10 +31,12 @@ import numpy as np
 
 from jerkplan.errors import InputError
 from jerkplan.output.atomic import write_files_atomically
+from jerkplan.output.result_reader import MAX_CSV_BYTES
 from jerkplan.output.writer import WrittenResult, write_trajectory
 from jerkplan.planning.front import FrontOutcome
 from jerkplan.planning.objectives import UNITS
 from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.problem.yaml_source import read_input_text
 
 
 def front_csv_path(csv_path: Path) -> Path:
@@ -193,10 +195,7 @@ class FrontTable:
 def read_front(path: Path, problem: Problem) -> FrontTable:
     """Read a front CSV for ``problem``; a mismatch is an InputError naming file and column."""
     path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as err:
-        raise InputError(f"cannot read the front file ({err.strerror})", file=path) from None
+    text = read_input_text(path, "front file", MAX_CSV_BYTES)
     rows = list(csv.reader(io.StringIO(text)))
     if not rows or not rows[0]:
         raise InputError("expected a header row, found an empty file", file=path)

@@ -40,6 +40,11 @@ from jerkplan.output.result_data import (
     summary_view,
 )
 from jerkplan.output.result_schema import MAX_MAGNITUDE, ResultFile, parse_result_json
+from jerkplan.problem.yaml_source import MAX_JSON_BYTES, read_input_text
+
+MAX_CSV_BYTES = 256_000_000
+"""Largest trajectory CSV read (the largest jerkplan writes, 102,000 samples of 7 joints, is
+about 100 MB)."""
 
 __all__ = [
     "JOINT_LIMIT_KINDS",
@@ -103,14 +108,7 @@ def read_document(json_path: Path) -> ResultFile:
         InputError: the file is missing or unreadable, or does not match :class:`ResultFile`.
     """
     json_path = Path(json_path)
-    try:
-        text = json_path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("no such file", file=json_path) from None
-    except UnicodeDecodeError:
-        raise InputError("not a text file, expected a result.json", file=json_path) from None
-    except OSError as exc:
-        raise InputError(f"cannot read: {exc.strerror}", file=json_path) from None
+    text = read_input_text(json_path, "result.json", MAX_JSON_BYTES)
     return parse_result_json(text, json_path)
 
 
@@ -144,16 +142,7 @@ def read_summary(json_path: Path, joint_names: Sequence[str]) -> ResultSummary |
 
 def _read_table(path: Path) -> tuple[list[str], list[list[str]], list[int]]:
     """Header, data rows and the 1-based file line of each row; blank lines are skipped."""
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("no such file", file=path) from None
-    except IsADirectoryError:
-        raise InputError("is a folder, expected a result CSV file", file=path) from None
-    except UnicodeDecodeError:
-        raise InputError("not a text file, expected a result CSV", file=path) from None
-    except OSError as exc:
-        raise InputError(f"cannot read: {exc.strerror}", file=path) from None
+    text = read_input_text(path, "result CSV", MAX_CSV_BYTES)
     if "\x00" in text:
         raise InputError("not a text file, expected a result CSV", file=path)
     reader = csv.reader(text.splitlines())

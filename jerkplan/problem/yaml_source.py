@@ -272,7 +272,13 @@ _BoundedLoader.add_constructor(
 )
 
 
-def _read_text(path: Path, what: str, limit: int) -> str:
+def read_input_text(path: Path, what: str, limit: int) -> str:
+    """The UTF-8 text of the regular file ``path``, read no further than ``limit`` bytes.
+
+    Raises:
+        InputError: naming ``what``: missing, a folder, a device/pipe/socket, larger than
+            ``limit``, unreadable or not UTF-8.
+    """
     try:
         info = os.stat(path)
     except FileNotFoundError:
@@ -379,7 +385,7 @@ def read_yaml_mapping(
     """
     path = Path(path)
     limit = MAX_JSON_BYTES if allow_large_json else MAX_BYTES
-    text = _read_text(path, what, limit)
+    text = read_input_text(path, what, limit)
     lines: dict[FieldPath, int] = {}
     try:
         if len(text.encode("utf-8")) > MAX_BYTES:
@@ -417,5 +423,6 @@ __all__ = [
     "MAX_NODES",
     "FieldPath",
     "YamlDocument",
+    "read_input_text",
     "read_yaml_mapping",
 ]
