@@ -74,4 +74,4 @@ def test_an_error_naming_a_marked_path_is_one_line_as_it_is(tmp_path: Path) -> N
         missing = tmp_path / f"no{trick}pe.yaml"
         outcome = invoke(["validate", missing])
         assert outcome.code == 2, outcome
-        assert outcome.stderr.strip() == f"error: {missing}: problem file not found"
+        assert outcome.stderr.strip() == f"error: {missing}: problem file not found: no such file"

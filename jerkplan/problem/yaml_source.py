@@ -282,7 +282,7 @@ def read_input_text(path: Path, what: str, limit: int) -> str:
     try:
         info = os.stat(path)
     except FileNotFoundError:
-        raise InputError(f"{what} not found", file=path) from None
+        raise InputError(f"{what} not found: no such file", file=path) from None
     except OSError as exc:
         raise InputError(f"cannot read the {what}: {exc.strerror or exc}", file=path) from None
     if stat.S_ISDIR(info.st_mode):
@@ -302,7 +302,8 @@ def read_input_text(path: Path, what: str, limit: int) -> str:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputError(
-            f"the {what} is not UTF-8 text (byte {exc.start} is {raw[exc.start]:#04x})",
+            f"not a text file: the {what} is not UTF-8 (byte {exc.start} is "
+            f"{raw[exc.start]:#04x})",
             file=path,
         ) from None
 
