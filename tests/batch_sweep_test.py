@@ -301,3 +301,15 @@ def test_an_executor_that_refuses_runs_fails_them_and_the_manifest_says_so(
     rows = runs_table(tmp_path / "out")
     assert [r["status"] for r in rows] == ["failed"] * 3
     assert all("RuntimeError: the pool is broken" in r["error"] for r in rows)
+
+
+def test_a_run_over_the_memory_budget_is_refused_before_any_run(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("JERKPLAN_MAX_MEMORY", "50MB")
+    sweep = write_sweep(tmp_path, "grid:\n  ga.population: [10, 1000000]\n")
+    out = tmp_path / "out"
+    result = CliRunner().invoke(app, ["sweep", str(sweep), "-o", str(out), "--workers", "1"])
+    assert result.exit_code == 2, result.output
+    assert "run population=1000000" in result.stderr and "lower ga.population" in result.stderr
+    assert not out.exists()

@@ -83,14 +83,19 @@ def plan_sweep(spec: SweepSpec) -> list[PlannedRun]:
 
     Raises:
         InputError: the first run whose problem is bad, its message naming the run and the
-            override (``run knots=0: problem.yaml: --set task.knots=0: ...``).
+            override (``run knots=0: problem.yaml: --set task.knots=0: ...``), or whose
+            memory estimate is over the budget (`jerkplan.problem.budget`).
     """
+    from jerkplan.problem.budget import budget_from, check_memory
     from jerkplan.problem.loader import load_problem
 
+    budget = budget_from(None)  # JERKPLAN_MAX_MEMORY, else the default: per run, as solve
+    polish = bool(spec.solve.get("polish", True))
     planned = []
     for run in spec.runs():
         try:
             problem = load_problem(spec.problem, run.overrides)
+            check_memory(problem, budget, population=problem.ga.population, polish=polish)
         except InputError as exc:
             raise InputError(f"run {run.name}: {exc}", file=spec.path, field=None) from None
         if problem.has_front:
