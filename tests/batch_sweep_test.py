@@ -164,7 +164,9 @@ def test_a_killed_sweep_resumes_to_the_same_manifest(tmp_path: Path) -> None:
     process.send_signal(signal.SIGTERM)
     assert process.wait(timeout=60) == 130
     statuses = [row["status"] for row in runs_table(out)]
-    assert statuses[0] in ("feasible", "infeasible") and "interrupted" in statuses[1:], statuses
+    # the run in flight is interrupted; if the signal came between two runs, none was
+    assert statuses[0] in ("feasible", "infeasible"), statuses
+    assert set(statuses[1:]) <= {"interrupted", "pending"} and statuses[-1] == "pending"
     first = out / straight.rows[0]["run"] / "result.csv"
     stamp = first.stat().st_mtime_ns
     resumed = subprocess.run(

@@ -331,6 +331,7 @@ def run_sweep(
         if on_start is not None:
             on_start(len(mine), skipped, opened.description)
         in_flight: dict[Future[RunOutput], PlannedRun] = {}
+        handled: set[Future[RunOutput]] = set()
         finished = skipped
 
         def handle(future: Future[RunOutput], run: PlannedRun) -> bool:
@@ -344,6 +345,7 @@ def run_sweep(
                 rows[run.spec.index] = _row(run, "interrupted")
                 return False
             rows[run.spec.index] = _store(run, output, folder)
+            handled.add(future)
             finished += 1
             write_manifest(folder, spec.axis_keys, list(rows.values()))
             if on_run is not None:
@@ -365,6 +367,8 @@ def run_sweep(
         if interrupted:
             with _uninterruptible():
                 for future, run in list(in_flight.items()):
+                    if future in handled:  # stored before the signal cut the loop short
+                        continue
                     if future.done() and not future.cancelled():
                         handle(future, run)
                     else:
