@@ -4,7 +4,8 @@ an allowed exit code, no traceback, one line and no file written on exit 2, no i
 unrelated file changed, bounded CPU time; and memory stays bounded over all examples.
 
 Examples are derandomised (the same cases on every run) and few, so that the file takes
-seconds; `JERKPLAN_HYPOTHESIS_EXAMPLES` multiplies them for a longer hunt by hand.
+seconds; `JERKPLAN_HYPOTHESIS_EXAMPLES` multiplies them for a longer hunt by hand, and
+`JERKPLAN_HYPOTHESIS_RANDOM=1` draws new cases on every run.
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ def _settings(examples: int) -> settings:
     return settings(
         max_examples=examples * _SCALE,
         deadline=None,
-        derandomize=True,
+        derandomize=not os.environ.get("JERKPLAN_HYPOTHESIS_RANDOM"),
         database=None,
         suppress_health_check=[HealthCheck.too_slow],
     )

@@ -302,8 +302,7 @@ def read_input_text(path: Path, what: str, limit: int) -> str:
         return raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise InputError(
-            f"not a text file: the {what} is not UTF-8 (byte {exc.start} is "
-            f"{raw[exc.start]:#04x})",
+            f"not a text file: the {what} is not UTF-8 (byte {exc.start} is {raw[exc.start]:#04x})",
             file=path,
         ) from None
 
