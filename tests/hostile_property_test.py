@@ -180,12 +180,13 @@ def test_mutated_problem_files_keep_the_contract(problem: dict[str, Any]) -> Non
 @_settings(10)
 @given(
     changes=st.lists(st.tuples(st.sampled_from(NUMERIC_PATHS), numbers), min_size=1, max_size=2),
-    command=st.sampled_from(["evaluate", "bound"]),
+    command=st.sampled_from(["evaluate", "bound", "solve"]),
 )
 def test_extreme_numbers_judged_and_written_keep_the_contract(
     changes: list[tuple[tuple[str | int, ...], Any]], command: str
 ) -> None:
-    """Numbers that may pass the schema go through the bound or the judge and the writer."""
+    """Numbers that may pass the schema go through the bound, the GA or the judge, and the
+    writer."""
     data = copy.deepcopy(BASE)
     for path, value in changes:
         _set(data, path, value)
@@ -193,10 +194,14 @@ def test_extreme_numbers_judged_and_written_keep_the_contract(
         path = folder / "p.yaml"
         path.write_text(_dump(data))
         before = snapshot(folder)
-        extra = ["--knots", KNOTS, "-q"] if command == "evaluate" else []
+        extra = {
+            "evaluate": ["--knots", KNOTS, "-q"],
+            "bound": [],
+            "solve": ["-q", "--force-search", "--no-polish"],  # the GA on 10 x 3, no SLP
+        }[command]
         outcome = invoke([command, path, "-o", folder / "r.csv", *extra])
         assert_contract(outcome, before, folder, kind="numbers")
-        if outcome.code == 0 or (outcome.code == 3 and command == "evaluate"):
+        if outcome.code == 0 or (outcome.code == 3 and command != "bound"):
             assert (folder / "r.csv").is_file() and (folder / "r.json").is_file()
 
 
