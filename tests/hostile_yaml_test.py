@@ -185,3 +185,11 @@ def test_validate_gives_exit_2_and_one_line(
     assert result.exit_code == 2, result.output
     assert result.exception is None or isinstance(result.exception, SystemExit)
     assert len(result.output.strip().splitlines()) == 1, result.output
+
+
+def test_a_value_of_a_megabyte_is_quoted_short(tmp_path: Path) -> None:
+    path = tmp_path / "p.yaml"
+    path.write_text(GOOD.replace("  v: 1.2", '  v: "' + "1+" * 400_000 + '1"'))
+    result = CliRunner().invoke(app, ["validate", str(path)])
+    assert result.exit_code == 2 and "limits.v" in result.output
+    assert len(result.output) < 500, len(result.output)

@@ -57,9 +57,16 @@ def _printable(text: str) -> str:
     return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)
 
 
+MAX_MESSAGE = 2000
+"""Longest error line printed, in characters (a value quoted from a hostile file is cut)."""
+
+
 def print_error(label: str, message: str) -> None:
     """``label: message`` on stderr in one line; the message is never read as markup."""
-    stderr.print(Text.assemble((f"{label}:", "bold red"), " ", _printable(message)))
+    text = _printable(message)
+    if len(text) > MAX_MESSAGE:
+        text = f"{text[: MAX_MESSAGE - 20]} ... ({len(text)} characters)"
+    stderr.print(Text.assemble((f"{label}:", "bold red"), " ", text))
 
 
 @contextmanager

@@ -24,6 +24,12 @@ MAX_MAGNITUDE = 1e12
 """Largest magnitude of any number read (see `jerkplan.problem.values.MAX_MAGNITUDE`)."""
 
 
+def _shown(value: object, limit: int = 60) -> str:
+    """``repr(value)``, cut to ``limit`` characters for a message."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[: limit - 5]}...{text[-2:]}"
+
+
 class ExpressionError(ValueError):
     """A string that is not a number nor a safe expression of ``pi``."""
 
@@ -53,12 +59,14 @@ def parse_number(value: object) -> float:
     """
     if isinstance(value, bool) or not isinstance(value, int | float | str):
         raise ExpressionError(
-            f'expected a number or an expression of pi such as "4*pi/3", found {value!r}'
+            f'expected a number or an expression of pi such as "4*pi/3", found {_shown(value)}'
         )
     if isinstance(value, str):
         text = value.strip()
         if not text or len(text) > _MAX_LENGTH:
-            raise ExpressionError(f"expected a number or an expression of pi, found {value!r}")
+            raise ExpressionError(
+                f"expected a number or an expression of pi, found {_shown(value)}"
+            )
         try:
             tree = ast.parse(text, mode="eval")
             result = _evaluate(tree.body)
@@ -66,7 +74,7 @@ def parse_number(value: object) -> float:
             detail = f" ({exc})" if isinstance(exc, ExpressionError) else ""
             raise ExpressionError(
                 f'expected a number or an expression of pi such as "4*pi/3", '
-                f"found {value!r}{detail}"
+                f"found {_shown(value)}{detail}"
             ) from None
     else:
         try:
@@ -76,7 +84,7 @@ def parse_number(value: object) -> float:
                 f"expected a finite number, found an integer of {len(str(value))} digits"
             ) from None
     if isinstance(result, complex) or not math.isfinite(result):
-        raise ExpressionError(f"expected a finite number, found {value!r}")
+        raise ExpressionError(f"expected a finite number, found {_shown(value)}")
     if abs(result) > MAX_MAGNITUDE:
         raise ExpressionError(
             f"expected a number of magnitude at most {MAX_MAGNITUDE:g}, found {result:g}"
