@@ -59,7 +59,7 @@ def _cluster(workers: int) -> Iterator[str]:
             threads_per_worker=1,
             processes=True,
             host="127.0.0.1",
-            dashboard_address=None,
+            dashboard_address="127.0.0.1:0",  # its HTTP server: loopback, any free port
             silence_logs=logging.ERROR,
         ) as cluster,
         Client(cluster) as client,

@@ -105,7 +105,7 @@ def _dask(scheduler: str, workers: int) -> Iterator[OpenExecutor]:
                     threads_per_worker=1,
                     processes=True,
                     host="127.0.0.1",
-                    dashboard_address=None,
+                    dashboard_address="127.0.0.1:0",  # its HTTP server: loopback, any free port
                     silence_logs=logging.ERROR,
                     env=dict.fromkeys(BLAS_THREAD_VARIABLES, "1"),
                 )
