@@ -14,6 +14,14 @@ GOOD = paper_task("  v: 1.2\n  tau: 1000.0\n")
 # (name, text replaced, replacement, the field the message must name, a phrase it contains)
 FILE_CASES: list[tuple[str, str, str, str, str]] = [
     (
+        "denormal base force",  # found by a random property run: every violation was inf
+        "  tau: 1000.0",
+        "  tau: 1000.0\n  base_force: 5e-324",
+        "limits.base_force",
+        "greater than or equal to 0.000000001",
+    ),
+    ("denormal velocity limit", "  v: 1.2", "  v: 5e-324", "limits.v", "at least 1e-09"),
+    (
         "negative seed",
         "  population: 10",
         "  seed: -1\n  population: 10",

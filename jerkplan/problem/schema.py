@@ -13,6 +13,7 @@ from pydantic_core import PydanticCustomError
 
 from jerkplan.ga.settings import GASettings
 from jerkplan.problem.values import (
+    MIN_POSITIVE,
     Bound,
     Durations,
     Inertia,
@@ -72,7 +73,8 @@ class TaskBlock(_Strict):
     durations: Durations
 
 
-PositiveNumber = Annotated[Number, Field(gt=0)]
+PositiveNumber = Annotated[Number, Field(ge=MIN_POSITIVE)]
+"""A limit: at least `MIN_POSITIVE` (a limit of 5e-324 N made every violation inf)."""
 
 
 class LimitsBlock(_Strict):

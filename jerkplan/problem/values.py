@@ -43,6 +43,9 @@ quantity jerkplan handles (N, kg m^2, rad), and small enough that the sums and s
 planner forms stay finite."""
 MAX_INTEGER = 2**63 - 1
 """Largest integer in a problem file (a seed is at most this)."""
+MIN_POSITIVE = 1e-9
+"""Smallest value of a positive limit (a magnitude, a base limit) or of a mass, in its unit;
+violations are divided by the limit, so a denormal one would make them infinite."""
 MIN_SEGMENT_S = 1e-3
 MAX_SEGMENT_S = 1e5
 """Each segment of the spline lasts from 1 ms to 1e5 s (27.8 h): the range in which the
@@ -126,10 +129,12 @@ def _bound(value: object) -> Interval:
     magnitude = _per_joint(value)
     values = magnitude if isinstance(magnitude, tuple) else (magnitude,)
     for index, item in enumerate(values):
-        if item <= 0.0:
+        if item < MIN_POSITIVE:
             where: Path = (index,) if isinstance(magnitude, tuple) else ()
             raise SubfieldError(
-                f"a symmetric limit is a magnitude and must be > 0, found {item:g}", where
+                f"a symmetric limit is a magnitude and must be > 0 (at least {MIN_POSITIVE:g}), "
+                f"found {item:g}",
+                where,
             )
     negated = tuple(-v for v in magnitude) if isinstance(magnitude, tuple) else -magnitude
     return Interval(lower=negated, upper=magnitude, symmetric=True)
