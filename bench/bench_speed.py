@@ -14,6 +14,8 @@ Methods, all on the same `ProblemFitness` and the same evaluation budget (the ta
   seeded GA with its stop rules, polish of the GA's best); its incumbent trace.
 - ``ga``: the GA engine alone, `run_ga` with the task's settings, the baseline in its
   initial population, no LP seed, no polish.
+- ``ga-shade``: the same with SHADE's recombination (``crossover: shade``, Tanabe and
+  Fukunaga 2013) on permutation selection and parent replacement, as published.
 - ``cma``: CMA-ES (pycma) in the unit box mapped onto the search box, from the baseline with
   sigma 0.3, IPOP restarts (population doubled, random start) while budget remains, on
   objective + 1000 * total normalised violation; each generation is one fitness call.
@@ -55,7 +57,7 @@ from typing import Any  # noqa: E402
 import numpy as np  # noqa: E402
 
 from jerkplan.bound.lp import kinematic_bound  # noqa: E402
-from jerkplan.ga import Evaluation, run_ga  # noqa: E402
+from jerkplan.ga import Evaluation, GASettings, run_ga  # noqa: E402
 from jerkplan.limits import LIMIT_KINDS, LimitSet  # noqa: E402
 from jerkplan.planning.fitness import ProblemFitness  # noqa: E402
 from jerkplan.planning.solve import SolveOptions, solve_problem  # noqa: E402
@@ -73,7 +75,7 @@ CERTIFIED_CONFIGS = (
     ROOT / "configs" / "ur5-spacecraft.yaml",
     ROOT / "configs" / "panda-spacecraft.yaml",
 )
-METHODS = ("solve", "ga", "cma", "de")
+METHODS = ("solve", "ga", "ga-shade", "cma", "de")
 TARGETS = (0.01, 0.001)
 PENALTY_WEIGHT = 1e3
 """CMA-ES's and DE's fitness: objective + PENALTY_WEIGHT * sum of the normalised violations."""
@@ -138,6 +140,34 @@ def _ga(task: str, seed: int) -> dict[str, Any]:
         problem.search_lower,
         problem.search_upper,
         problem.ga,
+        seed=seed,
+        initial=baseline_knots(problem.spline)[None, :],
+    )
+    return {
+        "trace": recorder.trace,
+        "evaluations": recorder.evaluations,
+        "seconds": time.perf_counter() - recorder.started,
+        "stop": result.stop_reason,
+    }
+
+
+def _ga_shade(task: str, seed: int) -> dict[str, Any]:
+    """The GA engine with SHADE as published: permutation selection, parent replacement."""
+    problem = _problem(task)
+    settings = GASettings.model_validate(
+        {
+            **problem.ga.resolved(),
+            "crossover": {"name": "shade"},
+            "selection": {"name": "permutation"},
+            "replacement": "parent",
+        }
+    )
+    recorder = Recorder(problem)
+    result = run_ga(
+        recorder,
+        problem.search_lower,
+        problem.search_upper,
+        settings,
         seed=seed,
         initial=baseline_knots(problem.spline)[None, :],
     )
@@ -214,7 +244,7 @@ def _de(task: str, seed: int) -> dict[str, Any]:
     }
 
 
-RUNNERS = {"solve": _solve, "ga": _ga, "cma": _cma, "de": _de}
+RUNNERS = {"solve": _solve, "ga": _ga, "ga-shade": _ga_shade, "cma": _cma, "de": _de}
 Job = tuple[str, str, int]
 
 
