@@ -276,6 +276,15 @@ def _fmt(value: float, digits: int = 3) -> str:
     return "-" if not np.isfinite(value) else f"{value:.{digits}g}"
 
 
+def _ratio(value: float, cma: float) -> str:
+    """``value / cma`` of two medians; ``0 (CMA-ES: never)`` when only the method reached it."""
+    if not np.isfinite(value):
+        return "-"
+    if not np.isfinite(cma):
+        return "0 (CMA-ES: never)"
+    return _fmt(value / cma, 2)
+
+
 def _lp_breaks(task: str) -> str:
     """Which limits the task's LP optimum breaks, by how much (normalised)."""
     problem = _problem(task)
@@ -392,15 +401,15 @@ def main(argv: list[str] | None = None) -> int:
                 )
                 evals, secs = medians[(method, target)]
                 cma_secs = medians.get(("cma", target), (np.inf, np.inf))[1]
-                ratio = secs / cma_secs if np.isfinite(secs) and np.isfinite(cma_secs) else np.inf
-                row += f" {reached}/{seeds} | {_fmt(evals, 4)} | {_fmt(secs)} | {_fmt(ratio, 2)} |"
+                ratio = _ratio(secs, cma_secs)
+                row += f" {reached}/{seeds} | {_fmt(evals, 4)} | {_fmt(secs)} | {ratio} |"
             total = _median([results[(task, method, s)]["seconds"] for s in range(1, seeds + 1)])
             stops = sorted({str(results[(task, method, s)]["stop"]) for s in range(1, seeds + 1)})
             line(row + f" {total:.3g} | {', '.join(stops)[:40]} |")
         line("")
         if "cma" in args.methods:
             ratios = [
-                f"{m} {_fmt(medians[(m, t)][0] / medians[('cma', t)][0], 2)} at {100 * t:g}%"
+                f"{m} {_ratio(medians[(m, t)][0], medians[('cma', t)][0])} at {100 * t:g}%"
                 for m in args.methods
                 if m != "cma"
                 for t in TARGETS
