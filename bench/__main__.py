@@ -4,7 +4,8 @@ sweeps, speed to the optimum).
 Pass ``--quick`` for short quality, front and speed runs. Each module also runs alone:
 ``python -m bench.bench_dynamics``, ``python -m bench.bench_quality``,
 ``python -m bench.bench_pareto``, ``python -m bench.bench_motion``,
-``python -m bench.bench_sweep`` and ``python -m bench.bench_speed``.
+``python -m bench.bench_sweep``, ``python -m bench.bench_speed`` and
+``python -m bench.bench_continuous`` (limits between samples; ``--before-path`` compares).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import sys
 
 from bench import (
+    bench_continuous,
     bench_dynamics,
     bench_motion,
     bench_pareto,
@@ -23,6 +25,7 @@ from bench import (
 if __name__ == "__main__":
     bench_dynamics.main()
     bench_motion.main()
+    bench_continuous.main(["--repeats", "1"] if "--quick" in sys.argv[1:] else [])
     status = bench_quality.main(sys.argv[1:])
     quick = ["--seeds", "3", "--evaluations", "4000"] if "--quick" in sys.argv[1:] else []
     status = status or bench_pareto.main(quick)

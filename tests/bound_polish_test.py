@@ -123,25 +123,47 @@ STALLED_START = np.array(
         0.8936606485951326,
     ]
 )
-"""The GA best of seed 2 on configs/planar2dof.yaml (objective 2.5083895370): a strict vertex
-with the joint-1 torque pinned to -3 N m at two adjacent samples; the SLP alone ends there."""
+"""The GA best of seed 2 on configs/planar2dof.yaml when limits held at the samples only
+(objective 2.5083895370): a vertex with the joint-1 torque pinned to -3 N m at two adjacent
+samples, which the old polish hopped from to the neighbouring vertex (2.5083415)."""
 
-BEST_KNOWN = 2.5083415072913
-"""The best known optimum of configs/planar2dof.yaml (GA seed 1 then polish; CMA-ES agrees):
-the neighbouring vertex, with the pin moved one sample earlier."""
+INSIDE_START = np.array(
+    [
+        1.0603656282956404,
+        0.9777363914110841,
+        3.3100019317733604,
+        2.9640445519258964,
+        1.0033656466233654,
+        0.9358456102013963,
+        1.0151243313825675,
+        0.8935882649048386,
+    ]
+)
+"""The GA best of seed 1 on configs/planar2dof.yaml under the GA's screening rule
+(objective 2.5105954): inside every limit at every instant, short of the optimum."""
+
+CONTINUOUS_OPTIMUM = 2.5090373877
+"""configs/planar2dof.yaml with every limit held at every instant: the polish's optimum from
+INSIDE_START (and from ``solve``), 0.028 % above the grid optimum 2.5083415."""
 
 
-def test_polish_hops_from_a_stalled_vertex_to_the_better_neighbour() -> None:
+def test_a_grid_vertex_breaks_the_torque_limit_between_its_samples() -> None:
     problem = load_problem(CONFIG)
-    assert _max_violation(problem, STALLED_START) <= FEASIBILITY_TOLERANCE
-    slp_only = polish(problem, STALLED_START, PolishSettings(sqp_iterations=0))
-    assert slp_only.objective_after > BEST_KNOWN * (1.0 + 1e-5)  # the SLP stops at the vertex
+    grid = LimitSet(problem, resolution="grid")
+    assert grid.violations(grid.motion(STALLED_START[None, :])).max() <= FEASIBILITY_TOLERANCE
+    # pinned at two adjacent samples, the torque peaks between them: 2e-3 N m over
+    assert _max_violation(problem, STALLED_START) > 1e-4
+    # the polish improves feasible points only (restoring feasibility is not its job)
     result = polish(problem, STALLED_START)
+    assert result.stop == "infeasible-start" and np.array_equal(result.x, STALLED_START)
+
+
+def test_polish_reaches_the_continuous_time_optimum_from_inside() -> None:
+    problem = load_problem(CONFIG)
+    assert _max_violation(problem, INSIDE_START) <= FEASIBILITY_TOLERANCE
+    result = polish(problem, INSIDE_START)
     assert result.objective_after <= result.objective_before
-    assert result.objective_after == pytest.approx(BEST_KNOWN, rel=1e-6)
-    assert result.objective_after < slp_only.objective_after - 1e-5
+    assert result.objective_after == pytest.approx(CONTINUOUS_OPTIMUM, rel=1e-7)
     assert _max_violation(problem, result.x) <= FEASIBILITY_TOLERANCE
     exact = float(objective_values(problem.spline, result.x[None, :], problem.objective)[0])
-    assert exact == result.objective_after
-    assert result.hops >= 1
-    assert "hop" in result.message
+    assert exact == pytest.approx(result.objective_after, rel=1e-13)  # batch round-off

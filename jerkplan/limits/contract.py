@@ -136,9 +136,10 @@ class Limit:
 
         - an affine limit on a motion with `SampledMotion.extremes`: the exact maximum over
           each closed segment, shape (P, S * K), segment-major;
-        - a dynamic limit on a motion with `SampledMotion.peaks` for its kind: the maximum
-          over each closed sample interval, located on the exact dynamics where it can come
-          near the bound (`jerkplan.limits.peaks`), shape (P, I * K), interval-major;
+        - a limit on a motion with `SampledMotion.peaks` for its kind: the dynamic limits'
+          maximum over each closed sample interval, located on the exact dynamics where it
+          can come near the bound, shape (P, I * K), interval-major; or the GA's screening
+          bound per segment, shape (P, S * K) (`jerkplan.limits.peaks`);
         - otherwise the grid samples (`grid_excess`), shape (P, N * K).
 
         Sides are always the innermost axis. (P, 0) when the limit is not set.
@@ -146,6 +147,8 @@ class Limit:
         if not self.is_set:
             return np.zeros((motion.population, 0))
         channel, sign, rhs, _ = self._sides
+        if motion.peaks is not None and self.kind in motion.peaks:
+            return np.asarray(motion.peaks[self.kind].excess.reshape(motion.population, -1))
         if self.order is not None and motion.extremes is not None:
             extremes = motion.extremes
             high = extremes.maximum[:, self.order][..., channel]  # (P, S, K)
@@ -154,8 +157,6 @@ class Limit:
             # never below the grid's own samples of the same segment (round-off only)
             grid = self.grid_excess(motion).reshape(motion.population, exact.shape[1], -1, rhs.size)
             return np.asarray(np.maximum(exact, grid.max(axis=2)).reshape(motion.population, -1))
-        if motion.peaks is not None and self.kind in motion.peaks:
-            return np.asarray(motion.peaks[self.kind].excess.reshape(motion.population, -1))
         return self.grid_excess(motion)
 
     def peak(self, motion: SampledMotion) -> FloatArray:

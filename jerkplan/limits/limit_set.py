@@ -7,9 +7,10 @@ Limits hold in continuous time, not only at the samples (docs/method.md section 
   exact extremes of their polynomials; torque and base quantities per sample interval, with
   the interval's maximum located on the exact dynamics wherever the samples allow it to come
   near the bound (`jerkplan.limits.peaks`);
-- ``screen`` (the GA): q, v, a and jerk exact as above, dynamic quantities by a bound from the
-  samples alone (the larger end of each interval plus ``M2 h^2 / 8``), which is cheap and not
-  below the located maximum, so a point the GA calls feasible is feasible for the polish too;
+- ``screen`` (the GA): every limit by a bound from the samples alone, per segment the largest
+  sample plus ``M2 h^2 / 8`` (`jerkplan.limits.peaks.screen_bounds`), which costs little more
+  than the samples and is not below the exact or located maximum, so a point the GA calls
+  feasible is feasible for the polish too;
 - ``grid``: at the grid samples only (what jerkplan did before; kept for comparisons).
 """
 
@@ -25,11 +26,20 @@ from numpy.typing import NDArray
 from jerkplan.limits.contract import Limit
 from jerkplan.limits.motion import (
     MotionSampler,
+    PointMotion,
     SampledMotion,
     base_attitude,
     base_force,
     base_moment,
     joint_torque,
+)
+from jerkplan.limits.peaks import (
+    IntArray,
+    WarmStart,
+    frozen_peaks,
+    frozen_points,
+    interval_peaks,
+    screen_bounds,
 )
 from jerkplan.problem.model import FloatArray, JointBounds, Limits, Problem
 
@@ -115,15 +125,56 @@ class LimitSet:
             problem,
             dynamics=bool(self.dynamic),
             attitude="base_attitude" in kinds,
-            extremes=resolution != "grid" and bool(self.affine),
+            extremes=resolution == "exact" and bool(self.affine),
         )
+        self._last: tuple[FloatArray, SampledMotion] | None = None
+        self._warm: WarmStart | None = None
 
     def motion(self, X: FloatArray) -> SampledMotion:
-        """The motion of decision vectors ``X`` (P, D), judged at this set's resolution."""
+        """The motion of decision vectors ``X`` (P, D), judged at this set's resolution.
+
+        ``exact`` and ``screen`` motions carry the exact polynomial extremes; their dynamic
+        limits carry per-interval peaks (`interval_peaks`): located on the exact dynamics
+        (``exact``) or the samples' coverage bound (``screen``).
+        """
+        X = np.atleast_2d(np.asarray(X, dtype=np.float64))
+        if self._last is not None and np.array_equal(self._last[0], X):
+            return self._last[1]  # the polish asks for one point's values, then its Jacobian
+        motion = self._motion(X)
+        if X.shape[0] == 1:
+            self._last = (X.copy(), motion)
+        return motion
+
+    def _motion(self, X: FloatArray) -> SampledMotion:
+        if self.resolution == "exact" and self.dynamic:
+            return self._exact(X)
         motion = self.sampler(X)
-        if self.resolution == "grid" or not self.dynamic:
-            return motion
-        return replace(motion, peaks=None)
+        if self.resolution == "screen":
+            return replace(motion, peaks=screen_bounds(self.active, motion, self.problem.spline))
+        return motion
+
+        return self._exact(X)
+
+    def _exact(self, X: FloatArray) -> SampledMotion:
+        """An ``exact`` motion with dynamic limits; one trajectory starts from the peaks
+        located for the previous one (`WarmStart`: their clusters go with the grid call)."""
+        spline = self.problem.spline
+        warm = self._warm if X.shape[0] == 1 else None
+        if warm is not None and warm.count:
+            motion, points = self.sampler.with_points(X, warm.query(spline))
+            warm = replace(warm, points=points)
+        else:
+            motion, warm = self.sampler(X), None
+
+        def evaluate(
+            population: IntArray, segment: IntArray, sample: IntArray, t: FloatArray
+        ) -> PointMotion:
+            return self.sampler.at_points(motion, population, segment, sample, t)
+
+        peaks = interval_peaks(self.dynamic, motion, spline, evaluate, warm)
+        if X.shape[0] == 1:
+            self._warm = WarmStart.of(peaks, spline)
+        return replace(motion, peaks=peaks)
 
     @property
     def needs_dynamics(self) -> bool:
@@ -161,10 +212,23 @@ class LimitSet:
         """Central-difference linearisation of `constraints` at ``x`` (shape (D,)).
 
         The ``2 D + 1`` points ``x``, ``x +- step e_d`` go through ONE vectorised motion call.
+        At ``exact`` resolution the dynamic limits' peaks are located at ``x`` and read at
+        those times for every point (`frozen_peaks`: the envelope theorem makes that the
+        derivative of the peak), one more batched call instead of a search per point.
         """
         D = x.size
         perturb = np.concatenate([np.zeros((1, D)), step * np.eye(D), -step * np.eye(D)])
-        g = self.constraints(self.motion(x + perturb), limits)  # (2D+1, C)
+        X = x + perturb
+        if self.resolution == "exact" and self.dynamic:
+            reference = self.motion(x[None, :])
+            assert reference.peaks is not None
+            query = frozen_points(self.dynamic, reference.peaks, X.shape[0], self.problem.spline)
+            motion, points = self.sampler.with_points(X, query if query[0].size else None)
+            peaks = frozen_peaks(self.dynamic, reference.peaks, motion, self.problem.spline, points)
+            motion = replace(motion, peaks=peaks)
+        else:
+            motion = self.motion(X)
+        g = self.constraints(motion, limits)  # (2D+1, C)
         plus, minus = g[1 : D + 1], g[D + 1 :]
         return Linearisation(
             values=g[0],

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
@@ -11,10 +12,10 @@ from numpy.typing import NDArray
 from jerkplan.limits.intervals import IntervalPeaks
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.robot.attitude import attitude_rotations
-from jerkplan.robot.batch import DynamicsWorkspace, free_floating_dynamics
+from jerkplan.robot.batch import BatchDynamics, DynamicsWorkspace, free_floating_dynamics
 from jerkplan.robot.vec3 import exp_so3, rotation_angle
 from jerkplan.trajectory.extremes import SegmentExtremes, segment_extremes
-from jerkplan.trajectory.spline import derivative_basis
+from jerkplan.trajectory.spline import KnotSpline, derivative_basis
 
 
 @dataclass(frozen=True)
@@ -28,8 +29,8 @@ class SampledMotion:
         base_force, base_moment: shape (P, S, Ns), norms in N and N m, or None.
         base_attitude: shape (P, S, Ns), rad, angle of the base rotation from its start, or
             None when no attitude limit is set.
-        extremes: exact per-segment extremes of q, qd, qdd and jerk, or None (a motion judged
-            at the grid samples only).
+        exact_spline: the spline whose exact extremes the motion offers (`extremes`), or
+            None (a motion judged at the grid samples only).
         peaks: per dynamic limit kind, its continuous-time maxima per sample interval, or
             None (set by `jerkplan.limits.LimitSet.motion`).
         base_rotation: shape (P, S, Ns, 3, 3), the base rotation from its start at every
@@ -44,10 +45,17 @@ class SampledMotion:
     base_force: FloatArray | None = None
     base_moment: FloatArray | None = None
     base_attitude: FloatArray | None = None
-    extremes: SegmentExtremes | None = None
+    exact_spline: KnotSpline | None = None
     peaks: Mapping[str, IntervalPeaks] | None = None
     base_rotation: FloatArray | None = None
     base_spin: FloatArray | None = None
+
+    @cached_property
+    def extremes(self) -> SegmentExtremes | None:
+        """Exact per-segment extremes of q, qd, qdd and jerk (computed on first use), or None."""
+        if self.exact_spline is None:
+            return None
+        return segment_extremes(self.exact_spline, self.x)
 
     @property
     def population(self) -> int:
@@ -74,6 +82,10 @@ class PointMotion:
     base_force: FloatArray
     base_moment: FloatArray
     base_attitude: FloatArray | None
+
+
+PointQuery = tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.int64], FloatArray]
+"""Points of trajectories: (population, segment, sample, t), each (B,); see `at_points`."""
 
 
 def point_values(kind: str, points: PointMotion) -> FloatArray | None:
@@ -139,33 +151,86 @@ class MotionSampler:
 
     def __call__(self, X: FloatArray) -> SampledMotion:
         """The motion of decision vectors ``X``, shape (P, D)."""
+        return self.with_points(X, None)[0]
+
+    def with_points(
+        self, X: FloatArray, points: PointQuery | None
+    ) -> tuple[SampledMotion, PointMotion | None]:
+        """The grid motion of ``X`` (P, D) and the dynamics at extra points of it, in ONE
+        batched dynamics call (see `at_points` for the points)."""
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
-        samples = self.problem.spline.samples(X)
-        extremes = segment_extremes(self.problem.spline, X) if self.extremes else None
+        spline = self.problem.spline
+        samples = spline.samples(X)
+        extremes = spline if self.extremes else None
         if not self.dynamics:
-            return SampledMotion(x=X, samples=samples, extremes=extremes)
+            return SampledMotion(x=X, samples=samples, exact_spline=extremes), None
         population = samples.shape[0]
         q, qd, qdd = samples[:, 0], samples[:, 1], samples[:, 2]
-        dynamics = free_floating_dynamics(self.problem.robot, q, qd, qdd, workspace=self._workspace)
+        n = q.shape[-1]
+        states = [part.reshape(-1, n) for part in (q, qd, qdd)]
+        if points is not None:
+            extra = self._point_states(X, points)
+            states = [
+                np.concatenate([grid, more]) for grid, more in zip(states, extra, strict=True)
+            ]
+        everything = free_floating_dynamics(self.problem.robot, *states, workspace=self._workspace)
+        N = q.shape[0] * q.shape[1] * q.shape[2]
+        grid_shape = q.shape[:-1]
+        tau = everything.tau[:N].reshape(*grid_shape, n)
+        twist = everything.base_twist[:N].reshape(population, -1, 6)
+        accel = everything.base_accel[:N].reshape(population, -1, 6)
         attitude = rotation = spin = None
         if self.attitude:
             # the same fourth-order scheme as the CSV, from the dynamics already computed
-            twist = dynamics.base_twist.reshape(population, -1, 6)
-            accel = dynamics.base_accel.reshape(population, -1, 6)
             rotations = attitude_rotations(self._times, twist[..., 3:], accel[..., 3:])
-            attitude = rotation_angle(rotations).reshape(q.shape[:-1])
-            rotation = rotations.reshape(*q.shape[:-1], 3, 3)
-            spin = np.stack([twist[..., 3:], accel[..., 3:]], axis=-2).reshape(*q.shape[:-1], 2, 3)
-        return SampledMotion(
+            attitude = rotation_angle(rotations).reshape(grid_shape)
+            rotation = rotations.reshape(*grid_shape, 3, 3)
+            spin = np.stack([twist[..., 3:], accel[..., 3:]], axis=-2).reshape(*grid_shape, 2, 3)
+        motion = SampledMotion(
             x=X,
             samples=samples,
-            tau=dynamics.tau,
-            base_force=np.linalg.norm(dynamics.base_force, axis=-1),
-            base_moment=np.linalg.norm(dynamics.base_moment, axis=-1),
+            tau=tau,
+            base_force=np.linalg.norm(everything.base_force[:N], axis=-1).reshape(grid_shape),
+            base_moment=np.linalg.norm(everything.base_moment[:N], axis=-1).reshape(grid_shape),
             base_attitude=attitude,
-            extremes=extremes,
+            exact_spline=extremes,
             base_rotation=rotation,
             base_spin=spin,
+        )
+        if points is None:
+            return motion, None
+        return motion, self._point_motion(motion, points, everything, N)
+
+    def _point_states(self, X: FloatArray, points: PointQuery) -> list[FloatArray]:
+        """q, qd, qdd at the points, each (B, n)."""
+        population, segment, _, t = points
+        spline = self.problem.spline
+        c = spline.coefficients(X)[population, segment]  # (B, n, 6)
+        T = spline.durations[segment][:, None]
+        return [
+            np.einsum("bk,bjk->bj", derivative_basis(t, order), c) / T**order for order in range(3)
+        ]
+
+    def _point_motion(
+        self, motion: SampledMotion, points: PointQuery, dynamics: BatchDynamics, offset: int
+    ) -> PointMotion:
+        population, segment, sample, t = points
+        spline = self.problem.spline
+        twist, accel = dynamics.base_twist[offset:], dynamics.base_accel[offset:]
+        attitude = None
+        if self.attitude and motion.base_rotation is not None and motion.base_spin is not None:
+            start = motion.base_rotation[population, segment, sample]  # (B, 3, 3)
+            spin = motion.base_spin[population, segment, sample]  # (B, 2, 3)
+            dt = (t - spline.normalised_grid[sample]) * spline.durations[segment]
+            times = np.stack([np.zeros_like(dt), dt], axis=1)  # per point
+            w = np.stack([spin[:, 0], twist[:, 3:]], axis=1)  # (B, 2, 3)
+            wd = np.stack([spin[:, 1], accel[:, 3:]], axis=1)
+            attitude = rotation_angle(start @ _steps(times, w, wd))
+        return PointMotion(
+            tau=dynamics.tau[offset:],
+            base_force=np.linalg.norm(dynamics.base_force[offset:], axis=-1),
+            base_moment=np.linalg.norm(dynamics.base_moment[offset:], axis=-1),
+            base_attitude=attitude,
         )
 
     def at_points(
@@ -189,29 +254,10 @@ class MotionSampler:
             dense output of the grid's own fourth-order step (`_steps`) from the
             interval's start sample, so it agrees with the grid at the samples.
         """
-        spline = self.problem.spline
-        c = spline.coefficients(motion.x)[population, segment]  # (B, n, 6)
-        T = spline.durations[segment][:, None]
-        state = [
-            np.einsum("bk,bjk->bj", derivative_basis(t, order), c) / T**order for order in range(3)
-        ]
-        dynamics = free_floating_dynamics(self.problem.robot, *state, workspace=self._workspace)
-        attitude = None
-        if self.attitude and motion.base_rotation is not None and motion.base_spin is not None:
-            start = motion.base_rotation[population, segment, sample]  # (B, 3, 3)
-            spin = motion.base_spin[population, segment, sample]  # (B, 2, 3)
-            dt = (t - spline.normalised_grid[sample]) * spline.durations[segment]
-            times = np.stack([np.zeros_like(dt), dt], axis=1)  # per point
-            w = np.stack([spin[:, 0], dynamics.base_twist[:, 3:]], axis=1)  # (B, 2, 3)
-            wd = np.stack([spin[:, 1], dynamics.base_accel[:, 3:]], axis=1)
-            step = _steps(times, w, wd)  # (B, 3, 3)
-            attitude = rotation_angle(start @ step)
-        return PointMotion(
-            tau=dynamics.tau,
-            base_force=np.linalg.norm(dynamics.base_force, axis=-1),
-            base_moment=np.linalg.norm(dynamics.base_moment, axis=-1),
-            base_attitude=attitude,
-        )
+        points = (population, segment, sample, t)
+        states = self._point_states(motion.x, points)
+        dynamics = free_floating_dynamics(self.problem.robot, *states, workspace=self._workspace)
+        return self._point_motion(motion, points, dynamics, 0)
 
 
 def _steps(times: FloatArray, w: FloatArray, wd: FloatArray) -> FloatArray:

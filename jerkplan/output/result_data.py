@@ -248,7 +248,11 @@ def summary_view(document: ResultFile, path: Path) -> ResultSummary:
         ga_evaluations=ga.evaluations if ga is not None else None,
         history_best=best,
         history_mean=mean,
-        joint_limits={kind: _joint_limits(getattr(limits, kind)) for kind in JOINT_LIMIT_KINDS},
+        joint_limits={
+            kind: _joint_limits(bounds)
+            for kind in (*JOINT_LIMIT_KINDS, "jerk")
+            if (bounds := getattr(limits, kind, None)) is not None
+        },
         base_force_limit=limits.base_force,
         base_moment_limit=limits.base_moment,
         base_attitude_limit=limits.base_attitude,

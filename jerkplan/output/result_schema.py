@@ -67,16 +67,51 @@ class Knots(_Part):
     v: list[list[float]] = Field(description="m rows of n joint velocities [rad/s]")
 
 
+class LimitPeak(_Part):
+    """Where a limit comes closest over the whole motion, and how that was found."""
+
+    value: float = Field(description="the quantity there, in unit (a minimum for a lower side)")
+    bound: float = Field(description="the bound it is held to, in unit")
+    side: Literal["upper", "lower"] = Field(description="which bound")
+    channel: Name = Field(description="the joint, or the limit kind for a norm or angle")
+    time: float = Field(description="when [s]")
+    method: Literal["exact", "located", "sampled"] = Field(
+        description="exact: a polynomial extreme (q, v, a, jerk); located: a maximum of the "
+        "exact dynamics found between samples by a bracketing search; sampled: a grid sample "
+        "(a knot or an end of the motion)"
+    )
+    bracket: list[float] | None = Field(
+        None, description="time bracket [s] of a located maximum: [start, end]"
+    )
+    margin_bound: float | None = Field(
+        None,
+        description="a lower bound of the margin over every instant from the samples' "
+        "curvature (dynamic limits), in unit",
+    )
+    grid_margin: float | None = Field(
+        None, description="the margin at the grid samples alone, in unit"
+    )
+    integrated_value: float | None = Field(
+        None, description="base attitude: the maximum by error-controlled integration [rad]"
+    )
+    error_estimate: float | None = Field(
+        None, description="base attitude: error estimate of integrated_value [rad]"
+    )
+
+
 class LimitEntry(_Part):
     """How the trajectory meets one limit kind of the problem."""
 
     worst_margin: float | None = Field(
-        description="limit minus the worst sampled value, in unit; negative = violated; "
-        "null when not finite"
+        description="limit minus the worst value over the whole motion (every instant: "
+        "see peak), in unit; negative = violated; null when not finite"
     )
     violated: bool = Field(description="whether the limit is broken beyond the tolerance")
     violation: float = Field(description="normalised violation, 0 = met")
     unit: str = Field(description="unit of worst_margin")
+    peak: LimitPeak | None = Field(
+        None, description="the continuous-time maximum: where, and how it was obtained"
+    )
 
 
 class Extremes(_Part):

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from jerkplan.output.result_schema import SCHEMA_VERSION, ResultFile, Status
-from jerkplan.planning.report import TrajectoryReport
+from jerkplan.planning.report import LimitReport, TrajectoryReport
 from jerkplan.problem.model import Problem
 from jerkplan.trajectory.baseline import BASELINE_DESCRIPTION
 from jerkplan.version import __version__
@@ -63,6 +63,28 @@ def _plain(value: Any) -> Any:
     return value
 
 
+def _peak(limit: LimitReport, problem: Problem) -> dict[str, Any] | None:
+    """The ``peak`` block of one limit entry (where it comes closest, and how), or None."""
+    worst = limit.worst
+    if worst is None:
+        return None
+    joint = limit.kind in ("q", "v", "a", "tau", "jerk")
+    attitude = limit.attitude
+    return {
+        "value": worst.value,
+        "bound": worst.bound,
+        "side": worst.side,
+        "channel": problem.robot.joint_names[worst.channel] if joint else limit.kind,
+        "time": worst.time,
+        "method": worst.method,
+        "bracket": None if worst.bracket is None else list(worst.bracket),
+        "margin_bound": None if worst.margin_bound is None else _finite(worst.margin_bound),
+        "grid_margin": _finite(worst.grid_margin),
+        "integrated_value": None if attitude is None else attitude.value,
+        "error_estimate": None if attitude is None else attitude.error_estimate,
+    }
+
+
 def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> ResultFile:
     """The validated summary of ``report`` (no NaN or inf anywhere: None instead).
 
@@ -80,6 +102,7 @@ def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> R
             "violated": limit.violated,
             "violation": limit.violation,
             "unit": limit.unit,
+            "peak": _peak(limit, problem),
         }
     exact = {
         name: {"min": minimum[order].tolist(), "max": maximum[order].tolist()}

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
+from jerkplan.limits.attitude_check import AttitudeMaximum, attitude_maximum
+from jerkplan.limits.worst import WorstInstant, worst_instant
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.robot.report import MotionReport, motion_report
 from jerkplan.trajectory.baseline import baseline_knots
@@ -20,14 +22,20 @@ class LimitReport:
 
     Attributes:
         kind: one of `jerkplan.limits.LIMIT_KINDS`.
-        worst_margin: limit minus the worst sampled value, in ``unit``; negative = violated.
+        worst_margin: limit minus the worst value over time (the continuous-time rule of
+            `jerkplan.limits.LimitSet`, ``exact``), in ``unit``; negative = violated.
         violation: normalised violation (0 = met).
+        unit: the unit.
+        worst: where and how the limit comes closest (`jerkplan.limits.worst`), or None.
+        attitude: for ``base_attitude``, the error-controlled integration's maximum.
     """
 
     kind: str
     worst_margin: float
     violation: float
     unit: str
+    worst: WorstInstant | None = None
+    attitude: AttitudeMaximum | None = None
 
     @property
     def violated(self) -> bool:
@@ -81,15 +89,29 @@ def build_report(problem: Problem, x: FloatArray) -> TrajectoryReport:
     baseline_jerk = spline.samples(baseline[None, :])[0, 3].reshape(-1, n)
     times = spline.sample_times.ravel()
     segments = np.repeat(np.arange(spline.n_segments), spline.samples_per_segment)
-    limits = tuple(
-        LimitReport(
-            kind=limit.kind,
-            worst_margin=float(limit.margin(motion)[0]),
-            violation=float(limit.violation(motion)[0]),
-            unit=limit.unit,
+    reports = []
+    for limit in limit_set.active:
+        margin = float(limit.margin(motion)[0])
+        violation = float(limit.violation(motion)[0])
+        attitude = None
+        if limit.kind == "base_attitude":
+            # the located value rests on the grid's fourth-order integration; the
+            # error-controlled one may only make it worse (its maximum is an upper estimate)
+            attitude = attitude_maximum(problem, x)
+            bound = float(limit.upper[0])
+            margin = min(margin, bound - attitude.value)
+            violation = max(violation, (attitude.value - bound) / float(limit.scale[0]))
+        reports.append(
+            LimitReport(
+                kind=limit.kind,
+                worst_margin=margin,
+                violation=max(violation, 0.0),
+                unit=limit.unit,
+                worst=worst_instant(limit, motion, spline),
+                attitude=attitude,
+            )
         )
-        for limit in limit_set.active
-    )
+    limits = tuple(reports)
     return TrajectoryReport(
         x=x,
         objective=float(objectives[0]),

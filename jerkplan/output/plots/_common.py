@@ -206,13 +206,77 @@ def scalar_limit(ax: Axes, value: float | None, *, symmetric: bool = False) -> b
     return True
 
 
-def key_handles(*, limit: bool, knots: bool, limit_color: str = "0.35") -> list[Line2D]:
-    """Legend keys for the limit and knot lines."""
+BINDING = 1e-6
+"""A limit binds when its margin (result.json, every instant) is at most this times its bound
+(at least 1e-6 in its unit), or it is broken."""
+
+BINDS_COLOR = "crimson"
+
+
+def binding_instant(result: ResultData, kind: str | None) -> tuple[int | None, float, float] | None:
+    """Where limit ``kind`` binds: (joint index or None for a norm, time [s], value), from
+    the ``peak`` of result.json's limit entry; None when it does not bind (or no record)."""
+    summary = result.summary
+    if kind is None or summary is None or summary.document is None:
+        return None
+    entry = summary.document.limits.get(kind)
+    if entry is None or entry.peak is None or entry.worst_margin is None:
+        return None
+    peak = entry.peak
+    if entry.worst_margin > BINDING * max(abs(peak.bound), 1.0):
+        return None
+    joint = result.joint_names.index(peak.channel) if peak.channel in result.joint_names else None
+    return joint, peak.time, peak.value
+
+
+def mark_binding(
+    ax: Axes, result: ResultData, kind: str | None, *, scale: float = 1.0, absolute: bool = False
+) -> bool:
+    """Ring the instant where limit ``kind`` binds (value times ``scale``; its magnitude when
+    ``absolute``), labelled "binds"; True when one was drawn."""
+    instant = binding_instant(result, kind)
+    if instant is None:
+        return False
+    _, time, value = instant
+    y = (abs(value) if absolute else value) * scale
+    ax.plot(
+        [time], [y], ls="none", marker="o", ms=11, mfc="none", mec=BINDS_COLOR, mew=2.0, zorder=6
+    )
+    ax.annotate(
+        "binds",
+        (time, y),
+        xytext=(8, 8),
+        textcoords="offset points",
+        color=BINDS_COLOR,
+        fontsize=9,
+        zorder=6,
+    )
+    return True
+
+
+def key_handles(
+    *, limit: bool, knots: bool, limit_color: str = "0.35", binds: bool = False
+) -> list[Line2D]:
+    """Legend keys for the limit and knot lines (and the ring where a limit binds)."""
     handles: list[Line2D] = []
     if limit:
         handles.append(
             Line2D(
                 [], [], color=limit_color, lw=1.1, ls=(0, (LIMIT_DASH, LIMIT_GAP)), label="limit"
+            )
+        )
+    if binds:
+        handles.append(
+            Line2D(
+                [],
+                [],
+                ls="none",
+                marker="o",
+                ms=9,
+                mfc="none",
+                mec=BINDS_COLOR,
+                mew=2.0,
+                label="limit binds",
             )
         )
     if knots:

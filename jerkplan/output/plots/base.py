@@ -18,6 +18,7 @@ from jerkplan.output.plots._common import (
     FloatArray,
     broken,
     key_handles,
+    mark_binding,
     mark_knots,
     new_figure,
     no_columns,
@@ -40,16 +41,16 @@ def missing_reaction(result: ResultData) -> str | None:
     return None
 
 
-def reaction_panels(result: ResultData) -> list[tuple[str, FloatArray, float | None]]:
-    """(axis label, samples shape (N,), limit) of the force and moment norms that exist."""
+def reaction_panels(result: ResultData) -> list[tuple[str, FloatArray, float | None, str]]:
+    """(axis label, samples shape (N,), limit, limit kind) of the force and moment norms."""
     s = result.summary
-    panels: list[tuple[str, FloatArray, float | None]] = []
+    panels: list[tuple[str, FloatArray, float | None, str]] = []
     if result.base_force is not None:
         limit = s.base_force_limit if s is not None else None
-        panels.append(("base force |F| [N]", result.base_force, limit))
+        panels.append(("base force |F| [N]", result.base_force, limit, "base_force"))
     if result.base_moment is not None:
         limit = s.base_moment_limit if s is not None else None
-        panels.append(("base moment |M| [N m]", result.base_moment, limit))
+        panels.append(("base moment |M| [N m]", result.base_moment, limit, "base_moment"))
     return panels
 
 
@@ -72,12 +73,15 @@ def reaction_figure(result: ResultData) -> Figure:
     fig = new_figure(SIZE_DOUBLE)
     panels = reaction_panels(result)
     axes = fig.subplots(len(panels), 1, sharex=True, squeeze=False)[:, 0]
-    limited = False
-    for ax, (label, values, limit) in zip(axes, panels, strict=True):
+    limited = binds = False
+    for ax, (label, values, limit, kind) in zip(axes, panels, strict=True):
         limited |= series_panel(ax, result, label, values, limit)
+        binds |= mark_binding(ax, result, kind)
     for ax in axes[:-1]:
         ax.set_xlabel("")
-    keys = key_handles(limit=limited, knots=bool(result.knot_times.size), limit_color=INK)
+    keys = key_handles(
+        limit=limited, knots=bool(result.knot_times.size), limit_color=INK, binds=binds
+    )
     if keys:
         side_legend(axes[0], keys, own=False)
     set_title(fig, "Reaction on the base", result)
@@ -151,9 +155,12 @@ def motion_figure(result: ResultData) -> Figure:
         limited = scalar_limit(
             ax, None if limit is None else float(np.rad2deg(limit)), symmetric=signed
         )
+        binds = not signed and mark_binding(ax, result, "base_attitude", scale=180.0 / np.pi)
         mark_knots(ax, result)
         ax.set_ylabel(label)
-        keys = key_handles(limit=limited, knots=bool(result.knot_times.size), limit_color=INK)
+        keys = key_handles(
+            limit=limited, knots=bool(result.knot_times.size), limit_color=INK, binds=binds
+        )
         side_legend(
             ax, [Line2D([], [], color=INK, lw=LINE_WIDTH, label="attitude"), *keys], own=False
         )

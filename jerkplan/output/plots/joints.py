@@ -19,6 +19,7 @@ from jerkplan.output.plots._common import (
     FloatArray,
     draw_joint_limits,
     key_handles,
+    mark_binding,
     mark_knots,
     new_figure,
     no_columns,
@@ -61,7 +62,7 @@ class JointQuantity:
 POSITION = JointQuantity("Joint position", "joint position [rad]", "q_", "q")
 VELOCITY = JointQuantity("Joint velocity", "joint velocity [rad/s]", "qd_", "v")
 ACCELERATION = JointQuantity("Joint acceleration", "joint acceleration [rad/s²]", "qdd_", "a")
-JERK = JointQuantity("Joint jerk", "joint jerk [rad/s³]", "jerk_", None)
+JERK = JointQuantity("Joint jerk", "joint jerk [rad/s³]", "jerk_", "jerk")
 TORQUE = JointQuantity("Joint torque", "joint torque [N m]", "tau_", "tau")
 
 
@@ -78,10 +79,11 @@ def quantity_panel(ax: Axes, result: ResultData, quantity: JointQuantity) -> lis
     assert values is not None, "caller checks missing_columns first"
     plot_joints(ax, result, values)
     limited = draw_joint_limits(ax, quantity.limits(result), result.n_joints, values)
+    binds = mark_binding(ax, result, quantity.limit_kind)
     mark_knots(ax, result)
     ax.set_ylabel(quantity.ylabel)
     ax.set_xlabel("time [s]")
-    return key_handles(limit=limited, knots=bool(result.knot_times.size))
+    return key_handles(limit=limited, knots=bool(result.knot_times.size), binds=binds)
 
 
 def quantity_figure(result: ResultData, quantity: JointQuantity) -> Figure:

@@ -19,6 +19,7 @@ from jerkplan.output.plots._common import (
     SIZE_OVERVIEW,
     joint_colors,
     key_handles,
+    mark_binding,
     new_figure,
     set_title,
 )
@@ -51,10 +52,12 @@ def _joint_panel(result: ResultData, quantity: JointQuantity) -> Panel:
 
 
 def _reaction_panel(
-    result: ResultData, label: str, values: FloatArray, limit: float | None
+    result: ResultData, label: str, values: FloatArray, limit: float | None, kind: str
 ) -> Panel:
     def draw(ax: Axes) -> bool:
-        return series_panel(ax, result, label, values, limit)
+        drawn = series_panel(ax, result, label, values, limit)
+        mark_binding(ax, result, kind)
+        return drawn
 
     name = "Force on the base" if "force" in label else "Moment on the base"
     return name, draw

@@ -1,0 +1,651 @@
+"""Continuous-time peaks of the dynamic limits between the grid samples.
+
+Torque, base force, base moment and base attitude are smooth functions of time between the
+knots (the spline is a polynomial there; its jerk jumps at the knots, so their derivatives
+may jump there, and every knot is a sample). For each side of each dynamic limit, per sample
+interval ``[t_k, t_{k+1}]`` of width ``h``:
+
+**Coverage bound, from the samples alone.** Linear interpolation misses a function ``f`` by
+at most ``M2 h^2 / 8`` on an interval where ``|f''| <= M2``, so
+
+    max over the interval of f <= max(f_k, f_{k+1}) + M2 h^2 / 8.
+
+``M2`` is estimated as `CURVATURE_SAFETY` (= 2) times the largest ``|f_{j-1} - 2 f_j +
+f_{j+1}| / h^2`` over the stencils centred at ``k - 1 .. k + 2`` within the segment: each such
+second difference equals ``f''`` at some point of its stencil, so the estimate holds whenever
+``|f''|`` varies by less than a factor 2 across three samples (true at any sampling that
+resolves the motion; a segment with fewer than 3 samples has no estimate, and its bound is
+``+inf``). This bound is what the GA screens with (``screen`` resolution).
+
+**Located peaks, on the exact dynamics.** Every interval whose bound comes within
+`REFINE_MARGIN` (normalised) of the limit, or reaches the side's largest sample (where the
+side's own maximum may be), is searched, all of them at once in one or two batched dynamics
+calls. Round 1: 7 equally spaced interior points and a cluster of 8 points spaced
+``h / 96`` around the maximum of the cubic through the four nearest samples. When the best
+point has cluster points on both sides (or is an end of the interval) the peak is
+*settled*; otherwise round 2 puts a second cluster around the vertex of the parabola through
+the best point and its neighbours. The interval's maximum is the vertex of the parabola
+through the best point and its two neighbours (``d = h / 96`` apart): its time is located
+within that bracket, and parabolic interpolation misses the value by at most
+``M3 d^3 / (9 sqrt 3)`` with ``M3`` the largest third derivative (about 1e-10 N m on the
+demo's torque). A trajectory searched again nearby (the polish asks for one point after
+another) starts from the clusters around its previous peaks, evaluated in the same call as
+the grid. Intervals left unsearched keep the larger end sample and are covered by their
+bound, which is below the limit by the margin. Each searched interval also gets a bound from
+its evaluated points (each gap ``g`` with ``M2 g^2 / 8``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from jerkplan.limits.contract import Limit
+from jerkplan.limits.intervals import IntervalPeaks
+from jerkplan.limits.motion import PointMotion, PointQuery, SampledMotion, point_values
+from jerkplan.trajectory.spline import KnotSpline
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+CURVATURE_SAFETY = 2.0
+"""Factor on the largest nearby second difference that estimates ``max |f''|`` (above)."""
+
+REFINE_MARGIN = 1e-2
+"""An interval whose coverage bound is within this (normalised) of its limit is searched."""
+
+_COARSE = 8
+"""The first round splits the interval into this many equal parts (7 interior points)."""
+
+_FINE = 8
+BRACKET_DIVISIONS = 96
+"""... and adds ``_FINE`` points spaced ``h / BRACKET_DIVISIONS`` around the samples' guess."""
+
+PointEvaluator = Callable[[IntArray, IntArray, IntArray, FloatArray], PointMotion]
+"""``(population, segment, sample, t) -> PointMotion`` at B points (`MotionSampler.at_points`)."""
+
+
+def _side_values(limit: Limit, values: FloatArray) -> FloatArray:
+    """``sign * value - rhs`` per side: values (..., channels) -> (..., K)."""
+    channel, sign, rhs = limit.sides
+    return np.asarray(sign * values[..., channel] - rhs)
+
+
+def _sampled_sides(
+    limit: Limit, motion: SampledMotion, spline: KnotSpline
+) -> tuple[FloatArray, FloatArray, FloatArray] | None:
+    """A limit's side excess at the samples (P, S, Ns, K), with each interval's larger end
+    and coverage bound (P, S, Ns - 1, K); None when the motion lacks the quantity."""
+    values = limit.source(motion)
+    if values is None:
+        return None
+    P, S, Ns = motion.population, spline.n_segments, spline.samples_per_segment
+    excess = _side_values(limit, values).reshape(P, S, Ns, -1)
+    ends, bound = coverage_bounds(spline, excess)
+    return excess, ends, bound
+
+
+def coverage_bounds(spline: KnotSpline, excess: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The larger end and the coverage bound of every sample interval.
+
+    Args:
+        spline: the problem's spline (the grid).
+        excess: shape (P, S, Ns, K), a side's excess at every sample.
+
+    Returns:
+        ``ends`` and ``bound``, each of shape (P, S, Ns - 1, K).
+    """
+    ends = np.maximum(excess[:, :, :-1], excess[:, :, 1:])
+    Ns = spline.samples_per_segment
+    if Ns < 3:
+        return ends, np.full_like(ends, np.inf)
+    second = np.abs(
+        excess[:, :, :-2] - 2.0 * excess[:, :, 1:-1] + excess[:, :, 2:]
+    )  # centres 1..Ns-2
+    # per sample centre j in 0..Ns-1 (ends get their neighbour's), then per interval k the
+    # stencils centred at k-1 .. k+2
+    centred = np.concatenate([second[:, :, :1], second, second[:, :, -1:]], axis=2)  # (.., Ns, K)
+    padded = np.concatenate([centred[:, :, :1], centred, centred[:, :, -1:]], axis=2)
+    stacked = np.stack([padded[:, :, j : j + Ns - 1] for j in range(4)], axis=0)
+    largest = stacked.max(axis=0)  # second difference = f'' h^2, so M2 h^2 = safety * largest
+    return ends, ends + CURVATURE_SAFETY * largest / 8.0
+
+
+def screen_bounds(
+    limits: tuple[Limit, ...], motion: SampledMotion, spline: KnotSpline
+) -> dict[str, IntervalPeaks]:
+    """The GA's screening rule: per segment, the largest sample plus ``M2 h^2 / 8``.
+
+    The coverage bound with one curvature estimate per segment (`CURVATURE_SAFETY` times the
+    largest second difference in it): never below any interval's bound of
+    `coverage_bounds`, and one reduction per segment, so it costs about as much as reading the
+    samples. Works for every limit (its `Limit.source`).
+
+    Returns:
+        per limit kind, `IntervalPeaks` with one entry per segment (S, not S * (Ns - 1)).
+    """
+    P, S, Ns = motion.population, spline.n_segments, spline.samples_per_segment
+    found: dict[str, IntervalPeaks] = {}
+    for limit in limits:
+        values = limit.source(motion)
+        if values is None:
+            continue
+        excess = _side_values(limit, values).reshape(P, S, Ns, -1)
+        top = excess.max(axis=2)  # (P, S, K)
+        if Ns < 3:
+            bound = np.full_like(top, np.inf)
+        else:
+            second = np.abs(excess[:, :, :-2] - 2.0 * excess[:, :, 1:-1] + excess[:, :, 2:])
+            bound = top + CURVATURE_SAFETY * second.max(axis=2) / 8.0
+        where = np.argmax(excess, axis=2)
+        time = (
+            spline.knot_times[:-1, None] + spline.durations[:, None] * spline.normalised_grid[where]
+        )
+        found[limit.kind] = IntervalPeaks(
+            excess=bound, time=time, located=np.zeros(bound.shape, dtype=bool), bound=bound
+        )
+    return found
+
+
+@dataclass(frozen=True)
+class WarmStart:
+    """Clusters of `_FINE` points around peaks located for one earlier trajectory.
+
+    Attributes:
+        kinds: limit kind of each entry, (L,).
+        interval, side: interval index (segment-major) and side of each entry, (L,) each.
+        t: normalised time of each entry's peak, (L,).
+        points: the dynamics at `query` for the current trajectory, or None before the call.
+    """
+
+    kinds: tuple[str, ...]
+    interval: IntArray
+    side: IntArray
+    t: FloatArray
+    points: PointMotion | None = None
+
+    @property
+    def count(self) -> int:
+        return int(self.interval.size)
+
+    @staticmethod
+    def of(peaks: Mapping[str, IntervalPeaks], spline: KnotSpline) -> WarmStart:
+        """The located peaks of a motion of one trajectory."""
+        kinds: list[str] = []
+        intervals: list[IntArray] = []
+        sides: list[IntArray] = []
+        times: list[FloatArray] = []
+        Ns = spline.samples_per_segment
+        for kind, found in peaks.items():
+            interval, side = np.nonzero(found.located[0])
+            seg = interval // (Ns - 1)
+            kinds += [kind] * interval.size
+            intervals.append(interval)
+            sides.append(side)
+            times.append(
+                (found.time[0, interval, side] - spline.knot_times[seg]) / spline.durations[seg]
+            )
+        empty = np.zeros(0, dtype=np.int64)
+        return WarmStart(
+            tuple(kinds),
+            np.concatenate(intervals or [empty]).astype(np.int64),
+            np.concatenate(sides or [empty]).astype(np.int64),
+            np.concatenate(times or [np.zeros(0)]),
+        )
+
+    def query(self, spline: KnotSpline) -> PointQuery:
+        """The cluster points of every entry, for trajectory 0, entry-major."""
+        Ns = spline.samples_per_segment
+        seg, sample = np.divmod(self.interval, Ns - 1)
+        grid = spline.normalised_grid
+        width = grid[sample + 1] - grid[sample]
+        cluster = _cluster(np.clip(self.t, grid[sample], grid[sample + 1]), grid[sample], width)
+        L = self.count
+        return (
+            np.zeros(L * _FINE, dtype=np.int64),
+            np.repeat(seg, _FINE),
+            np.repeat(sample, _FINE),
+            cluster.reshape(-1),
+        )
+
+    def match(
+        self, key: IntArray, jobs: list[Any], spline: KnotSpline
+    ) -> tuple[IntArray, FloatArray, FloatArray]:
+        """For chosen rows (key: job index, interval, side; (B, 3)) the warm entry that
+        matches (or -1), and every entry's cluster times and side values, (L, _FINE)."""
+        assert self.points is not None
+        _, _, _, t = self.query(spline)
+        times = t.reshape(self.count, _FINE)
+        values = np.full((self.count, _FINE), -np.inf)
+        row = np.full(key.shape[0], -1)
+        for index, job in enumerate(jobs):
+            limit = job[0]
+            mine = np.flatnonzero(np.array([kind == limit.kind for kind in self.kinds], dtype=bool))
+            if mine.size == 0:
+                continue
+            raw = point_values(limit.kind, self.points)
+            assert raw is not None
+            channel, sign, rhs = limit.sides
+            for entry in mine:
+                columns = np.arange(entry * _FINE, (entry + 1) * _FINE)
+                side = self.side[entry]
+                values[entry] = sign[side] * raw[columns, channel[side]] - rhs[side]
+                hit = np.flatnonzero(
+                    (key[:, 0] == index) & (key[:, 1] == self.interval[entry]) & (key[:, 2] == side)
+                )
+                row[hit] = entry
+        return row, times, values
+
+
+def interval_peaks(
+    limits: tuple[Limit, ...],
+    motion: SampledMotion,
+    spline: KnotSpline,
+    evaluate: PointEvaluator,
+    warm: WarmStart | None = None,
+) -> dict[str, IntervalPeaks]:
+    """The maxima of every side of the dynamic ``limits`` over every sample interval.
+
+    Args:
+        limits: dynamic limits that are set.
+        motion: the grid motion of P trajectories.
+        spline: the problem's spline.
+        evaluate: the exact dynamics at arbitrary points.
+        warm: clusters already evaluated around the peaks of a previous, nearby motion
+            (`WarmStart`); an interval chosen again starts from its cluster, saving a call.
+
+    Returns:
+        per limit kind, its `IntervalPeaks` (intervals segment-major, ``S * (Ns - 1)``).
+    """
+    P, Ns = motion.population, spline.samples_per_segment
+    grid = spline.normalised_grid
+    h_norm = np.diff(grid)  # (Ns-1,)
+    starts = spline.knot_times[:-1, None] + spline.durations[:, None] * grid[None, :-1]
+    found: dict[str, IntervalPeaks] = {}
+    jobs: list[tuple[Limit, FloatArray, FloatArray, FloatArray, tuple[IntArray, ...]]] = []
+    for limit in limits:
+        sampled = _sampled_sides(limit, motion, spline)
+        if sampled is None:
+            continue
+        excess, ends, bound = sampled
+        scale = limit.scale[limit.sides[0]]
+        # near the limit, or where the side's own maximum may be (so `Limit.peak` is exact)
+        top = excess.max(axis=2, keepdims=True).max(axis=1, keepdims=True)  # (P, 1, 1, K)
+        chosen = np.nonzero((bound / scale >= -REFINE_MARGIN) | (bound >= top))
+        jobs.append((limit, excess, ends, bound, chosen))
+    if not any(job[4][0].size for job in jobs):
+        for limit, excess, ends, bound, _ in jobs:
+            found[limit.kind] = _unsearched(excess, ends, bound, starts, spline)
+        return found
+    # ---- one batched search over every chosen interval of every limit -------------------
+    owner = np.concatenate([np.full(job[4][0].size, i) for i, job in enumerate(jobs)])
+    p = np.concatenate([job[4][0] for job in jobs]).astype(np.int64)
+    seg = np.concatenate([job[4][1] for job in jobs]).astype(np.int64)
+    k = np.concatenate([job[4][2] for job in jobs]).astype(np.int64)
+    side = np.concatenate([job[4][3] for job in jobs]).astype(np.int64)
+    B = p.size
+    left = np.concatenate([job[1][job[4][0], job[4][1], job[4][2], job[4][3]] for job in jobs])
+    right = np.concatenate([job[1][job[4][0], job[4][1], job[4][2] + 1, job[4][3]] for job in jobs])
+
+    def values_at(chosen: IntArray, t: FloatArray) -> FloatArray:
+        """Side excess of the chosen intervals at normalised times t (C, R), shape (C, R)."""
+        R = t.shape[1]
+        points = evaluate(
+            np.repeat(p[chosen], R),
+            np.repeat(seg[chosen], R),
+            np.repeat(k[chosen], R),
+            t.reshape(-1),
+        )
+        out = np.empty(chosen.size * R)
+        owners = np.repeat(owner[chosen], R)
+        sides = np.repeat(side[chosen], R)
+        for index, job in enumerate(jobs):
+            mine = owners == index
+            if not mine.any():
+                continue
+            raw = point_values(job[0].kind, points)
+            assert raw is not None
+            channel, sign, rhs = job[0].sides
+            which = sides[mine]
+            out[mine] = sign[which] * raw[mine, channel[which]] - rhs[which]
+        return out.reshape(chosen.size, R)
+
+    t0 = grid[k]
+    width = h_norm[k]
+    margin = np.concatenate([(job[3] - job[2])[job[4]] for job in jobs])  # M2 h^2 / 8
+    guess = np.concatenate([_vertex_guess(job[1], job[4], grid) for job in jobs])
+    # a warm start: intervals whose peak was located at the previous call get a cluster
+    # around that time, evaluated with the grid; the others a first round of their own
+    warm_row = np.full(B, -1)
+    warm_times = warm_values = np.zeros((0, _FINE))
+    if warm is not None and warm.count:
+        key = np.stack([owner, seg * (Ns - 1) + k, side], axis=1)
+        warm_row, warm_times, warm_values = warm.match(key, jobs, spline)
+    groups: list[tuple[IntArray, FloatArray, FloatArray]] = []
+    hot = np.flatnonzero(warm_row >= 0)
+    if hot.size:
+        times = np.concatenate(
+            [t0[hot, None], warm_times[warm_row[hot]], (t0 + width)[hot, None]], axis=1
+        )
+        values = np.concatenate(
+            [left[hot, None], warm_values[warm_row[hot]], right[hot, None]], axis=1
+        )
+        groups.append((hot, times, values))
+    cold = np.flatnonzero(warm_row < 0)
+    if cold.size:
+        # round 1: a coarse grid of the interval and a fine cluster around the samples' guess
+        coarse = t0[cold, None] + width[cold, None] * np.arange(1, _COARSE) / _COARSE
+        inner = np.concatenate([coarse, _cluster(guess[cold], t0[cold], width[cold])], axis=1)
+        times = np.concatenate([t0[cold, None], inner, (t0 + width)[cold, None]], axis=1)
+        values = np.concatenate(
+            [left[cold, None], values_at(cold, inner), right[cold, None]], axis=1
+        )
+        groups.append((cold, times, values))
+    peak, peak_t, whole = np.empty(B), np.empty(B), np.empty(B)
+    sorted_groups = [(rows, *_sorted(times, values)) for rows, times, values in groups]
+    # round 2, where the maximum fell outside the fine cluster: a cluster around the vertex
+    # of the parabola through the best point and its neighbours, one call for every group
+    pending: list[tuple[IntArray, FloatArray, FloatArray, FloatArray]] = []
+    for rows, times, values in sorted_groups:
+        best, settled = _settled(times, values, width[rows])
+        peak[rows], peak_t[rows], whole[rows] = _finish(
+            times, values, best, width[rows], margin[rows]
+        )
+        again = np.flatnonzero(~settled)
+        if again.size:
+            j = np.clip(best[again], 1, times.shape[1] - 2)
+            vertex, _ = _parabola_vertex(*_triple(times[again], values[again], j))
+            second = _cluster(vertex, t0[rows[again]], width[rows[again]])
+            pending.append((rows[again], times[again], values[again], second))
+    if pending:
+        every = np.concatenate([item[0] for item in pending])
+        fresh = values_at(every, np.concatenate([item[3] for item in pending]))
+        offset = 0
+        for rows, times, values, second in pending:
+            count = rows.size
+            times2, values2 = _sorted(
+                np.concatenate([times, second], axis=1),
+                np.concatenate([values, fresh[offset : offset + count]], axis=1),
+            )
+            offset += count
+            best2, _ = _settled(times2, values2, width[rows])
+            peak[rows], peak_t[rows], whole[rows] = _finish(
+                times2, values2, best2, width[rows], margin[rows]
+            )
+    for index, job in enumerate(jobs):
+        limit, excess, ends, bound, chosen = job
+        mine = owner == index
+        result = _unsearched(excess, ends, bound, starts, spline)
+        K = ends.shape[-1]
+        value = result.excess.reshape(ends.shape).copy()
+        when = result.time.reshape(ends.shape).copy()
+        located = np.zeros(ends.shape, dtype=bool)
+        tight = bound.copy()
+        value[chosen] = peak[mine]
+        when[chosen] = spline.knot_times[chosen[1]] + spline.durations[chosen[1]] * peak_t[mine]
+        located[chosen] = True
+        tight[chosen] = whole[mine]
+        found[limit.kind] = IntervalPeaks(
+            excess=value.reshape(P, -1, K),
+            time=when.reshape(P, -1, K),
+            located=located.reshape(P, -1, K),
+            bound=tight.reshape(P, -1, K),
+        )
+    return found
+
+
+def _cluster(centre: FloatArray, t0: FloatArray, width: FloatArray) -> FloatArray:
+    """`_FINE` points spaced ``width / BRACKET_DIVISIONS`` around ``centre``, kept in the
+    interval ``[t0, t0 + width]`` (shifted, not clipped, so the spacing stays); (C, _FINE)."""
+    half = (_FINE - 1) / 2.0 / BRACKET_DIVISIONS * width
+    middle = np.clip(centre, t0 + half, t0 + width - half)
+    offsets = (np.arange(_FINE) - (_FINE - 1) / 2.0) / BRACKET_DIVISIONS
+    return np.asarray(middle[:, None] + width[:, None] * offsets[None, :])
+
+
+def _sorted(times: FloatArray, values: FloatArray) -> tuple[FloatArray, FloatArray]:
+    order = np.argsort(times, axis=1, kind="stable")
+    return np.take_along_axis(times, order, axis=1), np.take_along_axis(values, order, axis=1)
+
+
+def _finish(
+    times: FloatArray, values: FloatArray, best: IntArray, width: FloatArray, margin: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The located maximum of sorted evaluations, its time, and a bound over the interval.
+
+    The maximum is the vertex of the parabola through the best point and its two neighbours
+    (spaced ``h / BRACKET_DIVISIONS`` once settled), or the best point itself at an end of the
+    interval. The bound takes every gap between evaluated points with its own interpolation
+    error ``M2 gap^2 / 8`` (``margin`` is ``M2 h^2 / 8``).
+    """
+    rows = np.arange(times.shape[0])
+    last = times.shape[1] - 1
+    j = np.clip(best, 1, last - 1)
+    ta, tb, tc, fa, fb, fc = _triple(times, values, j)
+    vertex, concave = _parabola_vertex(ta, tb, tc, fa, fb, fc)
+    concave &= (best > 0) & (best < last)
+    predicted = _parabola_value(ta, tb, tc, fa, fb, fc, vertex)
+    evaluated = values[rows, best]
+    take = concave & (predicted > evaluated)
+    peak = np.where(take, predicted, evaluated)
+    peak_t = np.where(take, vertex, times[rows, best])
+    gaps = np.diff(times, axis=1) / width[:, None]
+    pieces = np.maximum(values[:, :-1], values[:, 1:]) + margin[:, None] * gaps**2
+    return peak, peak_t, np.maximum(pieces.max(axis=1), peak)
+
+
+def _settled(
+    times: FloatArray, values: FloatArray, width: FloatArray
+) -> tuple[IntArray, NDArray[np.bool_]]:
+    """Best point per row, and whether it is resolved: at an end of the interval, or with
+    both neighbours at the fine spacing."""
+    rows = np.arange(times.shape[0])
+    best = np.argmax(values, axis=1)
+    last = times.shape[1] - 1
+    j = np.clip(best, 1, last - 1)
+    fine = 1.01 * width / BRACKET_DIVISIONS
+    close = (times[rows, j] - times[rows, j - 1] <= fine) & (
+        times[rows, j + 1] - times[rows, j] <= fine
+    )
+    close &= (times[rows, j] > times[rows, j - 1]) & (times[rows, j + 1] > times[rows, j])
+    at_end = (best == 0) | (best == last)
+    return best, at_end | close
+
+
+def _triple(
+    times: FloatArray, values: FloatArray, j: IntArray
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray]:
+    rows = np.arange(times.shape[0])
+    return (
+        times[rows, j - 1],
+        times[rows, j],
+        times[rows, j + 1],
+        values[rows, j - 1],
+        values[rows, j],
+        values[rows, j + 1],
+    )
+
+
+def _parabola_value(
+    ta: FloatArray,
+    tb: FloatArray,
+    tc: FloatArray,
+    fa: FloatArray,
+    fb: FloatArray,
+    fc: FloatArray,
+    t: FloatArray,
+) -> FloatArray:
+    """The parabola through three points (distinct times) at t (Lagrange form)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        la = (t - tb) * (t - tc) / ((ta - tb) * (ta - tc))
+        lb = (t - ta) * (t - tc) / ((tb - ta) * (tb - tc))
+        lc = (t - ta) * (t - tb) / ((tc - ta) * (tc - tb))
+        value = fa * la + fb * lb + fc * lc
+    return np.asarray(np.where(np.isfinite(value), value, -np.inf))
+
+
+def _vertex_guess(excess: FloatArray, chosen: tuple[IntArray, ...], grid: FloatArray) -> FloatArray:
+    """Where the samples put each chosen interval's maximum: normalised time, shape (B,).
+
+    The maximum in the interval of the cubic through its two end samples and their outer
+    neighbours (within the segment; the parabola through three samples at a segment's edge),
+    clipped to the interval; its midpoint when neither has a maximum inside.
+    """
+    p, seg, k, side = chosen
+    Ns = grid.size
+    middle = 0.5 * (grid[k] + grid[k + 1])
+    if Ns < 3:
+        return np.asarray(middle)
+    centre = np.clip(
+        np.where(excess[p, seg, k + 1, side] > excess[p, seg, k, side], k + 1, k), 1, Ns - 2
+    )
+    fa, fb, fc = (excess[p, seg, centre + d, side] for d in (-1, 0, 1))
+    vertex, concave = _parabola_vertex(grid[centre - 1], grid[centre], grid[centre + 1], fa, fb, fc)
+    guess = np.where(concave, vertex, middle)
+    if Ns >= 4:
+        start = np.clip(k - 1, 0, Ns - 4)
+        f = np.stack([excess[p, seg, start + d, side] for d in range(4)], axis=1)  # (B, 4)
+        h = grid[1] - grid[0]
+        u = np.linspace(0.0, 3.0, 4)
+        # the cubic in u = (t - t_start) / h through the four samples, lowest order first
+        inverse = np.linalg.inv(np.vander(u, 4, increasing=True))
+        c = f @ inverse.T  # (B, 4)
+        # roots of c1 + 2 c2 u + 3 c3 u^2 with a negative second derivative, in the interval
+        a2, a1, a0 = 3.0 * c[:, 3], 2.0 * c[:, 2], c[:, 1]
+        disc = a1 * a1 - 4.0 * a2 * a0
+        root = np.sqrt(np.maximum(disc, 0.0))
+        lo = (k - start).astype(np.float64)
+        best = np.full(k.shape, np.nan)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            for candidate in ((-a1 + root) / (2.0 * a2), (-a1 - root) / (2.0 * a2), -a0 / a1):
+                curvature = 2.0 * c[:, 2] + 6.0 * c[:, 3] * candidate
+                ok = (disc >= 0.0) & (candidate >= lo) & (candidate <= lo + 1.0) & (curvature < 0.0)
+                ok &= np.isfinite(candidate) & np.isnan(best)
+                best = np.where(ok, candidate, best)
+        cubic = grid[start] + best * h
+        guess = np.where(np.isfinite(cubic), cubic, guess)
+    return np.asarray(np.clip(guess, grid[k], grid[k + 1]))
+
+
+def _parabola_vertex(
+    ta: FloatArray, tb: FloatArray, tc: FloatArray, fa: FloatArray, fb: FloatArray, fc: FloatArray
+) -> tuple[FloatArray, NDArray[np.bool_]]:
+    """Vertex time of the parabola through three points (any spacing), clipped to [ta, tc],
+    and whether it is a maximum (the parabola is concave)."""
+    numerator = (tb - ta) ** 2 * (fb - fc) - (tb - tc) ** 2 * (fb - fa)
+    denominator = (tb - ta) * (fb - fc) - (tb - tc) * (fb - fa)
+    # concave: the second divided difference is negative
+    second = (fc - fb) / np.where(tc > tb, tc - tb, 1.0) - (fb - fa) / np.where(
+        tb > ta, tb - ta, 1.0
+    )
+    concave = (second < 0.0) & (denominator != 0.0) & (tc > tb) & (tb > ta)
+    vertex = tb - 0.5 * numerator / np.where(concave, denominator, 1.0)
+    return np.clip(np.where(concave, vertex, tb), ta, tc), concave
+
+
+def _unsearched(
+    excess: FloatArray, ends: FloatArray, bound: FloatArray, starts: FloatArray, spline: KnotSpline
+) -> IntervalPeaks:
+    """Intervals judged by their larger end sample (covered by ``bound``); (P, S, Ns-1, K)."""
+    P, _, _, K = ends.shape
+    h = spline.durations[:, None] * np.diff(spline.normalised_grid)[None, :]  # (S, Ns-1)
+    later = excess[:, :, 1:] > excess[:, :, :-1]
+    time = starts[None, :, :, None] + np.where(later, h[None, :, :, None], 0.0)
+    return IntervalPeaks(
+        excess=ends.reshape(P, -1, K),
+        time=time.reshape(P, -1, K),
+        located=np.zeros((P, ends.shape[1] * ends.shape[2], K), dtype=bool),
+        bound=bound.reshape(P, -1, K),
+    )
+
+
+def frozen_points(
+    limits: tuple[Limit, ...],
+    reference: Mapping[str, IntervalPeaks],
+    population: int,
+    spline: KnotSpline,
+) -> PointQuery:
+    """The points `frozen_peaks` reads: every located peak of ``reference`` (a motion of one
+    trajectory), for each of ``population`` trajectories, trajectory-major."""
+    Ns = spline.samples_per_segment
+    located = [
+        np.nonzero(reference[limit.kind].located[0]) for limit in limits if limit.kind in reference
+    ]
+    intervals = np.concatenate([where[0] for where in located] or [np.zeros(0, dtype=np.int64)])
+    times = np.concatenate(
+        [
+            reference[limit.kind].time[0][where]
+            for limit, where in zip(
+                [lm for lm in limits if lm.kind in reference], located, strict=True
+            )
+        ]
+        or [np.zeros(0)]
+    )
+    seg, sample = np.divmod(intervals.astype(np.int64), Ns - 1)
+    t = np.clip((times - spline.knot_times[seg]) / spline.durations[seg], 0.0, 1.0)
+    count = intervals.size
+    return (
+        np.repeat(np.arange(population, dtype=np.int64), count),
+        np.tile(seg, population),
+        np.tile(sample, population),
+        np.tile(t, population),
+    )
+
+
+def frozen_peaks(
+    limits: tuple[Limit, ...],
+    reference: Mapping[str, IntervalPeaks],
+    motion: SampledMotion,
+    spline: KnotSpline,
+    points: PointMotion | None,
+) -> dict[str, IntervalPeaks]:
+    """Every motion's interval values at the peak times located for one reference motion.
+
+    For finite differences around a reference point: an interval maximum located at time
+    ``t*`` there is read at that same ``t*`` for every motion, the rest at their larger end
+    sample. By the envelope theorem the derivative of a maximum is the derivative at its
+    argmax, so central differences of these values are those of the true maxima to second
+    order, at no search per motion.
+
+    Args:
+        limits: the dynamic limits of ``reference``.
+        reference: `interval_peaks` of one motion (population 1).
+        motion: the grid motion of P trajectories near it.
+        spline: the problem's spline.
+        points: the dynamics at `frozen_points` of ``motion`` (None when there are none).
+    """
+    P = motion.population
+    starts = (
+        spline.knot_times[:-1, None] + spline.durations[:, None] * spline.normalised_grid[None, :-1]
+    )
+    present = [limit for limit in limits if limit.kind in reference]
+    count = sum(int(reference[limit.kind].located[0].sum()) for limit in present)
+    found: dict[str, IntervalPeaks] = {}
+    offset = 0
+    for limit in present:
+        sampled = _sampled_sides(limit, motion, spline)
+        if sampled is None:
+            continue
+        excess, ends, bound = sampled
+        result = _unsearched(excess, ends, bound, starts, spline)
+        interval, side = np.nonzero(reference[limit.kind].located[0])
+        size = interval.size
+        value, located, time = result.excess.copy(), result.located.copy(), result.time.copy()
+        if size:
+            assert points is not None
+            raw = point_values(limit.kind, points)
+            assert raw is not None
+            channel, sign, rhs = limit.sides
+            columns = (np.arange(P)[:, None] * count + offset + np.arange(size)[None, :]).ravel()
+            which = np.tile(side, P)
+            at_peak = (sign[which] * raw[columns, channel[which]] - rhs[which]).reshape(P, size)
+            value[:, interval, side] = at_peak
+            located[:, interval, side] = True
+            time[:, interval, side] = reference[limit.kind].time[0, interval, side]
+        offset += size
+        found[limit.kind] = IntervalPeaks(value, time, located, result.bound)
+    return found

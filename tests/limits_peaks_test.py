@@ -1,0 +1,170 @@
+"""Torque and base limits between the samples, against the hand-derived planar model.
+
+The reference is the Lagrangian model of `tests.robot_helpers` (numpy only, mass matrix from
+the kinetic energy), vectorised here over points and checked against the original at a few
+states; it is sampled at 5,000 points per segment, far finer than any grid.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from jerkplan.limits import FEASIBILITY_TOLERANCE, LIMIT_KINDS, LimitSet
+from jerkplan.problem.loader import load_problem
+from jerkplan.problem.model import FloatArray, JointBounds, Problem
+from jerkplan.trajectory.baseline import baseline_knots
+from tests.problem_files import paper_task
+from tests.robot_helpers import INERTIAS, MASSES, lagrangian_dynamics
+
+DENSE = 5000
+"""Reference points per segment."""
+
+
+def _batch_jacobians(Q: FloatArray) -> tuple[list[FloatArray], list[FloatArray]]:
+    """Centre-of-mass Jacobians (B, 2, 5) and angle rows (5,) of the hand model at Q (B, 5)."""
+    B = Q.shape[0]
+    th, p1 = Q[:, 2], Q[:, 2] + Q[:, 3]
+    p2 = p1 + Q[:, 4]
+    du1 = np.stack([-np.sin(p1), np.cos(p1)], axis=1)
+    du2 = np.stack([-np.sin(p2), np.cos(p2)], axis=1)
+    dth = np.stack([-0.5 * np.sin(th), 0.5 * np.cos(th)], axis=1)
+    J0 = np.zeros((B, 2, 5), dtype=Q.dtype)
+    J0[:, :, 0:2] = np.eye(2)
+    J1, J2 = J0.copy(), J0.copy()
+    J1[:, :, 2] = dth + 0.5 * du1
+    J1[:, :, 3] = 0.5 * du1
+    J2[:, :, 2] = dth + du1 + 0.5 * du2
+    J2[:, :, 3] = du1 + 0.5 * du2
+    J2[:, :, 4] = 0.5 * du2
+    W = [np.array([0, 0, 1, 0, 0.0]), np.array([0, 0, 1, 1, 0.0]), np.array([0, 0, 1, 1, 1.0])]
+    return [J0, J1, J2], W
+
+
+def _batch_mass(Q: FloatArray) -> FloatArray:
+    Jc, W = _batch_jacobians(Q)
+    M = np.zeros((Q.shape[0], 5, 5), dtype=Q.dtype)
+    for m, inertia, J, w in zip(MASSES, INERTIAS, Jc, W, strict=True):
+        M = M + m * np.einsum("bik,bil->bkl", J, J) + inertia * np.outer(w, w)
+    return M
+
+
+def hand_dynamics(q: FloatArray, qd: FloatArray, qdd: FloatArray) -> dict[str, FloatArray]:
+    """Torques (B, 2), base force norm (B,) and moment norm (B,) of the hand model, base at
+    the origin with angle 0 (zero gravity: none of them depends on the base pose)."""
+    B = q.shape[0]
+    Q = np.concatenate([np.zeros((B, 3)), q], axis=1)
+    M = _batch_mass(Q)
+    dM = np.empty((B, 5, 5, 5))
+    for k in range(5):  # complex step, as the original
+        Qc = Q.astype(complex)
+        Qc[:, k] += 1e-30j
+        dM[..., k] = _batch_mass(Qc).imag / 1e-30
+    Mb, Mbm = M[:, :3, :3], M[:, :3, 3:]
+    vb = -np.linalg.solve(Mb, np.einsum("bij,bj->bi", Mbm, qd)[..., None])[..., 0]
+    Qd = np.concatenate([vb, qd], axis=1)
+    Mdot = np.einsum("bijk,bk->bij", dM, Qd)
+    c = np.einsum("bij,bj->bi", Mdot, Qd) - 0.5 * np.einsum("bi,bijk,bj->bk", Qd, dM, Qd)
+    rhs = np.einsum("bij,bj->bi", Mbm, qdd) + c[:, :3]
+    ab = -np.linalg.solve(Mb, rhs[..., None])[..., 0]
+    tau = np.einsum("bji,bj->bi", Mbm, ab) + np.einsum("bij,bj->bi", M[:, 3:, 3:], qdd) + c[:, 3:]
+    return {
+        "tau": tau,
+        "base_force": np.linalg.norm(MASSES[0] * ab[:, :2], axis=1),
+        "base_moment": np.abs(INERTIAS[0] * ab[:, 2]),
+    }
+
+
+def test_the_vectorised_hand_model_is_the_hand_model() -> None:
+    rng = np.random.default_rng(3)
+    q, qd, qdd = rng.normal(size=(3, 6, 2))
+    batch = hand_dynamics(q, qd, qdd)
+    for b in range(6):
+        ref = lagrangian_dynamics(np.concatenate([[0.0, 0.0, 0.0], q[b]]), qd[b], qdd[b])
+        np.testing.assert_allclose(batch["tau"][b], ref["tau"], rtol=1e-9, atol=1e-12)
+        np.testing.assert_allclose(
+            batch["base_force"][b], np.linalg.norm(ref["force"]), rtol=1e-9, atol=1e-12
+        )
+        np.testing.assert_allclose(batch["base_moment"][b], abs(ref["moment_z"]), rtol=1e-9)
+
+
+def dense_peaks(problem: Problem, x: FloatArray) -> dict[str, FloatArray]:
+    """Largest ``sign * value`` per side of tau (4: upper j1, j2, then -lower) and of the base
+    norms, over DENSE points per segment of the hand model."""
+    spline = problem.spline
+    inside = np.linspace(1e-12, 1 - 1e-12, DENSE)
+    times = np.concatenate(
+        [spline.knot_times[i] + spline.durations[i] * inside for i in range(spline.n_segments)]
+    )
+    q, qd, qdd = (spline.evaluate(x, times, order) for order in range(3))
+    dyn = hand_dynamics(q, qd, qdd)
+    tau = dyn["tau"]
+    return {
+        "tau": np.concatenate([tau.max(axis=0), (-tau).max(axis=0)]),
+        "base_force": np.array([dyn["base_force"].max()]),
+        "base_moment": np.array([dyn["base_moment"].max()]),
+    }
+
+
+LIMITS = "  v: 3.0\n  a: 3.0\n  tau: 3.0\n  base_force: 5.0\n  base_moment: 3.0\n"
+
+
+@pytest.fixture(scope="module")
+def planar(tmp_path_factory: pytest.TempPathFactory) -> Problem:
+    folder: Path = tmp_path_factory.mktemp("peaks")
+    path = folder / "planar.yaml"
+    path.write_text(paper_task(LIMITS))
+    return load_problem(path)
+
+
+def _on_the_grid_maximum(problem: Problem, x: FloatArray) -> Problem:
+    """The problem with every dynamic limit equal to the sampled maximum of ``x``."""
+    grid = LimitSet(problem, resolution="grid")
+    motion = grid.motion(x[None, :])
+    assert motion.tau is not None and motion.base_force is not None
+    assert motion.base_moment is not None
+    limits = replace(
+        problem.limits,
+        tau=JointBounds(motion.tau[0].min(axis=(0, 1)), motion.tau[0].max(axis=(0, 1))),
+        base_force=float(motion.base_force.max()),
+        base_moment=float(motion.base_moment.max()),
+    )
+    return replace(problem, limits=limits)
+
+
+def test_located_peaks_match_the_hand_model_sampled_at_5000_points(planar: Problem) -> None:
+    # Knots whose sampled maxima are exactly on the limits: the grid calls them feasible,
+    # the located peaks find the true maxima between samples.
+    rng = np.random.default_rng(12)
+    base = baseline_knots(planar.spline)
+    broken = 0
+    for _ in range(5):
+        x = base + 0.3 * rng.normal(size=base.size)
+        problem = _on_the_grid_maximum(planar, x)
+        grid = LimitSet(problem, resolution="grid")
+        dynamic = [LIMIT_KINDS.index(kind) for kind in ("tau", "base_force", "base_moment")]
+        assert grid.violations(grid.motion(x[None, :]))[0, dynamic].max() <= 1e-15
+        exact = LimitSet(problem)
+        screen = LimitSet(problem, resolution="screen")
+        motion, screened = exact.motion(x[None, :]), screen.motion(x[None, :])
+        reference = dense_peaks(problem, x)
+        for limit in exact.dynamic:
+            located = limit.peak(motion)[0]
+            dense = reference[limit.kind]
+            # the dense samples are 4e-4 s apart: they miss a peak by at most
+            # |f''| (2e-4)^2 / 2 ~ 1e-6 of these quantities (|f''| < 50 here); the located
+            # peak is never below them by more than round-off
+            assert (located >= dense - 1e-9).all(), limit.kind
+            assert (located - dense <= 2e-6).all(), limit.kind
+            # the GA's screening bound is never below the located peak
+            assert (limit.peak(screened)[0] >= located - 1e-12).all(), limit.kind
+            # every side sits on its sampled maximum: the violation is what the dense
+            # reference says (0 when the peak is at a sample, such as a knot)
+            channel, _, rhs = limit.sides
+            expected = np.maximum((dense - rhs) / limit.scale[channel], 0.0).max()
+            assert limit.violation(motion)[0] == pytest.approx(expected, abs=1e-6)
+        broken += exact.violations(motion)[0, LIMIT_KINDS.index("tau")] > FEASIBILITY_TOLERANCE
+    assert broken >= 3  # most random peaks fall between samples
