@@ -14,8 +14,11 @@ import numpy as np
 import pytest
 
 from jerkplan.limits import FEASIBILITY_TOLERANCE, LIMIT_KINDS, LimitSet
+from jerkplan.limits.attitude_check import attitude_maximum
 from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, JointBounds, Problem
+from jerkplan.robot.attitude import attitude_angles
+from jerkplan.robot.batch import free_floating_dynamics
 from jerkplan.trajectory.baseline import baseline_knots
 from tests.problem_files import paper_task
 from tests.robot_helpers import INERTIAS, MASSES, lagrangian_dynamics
@@ -168,3 +171,38 @@ def test_located_peaks_match_the_hand_model_sampled_at_5000_points(planar: Probl
             assert limit.violation(motion)[0] == pytest.approx(expected, abs=1e-6)
         broken += exact.violations(motion)[0, LIMIT_KINDS.index("tau")] > FEASIBILITY_TOLERANCE
     assert broken >= 3  # most random peaks fall between samples
+
+
+def test_the_attitude_between_samples_agrees_with_an_error_controlled_integration() -> None:
+    # UR5 on a spacecraft, whose attitude limit is set: the located maximum (the grid's
+    # fourth-order step from the interval's start) against step halving to 1e-10 rad, and
+    # both against the fourth-order scheme on a grid 32 times finer (error ~1e-15 rad: it
+    # agrees with 128 times finer to 1e-15).
+    problem = load_problem(Path(__file__).resolve().parents[1] / "configs" / "ur5-spacecraft.yaml")
+    rng = np.random.default_rng(4)
+    base = baseline_knots(problem.spline)
+    x = base + 0.2 * rng.normal(size=base.size)
+    exact = LimitSet(problem)
+    limit = next(lm for lm in exact.dynamic if lm.kind == "base_attitude")
+    located = float(limit.peak(exact.motion(x[None, :]))[0, 0])
+    integrated = attitude_maximum(problem, x)
+    assert integrated.error_estimate < 1e-8
+    times, angles = _fine_attitude(problem, x, 32 * (problem.spline.samples_per_segment - 1) + 1)
+    reference = float(angles.max())
+    assert abs(integrated.value - reference) <= integrated.error_estimate + 1e-12
+    # the located value carries the 50-sample grid's own integration error: 1e-9 rad here
+    # (3e-8 of the 0.0349 rad limit), which is why the report also integrates
+    assert located == pytest.approx(reference, abs=3e-9)
+    assert integrated.time == pytest.approx(float(times[np.argmax(angles)]), abs=1e-3)
+
+
+def _fine_attitude(
+    problem: Problem, x: FloatArray, per_segment: int
+) -> tuple[FloatArray, FloatArray]:
+    spline = replace(problem.spline, samples_per_segment=per_segment)
+    samples = spline.samples(x[None, :])[0]
+    dynamics = free_floating_dynamics(problem.robot, samples[0], samples[1], samples[2])
+    times = spline.sample_times.ravel()
+    w = dynamics.base_twist.reshape(-1, 6)[:, 3:]
+    wd = dynamics.base_accel.reshape(-1, 6)[:, 3:]
+    return times, attitude_angles(times, w, wd)

@@ -122,7 +122,8 @@ class ConvexProgram:
         matrix, offset = spline.jerk_polynomial_map()
         self.jerk_matrix = matrix.reshape(self.dimension, S, n, 3)
         self.jerk_offset = offset.reshape(S, n, 3)
-        self.limit_set = LimitSet(problem)
+        # the polish judges feasibility: only peaks that can come near a limit matter
+        self.limit_set = LimitSet(problem, every_peak=False)
         self._build_limit_rows()
 
     # -- kinematic limit rows ---------------------------------------------------------------

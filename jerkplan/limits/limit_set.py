@@ -58,6 +58,9 @@ LIMIT_KINDS: tuple[str, ...] = (
 FEASIBILITY_TOLERANCE = 1e-9
 """Largest normalised violation counted as met: round-off on a limit the optimum touches."""
 
+_WARM_POPULATION = 8
+"""Up to this many trajectories at once start from the last single one's peaks."""
+
 Resolution = Literal["exact", "screen", "grid"]
 """How a `LimitSet` judges a motion between its samples (see the module docstring)."""
 
@@ -103,6 +106,9 @@ class LimitSet:
     Args:
         problem: the problem.
         resolution: how motions are judged between samples (module docstring).
+        every_peak: at ``exact`` resolution, locate every side's own maximum too, far from
+            its limit (`Limit.peak` exact for every side, as the report and peak objectives
+            want); False locates only what can come near a limit (feasibility, the polish).
 
     Attributes:
         problem: the problem.
@@ -113,9 +119,12 @@ class LimitSet:
         affine: the set limits whose quantity is affine in the knots (the LP's rows).
     """
 
-    def __init__(self, problem: Problem, resolution: Resolution = "exact") -> None:
+    def __init__(
+        self, problem: Problem, resolution: Resolution = "exact", *, every_peak: bool = True
+    ) -> None:
         self.problem = problem
         self.resolution = resolution
+        self.every_peak = every_peak
         self.limits = problem_limits(problem.limits)
         self.active = tuple(limit for limit in self.limits if limit.is_set)
         self.dynamic = tuple(limit for limit in self.active if not limit.affine)
@@ -125,7 +134,11 @@ class LimitSet:
             problem,
             dynamics=bool(self.dynamic),
             attitude="base_attitude" in kinds,
-            extremes=resolution == "exact" and bool(self.affine),
+            extremes=tuple(
+                limit.order
+                for limit in self.affine
+                if resolution == "exact" and limit.order is not None
+            ),
         )
         self._last: tuple[FloatArray, SampledMotion] | None = None
         self._warm: WarmStart | None = None
@@ -156,12 +169,13 @@ class LimitSet:
         return self._exact(X)
 
     def _exact(self, X: FloatArray) -> SampledMotion:
-        """An ``exact`` motion with dynamic limits; one trajectory starts from the peaks
-        located for the previous one (`WarmStart`: their clusters go with the grid call)."""
+        """An ``exact`` motion with dynamic limits. A few trajectories (the polish's candidates)
+        start from the peaks located for the last single one (`WarmStart`: clusters around
+        them go with the grid call), which are usually where theirs are."""
         spline = self.problem.spline
-        warm = self._warm if X.shape[0] == 1 else None
+        warm = self._warm if X.shape[0] <= _WARM_POPULATION else None
         if warm is not None and warm.count:
-            motion, points = self.sampler.with_points(X, warm.query(spline))
+            motion, points = self.sampler.with_points(X, warm.query(spline, X.shape[0]))
             warm = replace(warm, points=points)
         else:
             motion, warm = self.sampler(X), None
@@ -171,7 +185,7 @@ class LimitSet:
         ) -> PointMotion:
             return self.sampler.at_points(motion, population, segment, sample, t)
 
-        peaks = interval_peaks(self.dynamic, motion, spline, evaluate, warm)
+        peaks = interval_peaks(self.dynamic, motion, spline, evaluate, warm, self.every_peak)
         if X.shape[0] == 1:
             self._warm = WarmStart.of(peaks, spline)
         return replace(motion, peaks=peaks)

@@ -31,6 +31,7 @@ class SampledMotion:
             None when no attitude limit is set.
         exact_spline: the spline whose exact extremes the motion offers (`extremes`), or
             None (a motion judged at the grid samples only).
+        extreme_orders: the derivative orders `extremes` computes (the others are NaN).
         peaks: per dynamic limit kind, its continuous-time maxima per sample interval, or
             None (set by `jerkplan.limits.LimitSet.motion`).
         base_rotation: shape (P, S, Ns, 3, 3), the base rotation from its start at every
@@ -46,6 +47,7 @@ class SampledMotion:
     base_moment: FloatArray | None = None
     base_attitude: FloatArray | None = None
     exact_spline: KnotSpline | None = None
+    extreme_orders: tuple[int, ...] = (0, 1, 2, 3)
     peaks: Mapping[str, IntervalPeaks] | None = None
     base_rotation: FloatArray | None = None
     base_spin: FloatArray | None = None
@@ -55,7 +57,7 @@ class SampledMotion:
         """Exact per-segment extremes of q, qd, qdd and jerk (computed on first use), or None."""
         if self.exact_spline is None:
             return None
-        return segment_extremes(self.exact_spline, self.x)
+        return segment_extremes(self.exact_spline, self.x, self.extreme_orders)
 
     @property
     def population(self) -> int:
@@ -133,14 +135,20 @@ class MotionSampler:
         problem: the problem.
         dynamics: compute torques and the base's motion (when some limit needs them).
         attitude: also integrate the base attitude (when an attitude limit is set).
-        extremes: also compute the exact extremes of the polynomials (`segment_extremes`).
+        extremes: the derivative orders whose exact extremes motions offer
+            (`segment_extremes`); empty for none.
 
     The sampler owns the work arrays of the batched dynamics (one `DynamicsWorkspace`), so
     one sampler serves one thread.
     """
 
     def __init__(
-        self, problem: Problem, *, dynamics: bool, attitude: bool, extremes: bool = False
+        self,
+        problem: Problem,
+        *,
+        dynamics: bool,
+        attitude: bool,
+        extremes: tuple[int, ...] = (),
     ) -> None:
         self.problem = problem
         self.dynamics = dynamics
@@ -162,8 +170,12 @@ class MotionSampler:
         spline = self.problem.spline
         samples = spline.samples(X)
         extremes = spline if self.extremes else None
+        orders = self.extremes
         if not self.dynamics:
-            return SampledMotion(x=X, samples=samples, exact_spline=extremes), None
+            motion = SampledMotion(
+                x=X, samples=samples, exact_spline=extremes, extreme_orders=orders
+            )
+            return motion, None
         population = samples.shape[0]
         q, qd, qdd = samples[:, 0], samples[:, 1], samples[:, 2]
         n = q.shape[-1]
@@ -194,6 +206,7 @@ class MotionSampler:
             base_moment=np.linalg.norm(everything.base_moment[:N], axis=-1).reshape(grid_shape),
             base_attitude=attitude,
             exact_spline=extremes,
+            extreme_orders=orders,
             base_rotation=rotation,
             base_spin=spin,
         )

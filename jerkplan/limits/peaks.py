@@ -20,7 +20,7 @@ resolves the motion; a segment with fewer than 3 samples has no estimate, and it
 **Located peaks, on the exact dynamics.** Every interval whose bound comes within
 `REFINE_MARGIN` (normalised) of the limit, or reaches the side's largest sample (where the
 side's own maximum may be), is searched, all of them at once in one or two batched dynamics
-calls. Round 1: 7 equally spaced interior points and a cluster of 8 points spaced
+calls. Round 1: 7 equally spaced interior points and a cluster of 16 points spaced
 ``h / 96`` around the maximum of the cubic through the four nearest samples. When the best
 point has cluster points on both sides (or is an end of the interval) the peak is
 *settled*; otherwise round 2 puts a second cluster around the vertex of the parabola through
@@ -61,9 +61,12 @@ REFINE_MARGIN = 1e-2
 _COARSE = 8
 """The first round splits the interval into this many equal parts (7 interior points)."""
 
-_FINE = 8
+_FINE = 16
 BRACKET_DIVISIONS = 96
 """... and adds ``_FINE`` points spaced ``h / BRACKET_DIVISIONS`` around the samples' guess."""
+
+_CUBIC_THROUGH_FOUR = np.linalg.inv(np.vander(np.arange(4.0), 4, increasing=True))
+"""Coefficients of the cubic through values at u = 0, 1, 2, 3: ``c = _CUBIC_THROUGH_FOUR @ f``."""
 
 PointEvaluator = Callable[[IntArray, IntArray, IntArray, FloatArray], PointMotion]
 """``(population, segment, sample, t) -> PointMotion`` at B points (`MotionSampler.at_points`)."""
@@ -134,19 +137,25 @@ def screen_bounds(
         values = limit.source(motion)
         if values is None:
             continue
-        excess = _side_values(limit, values).reshape(P, S, Ns, -1)
-        top = excess.max(axis=2)  # (P, S, K)
+        # per channel first (both sides of a joint share the curvature), then per side
+        # samples last and contiguous: numpy reduces a short middle axis slowly
+        per_sample = np.ascontiguousarray(np.moveaxis(values.reshape(P, S, Ns, -1), 2, -1))
+        channel, sign, rhs = limit.sides
+        high, low = per_sample.max(axis=-1), per_sample.min(axis=-1)  # (P, S, C)
+        top = np.where(sign > 0, high[..., channel], -low[..., channel]) - rhs
         if Ns < 3:
             bound = np.full_like(top, np.inf)
         else:
-            second = np.abs(excess[:, :, :-2] - 2.0 * excess[:, :, 1:-1] + excess[:, :, 2:])
-            bound = top + CURVATURE_SAFETY * second.max(axis=2) / 8.0
-        where = np.argmax(excess, axis=2)
-        time = (
-            spline.knot_times[:-1, None] + spline.durations[:, None] * spline.normalised_grid[where]
-        )
+            second = per_sample[..., :-2] - 2.0 * per_sample[..., 1:-1] + per_sample[..., 2:]
+            curvature = np.abs(second).max(axis=-1)[..., channel]
+            bound = top + CURVATURE_SAFETY * curvature / 8.0
+        # the time of a screening bound is not kept: the segment's start stands for it
+        time = np.broadcast_to(spline.knot_times[:-1, None], bound.shape[1:])
         found[limit.kind] = IntervalPeaks(
-            excess=bound, time=time, located=np.zeros(bound.shape, dtype=bool), bound=bound
+            excess=bound,
+            time=np.broadcast_to(time, bound.shape),
+            located=np.zeros(bound.shape, dtype=bool),
+            bound=bound,
         )
     return found
 
@@ -197,47 +206,55 @@ class WarmStart:
             np.concatenate(times or [np.zeros(0)]),
         )
 
-    def query(self, spline: KnotSpline) -> PointQuery:
-        """The cluster points of every entry, for trajectory 0, entry-major."""
+    def query(self, spline: KnotSpline, population: int = 1) -> PointQuery:
+        """The cluster points of every entry for each of ``population`` trajectories
+        (trajectory-major, then entry, then point)."""
         Ns = spline.samples_per_segment
         seg, sample = np.divmod(self.interval, Ns - 1)
         grid = spline.normalised_grid
         width = grid[sample + 1] - grid[sample]
         cluster = _cluster(np.clip(self.t, grid[sample], grid[sample + 1]), grid[sample], width)
-        L = self.count
+        per = self.count * _FINE
         return (
-            np.zeros(L * _FINE, dtype=np.int64),
-            np.repeat(seg, _FINE),
-            np.repeat(sample, _FINE),
-            cluster.reshape(-1),
+            np.repeat(np.arange(population, dtype=np.int64), per),
+            np.tile(np.repeat(seg, _FINE), population),
+            np.tile(np.repeat(sample, _FINE), population),
+            np.tile(cluster.reshape(-1), population),
         )
 
     def match(
         self, key: IntArray, jobs: list[Any], spline: KnotSpline
     ) -> tuple[IntArray, FloatArray, FloatArray]:
-        """For chosen rows (key: job index, interval, side; (B, 3)) the warm entry that
-        matches (or -1), and every entry's cluster times and side values, (L, _FINE)."""
+        """For chosen rows (key: trajectory, job index, interval, side; (B, 4)) the warm row
+        that matches (trajectory * L + entry, or -1), and every warm row's cluster times and
+        side values, (P * L, _FINE)."""
         assert self.points is not None
-        _, _, _, t = self.query(spline)
-        times = t.reshape(self.count, _FINE)
-        values = np.full((self.count, _FINE), -np.inf)
+        L = self.count
+        population = self.points.tau.shape[0] // (L * _FINE)
+        _, _, _, t = self.query(spline, population)
+        times = t.reshape(population * L, _FINE)
+        values = np.full((population * L, _FINE), -np.inf)
         row = np.full(key.shape[0], -1)
+        kinds = np.array(self.kinds)
         for index, job in enumerate(jobs):
             limit = job[0]
-            mine = np.flatnonzero(np.array([kind == limit.kind for kind in self.kinds], dtype=bool))
+            mine = np.flatnonzero(kinds == limit.kind)
             if mine.size == 0:
                 continue
             raw = point_values(limit.kind, self.points)
             assert raw is not None
             channel, sign, rhs = limit.sides
-            for entry in mine:
-                columns = np.arange(entry * _FINE, (entry + 1) * _FINE)
-                side = self.side[entry]
-                values[entry] = sign[side] * raw[columns, channel[side]] - rhs[side]
-                hit = np.flatnonzero(
-                    (key[:, 0] == index) & (key[:, 1] == self.interval[entry]) & (key[:, 2] == side)
-                )
-                row[hit] = entry
+            side = self.side[mine]  # (E,)
+            rows = (np.arange(population)[:, None] * L + mine[None, :]).ravel()  # (P * E,)
+            columns = rows[:, None] * _FINE + np.arange(_FINE)[None, :]
+            which = np.tile(side, population)
+            values[rows] = sign[which, None] * raw[columns, channel[which, None]] - rhs[which, None]
+            # rows of this job: match (trajectory, interval, side) against the entries
+            code = key[:, 2] * 1_000_003 + key[:, 3]
+            entry_code = self.interval[mine] * 1_000_003 + side
+            for position, entry in enumerate(mine):
+                hit = np.flatnonzero((key[:, 1] == index) & (code == entry_code[position]))
+                row[hit] = key[hit, 0] * L + entry
         return row, times, values
 
 
@@ -247,6 +264,7 @@ def interval_peaks(
     spline: KnotSpline,
     evaluate: PointEvaluator,
     warm: WarmStart | None = None,
+    every_peak: bool = True,
 ) -> dict[str, IntervalPeaks]:
     """The maxima of every side of the dynamic ``limits`` over every sample interval.
 
@@ -257,6 +275,9 @@ def interval_peaks(
         evaluate: the exact dynamics at arbitrary points.
         warm: clusters already evaluated around the peaks of a previous, nearby motion
             (`WarmStart`); an interval chosen again starts from its cluster, saving a call.
+        every_peak: also search where each side's own maximum may be, far from its limit
+            too (so `Limit.peak` is exact); False searches near the limits only (what
+            feasibility and the polish need).
 
     Returns:
         per limit kind, its `IntervalPeaks` (intervals segment-major, ``S * (Ns - 1)``).
@@ -275,7 +296,7 @@ def interval_peaks(
         scale = limit.scale[limit.sides[0]]
         # near the limit, or where the side's own maximum may be (so `Limit.peak` is exact)
         top = excess.max(axis=2, keepdims=True).max(axis=1, keepdims=True)  # (P, 1, 1, K)
-        chosen = np.nonzero((bound / scale >= -REFINE_MARGIN) | (bound >= top))
+        chosen = np.nonzero((bound / scale >= -REFINE_MARGIN) | ((bound >= top) & every_peak))
         jobs.append((limit, excess, ends, bound, chosen))
     if not any(job[4][0].size for job in jobs):
         for limit, excess, ends, bound, _ in jobs:
@@ -323,7 +344,7 @@ def interval_peaks(
     warm_row = np.full(B, -1)
     warm_times = warm_values = np.zeros((0, _FINE))
     if warm is not None and warm.count:
-        key = np.stack([owner, seg * (Ns - 1) + k, side], axis=1)
+        key = np.stack([p, owner, seg * (Ns - 1) + k, side], axis=1)
         warm_row, warm_times, warm_values = warm.match(key, jobs, spline)
     groups: list[tuple[IntArray, FloatArray, FloatArray]] = []
     hot = np.flatnonzero(warm_row >= 0)
@@ -510,10 +531,8 @@ def _vertex_guess(excess: FloatArray, chosen: tuple[IntArray, ...], grid: FloatA
         start = np.clip(k - 1, 0, Ns - 4)
         f = np.stack([excess[p, seg, start + d, side] for d in range(4)], axis=1)  # (B, 4)
         h = grid[1] - grid[0]
-        u = np.linspace(0.0, 3.0, 4)
         # the cubic in u = (t - t_start) / h through the four samples, lowest order first
-        inverse = np.linalg.inv(np.vander(u, 4, increasing=True))
-        c = f @ inverse.T  # (B, 4)
+        c = f @ _CUBIC_THROUGH_FOUR.T  # (B, 4)
         # roots of c1 + 2 c2 u + 3 c3 u^2 with a negative second derivative, in the interval
         a2, a1, a0 = 3.0 * c[:, 3], 2.0 * c[:, 2], c[:, 1]
         disc = a1 * a1 - 4.0 * a2 * a0

@@ -44,6 +44,22 @@ def _polyval(coefficients: FloatArray, t: FloatArray) -> FloatArray:
     return value
 
 
+def _low_degree_roots(c: FloatArray) -> FloatArray:
+    """Real roots in (0, 1) of linear or quadratic polynomials c (B, 2 or 3), NaN elsewhere;
+    the quadratic by the cancellation-free form q = -(b + sign(b) sqrt(disc)) / 2."""
+    if c.shape[1] == 2:
+        t = -c[:, 0] / c[:, 1]
+        return np.where((t > 0.0) & (t < 1.0), t, np.nan)[:, None]
+    a, b, c0 = c[:, 2], c[:, 1], c[:, 0]
+    disc = b * b - 4.0 * a * c0
+    real = disc >= 0.0
+    q = -0.5 * (b + np.where(b >= 0.0, 1.0, -1.0) * np.sqrt(np.where(real, disc, 0.0)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        both = np.stack([q / a, np.where(q != 0.0, c0 / q, np.nan)], axis=1)
+    both = np.where(real[:, None] & (both > 0.0) & (both < 1.0), both, np.nan)
+    return np.asarray(both)
+
+
 def unit_interval_roots(coefficients: FloatArray) -> FloatArray:
     """Real roots in (0, 1) of polynomials given lowest order first.
 
@@ -65,6 +81,9 @@ def unit_interval_roots(coefficients: FloatArray) -> FloatArray:
         if rows.size == 0:
             continue
         c = flat[rows, : d + 1]
+        if d <= 2:
+            roots[rows, :d] = _low_degree_roots(c)
+            continue
         monic = c[:, :d] / c[:, d : d + 1]  # (B, d)
         companion = np.zeros((rows.size, d, d))
         companion[:, 0, :] = -monic[:, ::-1]
@@ -99,22 +118,28 @@ class SegmentExtremes:
     argmax: FloatArray
 
 
-def segment_extremes(spline: KnotSpline, X: FloatArray) -> SegmentExtremes:
+def segment_extremes(
+    spline: KnotSpline, X: FloatArray, orders: tuple[int, ...] = (0, 1, 2, 3)
+) -> SegmentExtremes:
     """Exact extremes of position, velocity, acceleration and jerk of each trajectory.
 
     Args:
         spline: the problem's spline.
         X: decision vectors, shape (P, D).
+        orders: the orders to compute; the others are NaN.
     """
     c = spline.coefficients(np.atleast_2d(np.asarray(X, dtype=np.float64)))  # (P, S, n, 6)
     P, S, n, _ = c.shape
-    minimum = np.empty((P, EXTREME_ORDERS, S, n))
-    maximum = np.empty_like(minimum)
-    argmin = np.empty_like(minimum)
-    argmax = np.empty_like(minimum)
+    minimum = np.full((P, EXTREME_ORDERS, S, n), np.nan)
+    maximum = minimum.copy()
+    argmin = minimum.copy()
+    argmax = minimum.copy()
     poly = c
     for order in range(EXTREME_ORDERS):
         slope = _derivative(poly)  # degree 4 - order
+        if order not in orders:
+            poly = slope
+            continue
         roots = unit_interval_roots(slope)  # (P, S, n, 5 - order - 1)
         ends = np.broadcast_to(np.array([0.0, 1.0]), (P, S, n, 2))
         times = np.concatenate([ends, roots], axis=-1)
