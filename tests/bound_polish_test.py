@@ -153,9 +153,10 @@ def test_a_grid_vertex_breaks_the_torque_limit_between_its_samples() -> None:
     assert grid.violations(grid.motion(STALLED_START[None, :])).max() <= FEASIBILITY_TOLERANCE
     # pinned at two adjacent samples, the torque peaks between them: 2e-3 N m over
     assert _max_violation(problem, STALLED_START) > 1e-4
-    # the polish improves feasible points only (restoring feasibility is not its job)
+    # the polish restores it first, then reaches the continuous-time optimum
     result = polish(problem, STALLED_START)
-    assert result.stop == "infeasible-start" and np.array_equal(result.x, STALLED_START)
+    assert _max_violation(problem, result.x) <= FEASIBILITY_TOLERANCE
+    assert result.objective_after == pytest.approx(CONTINUOUS_OPTIMUM, rel=1e-6)
 
 
 def test_polish_reaches_the_continuous_time_optimum_from_inside() -> None:

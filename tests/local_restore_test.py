@@ -31,7 +31,7 @@ def test_the_lp_optimum_of_the_paper_task_is_restored_nearby() -> None:
     result = restore_feasibility(problem, bound.x)
     assert result.feasible and result.stop == "feasible"
     assert result.violation_before == pytest.approx(before, rel=1e-12)
-    assert result.violation_after == 0.0
+    assert result.violation_after <= FEASIBILITY_TOLERANCE  # a located peak sits on it
     assert _violation(problem, result.x) <= FEASIBILITY_TOLERANCE
     # nearby: within the trust regions it could have used (0.05 doubling per iteration)
     reach = sum(min(0.05 * 2.0**k, 1.0) for k in range(result.iterations))
@@ -75,7 +75,8 @@ def test_an_impossible_torque_limit_gives_the_least_violating_point(tmp_path: Pa
     assert not result.feasible
     assert result.stop in {"stationary", "trust-region", "iterations"}
     assert 0.0 < result.violation_after < result.violation_before
-    assert _violation(problem, result.x) == pytest.approx(result.violation_after, rel=1e-12)
+    # a located peak's value depends on where its search started (to ~1e-10 relative)
+    assert _violation(problem, result.x) == pytest.approx(result.violation_after, rel=1e-9)
     # the polish reports the same point as its infeasible start
     polished = polish(problem, bound.x)
     assert polished.stop == "infeasible-start" and not polished.feasible

@@ -49,7 +49,7 @@ def test_the_restored_lp_optimum_seeds_the_search_and_stall_stops_it(tmp_path: P
     objective, violation = _judged(problem, outcome.x)
     assert violation <= FEASIBILITY_TOLERANCE
     # never worse than the polished start (the GA was seeded with it)
-    assert objective <= outcome.start.objective_after
+    assert objective <= outcome.start.objective_after * (1 + 1e-14)  # batch round-off
     # the incumbent trace only improves, and ends at the answer
     values = [(i.violation, i.objective) for i in outcome.trace]
     assert values == sorted(values, reverse=True)

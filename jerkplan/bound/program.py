@@ -106,6 +106,8 @@ class ConvexProgram:
         limit_A, limit_b: their rows ``limit_A @ x <= limit_b``, shape (R, D), (R,), in the
             units of each limit (rad, rad/s, rad/s^2), from `Limit.affine_rows`.
         limit_family: shape (R,), index into ``families`` of each row.
+        cut_A, cut_b: the cutting planes found so far at exact extremes between samples
+            (`limit_cuts`), shape (E, D), (E,); every solve holds them too.
         constant_violation: kinds whose limit is broken by a sample that does not depend on
             ``x`` at all (the start or goal state itself), in ``families`` order.
     """
@@ -125,6 +127,8 @@ class ConvexProgram:
         # the polish judges feasibility: only peaks that can come near a limit matter
         self.limit_set = LimitSet(problem, every_peak=False)
         self._build_limit_rows()
+        self.cut_A = np.zeros((0, self.dimension))
+        self.cut_b = np.zeros(0)
 
     # -- kinematic limit rows ---------------------------------------------------------------
 
@@ -158,7 +162,8 @@ class ConvexProgram:
         exceeds the bound by more than `LIMIT_CUT_TOLERANCE` (normalised), the rows of that
         side at the extreme's time and at a cluster of times around it (`Limit.point_rows`).
         Each row is the bound at one instant, so it holds for every feasible trajectory: the
-        rows are added to the programme for good (``limit_A``, ``limit_b``).
+        rows are kept for the programme's later solves (``cut_A``, ``cut_b``; ``limit_A``
+        stays the grid rows).
 
         Returns:
             the new rows ``A`` (E, D) and ``b`` (E,), in each limit's unit; E = 0 when ``x``
@@ -195,9 +200,8 @@ class ConvexProgram:
         if not rows:
             return np.zeros((0, self.dimension)), np.zeros(0)
         A, b = np.concatenate(rows), np.concatenate(rhs)
-        self.limit_A = np.concatenate([self.limit_A, A])
-        self.limit_b = np.concatenate([self.limit_b, b])
-        self.limit_family = np.concatenate([self.limit_family, np.concatenate(family)])
+        self.cut_A = np.concatenate([self.cut_A, A])
+        self.cut_b = np.concatenate([self.cut_b, b])
         return A, b
 
     def limit_rows(self, families: tuple[str, ...] | None = None) -> tuple[FloatArray, FloatArray]:
@@ -245,7 +249,8 @@ class ConvexProgram:
         Returns:
             the solution; ``value`` is a certified lower bound of this programme.
         """
-        A, b = self.limit_A, self.limit_b
+        A = np.concatenate([self.limit_A, self.cut_A])
+        b = np.concatenate([self.limit_b, self.cut_b])
         if extra_A is not None and extra_b is not None and extra_A.shape[0] > 0:
             A = np.concatenate([A, extra_A])
             b = np.concatenate([b, extra_b])

@@ -142,6 +142,7 @@ class LimitSet:
         )
         self._last: tuple[FloatArray, SampledMotion] | None = None
         self._warm: WarmStart | None = None
+        self._around = False
 
     def motion(self, X: FloatArray) -> SampledMotion:
         """The motion of decision vectors ``X`` (P, D), judged at this set's resolution.
@@ -159,6 +160,8 @@ class LimitSet:
         return motion
 
     def _motion(self, X: FloatArray) -> SampledMotion:
+        if self._around:
+            return self._frozen(X)
         if self.resolution == "exact" and self.dynamic:
             return self._exact(X)
         motion = self.sampler(X)
@@ -167,6 +170,22 @@ class LimitSet:
         return motion
 
         return self._exact(X)
+
+    def _frozen(self, X: FloatArray) -> SampledMotion:
+        """Motions of points around ``X[0]`` for finite differences: the peaks located for
+        ``X[0]`` are read at the same times for every row (`frozen_peaks`)."""
+        centre = X[:1]
+        if self._last is not None and np.array_equal(self._last[0], centre):
+            reference = self._last[1]  # the polish asked for x's values just before
+        else:
+            reference = self._exact(centre)
+        assert reference.peaks is not None
+        spline = self.problem.spline
+        query = frozen_points(self.dynamic, reference.peaks, X.shape[0], spline)
+        motion, points = self.sampler.with_points(X, query if query[0].size else None)
+        return replace(
+            motion, peaks=frozen_peaks(self.dynamic, reference.peaks, motion, spline, points)
+        )
 
     def _exact(self, X: FloatArray) -> SampledMotion:
         """An ``exact`` motion with dynamic limits. A few trajectories (the polish's candidates)
@@ -233,15 +252,11 @@ class LimitSet:
         D = x.size
         perturb = np.concatenate([np.zeros((1, D)), step * np.eye(D), -step * np.eye(D)])
         X = x + perturb
-        if self.resolution == "exact" and self.dynamic:
-            reference = self.motion(x[None, :])
-            assert reference.peaks is not None
-            query = frozen_points(self.dynamic, reference.peaks, X.shape[0], self.problem.spline)
-            motion, points = self.sampler.with_points(X, query if query[0].size else None)
-            peaks = frozen_peaks(self.dynamic, reference.peaks, motion, self.problem.spline, points)
-            motion = replace(motion, peaks=peaks)
-        else:
-            motion = self.motion(X)
+        self._around = self.resolution == "exact" and bool(self.dynamic)
+        try:
+            motion = self.motion(X)  # X[0] is x: its peaks are located, the others read there
+        finally:
+            self._around = False
         g = self.constraints(motion, limits)  # (2D+1, C)
         plus, minus = g[1 : D + 1], g[D + 1 :]
         return Linearisation(

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.optimize import minimize
+from threadpoolctl import threadpool_limits
 
 from jerkplan.bound.program import ConvexProgram
 from jerkplan.local.judge import BudgetSpentError, Judge
@@ -217,15 +218,18 @@ def _sqp_phase(
         {"type": "ineq", "fun": nonlinear, "jac": nonlinear_jac},
     ]
     try:
-        result = minimize(
-            fun,
-            z0,
-            jac=True,
-            method="SLSQP",
-            bounds=bounds,
-            constraints=constraints,
-            options={"maxiter": max_iterations, "ftol": 1e-12},
-        )
+        # SLSQP's least-squares steps call BLAS: with many rows a multi-threaded BLAS changes
+        # the last digits, and the same seed must give the same bytes on any machine
+        with threadpool_limits(limits=1):
+            result = minimize(
+                fun,
+                z0,
+                jac=True,
+                method="SLSQP",
+                bounds=bounds,
+                constraints=constraints,
+                options={"maxiter": max_iterations, "ftol": 1e-12},
+            )
     except (ValueError, np.linalg.LinAlgError):  # pragma: no cover - solver failure
         return None
     z = np.asarray(result.x, dtype=np.float64)
