@@ -19,7 +19,7 @@ from jerkplan.output import results
 from jerkplan.planning import solve as solve_module
 from tests.hostile_helpers import invoke
 from tests.problem_files import KNOTS
-from tests.test_cli_solve import KINEMATIC, start_solve
+from tests.test_cli_solve import KINEMATIC, start_solve, wait_for_cpu
 
 # no stall rule: the run must still be going when the signals come
 LONG = KINEMATIC.replace("generations: 40", "generations: 1000000\n  stall_generations: null")
@@ -107,7 +107,7 @@ def _stop(tmp_path: Path, *signals: signal.Signals, gap: float = 0.0) -> tuple[i
     problem.write_text(LONG)
     out = tmp_path / "long.csv"
     process = start_solve(problem, out, "--force-search")
-    time.sleep(8.0)  # imports, bound, then well into the GA
+    wait_for_cpu(process, 4.0)  # imports and bound take about 1.5 s of CPU, then the GA
     for number in signals:
         process.send_signal(number)
         time.sleep(gap)

@@ -60,6 +60,26 @@ def start_solve(problem: Path, out: Path, *extra: str) -> subprocess.Popen[str]:
     )
 
 
+def wait_for_cpu(process: subprocess.Popen[str], seconds: float, timeout: float = 180.0) -> None:
+    """Wait until `process` has used `seconds` of CPU time (or has ended, or `timeout` passes).
+
+    CPU time, not wall time: on a loaded machine the imports alone can take longer than any
+    fixed sleep, while the work a child has done is measured the same whatever the load.
+    Reads /proc (Linux); elsewhere it falls back to sleeping `seconds` of wall time.
+    """
+    stat = Path(f"/proc/{process.pid}/stat")
+    if not stat.exists():
+        time.sleep(seconds)
+        return
+    ticks = os.sysconf("SC_CLK_TCK")
+    deadline = time.monotonic() + timeout
+    while process.poll() is None and time.monotonic() < deadline:
+        fields = stat.read_text().rsplit(")", 1)[1].split()
+        if (int(fields[11]) + int(fields[12])) / ticks >= seconds:  # utime + stime
+            return
+        time.sleep(0.05)
+
+
 @pytest.fixture()
 def kinematic(tmp_path: Path) -> Path:
     path = tmp_path / "kinematic.yaml"
@@ -135,7 +155,7 @@ def test_ctrl_c_writes_the_best_so_far_marked_interrupted(kinematic: Path, tmp_p
     out = tmp_path / "long.csv"
     # its LP optimum is certified: without --force-search there is no GA to interrupt
     process = start_solve(problem, out, "--force-search")
-    time.sleep(8.0)  # imports, bound, then well into the GA
+    wait_for_cpu(process, 4.0)  # imports and bound take about 1.5 s of CPU, then the GA
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=120)
     assert process.returncode == 130, stderr
