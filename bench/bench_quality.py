@@ -54,6 +54,7 @@ from jerkplan.planning.solve import SolveOptions, solve_problem  # noqa: E402
 from jerkplan.problem.loader import load_problem  # noqa: E402
 from jerkplan.problem.model import FloatArray, Problem  # noqa: E402
 from jerkplan.trajectory.baseline import baseline_knots  # noqa: E402
+from jerkplan.trajectory.objectives import objective_values  # noqa: E402
 
 PENALTY_WEIGHT = 1e3
 """CMA-ES fitness: objective + PENALTY_WEIGHT * sum of the normalised violations."""
@@ -82,16 +83,31 @@ def _problem(name: str) -> Problem:
 
 
 def _assess(problem: Problem, x: FloatArray) -> tuple[float, bool]:
-    """Exact objective and feasibility (every limit within FEASIBILITY_TOLERANCE) of ``x``."""
-    evaluation = ProblemFitness(problem)(x[None, :])
-    feasible = bool((evaluation.violation <= BENCH_TOLERANCE).all())
-    return float(evaluation.objective[0]), feasible
+    """Exact objective and feasibility (every limit within BENCH_TOLERANCE) of ``x``.
+
+    Judged by the exact rule (`LimitSet` at its default resolution: the one the report and
+    `status` use), not by the GA's screening bound, which is conservative by design and would
+    count a point exactly on a binding limit as over it.
+    """
+    return float(_objective(problem, x)), bool(
+        (_exact_violation(problem, x) <= BENCH_TOLERANCE).all()
+    )
 
 
 def _strict(problem: Problem, x: FloatArray) -> bool:
-    """Feasible within FEASIBILITY_TOLERANCE (the report's, 1e-9)."""
-    evaluation = ProblemFitness(problem)(x[None, :])
-    return bool((evaluation.violation <= FEASIBILITY_TOLERANCE).all())
+    """Feasible within FEASIBILITY_TOLERANCE (the report's, 1e-9), by the exact rule."""
+    return bool((_exact_violation(problem, x) <= FEASIBILITY_TOLERANCE).all())
+
+
+def _exact_violation(problem: Problem, x: FloatArray) -> FloatArray:
+    """Normalised violation (L,) of ``x`` (D,) at every instant (`LimitSet`'s exact rule)."""
+    checker = LimitSet(problem)
+    return np.asarray(checker.violations(checker.motion(x[None, :]))[0])
+
+
+def _objective(problem: Problem, x: FloatArray) -> float:
+    """The problem's objective of ``x`` (D,)."""
+    return float(objective_values(problem.spline, x[None, :], problem.objective)[0])
 
 
 def _within_limits(problem: Problem, X: FloatArray) -> NDArray[np.bool_]:
