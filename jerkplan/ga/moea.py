@@ -27,8 +27,9 @@ from numpy.typing import NDArray
 
 from jerkplan.ga import pareto, ranking, registry
 from jerkplan.ga.encoding import Encoding
-from jerkplan.ga.operators.base import Context, Instance, Outcome, Pool, RunInfo
+from jerkplan.ga.operators.base import Context, Outcome, Pool
 from jerkplan.ga.settings import GASettings
+from jerkplan.ga.startup import start_run
 from jerkplan.ga.types import StopReason
 
 Floats = NDArray[np.float64]
@@ -201,36 +202,9 @@ def run_front_ga(
     P, n_off = settings.population, settings.offspring
     handling, weight = settings.constraint_handling, settings.penalty_weight
     cx_op = registry.crossover_op(settings.crossover.name)
-    matings = -(-n_off // cx_op.n_children)
-    run = RunInfo(
-        seed=seed,
-        population=P,
-        offspring=n_off,
-        generations=settings.generations,
-        encoding=settings.encoding,
-        length=encoding.length,
-        dims=encoding.dims,
-        constraint_handling=handling,
-        penalty_weight=weight,
-        elitism=settings.elitism,
-    )
-    select = registry.selection_op(settings.selection.name).start(run, settings.selection.settings)
-    cross = cx_op.start(run, settings.crossover.settings)
-    mutate = registry.mutation_op(settings.mutation.name).start(run, settings.mutation.settings)
-    invert = registry.inversion_op(settings.inversion.name).start(run, settings.inversion.settings)
-    survive = registry.survival_op(settings.replacement.name).start(
-        run, settings.replacement.settings
-    )
-    instances: tuple[Instance, ...] = (select, cross, mutate, invert, survive)
-
-    genomes = encoding.random(rng, P)
-    if initial is not None:
-        init = np.atleast_2d(np.asarray(initial, dtype=np.float64))
-        if init.shape[1] != encoding.dims or init.shape[0] > P:
-            raise ValueError(
-                f"initial has shape {init.shape}, expected (k, {encoding.dims}) with k <= {P}"
-            )
-        genomes[: init.shape[0]] = encoding.encode(init)
+    start = start_run(settings, encoding, rng, seed, initial)
+    matings, genomes, instances = start.matings, start.genomes, start.instances
+    select, cross, mutate, invert, survive = instances
 
     evaluate = _Evaluator(fitness, encoding)
     pop = evaluate(genomes)
