@@ -19,6 +19,7 @@ from jerkplan.cli.console import (
     ClickException,
     NoArgsIsHelpError,
     UsageError,
+    generation_bar,
     guarded,
     print_error,
     stdout,
@@ -156,34 +157,13 @@ def validate(
 def _progress_callback(
     quiet: bool, total: int
 ) -> tuple[Callable[[GenerationStats], None] | None, Callable[[], None]]:
-    """A rich progress bar on a terminal; nothing when quiet or not a terminal."""
-    if quiet or not stdout.is_terminal:
-        return None, lambda: None
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+    """The GA's progress bar: its best objective and whether that is feasible."""
 
-    progress = Progress(
-        TextColumn("generation"),
-        MofNCompleteColumn(),
-        BarColumn(),
-        TextColumn("best {task.fields[best]}"),
-        TextColumn("{task.fields[feasible]}"),
-        TimeElapsedColumn(),
-        console=stdout,
-        transient=True,
-    )
-    task = progress.add_task("ga", total=total, best="-", feasible="")
-    progress.start()
-
-    def update(stats: GenerationStats) -> None:
+    def show(stats: GenerationStats) -> dict[str, str]:
         feasible = "feasible" if stats.best_violation <= 0.0 else "infeasible"
-        progress.update(
-            task,
-            completed=stats.generation,
-            best=f"{stats.best_objective:.6g}",
-            feasible=feasible,
-        )
+        return {"best": f"{stats.best_objective:.6g}", "feasible": feasible}
 
-    return update, progress.stop
+    return generation_bar(quiet, total, "best {task.fields[best]} {task.fields[feasible]}", show)
 
 
 def _infeasible_message(report: TrajectoryReport) -> str:

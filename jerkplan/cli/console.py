@@ -5,7 +5,7 @@ from __future__ import annotations
 import os
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from typing import Any
+from typing import Any, Protocol, TypeVar
 
 import typer
 from rich.console import Console, ConsoleDimensions
@@ -46,6 +46,16 @@ class _Console(Console):
 
 
 stdout = _Console(highlight=False)
+
+
+class _Generation(Protocol):
+    """Statistics of one GA generation, numbered from 1."""
+
+    @property
+    def generation(self) -> int: ...
+
+
+Stats = TypeVar("Stats", bound=_Generation)
 stderr = _Console(stderr=True, highlight=False, soft_wrap=True)
 
 
@@ -109,3 +119,38 @@ def guarded(function: Callable[[], None]) -> None:
     """Run a command body: a `JerkplanError` it raises becomes its message and exit code."""
     with user_errors():
         function()
+
+
+def generation_bar(
+    quiet: bool, total: int, fields: str, show: Callable[[Stats], dict[str, str]]
+) -> tuple[Callable[[Stats], None] | None, Callable[[], None]]:
+    """A transient rich progress bar over generations, on a terminal only.
+
+    fields: a rich template of the per-generation text (``{task.fields[NAME]}``); show maps a
+    generation's statistics (with a ``generation`` number) to those NAMEs. Returns the
+    per-generation callback (None when quiet or not a terminal) and the function that stops
+    the bar.
+    """
+    if quiet or not stdout.is_terminal:
+        return None, lambda: None
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    progress = Progress(
+        TextColumn("generation"),
+        MofNCompleteColumn(),
+        BarColumn(),
+        TextColumn(fields),
+        TimeElapsedColumn(),
+        console=stdout,
+        transient=True,
+    )
+    names = [part.split("]", 1)[0] for part in fields.split("{task.fields[")[1:]]
+    blanks: dict[str, Any] = dict.fromkeys(names, "-")  # rich takes them as **fields
+    task = progress.add_task("generations", total=total, **blanks)
+    progress.start()
+
+    def update(stats: Stats) -> None:
+        values: dict[str, Any] = dict(show(stats))
+        progress.update(task, completed=stats.generation, **values)
+
+    return update, progress.stop

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 from rich.markup import escape
 from rich.table import Table
 
-from jerkplan.cli.console import stdout
+from jerkplan.cli.console import generation_bar, stdout
 from jerkplan.cli.describe import result_table
 from jerkplan.errors import ExitCode, InfeasibleProblemError, RunInterruptedError
 
@@ -27,29 +27,13 @@ if TYPE_CHECKING:
 def _progress(
     quiet: bool, total: int
 ) -> tuple[Callable[[FrontGenerationStats], None] | None, Callable[[], None]]:
-    """A rich progress bar with the front's size and hypervolume; nothing when quiet."""
-    if quiet or not stdout.is_terminal:
-        return None, lambda: None
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+    """The front's progress bar: its size and hypervolume."""
 
-    progress = Progress(
-        TextColumn("generation"),
-        MofNCompleteColumn(),
-        BarColumn(),
-        TextColumn("front {task.fields[size]} points, hypervolume {task.fields[hv]}"),
-        TimeElapsedColumn(),
-        console=stdout,
-        transient=True,
-    )
-    task = progress.add_task("front", total=total, size="-", hv="-")
-    progress.start()
+    def show(stats: FrontGenerationStats) -> dict[str, str]:
+        return {"size": str(stats.front_size), "hv": f"{stats.hypervolume:.4g}"}
 
-    def update(stats: FrontGenerationStats) -> None:
-        progress.update(
-            task, completed=stats.generation, size=stats.front_size, hv=f"{stats.hypervolume:.4g}"
-        )
-
-    return update, progress.stop
+    fields = "front {task.fields[size]} points, hypervolume {task.fields[hv]}"
+    return generation_bar(quiet, total, fields, show)
 
 
 def _g(value: float) -> str:
