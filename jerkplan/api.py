@@ -120,6 +120,7 @@ class Solution:
             lower_bound=lower_bound,
             certified=self.certified,
             extra=solve_extra(outcome, self.problem) if outcome is not None else None,
+            report=self.report,
         )
 
 

@@ -51,19 +51,22 @@ def write_trajectory(
     lower_bound: float | None = None,
     certified: bool = False,
     extra: dict[str, Any] | None = None,
+    report: TrajectoryReport | None = None,
 ) -> WrittenResult:
     """Judge ``x`` (shape (D,)) and write its CSV and JSON atomically.
 
     Args:
         started: ``time.perf_counter()`` when the command began, for ``wall_time_s``.
         interrupted: mark the result ``interrupted`` whatever its feasibility.
+        report: ``build_report(problem, x)`` when the caller has already judged ``x``.
 
     Raises:
         InputError: ``csv_path`` breaks a rule of `jerkplan.output.paths` (checked before
             anything is judged or written), or the files cannot be written.
     """
     check_output_paths(csv_path, inputs=(problem.path, problem.robot.urdf_path))
-    report = build_report(problem, x)
+    if report is None:
+        report = build_report(problem, x)
     status: Status = "feasible" if report.feasible else "infeasible"
     if interrupted:
         status = "interrupted"
