@@ -14,8 +14,6 @@ noisy; the wall-time medians are printed for reference.
 
 from __future__ import annotations
 
-import statistics
-import time
 from collections.abc import Callable
 from functools import partial
 from pathlib import Path
@@ -23,6 +21,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from bench.timing import interleaved_medians
 from jerkplan.robot.batch import DynamicsWorkspace, free_floating_dynamics
 from jerkplan.robot.configuration import pin_configuration
 from jerkplan.robot.examples import example_urdf
@@ -45,21 +44,6 @@ def _states(robot: Robot, rng: np.random.Generator) -> tuple[np.ndarray, np.ndar
     qd = c[:, 1, None] + c[:, 2, None] * np.cos(t[:, None])
     qdd = -c[:, 2, None] * np.sin(t[:, None]) + 0 * q
     return q, qd, qdd
-
-
-def _median_times(fns: list[Callable[[], object]]) -> list[tuple[float, float]]:
-    """(CPU, wall) medians in s of each of ``fns``, run REPEATS times, interleaved."""
-    cpu: list[list[float]] = [[] for _ in fns]
-    wall: list[list[float]] = [[] for _ in fns]
-    for fn in fns:
-        fn()  # warm-up
-    for _ in range(REPEATS):
-        for i, fn in enumerate(fns):
-            c0, w0 = time.process_time(), time.perf_counter()
-            fn()
-            cpu[i].append(time.process_time() - c0)
-            wall[i].append(time.perf_counter() - w0)
-    return [(statistics.median(c), statistics.median(w)) for c, w in zip(cpu, wall, strict=True)]
 
 
 def _bare_loop(robot: Robot, q: np.ndarray, qd: np.ndarray) -> Callable[[], None]:
@@ -94,12 +78,13 @@ def main() -> None:
     for name, robot in cases:
         q, qd, qdd = _states(robot, rng)
         ws = DynamicsWorkspace()
-        (bc, bw), (pc, pw), (fc, _) = _median_times(
+        (bc, bw), (pc, pw), (fc, _) = interleaved_medians(
             [
                 partial(free_floating_dynamics, robot, q, qd, qdd, workspace=ws),
                 _bare_loop(robot, q, qd),
                 partial(free_floating_dynamics, robot, q, qd, qdd),
-            ]
+            ],
+            REPEATS,
         )
         print(
             f"{name:<12}{bc * 1e3:>16.2f}{pc * 1e3:>13.2f}{bc / pc:>8.3f}"

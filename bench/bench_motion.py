@@ -12,13 +12,12 @@ medians are printed for reference, with the GIF's size.
 
 from __future__ import annotations
 
-import statistics
 import tempfile
 import time
-from collections.abc import Callable
 from functools import partial
 from pathlib import Path
 
+from bench.timing import interleaved_medians
 from jerkplan.output.plots import write_plots
 from jerkplan.output.plots.animation import write_result_gif
 from jerkplan.output.result_reader import read_result
@@ -29,21 +28,6 @@ from jerkplan.trajectory.baseline import baseline_knots
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ("planar2dof", "ur5-spacecraft")
 REPEATS = 5
-
-
-def _medians(fns: list[Callable[[], object]]) -> list[tuple[float, float]]:
-    """(CPU, wall) medians in s of each of ``fns``, REPEATS times, interleaved, after a warm-up."""
-    cpu: list[list[float]] = [[] for _ in fns]
-    wall: list[list[float]] = [[] for _ in fns]
-    for fn in fns:
-        fn()
-    for _ in range(REPEATS):
-        for i, fn in enumerate(fns):
-            c0, w0 = time.process_time(), time.perf_counter()
-            fn()
-            cpu[i].append(time.process_time() - c0)
-            wall[i].append(time.perf_counter() - w0)
-    return [(statistics.median(c), statistics.median(w)) for c, w in zip(cpu, wall, strict=True)]
 
 
 def main() -> None:
@@ -64,12 +48,13 @@ def main() -> None:
                 started=time.perf_counter(),
             )
             result = read_result(written.csv_path)
-            (ov, ov_w), (mo, mo_w), (gif, gif_w) = _medians(
+            (ov, ov_w), (mo, mo_w), (gif, gif_w) = interleaved_medians(
                 [
                     partial(write_plots, result, out, only={"overview"}),
                     partial(write_plots, result, out, only={"motion"}),
                     partial(write_result_gif, result, out),
-                ]
+                ],
+                REPEATS,
             )
             size = (out / "motion.gif").stat().st_size / 1000.0
             print(
