@@ -10,9 +10,9 @@ from typer.testing import CliRunner
 
 import jerkplan
 from jerkplan.cli.app import app
-from tests.problem_files import KNOTS, paper_task
+from tests.problem_files import KNOTS, PAPER_LIMITS, paper_task
 
-LIMITS = "  v: 1.2\n  a: 1.0\n  tau: 3.0\n  base_force: 5.0\n  base_moment: 3.0\n"
+LIMITS = PAPER_LIMITS
 """The paper's limits: the torque binds, so the GA and the polish run."""
 
 TIMING = ("wall_time_s",)

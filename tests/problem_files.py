@@ -8,6 +8,9 @@ ROOT = Path(__file__).resolve().parents[1]
 URDF = ROOT / "robots" / "planar2dof.urdf"
 KNOTS = ROOT / "configs" / "paper-knots.yaml"
 
+# The paper's limits (configs/planar2dof.yaml without q), as a ``limits:`` body.
+PAPER_LIMITS = "  v: 1.2\n  a: 1.0\n  tau: 3.0\n  base_force: 5.0\n  base_moment: 3.0\n"
+
 
 def paper_task(limits: str, ga: str = "  population: 10\n  generations: 3\n") -> str:
     """The paper's task with the given ``limits:`` body and ``ga:`` body (indented YAML)."""

@@ -16,16 +16,9 @@ from jerkplan.api import evaluate, load_problem
 from jerkplan.cli.app import app
 from jerkplan.errors import InputError
 from jerkplan.problem.overrides import parse_field_path, parse_override, parse_overrides
-from tests.problem_files import KNOTS, paper_task
+from tests.problem_files import KNOTS, PAPER_LIMITS, paper_task
 
-GOOD = paper_task(
-    '  q: {lower: "-2*pi", upper: "2*pi"}\n'
-    "  v: 1.2\n"
-    "  a: 1.0\n"
-    "  tau: 3.0\n"
-    "  base_force: 5.0\n"
-    "  base_moment: 3.0\n"
-)
+GOOD = paper_task('  q: {lower: "-2*pi", upper: "2*pi"}\n' + PAPER_LIMITS)
 
 
 @pytest.fixture()

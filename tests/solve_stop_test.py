@@ -16,9 +16,8 @@ from jerkplan.planning.solve import SolveOptions, ga_summary, solve_extra, solve
 from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.objectives import objective_values
-from tests.problem_files import paper_task
+from tests.problem_files import PAPER_LIMITS, paper_task
 
-PAPER_LIMITS = "  v: 1.2\n  a: 1.0\n  tau: 3.0\n  base_force: 5.0\n  base_moment: 3.0\n"
 """The limits of configs/planar2dof.yaml: the LP optimum breaks the torque limit."""
 
 

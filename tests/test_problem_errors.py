@@ -8,16 +8,9 @@ import pytest
 from typer.testing import CliRunner
 
 from jerkplan.cli.app import app
-from tests.problem_files import KNOTS, URDF, paper_task
+from tests.problem_files import KNOTS, PAPER_LIMITS, URDF, paper_task
 
-GOOD = paper_task(
-    '  q: {lower: "-2*pi", upper: "2*pi"}\n'
-    "  v: 1.2\n"
-    "  a: 1.0\n"
-    "  tau: 3.0\n"
-    "  base_force: 5.0\n"
-    "  base_moment: 3.0\n"
-)
+GOOD = paper_task('  q: {lower: "-2*pi", upper: "2*pi"}\n' + PAPER_LIMITS)
 
 # (name, text replaced, replacement, the field the message must name, a word it must contain)
 CASES: list[tuple[str, str, str, str, str]] = [

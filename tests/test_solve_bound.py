@@ -13,10 +13,10 @@ from jerkplan.planning.solve import SolveOptions, SolveOutcome, solve_problem
 from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import Problem
 from jerkplan.trajectory.objectives import objective_values
-from tests.problem_files import KNOTS, paper_task
+from tests.problem_files import KNOTS, PAPER_LIMITS, paper_task
 
 LIMITS = {
-    "paper limits": "  v: 1.2\n  a: 1.0\n  tau: 3.0\n  base_force: 5.0\n  base_moment: 3.0\n",
+    "paper limits": PAPER_LIMITS,
     "kinematic": "  v: 1.5\n  a: 2.0\n  tau: 1000.0\n",
     "tight acceleration": "  v: 1.2\n  a: 0.8\n  tau: 4.0\n",
 }
