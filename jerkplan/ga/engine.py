@@ -15,15 +15,13 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from jerkplan.ga import ranking, registry
+from jerkplan.ga import ranking
 from jerkplan.ga.encoding import Encoding
-from jerkplan.ga.operators.base import Context, Outcome, Pool
+from jerkplan.ga.generation import Evaluator, Members, breed, survive, tell_operators
 from jerkplan.ga.settings import GASettings
 from jerkplan.ga.startup import start_run
 from jerkplan.ga.types import (
@@ -36,63 +34,22 @@ from jerkplan.ga.types import (
 )
 
 
-@dataclass
-class _Population:
-    genomes: NDArray[Any]  # (P, L)
-    objective: NDArray[np.float64]  # (P,)
-    violation: NDArray[np.float64]  # (P, K)
-    total: NDArray[np.float64]  # (P,)
-
-    def take(self, idx: NDArray[np.intp]) -> _Population:
-        return _Population(
-            self.genomes[idx], self.objective[idx], self.violation[idx], self.total[idx]
+def _unpack(ev: Evaluation, n: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The objective as one column (n, 1) and the violation (n, K) of a fitness's Evaluation."""
+    obj = np.asarray(ev.objective, dtype=np.float64)
+    viol = np.asarray(ev.violation, dtype=np.float64)
+    if viol.ndim == 1 and viol.shape[0] == n:
+        viol = viol[:, None]
+    if obj.shape != (n,) or viol.ndim != 2 or viol.shape[0] != n:
+        raise ValueError(
+            f"fitness returned objective {obj.shape} and violation {viol.shape}, "
+            f"expected ({n},) and ({n}, K)"
         )
-
-    @staticmethod
-    def concat(a: _Population, b: _Population) -> _Population:
-        return _Population(
-            np.concatenate([a.genomes, b.genomes]),
-            np.concatenate([a.objective, b.objective]),
-            np.concatenate([a.violation, b.violation]),
-            np.concatenate([a.total, b.total]),
-        )
-
-
-class _Evaluator:
-    """Decodes, calls the fitness once per batch, checks shapes, counts evaluations."""
-
-    def __init__(self, fitness: FitnessFunction, encoding: Encoding) -> None:
-        self.fitness = fitness
-        self.encoding = encoding
-        self.count = 0
-        self.kinds: int | None = None
-
-    def __call__(self, genomes: NDArray[Any]) -> _Population:
-        X = self.encoding.decode(genomes)
-        ev: Evaluation = self.fitness(X)
-        n = X.shape[0]
-        obj = np.asarray(ev.objective, dtype=np.float64)
-        viol = np.asarray(ev.violation, dtype=np.float64)
-        if viol.ndim == 1 and viol.shape[0] == n:
-            viol = viol[:, None]
-        if obj.shape != (n,) or viol.ndim != 2 or viol.shape[0] != n:
-            raise ValueError(
-                f"fitness returned objective {obj.shape} and violation {viol.shape}, "
-                f"expected ({n},) and ({n}, K)"
-            )
-        if self.kinds is None:
-            self.kinds = viol.shape[1]
-        elif viol.shape[1] != self.kinds:
-            raise ValueError(
-                f"fitness returned {viol.shape[1]} violation kinds, earlier {self.kinds}"
-            )
-        self.count += n
-        obj, viol, total = ranking.clean(obj, viol)
-        return _Population(genomes, obj, viol, total)
+    return obj[:, None], viol
 
 
 def _stats(
-    pop: _Population, order: NDArray[np.intp], generation: int, evaluations: int
+    pop: Members, order: NDArray[np.intp], generation: int, evaluations: int
 ) -> GenerationStats:
     b = int(order[0])
     finite = pop.objective[np.isfinite(pop.objective)]
@@ -134,19 +91,14 @@ def run_ga(
     """
     encoding = Encoding(settings.encoding, np.asarray(lower), np.asarray(upper), settings.bits)
     rng = np.random.default_rng(seed)
-    P = settings.population
     n_off = settings.offspring
     handling = settings.constraint_handling
     weight = settings.penalty_weight
 
-    cx_op = registry.crossover_op(settings.crossover.name)
     start = start_run(settings, encoding, rng, seed, initial)
-    matings, genomes, instances = start.matings, start.genomes, start.instances
-    select, cross, mutate, invert, survive = instances
-
-    evaluate = _Evaluator(fitness, encoding)
+    evaluate = Evaluator(fitness, _unpack, encoding)
     history: list[GenerationStats] = []
-    pop = evaluate(genomes)  # a KeyboardInterrupt here propagates: nothing to return yet
+    pop = evaluate(start.genomes)  # a KeyboardInterrupt here propagates: nothing to return yet
     best_i = int(ranking.order(pop.objective, pop.total, handling, weight)[0])
     best = (
         pop.genomes[best_i].copy(),
@@ -182,28 +134,8 @@ def run_ga(
             if deadline is not None and time.perf_counter() >= deadline:
                 stop = "time-limit"
                 break
-            ranks = np.empty(P, dtype=np.intp)
-            ranks[order] = np.arange(P, dtype=np.intp)
-            idx = select(rng, ranks, matings * cx_op.n_parents)
-            mates = idx.reshape(cx_op.n_parents, matings)
-            # the parent each child descends from: child c of a mating from its parent c
-            lineage = mates[np.minimum(np.arange(cx_op.n_children), cx_op.n_parents - 1)]
-            lineage = lineage.T.reshape(-1)[:n_off]
-            ctx = Context(
-                population=pop.genomes,
-                ranks=ranks,
-                progress=generation / max(settings.generations - 1, 1),
-                encoding=settings.encoding,
-                objective=pop.objective,
-                violation=pop.total,
-                parents=mates,
-                lineage=lineage,
-                generation=generation,
-            )
-            children = cross(rng, pop.genomes[mates], ctx)
-            kids = children.transpose(1, 0, 2).reshape(-1, encoding.length)[:n_off]
-            kids = invert(rng, mutate(rng, kids, ctx), ctx)
-            off = evaluate(np.ascontiguousarray(kids))
+            brood = breed(rng, start, settings, encoding, pop, order, pop.objective, generation)
+            off = evaluate(brood.genomes)
 
             o_best = int(ranking.order(off.objective, off.total, handling, weight)[0])
             if ranking.is_better(
@@ -231,35 +163,21 @@ def run_ga(
             else:
                 stall += 1
 
-            both = _Population.concat(pop, off)
-            pool = Pool(
-                genomes=both.genomes,
-                objective=both.objective,
-                violation=both.total,
-                lineage=lineage,
-                size=P,
-                constraint_handling=handling,
-                penalty_weight=weight,
-                elitism=settings.elitism,
-            )
-            survivors = survive(rng, pool)
+            both = Members.concat(pop, off)
+            survivors = survive(rng, start, settings, both, brood, both.objective)
             generation += 1
-            outcome = Outcome(
-                generation=generation,
-                population=pop.genomes,
-                objective=pop.objective,
-                violation=pop.total,
-                parents=mates,
-                lineage=lineage,
-                children=off.genomes,
-                child_objective=off.objective,
-                child_violation=off.total,
-                survivors=survivors,
-                constraint_handling=handling,
-                penalty_weight=weight,
+            tell_operators(
+                rng,
+                start,
+                settings,
+                generation,
+                pop,
+                pop.objective,
+                brood,
+                off,
+                off.objective,
+                survivors,
             )
-            for instance in instances:
-                instance.tell(rng, outcome)
             pop = both.take(survivors)
             order = ranking.order(pop.objective, pop.total, handling, weight)
             history.append(_stats(pop, order, generation, evaluate.count))

@@ -20,14 +20,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from jerkplan.ga import pareto, ranking, registry
+from jerkplan.ga import pareto
 from jerkplan.ga.encoding import Encoding
-from jerkplan.ga.operators.base import Context, Outcome, Pool
+from jerkplan.ga.generation import Evaluator, Members, breed, survive, tell_operators
 from jerkplan.ga.settings import GASettings
 from jerkplan.ga.startup import start_run
 from jerkplan.ga.types import StopReason
@@ -89,49 +88,16 @@ class FrontResult:
     reference: Floats
 
 
-@dataclass
-class _Members:
-    genomes: NDArray[Any]
-    objectives: Floats  # (P, M)
-    violation: Floats  # (P, K)
-    total: Floats  # (P,)
-
-    def take(self, idx: NDArray[np.intp]) -> _Members:
-        return _Members(
-            self.genomes[idx], self.objectives[idx], self.violation[idx], self.total[idx]
+def _unpack(ev: FrontEvaluation, n: int) -> tuple[Floats, Floats]:
+    """The objectives (n, M) and violation (n, K) of a fitness's FrontEvaluation."""
+    F = np.asarray(ev.objectives, dtype=np.float64)
+    viol = np.asarray(ev.violation, dtype=np.float64)
+    if F.ndim != 2 or F.shape[0] != n or viol.ndim != 2 or viol.shape[0] != n:
+        raise ValueError(
+            f"fitness returned objectives {F.shape} and violation {viol.shape}, "
+            f"expected ({n}, M) and ({n}, K)"
         )
-
-    @staticmethod
-    def concat(a: _Members, b: _Members) -> _Members:
-        return _Members(
-            np.concatenate([a.genomes, b.genomes]),
-            np.concatenate([a.objectives, b.objectives]),
-            np.concatenate([a.violation, b.violation]),
-            np.concatenate([a.total, b.total]),
-        )
-
-
-class _Evaluator:
-    def __init__(self, fitness: FrontFitness, encoding: Encoding) -> None:
-        self.fitness = fitness
-        self.encoding = encoding
-        self.count = 0
-
-    def __call__(self, genomes: NDArray[Any]) -> _Members:
-        X = self.encoding.decode(genomes)
-        ev = self.fitness(X)
-        n = X.shape[0]
-        F = np.asarray(ev.objectives, dtype=np.float64)
-        viol = np.asarray(ev.violation, dtype=np.float64)
-        if F.ndim != 2 or F.shape[0] != n or viol.ndim != 2 or viol.shape[0] != n:
-            raise ValueError(
-                f"fitness returned objectives {F.shape} and violation {viol.shape}, "
-                f"expected ({n}, M) and ({n}, K)"
-            )
-        self.count += n
-        F = np.where(np.isnan(F), np.inf, F)
-        _, viol, total = ranking.clean(np.zeros(n), viol)
-        return _Members(genomes, F, viol, total)
+    return F, viol
 
 
 def feasible_front(objectives: Floats, total: Floats) -> NDArray[np.intp]:
@@ -199,15 +165,10 @@ def run_front_ga(
     """
     encoding = Encoding(settings.encoding, np.asarray(lower), np.asarray(upper), settings.bits)
     rng = np.random.default_rng(seed)
-    P, n_off = settings.population, settings.offspring
-    handling, weight = settings.constraint_handling, settings.penalty_weight
-    cx_op = registry.crossover_op(settings.crossover.name)
+    P = settings.population
     start = start_run(settings, encoding, rng, seed, initial)
-    matings, genomes, instances = start.matings, start.genomes, start.instances
-    select, cross, mutate, invert, survive = instances
-
-    evaluate = _Evaluator(fitness, encoding)
-    pop = evaluate(genomes)
+    evaluate = Evaluator(fitness, _unpack, encoding)
+    pop = evaluate(start.genomes)
     stall = _HypervolumeStall(settings.stall_tolerance)
     history: list[FrontGenerationStats] = []
     stop: StopReason = "generations"
@@ -240,61 +201,20 @@ def run_front_ga(
             if generation >= settings.generations:
                 stop = "generations"
                 break
-            ranks = np.empty(P, dtype=np.intp)
-            ranks[order] = np.arange(P, dtype=np.intp)
-            idx = select(rng, ranks, matings * cx_op.n_parents)
-            mates = idx.reshape(cx_op.n_parents, matings)
-            lineage = mates[np.minimum(np.arange(cx_op.n_children), cx_op.n_parents - 1)]
-            lineage = lineage.T.reshape(-1)[:n_off]
-            scalar = ranks.astype(np.float64)  # single-objective operators see the crowded rank
-            ctx = Context(
-                population=pop.genomes,
-                ranks=ranks,
-                progress=generation / max(settings.generations - 1, 1),
-                encoding=settings.encoding,
-                objective=scalar,
-                violation=pop.total,
-                parents=mates,
-                lineage=lineage,
-                generation=generation,
-            )
-            children = cross(rng, pop.genomes[mates], ctx)
-            kids = children.transpose(1, 0, 2).reshape(-1, encoding.length)[:n_off]
-            kids = invert(rng, mutate(rng, kids, ctx), ctx)
-            off = evaluate(np.ascontiguousarray(kids))
-            both = _Members.concat(pop, off)
+            # single-objective operators see the crowded rank as the objective
+            scalar = np.empty(P)
+            scalar[order] = np.arange(P, dtype=np.float64)
+            brood = breed(rng, start, settings, encoding, pop, order, scalar, generation)
+            off = evaluate(brood.genomes)
+            both = Members.concat(pop, off)
             both_order = pareto.crowded_order(both.objectives, both.total)
             both_rank = np.empty(both_order.shape[0])
             both_rank[both_order] = np.arange(both_order.shape[0], dtype=np.float64)
-            pool = Pool(
-                genomes=both.genomes,
-                objective=both_rank,
-                violation=both.total,
-                lineage=lineage,
-                size=P,
-                constraint_handling=handling,
-                penalty_weight=weight,
-                elitism=settings.elitism,
-                objectives=both.objectives,
-            )
-            survivors = survive(rng, pool)
+            survivors = survive(rng, start, settings, both, brood, both_rank, both.objectives)
             generation += 1
-            outcome = Outcome(
-                generation=generation,
-                population=pop.genomes,
-                objective=scalar,
-                violation=pop.total,
-                parents=mates,
-                lineage=lineage,
-                children=off.genomes,
-                child_objective=both_rank[P:],
-                child_violation=off.total,
-                survivors=survivors,
-                constraint_handling=handling,
-                penalty_weight=weight,
+            tell_operators(
+                rng, start, settings, generation, pop, scalar, brood, off, both_rank[P:], survivors
             )
-            for instance in instances:
-                instance.tell(rng, outcome)
             pop = both.take(survivors)
             order = pareto.crowded_order(pop.objectives, pop.total)
             record()
