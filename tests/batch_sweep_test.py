@@ -75,9 +75,9 @@ BAD_SWEEPS = [
     ("a run's problem is bad", "grid:\n  task.knots: 0..1\n", "run knots=0"),
     ("unknown field in an axis", "grid:\n  task.knotz: [1]\n", "--set task.knotz=1"),
     (
-        "several objectives",
-        "grid:\n  objective: [[segment-peak-sum, base-attitude]]\n",
-        "cannot be swept",
+        "a solve option of a front run",
+        "set: {objective: [segment-peak-sum, effort]}\nsolve: {force_search: true}\n",
+        "does not apply",
     ),
 ]
 

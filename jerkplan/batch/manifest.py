@@ -25,6 +25,7 @@ SWEEP_JSON = "sweep.json"
 RUN_JSON = "run.json"
 RESULT_CSV = "result.csv"
 RESULT_JSON = "result.json"
+RESULT_FRONT_CSV = "result-front.csv"
 MANIFEST_VERSION = 1
 
 HEAD_COLUMNS = ("index", "run")
@@ -46,6 +47,17 @@ TAIL_COLUMNS = (
     "problem_hash",
     "error",
 )
+FRONT_COLUMNS = (
+    "front_objectives",
+    "front_size",
+    "front_knee",
+    "front_ends",
+    "front_hypervolume",
+    "front_reference",
+    "result_front_csv",
+)
+"""runs.csv ends with these: a front run's summary (see `front_summary`; cells are JSON),
+empty for a single-objective run. A runs.csv written before they existed is still read."""
 TIMING_AND_HOST_FIELDS = {
     "runs.csv": ("wall_time_s", "host"),
     "run.json": ("wall_time_s", "host"),
@@ -74,6 +86,7 @@ class RunRecord:
     wall_time_s: float
     error: str | None = None
     schema_version: int = MANIFEST_VERSION
+    front: dict[str, Any] | None = None
 
     def to_bytes(self) -> bytes:
         return (json.dumps(asdict(self), indent=2, allow_nan=False) + "\n").encode("utf-8")
@@ -86,6 +99,62 @@ class RunRecord:
             return cls(**data)
         except (OSError, ValueError, TypeError):
             return None
+
+
+def front_summary(result: Mapping[str, Any] | None) -> dict[str, Any] | None:
+    """A front run's summary from its result.json (the knee's, with its ``front`` block).
+
+    ``objectives`` and ``units`` (M,); ``size``: points on the front; ``knee``: its point
+    (row of result-front.csv) and objective values; ``ends``: per objective kind, the point
+    best in it and its values; ``hypervolume`` against ``reference`` (M,), the front's nadir
+    plus 10 % of its range. None for a single-objective result.
+    """
+    block = (result or {}).get("front")
+    if not isinstance(block, Mapping):
+        return None
+    knee = int(block["knee"])
+    values = block["values"] if int(block["pick"]) == knee else None
+    return {
+        "objectives": list(block["objectives"]),
+        "units": list(block["units"]),
+        "size": int(block["size"]),
+        "knee": {"point": knee, "values": values},
+        "ends": {kind: dict(end) for kind, end in block["ends"].items()},
+        "hypervolume": block["hypervolume"],
+        "reference": list(block["reference"]),
+    }
+
+
+def _cell(value: Any) -> str:
+    return json.dumps(value, separators=(", ", ": "), allow_nan=False)
+
+
+def _front_cells(name: str, summary: dict[str, Any] | None) -> dict[str, str]:
+    if summary is None:
+        return dict.fromkeys(FRONT_COLUMNS, "")
+    return {
+        "front_objectives": _cell(summary["objectives"]),
+        "front_size": str(summary["size"]),
+        "front_knee": _cell(summary["knee"]["values"]),
+        "front_ends": _cell({kind: end["values"] for kind, end in summary["ends"].items()}),
+        "front_hypervolume": _number(summary["hypervolume"]),
+        "front_reference": _cell(summary["reference"]),
+        "result_front_csv": f"{name}/{RESULT_FRONT_CSV}",
+    }
+
+
+def front_of_row(row: Mapping[str, str]) -> dict[str, Any] | None:
+    """The front summary a runs.csv row holds (as sweep.json records it), or None."""
+    if not row.get("front_size"):
+        return None
+    return {
+        "objectives": json.loads(row["front_objectives"]),
+        "size": int(row["front_size"]),
+        "knee": json.loads(row["front_knee"]),
+        "ends": json.loads(row["front_ends"]),
+        "hypervolume": float(row["front_hypervolume"]),
+        "reference": json.loads(row["front_reference"]),
+    }
 
 
 def _number(value: Any) -> str:
@@ -138,12 +207,13 @@ def run_row(
             "error": "" if record is None or record.error is None else record.error,
         }
     )
+    row.update(_front_cells(name, front_summary(result)))
     return row
 
 
 def runs_csv_bytes(axis_keys: Sequence[str], rows: Sequence[Mapping[str, str]]) -> bytes:
     """runs.csv: header and one row per run, sorted by index, ``\\n`` line ends."""
-    columns = [*HEAD_COLUMNS, *axis_keys, *TAIL_COLUMNS]
+    columns = [*HEAD_COLUMNS, *axis_keys, *TAIL_COLUMNS, *FRONT_COLUMNS]
     stream = io.StringIO()
     writer = csv.DictWriter(stream, fieldnames=columns, lineterminator="\n")
     writer.writeheader()
@@ -187,6 +257,8 @@ def read_manifest(path: Path) -> Manifest:
         raise InputError(f"cannot read the manifest: {exc}", file=path) from None
     reader = csv.DictReader(io.StringIO(text))
     header = tuple(reader.fieldnames or ())
+    if header[len(header) - len(FRONT_COLUMNS) :] == FRONT_COLUMNS:
+        header = header[: len(header) - len(FRONT_COLUMNS)]  # and older runs.csv without them
     head, tail = len(HEAD_COLUMNS), len(TAIL_COLUMNS)
     if header[:head] != HEAD_COLUMNS or header[len(header) - tail :] != TAIL_COLUMNS:
         raise InputError(

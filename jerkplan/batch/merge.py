@@ -18,6 +18,7 @@ from jerkplan.batch.manifest import (
     MANIFEST_VERSION,
     RUNS_CSV,
     SWEEP_JSON,
+    front_of_row,
     json_bytes,
     read_manifest,
     read_sweep_json,
@@ -84,16 +85,26 @@ def merge_shards(shards: list[Path], output: Path) -> tuple[list[dict[str, str]]
         rows.extend(manifest.rows)
     if len(rows) != int(first["count"]):
         raise InputError(f"the shards hold {len(rows)} runs, the sweep {first['count']}")
-    merged = _merged_document(first, documents, shards)
+    merged = _merged_document(first, documents, shards, rows)
     _write(output, owners, rows, axis_keys, merged)
     ordered = sorted(rows, key=lambda row: int(row["index"]))
     return ordered, exit_code_of(ordered, interrupted=False)
 
 
 def _merged_document(
-    first: dict[str, Any], documents: list[dict[str, Any]], shards: list[Path]
+    first: dict[str, Any],
+    documents: list[dict[str, Any]],
+    shards: list[Path],
+    rows: list[dict[str, str]],
 ) -> dict[str, Any]:
     document = {**first, "shard": None}
+    by_index = {int(row["index"]): row for row in rows}
+    document["runs"] = [  # a front run's summary, from whichever shard ran it
+        {**entry, "front": front_of_row(by_index[int(entry["index"])])}
+        if "front" in entry
+        else entry
+        for entry in first["runs"]
+    ]
     document["run"] = {
         "merged_from": [
             {"folder": str(shard.resolve()), "shard": doc["shard"], "run": doc.get("run")}

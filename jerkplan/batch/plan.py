@@ -98,20 +98,41 @@ def plan_sweep(spec: SweepSpec) -> list[PlannedRun]:
             check_memory(problem, budget, population=problem.ga.population, polish=polish)
         except InputError as exc:
             raise InputError(f"run {run.name}: {exc}", file=spec.path, field=None) from None
+        options = dict(spec.solve)
         if problem.has_front:
-            raise InputError(
-                f"run {run.name}: a problem with several objectives (a Pareto front) cannot "
-                "be swept; sweep one objective at a time (--set objective=...)",
-                file=spec.path,
-            )
+            options = front_options(options, f"run {run.name}", spec.path)
         planned.append(
             PlannedRun(
                 spec=run,
-                task=RunTask(run.index, run.name, problem, dict(spec.solve)),
+                task=RunTask(run.index, run.name, problem, options),
                 problem_hash=problem_hash(problem, spec.solve),
             )
         )
     return planned
+
+
+def front_options(solve: dict[str, Any], run: str, file: Path) -> dict[str, Any]:
+    """The ``solve:`` options a front run takes (those of `jerkplan.api.solve_front`).
+
+    Raises:
+        InputError: an option ``solve_front`` does not take is set to other than its default.
+    """
+    import inspect
+
+    from jerkplan import api
+
+    takes = inspect.signature(api.solve_front).parameters
+    defaults = inspect.signature(api.solve).parameters
+    taken = sorted(name for name in solve if name in takes)
+    for name, value in solve.items():
+        if name not in takes and value != defaults[name].default:
+            raise InputError(
+                f"{run}: solve option {name} does not apply to a problem with several "
+                f"objectives (a Pareto front); it takes {', '.join(taken)}",
+                file=file,
+                field=f"solve.{name}",
+            )
+    return {name: value for name, value in solve.items() if name in takes}
 
 
 def shard_of(runs: list[PlannedRun], shard: tuple[int, int] | None) -> list[PlannedRun]:

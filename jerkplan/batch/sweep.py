@@ -15,9 +15,9 @@ import signal
 import threading
 import time
 from collections import deque
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -25,9 +25,12 @@ from jerkplan.batch.executors import open_executor
 from jerkplan.batch.manifest import (
     MANIFEST_VERSION,
     RESULT_CSV,
+    RESULT_FRONT_CSV,
     RESULT_JSON,
     RUN_JSON,
     RunRecord,
+    front_of_row,
+    front_summary,
     run_row,
     write_manifest,
 )
@@ -110,10 +113,38 @@ def _versions() -> dict[str, str]:
     return {"jerkplan": __version__, "pinocchio": pinocchio.__version__, "numpy": numpy.__version__}
 
 
+def run_entries(
+    runs: list[PlannedRun], rows: Mapping[int, Mapping[str, str]] | None = None
+) -> list[dict[str, Any]]:
+    """sweep.json's ``runs``: index, name, overrides, seed and problem hash of each run; a
+    front run also has its ``objectives`` and ``front``: its summary from ``rows`` (runs.csv
+    rows by index; None until the run is done)."""
+    entries = []
+    for planned in runs:
+        entry: dict[str, Any] = {
+            "index": planned.spec.index,
+            "run": planned.spec.name,
+            "overrides": planned.task.problem.overrides,
+            "seed": planned.seed,
+            "problem_hash": planned.problem_hash,
+        }
+        if planned.task.problem.has_front:
+            row = (rows or {}).get(planned.spec.index)
+            entry["objectives"] = list(planned.task.problem.objectives)
+            entry["front"] = None if row is None else front_of_row(row)
+        entries.append(entry)
+    return entries
+
+
 def sweep_document(
-    spec: SweepSpec, runs: list[PlannedRun], shard: tuple[int, int] | None, run: dict[str, Any]
+    spec: SweepSpec,
+    runs: list[PlannedRun],
+    shard: tuple[int, int] | None,
+    run: dict[str, Any],
+    rows: Mapping[int, Mapping[str, str]] | None = None,
 ) -> dict[str, Any]:
-    """sweep.json: the sweep as understood, every run's overrides, seed and hash."""
+    """sweep.json: the sweep as understood, every run's overrides, seed and hash (and a front
+    run's summary, from ``rows``: runs.csv rows by index)."""
     return {
         "schema_version": MANIFEST_VERSION,
         "sweep_file": str(spec.path.resolve()),
@@ -131,16 +162,7 @@ def sweep_document(
         "solve": spec.solve,
         "count": len(runs),
         "sweep_hash": sweep_hash(runs),
-        "runs": [
-            {
-                "index": planned.spec.index,
-                "run": planned.spec.name,
-                "overrides": planned.task.problem.overrides,
-                "seed": planned.seed,
-                "problem_hash": planned.problem_hash,
-            }
-            for planned in runs
-        ],
+        "runs": run_entries(runs, rows),
         "shard": None if shard is None else {"index": shard[0], "count": shard[1]},
         "versions": _versions(),
         "run": run,
@@ -187,6 +209,8 @@ def _completed_row(planned: PlannedRun, folder: Path) -> dict[str, str] | None:
         result = json.loads((run_folder / RESULT_JSON).read_text(encoding="utf-8"))
         if not (run_folder / RESULT_CSV).is_file() or result.get("status") != record.status:
             return None
+        if "front" in result and not (run_folder / RESULT_FRONT_CSV).is_file():
+            return None
     except (OSError, ValueError):
         return None
     return _row(planned, record.status, record, result)
@@ -228,15 +252,18 @@ def _store(planned: PlannedRun, output: RunOutput, folder: Path) -> dict[str, st
         error=output.error,
     )
     if output.csv is not None and output.json is not None:
+        result = json.loads(output.json)
+        record = replace(record, front=front_summary(result))
         write_files_atomically(
             [
                 (run_folder / RESULT_CSV, output.csv),
                 (run_folder / RESULT_JSON, output.json),
+                *((run_folder / name, data) for name, data in output.files),
                 (run_folder / RUN_JSON, record.to_bytes()),
             ]
         )
-        return _row(planned, output.status, record, json.loads(output.json))
-    for stale in (RESULT_CSV, RESULT_JSON):
+        return _row(planned, output.status, record, result)
+    for stale in (RESULT_CSV, RESULT_JSON, RESULT_FRONT_CSV):
         with contextlib.suppress(FileNotFoundError):
             (run_folder / stale).unlink()
     write_files_atomically([(run_folder / RUN_JSON, record.to_bytes())])
@@ -384,7 +411,10 @@ def run_sweep(
     )
     with _uninterruptible():
         write_manifest(
-            folder, spec.axis_keys, ordered, sweep_document(spec, planned, options.shard, run_block)
+            folder,
+            spec.axis_keys,
+            ordered,
+            sweep_document(spec, planned, options.shard, run_block, rows),
         )
     counts: dict[str, int] = {}
     for row in ordered:

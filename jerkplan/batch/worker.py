@@ -43,6 +43,8 @@ class RunOutput:
         status: ``feasible``, ``infeasible``, ``interrupted`` or ``failed``.
         exit_code: what ``jerkplan solve`` would have exited with: 0, 3, 130 or 1.
         csv, json: the bytes of result.csv and result.json (None when failed or interrupted).
+        files: any other file of the result, as (name in the run folder, bytes): a front
+            run's ``result-front.csv``.
         error: the failure, one line (None unless failed).
         host: ``hostname/pid`` of the worker process.
         wall_time_s: seconds the run took on the worker.
@@ -57,6 +59,7 @@ class RunOutput:
     error: str | None
     host: str
     wall_time_s: float
+    files: tuple[tuple[str, bytes], ...] = ()
 
 
 def init_worker(blas_threads: int | None) -> None:
@@ -77,8 +80,9 @@ def run_task(task: RunTask) -> RunOutput:
     """Solve ``task`` and return its files' bytes; an unexpected error becomes ``failed``."""
     from threadpoolctl import threadpool_limits
 
-    from jerkplan.api import solve
+    from jerkplan.api import solve, solve_front
     from jerkplan.errors import ExitCode, JerkplanError
+    from jerkplan.output.front import write_front
 
     started = time.perf_counter()
 
@@ -88,6 +92,7 @@ def run_task(task: RunTask) -> RunOutput:
         csv: bytes | None = None,
         json: bytes | None = None,
         error: str | None = None,
+        files: tuple[tuple[str, bytes], ...] = (),
     ) -> RunOutput:
         return RunOutput(
             index=task.index,
@@ -99,17 +104,28 @@ def run_task(task: RunTask) -> RunOutput:
             error=error,
             host=host_label(),
             wall_time_s=time.perf_counter() - started,
+            files=files,
         )
 
     try:
         # one BLAS thread wherever the run is: a multi-threaded BLAS sums in another order, and
         # the same seed would not give the same bytes on every executor
         with threadpool_limits(limits=1):
-            solution = solve(task.problem, **task.solve)
-        if solution.interrupted:
+            if task.problem.has_front:
+                front = solve_front(task.problem, **task.solve)
+            else:
+                solution = solve(task.problem, **task.solve)
+        if front.interrupted if task.problem.has_front else solution.interrupted:
             return output("interrupted", int(ExitCode.INTERRUPTED))
+        files: tuple[tuple[str, bytes], ...] = ()
         with tempfile.TemporaryDirectory(prefix="jerkplan-run-") as folder:
-            written = solution.write(Path(folder) / "result.csv")
+            target = Path(folder) / "result.csv"
+            if task.problem.has_front:
+                wrote = write_front(task.problem, front, target, started=started)
+                written = wrote.trajectory
+                files = ((wrote.front_csv.name, wrote.front_csv.read_bytes()),)
+            else:
+                written = solution.write(target)
             csv, json = written.csv_path.read_bytes(), written.json_path.read_bytes()
             status = written.summary.status
     except JerkplanError as exc:
@@ -119,4 +135,4 @@ def run_task(task: RunTask) -> RunOutput:
         where = f" ({Path(last.filename).name}:{last.lineno})"
         return output("failed", int(ExitCode.BUG), error=f"{type(exc).__name__}: {exc}{where}")
     code = ExitCode.OK if status == "feasible" else ExitCode.INFEASIBLE
-    return output(status, int(code), csv=csv, json=json)
+    return output(status, int(code), csv=csv, json=json, files=files)
