@@ -1,22 +1,29 @@
 """Limits between the samples: worst overshoot under dense re-evaluation, and what it costs.
 
-Run: ``python -m bench.bench_continuous [--before-path DIR] [--repeats N]``.
+Run: ``python -m bench.bench_continuous [--repeats N] [--tasks NAME ...]``.
 
-For every bench task (the kinematic tasks of `bench.quality_tasks` and the configs with
-torque and base limits), ``solve_problem`` with the task's own settings, then the solution
-re-evaluated densely, independently of jerkplan's limit code: q, v, a, jerk, torque, base
-force and moment at `DENSE` points per segment (`KnotSpline.samples` on a finer grid and
-`free_floating_dynamics`), the base attitude by the grid's fourth-order integration on that
-fine grid. The overshoot of a limit is its largest ``(value - bound) / scale`` over the dense
-points (the normalised excess of docs/method.md section 5; <= 1e-9 is met), negative when
-the limit is met with margin. CPU time of the solve (``time.process_time``, the machine is
-shared) is the median of ``--repeats`` runs.
+For every bench task (the kinematic tasks of `bench.quality_tasks`, the configs with torque
+and base limits and the light-spacecraft UR5 task), ``solve_problem`` with the task's own
+settings twice over, in the same process, with the same code and seed:
 
-``--before-path DIR`` runs the same measurement with the jerkplan of a checkout at ``DIR``
-(for example ``git worktree add --detach /tmp/before <commit>``) in a subprocess, before the
-current one, and prints both side by side with the time ratio (after / before) of each task.
-The script uses only interfaces both have (problem loading, ``solve_problem``, the spline and
-the batched dynamics).
+- **continuous**: as shipped, every limit held at every instant (docs/method.md section 5);
+- **grid**: inside `jerkplan.limits.limit_set.sample_grid_only`, every limit held at the grid
+  samples only (what jerkplan did before #12: the GA, the LP, the restoration, the polish
+  and the judgement all at ``grid`` resolution; a benchmark's switch, not a CLI setting).
+
+Each solution is then re-evaluated densely, independently of jerkplan's limit code: q, v,
+a, jerk, torque, base force and moment at `DENSE` points per segment (`KnotSpline.samples`
+on a finer grid and `free_floating_dynamics`), the base attitude by the grid's fourth-order
+integration on that fine grid. The overshoot of a limit is its largest ``(value - bound) /
+scale`` over the dense points (the normalised excess of docs/method.md section 5; <= 1e-9
+is met), negative when the limit is met with margin.
+
+Run time: CPU time of each solve (``time.process_time``: the machine is shared, wall time
+measures the neighbours), the two rules alternated ``--repeats`` times after one warm-up
+solve of each, medians. The cost of the continuous-time rule is ``(t_continuous - t_grid) /
+t_continuous``, the share of the shipped solve's time that holding the limits between the
+samples costs (the issue's budget: at most 20 %). Solves are deterministic, so repeats differ
+in timing only.
 """
 
 from __future__ import annotations
@@ -29,7 +36,6 @@ for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 import argparse  # noqa: E402
 import json  # noqa: E402
 import statistics  # noqa: E402
-import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 from dataclasses import replace  # noqa: E402
@@ -38,6 +44,7 @@ from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from jerkplan.limits.limit_set import sample_grid_only  # noqa: E402
 from jerkplan.planning.solve import SolveOptions, solve_problem  # noqa: E402
 from jerkplan.problem.loader import load_problem  # noqa: E402
 from jerkplan.problem.model import FloatArray, Problem  # noqa: E402
@@ -55,6 +62,7 @@ TASKS: tuple[tuple[str, Path], ...] = (
     ("ur5-2knots", ROOT / "bench" / "tasks" / "ur5-2knots.yaml"),
     ("planar2dof", ROOT / "configs" / "planar2dof.yaml"),
     ("ur5-spacecraft", ROOT / "configs" / "ur5-spacecraft.yaml"),
+    ("ur5-light", ROOT / "bench" / "tasks" / "ur5-light.yaml"),
 )
 KINDS = ("q", "v", "a", "jerk", "tau", "base_force", "base_moment", "base_attitude")
 DENSE = 4000
@@ -115,26 +123,49 @@ def dense_overshoot(problem: Problem, x: FloatArray) -> dict[str, float | None]:
     return out
 
 
-def measure(repeats: int) -> dict[str, Any]:
-    """Solve every task ``repeats`` times (CPU time) and re-evaluate the last solution."""
+RULES = ("grid", "continuous")
+
+
+def _solve(problem: Problem, rule: str) -> tuple[float, Any]:
+    """One solve under ``rule``: (CPU seconds, outcome)."""
+    start = time.process_time()
+    if rule == "grid":
+        with sample_grid_only():
+            outcome = solve_problem(problem, SolveOptions())
+    else:
+        outcome = solve_problem(problem, SolveOptions())
+    return time.process_time() - start, outcome
+
+
+def measure(repeats: int, names: tuple[str, ...] | None = None) -> dict[str, Any]:
+    """Per task and rule: median solve CPU time over ``repeats`` and the dense overshoot."""
     results: dict[str, Any] = {}
     for name, path in TASKS:
+        if names and name not in names:
+            continue
         problem = load_problem(path)
-        seconds = []
-        outcome = None
+        seconds: dict[str, list[float]] = {rule: [] for rule in RULES}
+        outcomes: dict[str, Any] = {}
+        for rule in RULES:  # warm-up: first HiGHS call, lazy imports, caches
+            _solve(problem, rule)
         for _ in range(repeats):
-            start = time.process_time()
-            outcome = solve_problem(problem, SolveOptions())
-            seconds.append(time.process_time() - start)
-        assert outcome is not None
-        objective = outcome.polished.objective_after if outcome.polished is not None else None
-        results[name] = {
-            "cpu_s": statistics.median(seconds),
-            "objective": float(objective) if objective is not None else None,
-            "source": outcome.source,
-            "x": np.asarray(outcome.x).tolist(),
-            "overshoot": dense_overshoot(problem, np.asarray(outcome.x)),
-        }
+            for rule in RULES:
+                cpu, outcomes[rule] = _solve(problem, rule)
+                seconds[rule].append(cpu)
+        results[name] = {}
+        for rule in RULES:
+            outcome = outcomes[rule]
+            x = np.asarray(outcome.x)
+            results[name][rule] = {
+                "cpu_s": statistics.median(seconds[rule]),
+                "cpu_all": seconds[rule],
+                "objective": _objective(problem, x),
+                "source": outcome.source,
+                "stop": outcome.stop_reason,
+                "evaluations": outcome.evaluations,
+                "x": x.tolist(),
+                "overshoot": dense_overshoot(problem, x),
+            }
     return results
 
 
@@ -148,57 +179,50 @@ def _cell(value: float | None) -> str:
     return f"{value:+.1e}"
 
 
-def table(before: dict[str, Any] | None, after: dict[str, Any]) -> str:
-    """The overshoot of every limit per task (before / after) and the solve's CPU time."""
+def table(results: dict[str, Any]) -> str:
+    """Per task: objective, every limit's overshoot and the CPU time, grid / continuous."""
     lines = []
-    header = f"{'task':<15}{'objective':>24} " + " ".join(f"{k:>17}" for k in KINDS)
-    header += f" {'CPU s':>15} {'ratio':>6}"
+    header = f"{'task':<15}{'objective grid/cont':>22} " + " ".join(f"{k:>17}" for k in KINDS)
+    header += f" {'evals grid/cont':>16} {'CPU s grid/cont':>16} {'cost':>6}"
     lines.append(header)
-    for name, path in TASKS:
-        problem = load_problem(path)
-        new = after[name]
-        old = before.get(name) if before else None
-        objective = f"{_objective(problem, np.array(new['x'])):.7f}"
-        if old is not None:
-            objective = f"{_objective(problem, np.array(old['x'])):.7f}/{objective}"
-        cells = []
-        for kind in KINDS:
-            a = new["overshoot"].get(kind)
-            b = old["overshoot"].get(kind) if old is not None else None
-            cells.append(f"{_cell(b) + '/' if old is not None else ''}{_cell(a)}".rjust(17))
-        cpu = f"{new['cpu_s']:.2f}"
-        ratio = "-"
-        if old is not None:
-            cpu = f"{old['cpu_s']:.2f}/{cpu}"
-            ratio = f"{new['cpu_s'] / old['cpu_s']:.2f}"
-        lines.append(f"{name:<15}{objective:>24} {' '.join(cells)} {cpu:>15} {ratio:>6}")
+    for name, _ in TASKS:
+        if name not in results:
+            continue
+        grid, cont = results[name]["grid"], results[name]["continuous"]
+        objective = f"{grid['objective']:.7f}/{cont['objective']:.7f}"
+        cells = [
+            f"{_cell(grid['overshoot'].get(kind))}/{_cell(cont['overshoot'].get(kind))}".rjust(17)
+            for kind in KINDS
+        ]
+        evaluations = f"{grid['evaluations']}/{cont['evaluations']}"
+        cpu = f"{grid['cpu_s']:.3f}/{cont['cpu_s']:.3f}"
+        cost = (cont["cpu_s"] - grid["cpu_s"]) / cont["cpu_s"]
+        lines.append(
+            f"{name:<15}{objective:>22} {' '.join(cells)} {evaluations:>16} {cpu:>16} {cost:>+6.0%}"
+        )
     lines.append(
-        "  cells: before/after normalised overshoot (largest (value - bound) / scale at "
-        f"{DENSE} points per segment; <= 1e-9 is met, negative = margin; - = no limit); "
-        "CPU s: median solve CPU time, before/after; ratio = after / before"
+        "  cells: grid/continuous rule; overshoot = largest (value - bound) / scale at "
+        f"{DENSE} points per segment (<= 1e-9 is met, negative = margin, - = no limit); "
+        "evals: trajectories evaluated; CPU s: median solve CPU time; "
+        "cost = (t_continuous - t_grid) / t_continuous"
     )
     return "\n".join(lines)
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--before-path", type=Path, default=None)
     parser.add_argument("--repeats", type=int, default=3)
-    parser.add_argument("--json", type=Path, default=None, help="write this run's numbers")
+    parser.add_argument("--tasks", nargs="*", default=None, help="task names (default: all)")
+    parser.add_argument("--json", type=Path, default=None, help="also write the numbers here")
     args = parser.parse_args(argv)
-    before = None
-    if args.before_path is not None:
-        out = Path(os.environ.get("TMPDIR", "/tmp")) / "bench_continuous_before.json"
-        env = {**os.environ, "PYTHONPATH": f"{args.before_path}:{ROOT}"}
-        command = [sys.executable, str(Path(__file__).resolve())]
-        command += ["--repeats", str(args.repeats), "--json", str(out)]
-        subprocess.run(command, env=env, check=True, cwd=args.before_path)
-        before = json.loads(out.read_text())
-    after = measure(args.repeats)
+    names = tuple(args.tasks) if args.tasks else None
+    unknown = set(names or ()) - {name for name, _ in TASKS}
+    if unknown:
+        parser.error(f"unknown task(s) {sorted(unknown)}; known: {[n for n, _ in TASKS]}")
+    results = measure(args.repeats, names)
     if args.json is not None:
-        args.json.write_text(json.dumps(after))
-        return 0
-    print(table(before, after))
+        args.json.write_text(json.dumps(results))
+    print(table(results))
     return 0
 
 

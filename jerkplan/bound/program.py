@@ -169,6 +169,8 @@ class ConvexProgram:
             the new rows ``A`` (E, D) and ``b`` (E,), in each limit's unit; E = 0 when ``x``
             meets every affine limit at every instant.
         """
+        if self.limit_set.resolution == "grid":  # held at the samples only (a benchmark's rule)
+            return np.zeros((0, self.dimension)), np.zeros(0)
         extremes = segment_extremes(self.spline, np.asarray(x)[None, :])
         rows: list[FloatArray] = []
         rhs: list[FloatArray] = []

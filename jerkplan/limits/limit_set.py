@@ -12,10 +12,18 @@ Limits hold in continuous time, not only at the samples (docs/method.md section 
   than the samples and is not below the exact or located maximum, so a point the GA calls
   feasible is feasible for the polish too;
 - ``grid``: at the grid samples only (what jerkplan did before; kept for comparisons).
+
+`sample_grid_only` makes every `LimitSet` built inside it judge at ``grid`` resolution
+whatever it was asked for: a benchmark's switch (``bench/bench_continuous.py`` measures what
+the continuous-time rule costs a whole solve against the sample-grid rule, in one run); the
+command line does not expose it, and nothing the CLI reports is judged that way.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from dataclasses import dataclass, replace
 from functools import partial
 from typing import Literal
@@ -63,6 +71,22 @@ _WARM_POPULATION = 8
 
 Resolution = Literal["exact", "screen", "grid"]
 """How a `LimitSet` judges a motion between its samples (see the module docstring)."""
+
+_GRID_ONLY: ContextVar[bool] = ContextVar("jerkplan_sample_grid_only", default=False)
+
+
+@contextmanager
+def sample_grid_only() -> Iterator[None]:
+    """Every `LimitSet` built inside judges at the grid samples only (``grid`` resolution).
+
+    For benchmarks that compare the continuous-time rule with the sample-grid rule in one run
+    (module docstring); not a user setting.
+    """
+    token = _GRID_ONLY.set(True)
+    try:
+        yield
+    finally:
+        _GRID_ONLY.reset(token)
 
 
 def _kinematic(order: int, motion: SampledMotion) -> FloatArray:
@@ -123,7 +147,8 @@ class LimitSet:
         self, problem: Problem, resolution: Resolution = "exact", *, every_peak: bool = True
     ) -> None:
         self.problem = problem
-        self.resolution = resolution
+        self.resolution: Resolution = "grid" if _GRID_ONLY.get() else resolution
+        resolution = self.resolution
         self.every_peak = every_peak
         self.limits = problem_limits(problem.limits)
         self.active = tuple(limit for limit in self.limits if limit.is_set)
@@ -169,8 +194,6 @@ class LimitSet:
             return replace(motion, peaks=screen_bounds(self.active, motion, self.problem.spline))
         return motion
 
-        return self._exact(X)
-
     def _frozen(self, X: FloatArray) -> SampledMotion:
         """Motions of points around ``X[0]`` for finite differences: the peaks located for
         ``X[0]`` are read at the same times for every row (`frozen_peaks`)."""
@@ -208,6 +231,32 @@ class LimitSet:
         if X.shape[0] == 1:
             self._warm = WarmStart.of(peaks, spline)
         return replace(motion, peaks=peaks)
+
+    def exact_violations(self, motion: SampledMotion, rows: IntArray) -> FloatArray:
+        """Normalised violations, (R, K), of trajectories ``rows`` (R,) of a motion of this
+        set (any resolution), judged by the ``exact`` rule on the motion's own samples:
+        exact extremes for the affine limits, located peaks near the limits for the dynamic
+        ones (one more batched dynamics call, at the searched points only)."""
+        spline = self.problem.spline
+        orders = tuple(limit.order for limit in self.affine if limit.order is not None)
+        part = replace(motion.rows(rows), exact_spline=spline, extreme_orders=orders)
+        if self.dynamic:
+
+            def evaluate(
+                population: IntArray, segment: IntArray, sample: IntArray, t: FloatArray
+            ) -> PointMotion:
+                return self.sampler.at_points(part, population, segment, sample, t)
+
+            part = replace(
+                part, peaks=interval_peaks(self.dynamic, part, spline, evaluate, None, False)
+            )
+        return self.violations(part)
+
+    def grid_violations(self, motion: SampledMotion) -> FloatArray:
+        """Normalised violations at the grid samples only, shape (P, K), >= 0: a necessary
+        condition of feasibility at every instant (what ``grid`` resolution judges)."""
+        grid = replace(motion, exact_spline=None, peaks=None)
+        return self.violations(grid)
 
     @property
     def needs_dynamics(self) -> bool:

@@ -64,6 +64,24 @@ class SampledMotion:
         """P."""
         return int(self.samples.shape[0])
 
+    def rows(self, index: NDArray[np.int64]) -> SampledMotion:
+        """The motion of some of the trajectories, ``index`` (R,) into P; without extremes
+        or peaks (the caller judges them at its own resolution)."""
+
+        def take(values: FloatArray | None) -> FloatArray | None:
+            return None if values is None else values[index]
+
+        return SampledMotion(
+            x=self.x[index],
+            samples=self.samples[index],
+            tau=take(self.tau),
+            base_force=take(self.base_force),
+            base_moment=take(self.base_moment),
+            base_attitude=take(self.base_attitude),
+            base_rotation=take(self.base_rotation),
+            base_spin=take(self.base_spin),
+        )
+
     def kinematic(self, order: int) -> FloatArray:
         """Derivative ``order`` (0 = q .. 3 = jerk) at every sample, shape (P, S * Ns, n)."""
         values = self.samples[:, order]
