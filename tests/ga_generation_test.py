@@ -12,8 +12,10 @@ import hashlib
 import numpy as np
 import pytest
 
-from jerkplan.ga import GASettings, run_ga
+from jerkplan.ga import Encoding, GASettings, run_ga
+from jerkplan.ga.generation import UNIQUE_ROUNDS, Members, breed, breed_unique
 from jerkplan.ga.moea import FrontEvaluation, run_front_ga
+from jerkplan.ga.startup import start_run
 from jerkplan.ga.types import Evaluation
 
 LOWER, UPPER = np.zeros(5), np.ones(5)
@@ -55,7 +57,10 @@ RECORDED = {
 
 @pytest.mark.parametrize(("engine", "preset"), sorted(RECORDED))
 def test_same_seed_same_bytes_as_before_the_shared_generation(engine: str, preset: str) -> None:
-    settings = GASettings.model_validate({"preset": preset, "population": 20, "generations": 25})
+    # eliminate_duplicates (newer than the digests, on in nsga2) off: the engines as they were
+    settings = GASettings.model_validate(
+        {"preset": preset, "population": 20, "generations": 25, "eliminate_duplicates": False}
+    )
     if engine == "single":
         r = run_ga(_single, LOWER, UPPER, settings, seed=3, initial=START)
         got = _digest(
@@ -70,3 +75,57 @@ def test_same_seed_same_bytes_as_before_the_shared_generation(engine: str, prese
         hv = [h.hypervolume for h in f.history]
         got = _digest(f.x, f.objectives, f.violation, f.reference, hv, f.evaluations)
     assert got == RECORDED[(engine, preset)]
+
+
+def _start(settings: GASettings, lower: np.ndarray, upper: np.ndarray, seed: int):  # type: ignore[no-untyped-def]
+    encoding = Encoding(settings.encoding, lower, upper, settings.bits)
+    rng = np.random.default_rng(seed)
+    start = start_run(settings, encoding, rng, seed, None)
+    return encoding, rng, start
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_breed_unique_never_repeats_a_member_or_a_child(seed: int) -> None:
+    # a coarse binary coding (3 bits, 2 parameters: 64 genomes) where plain breeding repeats
+    # genomes often; the population itself holds repeats
+    settings = GASettings.model_validate(
+        {"preset": "paper", "population": 16, "bits": 3, "eliminate_duplicates": True}
+    )
+    encoding, rng, start = _start(settings, np.zeros(2), np.ones(2), seed)
+    genomes = np.concatenate([start.genomes[:8], start.genomes[:8]])
+    pop = Members(genomes, np.zeros((16, 1)), np.zeros((16, 0)), np.zeros(16))
+    order = np.arange(16, dtype=np.intp)
+    plain = breed(rng, start, settings, encoding, pop, order, np.zeros(16), 2)
+    brood = breed_unique(rng, start, settings, encoding, pop, order, np.zeros(16), 2)
+    assert brood.genomes.shape == plain.genomes.shape == (settings.offspring, encoding.length)
+    assert brood.lineage.shape == (settings.offspring,)
+    rows = {row.tobytes() for row in pop.genomes}
+    children = [row.tobytes() for row in brood.genomes]
+    assert len(set(children)) == len(children) and not rows & set(children)
+    repeats = [row.tobytes() for row in plain.genomes]
+    assert len(set(repeats)) < len(repeats) or rows & set(repeats)  # the case is not vacuous
+
+
+def test_breed_unique_fills_with_repeats_when_no_new_genome_exists() -> None:
+    # 1 bit, 1 parameter: two genomes in all, both in the population; a generation still
+    # costs `offspring` evaluations, after UNIQUE_ROUNDS rounds of trying
+    settings = GASettings.model_validate(
+        {"preset": "paper", "population": 4, "bits": 1, "eliminate_duplicates": True}
+    )
+    encoding, rng, start = _start(settings, np.zeros(1), np.ones(1), 0)
+    genomes = np.array([[0], [1], [0], [1]], dtype=np.uint8)
+    pop = Members(genomes, np.zeros((4, 1)), np.zeros((4, 0)), np.zeros(4))
+    brood = breed_unique(rng, start, settings, encoding, pop, np.arange(4), np.zeros(4), 2)
+    assert brood.genomes.shape == (4, 1)
+    assert brood.parents.shape[1] == UNIQUE_ROUNDS * start.matings
+
+
+def test_eliminate_duplicates_costs_no_evaluation_and_refuses_stateful_variation() -> None:
+    on = GASettings.model_validate({"preset": "nsga2", "population": 20, "generations": 10})
+    assert on.eliminate_duplicates
+    f = run_front_ga(_front, LOWER, UPPER, on, seed=1)
+    assert f.evaluations == 20 * 10
+    with pytest.raises(ValueError, match="stateful crossover operator"):
+        GASettings.model_validate(
+            {"preset": "default", "crossover": "shade", "eliminate_duplicates": True}
+        )

@@ -45,10 +45,13 @@ def test_jerk_end_is_the_certified_optimum_on_a_kinematic_task(tmp_path: Path) -
     assert np.all(np.diff(outcome.objectives[:, 0]) > 0)
     assert np.all(np.diff(outcome.objectives[:, 1]) < 0)
     assert pareto.non_dominated(outcome.objectives).all()
-    # its objectives are those of its knots, re-evaluated
-    again = ObjectivesFitness(problem, problem.objectives)(outcome.x)
+    # its objectives are those of its knots, judged again exactly (peaks between samples);
+    # the GA's screening values are never below them
+    again = ObjectivesFitness(problem, problem.objectives, resolution="exact")(outcome.x)
     np.testing.assert_allclose(again.objectives, outcome.objectives, rtol=1e-12)
     assert np.all(again.violation == 0.0)
+    screened = ObjectivesFitness(problem, problem.objectives)(outcome.x).objectives
+    assert np.all(screened >= outcome.objectives * (1 - 1e-12))
     assert outcome.hypervolume == pytest.approx(
         pareto.hypervolume(outcome.objectives, outcome.reference)
     )

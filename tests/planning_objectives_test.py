@@ -9,6 +9,7 @@ import pytest
 
 from jerkplan.errors import InputError
 from jerkplan.limits import LimitSet
+from jerkplan.limits.limit_set import LIMIT_KINDS
 from jerkplan.planning.objectives import ObjectiveSet, ObjectivesFitness
 from jerkplan.problem.loader import load_problem
 from jerkplan.trajectory.baseline import baseline_knots
@@ -51,7 +52,8 @@ def test_attitude_against_the_hand_derived_planar_model(tmp_path: Path) -> None:
     coarse = _problem(tmp_path, "[base-attitude, base-attitude-final]", per_segment=51)
     fine = _problem(tmp_path, "[base-attitude]", per_segment=1001)
     X = _knots(coarse, 4, seed=1)
-    got = ObjectivesFitness(coarse, coarse.objectives)(X).objectives  # (4, 2)
+    # at the samples (resolution grid): the quantity itself, where the hand model has it
+    got = ObjectivesFitness(coarse, coarse.objectives, resolution="grid")(X).objectives
     samples = fine.spline.samples(X)  # (P, 4, S, Ns, n)
     times = fine.spline.sample_times  # (S, Ns)
     for p in range(X.shape[0]):
@@ -95,19 +97,45 @@ def test_effort_quadrature_against_a_finer_grid(tmp_path: Path) -> None:
     np.testing.assert_allclose(reference, trap, rtol=1e-5)
 
 
-def test_peak_objectives_equal_the_limits_worst_values(tmp_path: Path) -> None:
-    # base-moment and base-attitude are the quantities of the limits of the same names
-    limits = LIMITS + "  base_moment: 100.0\n  base_attitude: 100.0\n"
-    problem = _problem(tmp_path, "[base-moment, base-attitude]", limits=limits)
-    X = _knots(problem, 6, seed=3)
-    fitness = ObjectivesFitness(problem, problem.objectives)
-    F = fitness(X).objectives
-    margins = LimitSet(problem).margins(fitness.motion(X))
-    kinds = [limit.kind for limit in LimitSet(problem).limits]
-    np.testing.assert_allclose(F[:, 0], 100.0 - margins[:, kinds.index("base_moment")], rtol=1e-12)
-    np.testing.assert_allclose(
-        F[:, 1], 100.0 - margins[:, kinds.index("base_attitude")], rtol=1e-12
+@pytest.mark.parametrize("limited", [True, False], ids=["limits-set", "no-limits"])
+def test_peak_objectives_are_the_limits_peaks_between_samples(
+    tmp_path: Path, limited: bool
+) -> None:
+    # base-moment and base-attitude are the peaks of the limits of the same names, taken as
+    # the limits take them (Limit.peak): located between the samples when judged exactly,
+    # the GA's screening bound in the GA; whether or not the problem limits them
+    bounds = "  base_moment: 100.0\n  base_attitude: 100.0\n" if limited else ""
+    problem = _problem(
+        tmp_path, "[base-moment, base-attitude]", per_segment=8, limits=LIMITS + bounds
     )
+    reference = _problem(
+        tmp_path,
+        "[base-moment, base-attitude]",
+        per_segment=8,
+        limits=LIMITS + "  base_moment: 3.0\n  base_attitude: 0.5\n",
+    )
+    X = _knots(problem, 6, seed=3)
+    values = {
+        resolution: ObjectivesFitness(problem, problem.objectives, resolution)(X).objectives
+        for resolution in ("grid", "screen", "exact")
+    }
+    # the independent path: the limit set of a problem that limits both, judged exactly
+    limits = LimitSet(reference)
+    motion = limits.motion(X)
+    by_kind = {limit.kind: limit for limit in limits.limits}
+    for m, kind in enumerate(("base_moment", "base_attitude")):
+        peak = by_kind[kind].peak(motion)[:, 0]
+        # the located peak does not depend on the bound; round-off only (rel 1e-12)
+        np.testing.assert_allclose(values["exact"][:, m], peak, rtol=1e-12)
+        # never below the samples; the screen never below the located peak
+        assert np.all(values["exact"][:, m] >= values["grid"][:, m])
+        assert np.all(values["screen"][:, m] >= values["exact"][:, m] * (1 - 1e-12))
+    # with 8 samples per segment the samples miss some of the peak (strictly above somewhere)
+    assert np.any(values["exact"] > values["grid"] * (1 + 1e-6))
+    # a nominal limit added for an objective (bound 1, under these peaks) is never a violation
+    ev = ObjectivesFitness(problem, problem.objectives, "exact")(X)
+    columns = [LIMIT_KINDS.index("base_moment"), LIMIT_KINDS.index("base_attitude")]
+    assert np.all(ev.violation[:, columns] == 0.0) and np.all(values["exact"] > 1.0)
 
 
 def test_jerk_objectives_in_a_set_equal_the_exact_ones(tmp_path: Path) -> None:

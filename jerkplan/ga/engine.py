@@ -21,7 +21,14 @@ from numpy.typing import NDArray
 
 from jerkplan.ga import ranking
 from jerkplan.ga.encoding import Encoding
-from jerkplan.ga.generation import Evaluator, Members, breed, survive, tell_operators
+from jerkplan.ga.generation import (
+    Evaluator,
+    Members,
+    breed,
+    breed_unique,
+    survive,
+    tell_operators,
+)
 from jerkplan.ga.settings import GASettings
 from jerkplan.ga.startup import start_run
 from jerkplan.ga.types import (
@@ -134,7 +141,8 @@ def run_ga(
             if deadline is not None and time.perf_counter() >= deadline:
                 stop = "time-limit"
                 break
-            brood = breed(rng, start, settings, encoding, pop, order, pop.objective, generation)
+            make = breed_unique if settings.eliminate_duplicates else breed
+            brood = make(rng, start, settings, encoding, pop, order, pop.objective, generation)
             off = evaluate(brood.genomes)
 
             o_best = int(ranking.order(off.objective, off.total, handling, weight)[0])

@@ -150,6 +150,60 @@ def breed(
     return Brood(ranks, mates, lineage, np.ascontiguousarray(kids))
 
 
+UNIQUE_ROUNDS = 100
+"""Breeding rounds :func:`breed_unique` tries before it accepts repeated children."""
+
+
+def _unseen(seen: NDArray[Any], candidates: NDArray[Any]) -> NDArray[np.bool_]:
+    """Whether each candidate (n, L) equals no row of ``seen`` (m, L) and no earlier candidate."""
+    rows = np.concatenate([seen, candidates])
+    _, first = np.unique(rows, axis=0, return_index=True)
+    fresh = np.zeros(rows.shape[0], dtype=np.bool_)
+    fresh[first] = True
+    return fresh[seen.shape[0] :]
+
+
+def breed_unique(
+    rng: np.random.Generator,
+    start: RunStart,
+    settings: GASettings,
+    encoding: Encoding,
+    pop: Members,
+    order: NDArray[np.intp],
+    objective: Floats,
+    generation: int,
+) -> Brood:
+    """:func:`breed` without repeated genomes: children equal to a member of the population or
+    to an earlier child are dropped and more are bred in their place (``eliminate_duplicates``).
+
+    Up to :data:`UNIQUE_ROUNDS` rounds of breeding; if the offspring are still short then, the
+    last round's repeated children fill the gap, so a generation always costs
+    ``settings.offspring`` evaluations. ``parents`` holds every round's matings.
+    """
+    n = settings.offspring
+    first = breed(rng, start, settings, encoding, pop, order, objective, generation)
+    fresh = _unseen(pop.genomes, first.genomes)
+    genomes, lineage, parents = [first.genomes[fresh]], [first.lineage[fresh]], [first.parents]
+    kept, last, rounds = int(fresh.sum()), first, 1
+    while kept < n and rounds < UNIQUE_ROUNDS:
+        last = breed(rng, start, settings, encoding, pop, order, objective, generation)
+        fresh = _unseen(np.concatenate([pop.genomes, *genomes]), last.genomes)
+        genomes.append(last.genomes[fresh])
+        lineage.append(last.lineage[fresh])
+        parents.append(last.parents)
+        kept += int(fresh.sum())
+        rounds += 1
+    if kept < n:
+        genomes.append(last.genomes)
+        lineage.append(last.lineage)
+    return Brood(
+        first.ranks,
+        np.concatenate(parents, axis=1),
+        np.concatenate(lineage)[:n],
+        np.ascontiguousarray(np.concatenate(genomes)[:n]),
+    )
+
+
 def survive(
     rng: np.random.Generator,
     start: RunStart,

@@ -26,7 +26,14 @@ from numpy.typing import NDArray
 
 from jerkplan.ga import pareto
 from jerkplan.ga.encoding import Encoding
-from jerkplan.ga.generation import Evaluator, Members, breed, survive, tell_operators
+from jerkplan.ga.generation import (
+    Evaluator,
+    Members,
+    breed,
+    breed_unique,
+    survive,
+    tell_operators,
+)
 from jerkplan.ga.settings import GASettings
 from jerkplan.ga.startup import start_run
 from jerkplan.ga.types import StopReason
@@ -204,7 +211,8 @@ def run_front_ga(
             # single-objective operators see the crowded rank as the objective
             scalar = np.empty(P)
             scalar[order] = np.arange(P, dtype=np.float64)
-            brood = breed(rng, start, settings, encoding, pop, order, scalar, generation)
+            make = breed_unique if settings.eliminate_duplicates else breed
+            brood = make(rng, start, settings, encoding, pop, order, scalar, generation)
             off = evaluate(brood.genomes)
             both = Members.concat(pop, off)
             both_order = pareto.crowded_order(both.objectives, both.total)

@@ -26,6 +26,8 @@ Both presets spend the same budget of 60,000 fitness evaluations
   the population (``shuffled-tournament``), SBX (probability 0.9,
   eta 20, each variable with probability 0.5), polynomial mutation (probability 1/D, eta 20),
   NSGA-II survival of parents and offspring together; 600 generations (60,000 evaluations).
+  A child equal to a member or to an earlier child is bred again (``eliminate_duplicates``,
+  an engine mechanism, as pymoo's NSGA-II does by default), so no evaluation is spent twice.
 - ``front``: the default for multi-objective problems: the same NSGA-II survival with
   DE/current-to-pbest/1/bin variation (as ``default``, pbest among the best half by front
   and crowding), 100 individuals, stopping when the front's hypervolume has grown by less
@@ -56,6 +58,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "stall_tolerance": 0.0,
         "target": None,
         "target_gap": None,
+        "eliminate_duplicates": False,
         "constraint_handling": "deb",
         "penalty_weight": 1000.0,
     },
@@ -76,6 +79,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "stall_tolerance": 1e-6,
         "target": None,
         "target_gap": 1e-6,
+        "eliminate_duplicates": False,
         "constraint_handling": "deb",
         "penalty_weight": 1000.0,
     },
@@ -96,6 +100,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "stall_tolerance": 0.0,
         "target": None,
         "target_gap": None,
+        "eliminate_duplicates": True,
         "constraint_handling": "deb",
         "penalty_weight": 1000.0,
     },
@@ -116,6 +121,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "stall_tolerance": 1e-4,
         "target": None,
         "target_gap": None,
+        "eliminate_duplicates": False,
         "constraint_handling": "deb",
         "penalty_weight": 1000.0,
     },

@@ -205,6 +205,13 @@ class GASettings(BaseModel):
             "lower bound is found: objective <= bound * (1 + target_gap)"
         ),
     )
+    eliminate_duplicates: bool = Field(
+        _DEFAULT["eliminate_duplicates"],
+        description=(
+            "breed again in place of children equal to a population member or an earlier "
+            "child, so no evaluation is spent on a repeated genome (stateless variation only)"
+        ),
+    )
     constraint_handling: Literal["deb", "penalty"] = Field(
         _DEFAULT["constraint_handling"],
         description="deb: feasibility rules; penalty: objective + penalty_weight * total violation",
@@ -273,6 +280,24 @@ class GASettings(BaseModel):
                         input=choice.name,
                     )
                 )
+        stateful = [
+            key
+            for key in ("crossover", "mutation", "inversion")
+            if getattr(self, key).operator.stateful
+        ]
+        if self.eliminate_duplicates and stateful:
+            errors.append(
+                InitErrorDetails(
+                    type=PydanticCustomError(
+                        "jerkplan_duplicates",
+                        "eliminate_duplicates breeds again, which a stateful {kind} operator "
+                        "('{name}') does not allow; use false",
+                        {"kind": stateful[0], "name": getattr(self, stateful[0]).name},
+                    ),
+                    loc=("eliminate_duplicates",),
+                    input=True,
+                )
+            )
         if self.elitism >= self.population:
             errors.append(
                 InitErrorDetails(

@@ -8,6 +8,11 @@ budget each); after the front run, the jerk end is polished (a short SLP, `END_P
 every limit kept) and merged back. The ``nsga2`` preset gets none of this (Deb et al. 2002
 as published, for a like-for-like comparison) and starts from a random population.
 
+The GA judges its populations as a single-objective solve's GA does (limits and peak
+objectives at ``screen`` resolution, never below their peaks between the samples); the
+front it returns is judged again exactly (peaks located, `ObjectivesFitness` at ``exact``),
+and that is the front reported.
+
 The knee is the point of the front, normalised to [0, 1] per objective, farthest from the
 line through its two ends (for three objectives, the plane through its three ends):
 :func:`jerkplan.ga.pareto.knee_index`.
@@ -202,6 +207,11 @@ def solve_front(
                 F = np.vstack([F, ev.objectives])
                 total = np.r_[total, ev.violation.sum(axis=1)]
                 polished = True
+    # the front as reported: every point judged exactly (peaks located between the samples,
+    # `ObjectivesFitness` at resolution exact), then its non-dominated feasible points again;
+    # judging is not searching, so these evaluations are not counted
+    judged = ObjectivesFitness(problem, kinds, resolution="exact")(X)
+    F, total = judged.objectives, judged.violation.sum(axis=1)
     keep = feasible_front(F, total)
     feasible = keep.size > 0
     if not feasible:

@@ -1,31 +1,38 @@
 """Every objective a problem can minimise, alone or several at once, for P trajectories.
 
 The jerk objectives are exact (:mod:`jerkplan.trajectory.objectives`). The others read the
-free-floating motion on the problem's sample grid (the one the limits use), so they need
-the dynamics:
+free-floating motion, so they need the dynamics:
 
 - ``base-attitude``: the largest rotation angle of the base from its start attitude over
-  the motion, rad (the quantity of the ``base_attitude`` limit, at the same samples);
+  the motion, rad: the ``base_attitude`` limit's peak (`jerkplan.limits.Limit.peak`);
 - ``base-attitude-final``: that angle at the end of the motion, rad;
 - ``base-moment``: the peak norm of the moment the arm applies to the base about its centre
-  of mass, N m (the ``base_moment`` limit's quantity);
+  of mass, N m: the ``base_moment`` limit's peak;
 - ``effort``: the integral over the motion of the sum of the squared joint torques,
   N^2 m^2 s, by composite Simpson quadrature on each segment's samples: error O(h^4),
   within 1e-4 relative at the default 50 samples per segment (measured 3.6e-5 on the
   paper's task), over 10 times smaller per doubling of ``sampling.per_segment``
   (tests/planning_objectives_test.py).
+
+Peaks are taken between the samples as the limits are, at the fitness's resolution
+(`jerkplan.limits.LimitSet`): ``screen`` in the GA (per segment the largest sample plus the
+curvature term, never below the true peak, as the GA's limits), ``exact`` for the front that
+is reported (the located maximum), ``grid`` at the samples only. A peak objective whose
+quantity has no limit in the problem gets a nominal one (bound 1, never counted as a
+violation) so that the limits' machinery finds its peak.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.integrate import simpson
 
 from jerkplan.ga.moea import FrontEvaluation
 from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
+from jerkplan.limits.limit_set import LIMIT_KINDS, Resolution
 from jerkplan.limits.motion import MotionSampler, SampledMotion
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.problem.schema import DYNAMIC_OBJECTIVES, JERK_OBJECTIVES
@@ -46,17 +53,8 @@ def _attitude(motion: SampledMotion) -> FloatArray:
     return motion.base_attitude.reshape(motion.population, -1)
 
 
-def _peak_attitude(problem: Problem, motion: SampledMotion) -> FloatArray:
-    return np.asarray(_attitude(motion).max(axis=1))
-
-
 def _final_attitude(problem: Problem, motion: SampledMotion) -> FloatArray:
     return np.asarray(_attitude(motion)[:, -1])
-
-
-def _peak_moment(problem: Problem, motion: SampledMotion) -> FloatArray:
-    assert motion.base_moment is not None
-    return np.asarray(motion.base_moment.reshape(motion.population, -1).max(axis=1))
 
 
 def _effort(problem: Problem, motion: SampledMotion) -> FloatArray:
@@ -70,11 +68,16 @@ def _effort(problem: Problem, motion: SampledMotion) -> FloatArray:
 DynamicObjective = Callable[[Problem, SampledMotion], FloatArray]
 
 DYNAMIC: dict[str, DynamicObjective] = {
-    "base-attitude": _peak_attitude,
     "base-attitude-final": _final_attitude,
-    "base-moment": _peak_moment,
     "effort": _effort,
 }
+"""The dynamic objectives read from a motion's samples."""
+
+PEAKS: dict[str, str] = {"base-attitude": "base_attitude", "base-moment": "base_moment"}
+"""The objectives that are a limit's peak (`jerkplan.limits.Limit.peak`), by limit kind."""
+
+NOMINAL_BOUND = 1.0
+"""The bound of a peak objective's nominal limit: any positive value gives the same peak."""
 
 _ATTITUDE = frozenset({"base-attitude", "base-attitude-final"})
 
@@ -87,13 +90,14 @@ class ObjectiveSet:
     kinds: tuple[str, ...]
 
     def __post_init__(self) -> None:
-        unknown = [k for k in self.kinds if k not in JERK_OBJECTIVES and k not in DYNAMIC]
+        known = {*JERK_OBJECTIVES, *DYNAMIC, *PEAKS}
+        unknown = [k for k in self.kinds if k not in known]
         if unknown:
             raise ValueError(f"unknown objective kinds {unknown}")
 
     @property
     def needs_dynamics(self) -> bool:
-        return any(k in DYNAMIC for k in self.kinds)
+        return any(k in DYNAMIC or k in PEAKS for k in self.kinds)
 
     @property
     def needs_attitude(self) -> bool:
@@ -103,47 +107,83 @@ class ObjectiveSet:
     def units(self) -> tuple[str, ...]:
         return tuple(UNITS[k] for k in self.kinds)
 
-    def values(self, motion: SampledMotion) -> FloatArray:
-        """Every objective of the P motions, shape (P, M), each in its unit."""
-        columns = [
-            objective_values(self.problem.spline, motion.x, kind)
-            if kind in JERK_OBJECTIVES
-            else DYNAMIC[kind](self.problem, motion)
-            for kind in self.kinds
-        ]
+    def values(self, motion: SampledMotion, limits: LimitSet) -> FloatArray:
+        """Every objective of the P motions, shape (P, M), each in its unit.
+
+        limits: the set that judged ``motion`` (`LimitSet.motion`), with a limit set for each
+        peak objective's quantity (`peak_problem`): a peak objective is that limit's peak.
+        """
+        by_kind = {limit.kind: limit for limit in limits.limits}
+        columns = []
+        for kind in self.kinds:
+            if kind in JERK_OBJECTIVES:
+                columns.append(objective_values(self.problem.spline, motion.x, kind))
+            elif kind in PEAKS:
+                columns.append(by_kind[PEAKS[kind]].peak(motion)[:, 0])
+            else:
+                columns.append(DYNAMIC[kind](self.problem, motion))
         return np.stack(columns, axis=1)
+
+
+def peak_problem(problem: Problem, kinds: tuple[str, ...]) -> tuple[Problem, tuple[str, ...]]:
+    """``problem`` with a nominal limit (`NOMINAL_BOUND`) on the quantity of each peak
+    objective of ``kinds`` that the problem does not limit; and those limits' kinds."""
+    limits = problem.limits
+    nominal = tuple(
+        PEAKS[kind]
+        for kind in kinds
+        if kind in PEAKS and not np.isfinite(getattr(limits, PEAKS[kind]))
+    )
+    if not nominal:
+        return problem, ()
+    moment = NOMINAL_BOUND if "base_moment" in nominal else limits.base_moment
+    attitude = NOMINAL_BOUND if "base_attitude" in nominal else limits.base_attitude
+    nominal_limits = replace(limits, base_moment=moment, base_attitude=attitude)
+    return replace(problem, limits=nominal_limits), nominal
 
 
 class ObjectivesFitness:
     """Fitness of a multi-objective run: X (P, D) -> objectives (P, M) and violations (P, K).
 
-    One motion sampler serves the objectives and the limits, with dynamics (and attitude)
-    when either needs them. Counts the individuals it evaluates.
+    One `LimitSet` at ``resolution`` judges the motion for the objectives and the limits
+    (``screen``: the GA's; ``exact``: the reported front's). A nominal limit added for a
+    peak objective (`peak_problem`) is never a violation. Counts the individuals it
+    evaluates.
     """
 
-    def __init__(self, problem: Problem, kinds: tuple[str, ...]) -> None:
+    def __init__(
+        self, problem: Problem, kinds: tuple[str, ...], resolution: Resolution = "screen"
+    ) -> None:
         self.problem = problem
         self.objectives = ObjectiveSet(problem, kinds)
-        self.limits = LimitSet(problem)
-        limit_kinds = {limit.kind for limit in self.limits.dynamic}
-        self.sampler = MotionSampler(
-            problem,
-            dynamics=self.limits.needs_dynamics or self.objectives.needs_dynamics,
-            attitude="base_attitude" in limit_kinds or self.objectives.needs_attitude,
-        )
+        judged, nominal = peak_problem(problem, kinds)
+        self.limits = LimitSet(judged, resolution)
+        self._nominal = [LIMIT_KINDS.index(kind) for kind in nominal]
+        sampler = self.limits.sampler
+        attitude = sampler.attitude or self.objectives.needs_attitude
+        if self.objectives.needs_dynamics and not (
+            sampler.dynamics and attitude == sampler.attitude
+        ):
+            # effort or the final attitude with no limit that samples what they read
+            self.limits.sampler = MotionSampler(
+                judged, dynamics=True, attitude=attitude, extremes=sampler.extremes
+            )
         self.evaluations = 0
 
     def motion(self, X: FloatArray) -> SampledMotion:
-        """The sampled motion of ``X`` (P, D) with everything objectives and limits read."""
-        return self.sampler(X)
+        """The motion of ``X`` (P, D), judged at the fitness's resolution."""
+        return self.limits.motion(np.atleast_2d(np.asarray(X, dtype=np.float64)))
 
     def __call__(self, X: FloatArray) -> FrontEvaluation:
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
         self.evaluations += X.shape[0]
-        motion = self.sampler(X)
+        motion = self.limits.motion(X)
         violation = self.limits.violations(motion)
+        violation[:, self._nominal] = 0.0
         violation[violation <= FEASIBILITY_TOLERANCE] = 0.0
-        return FrontEvaluation(objectives=self.objectives.values(motion), violation=violation)
+        return FrontEvaluation(
+            objectives=self.objectives.values(motion, self.limits), violation=violation
+        )
 
 
-assert set(DYNAMIC) == set(DYNAMIC_OBJECTIVES), "the schema and the objectives disagree"
+assert {*DYNAMIC, *PEAKS} == set(DYNAMIC_OBJECTIVES), "the schema and the objectives disagree"
