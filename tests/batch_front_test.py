@@ -5,6 +5,7 @@ executor, after a resume and after a merge of shards."""
 from __future__ import annotations
 
 import csv
+import importlib.util
 import io
 import json
 from pathlib import Path
@@ -36,10 +37,13 @@ def _sweep(*args: str) -> None:
 
 def test_a_front_sweep_records_each_front_summary_on_every_executor(tmp_path: Path) -> None:
     sweep = write_sweep(tmp_path, FRONT_SWEEP)
-    serial, pool = tmp_path / "serial", tmp_path / "pool"
+    serial, pool, dask = tmp_path / "serial", tmp_path / "pool", tmp_path / "dask"
     _sweep(str(sweep), "-o", str(serial), "--workers", "1")
     _sweep(str(sweep), "-o", str(pool), "--workers", "2")
     assert same_sweep(serial, pool)  # the pool's workers sent back the front CSVs' bytes too
+    if importlib.util.find_spec("distributed") is not None:  # and a Dask cluster's workers
+        _sweep(str(sweep), "-o", str(dask), "--workers", "2", "--scheduler", "local")
+        assert same_sweep(serial, dask)
     rows = runs_table(serial)
     document = json.loads((serial / "sweep.json").read_text())
     spec = read_sweep(sweep)
