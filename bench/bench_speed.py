@@ -12,8 +12,11 @@ Methods, all on the same `ProblemFitness` and the same evaluation budget (the ta
 
 - ``solve``: `solve_problem` as shipped (LP bound, restoration and polish of the LP optimum,
   seeded GA with its stop rules, polish of the GA's best); its incumbent trace.
-- ``ga``: the GA engine alone, `run_ga` with the task's settings, the baseline in its
-  initial population, no LP seed, no polish.
+- ``ga``: the GA engine alone, `run_ga` with the task's settings (the ``default`` preset:
+  L-SHADE's adaptation, Tanabe and Fukunaga 2014, on a fixed population), the baseline in
+  its initial population, no LP seed, no polish.
+- ``ga-de``: the same with the ``default`` preset's recombination before L-SHADE's
+  (DE/current-to-pbest/1/bin, F uniform in [0.4, 1.0], CR 0.95, on tournament-chosen targets).
 - ``ga-shade``: the same with SHADE's recombination (``crossover: shade``, Tanabe and
   Fukunaga 2013) on permutation selection and parent replacement, as published.
 - ``cma``: CMA-ES (pycma) in the unit box mapped onto the search box, from the baseline with
@@ -33,7 +36,9 @@ alternated) on the two example configs whose LP optimum meets every limit.
 
 Runs go through a pool of 2 worker processes (one BLAS thread each); times are in-process
 wall times, so a loaded machine slows every method alike (``uptime`` is printed).
-``--seeds N`` and ``--tasks`` shorten a run; ``--quick`` is 3 seeds.
+``--seeds N`` and ``--tasks`` shorten a run; ``--quick`` is 3 seeds. ``--best-known
+TASK=VALUE`` supplies a best known reached elsewhere (solve's optimum from an earlier run),
+so that ``--methods ga cma`` is judged against it rather than against the better of the two.
 """
 
 from __future__ import annotations
@@ -75,7 +80,12 @@ CERTIFIED_CONFIGS = (
     ROOT / "configs" / "ur5-spacecraft.yaml",
     ROOT / "configs" / "panda-spacecraft.yaml",
 )
-METHODS = ("solve", "ga", "ga-shade", "cma", "de")
+METHODS = ("solve", "ga", "ga-de", "ga-shade", "cma", "de")
+PREVIOUS_DEFAULT: dict[str, Any] = {
+    "selection": {"name": "tournament", "size": 2},
+    "crossover": {"name": "de", "f": 0.7, "f_spread": 0.3, "cr": 0.95, "p": 0.1},
+}
+"""The ``default`` preset's selection and recombination before L-SHADE's (method ``ga-de``)."""
 TARGETS = (0.01, 0.001)
 PENALTY_WEIGHT = 1e3
 """CMA-ES's and DE's fitness: objective + PENALTY_WEIGHT * sum of the normalised violations."""
@@ -132,36 +142,10 @@ def _solve(task: str, seed: int) -> dict[str, Any]:
     }
 
 
-def _ga(task: str, seed: int) -> dict[str, Any]:
+def _ga_with(task: str, seed: int, overrides: dict[str, Any]) -> dict[str, Any]:
+    """The GA engine alone on the task's settings with ``overrides``: baseline, no LP, no polish."""
     problem = _problem(task)
-    recorder = Recorder(problem)
-    result = run_ga(
-        recorder,
-        problem.search_lower,
-        problem.search_upper,
-        problem.ga,
-        seed=seed,
-        initial=baseline_knots(problem.spline)[None, :],
-    )
-    return {
-        "trace": recorder.trace,
-        "evaluations": recorder.evaluations,
-        "seconds": time.perf_counter() - recorder.started,
-        "stop": result.stop_reason,
-    }
-
-
-def _ga_shade(task: str, seed: int) -> dict[str, Any]:
-    """The GA engine with SHADE as published: permutation selection, parent replacement."""
-    problem = _problem(task)
-    settings = GASettings.model_validate(
-        {
-            **problem.ga.resolved(),
-            "crossover": {"name": "shade"},
-            "selection": {"name": "permutation"},
-            "replacement": "parent",
-        }
-    )
+    settings = GASettings.model_validate({**problem.ga.resolved(), **overrides})
     recorder = Recorder(problem)
     result = run_ga(
         recorder,
@@ -177,6 +161,29 @@ def _ga_shade(task: str, seed: int) -> dict[str, Any]:
         "seconds": time.perf_counter() - recorder.started,
         "stop": result.stop_reason,
     }
+
+
+def _ga(task: str, seed: int) -> dict[str, Any]:
+    """The GA engine with the task's settings (the ``default`` preset's L-SHADE adaptation)."""
+    return _ga_with(task, seed, {})
+
+
+def _ga_shade(task: str, seed: int) -> dict[str, Any]:
+    """The GA engine with SHADE as published: permutation selection, parent replacement."""
+    return _ga_with(
+        task,
+        seed,
+        {
+            "crossover": {"name": "shade"},
+            "selection": {"name": "permutation"},
+            "replacement": "parent",
+        },
+    )
+
+
+def _ga_de(task: str, seed: int) -> dict[str, Any]:
+    """The GA engine with the ``default`` preset's recombination before L-SHADE (fixed DE)."""
+    return _ga_with(task, seed, PREVIOUS_DEFAULT)
 
 
 def _cma(task: str, seed: int) -> dict[str, Any]:
@@ -244,7 +251,14 @@ def _de(task: str, seed: int) -> dict[str, Any]:
     }
 
 
-RUNNERS = {"solve": _solve, "ga": _ga, "ga-shade": _ga_shade, "cma": _cma, "de": _de}
+RUNNERS = {
+    "solve": _solve,
+    "ga": _ga,
+    "ga-de": _ga_de,
+    "ga-shade": _ga_shade,
+    "cma": _cma,
+    "de": _de,
+}
 Job = tuple[str, str, int]
 
 
@@ -332,7 +346,26 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--tasks", nargs="+", choices=list(TASKS), default=list(TASKS))
     parser.add_argument("--methods", nargs="+", choices=METHODS, default=list(METHODS))
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument(
+        "--best-known",
+        nargs="+",
+        default=[],
+        metavar="TASK=VALUE",
+        help=(
+            "a feasible objective reached outside this run (e.g. by solve in an earlier one), "
+            "used as the best known when lower than this run's: lets `--methods ga cma` be "
+            "judged against solve's optimum without running solve"
+        ),
+    )
     args = parser.parse_args(argv)
+    known: dict[str, float] = {}
+    for item in args.best_known:
+        task, _, value = item.partition("=")
+        if task not in TASKS or not value:
+            parser.error(
+                f"--best-known: expected TASK=VALUE with TASK in {list(TASKS)}, found {item!r}"
+            )
+        known[task] = float(value)
     seeds = args.seeds or (3 if args.quick else 20)
     wall = time.perf_counter()
     load = os.getloadavg()
@@ -364,10 +397,12 @@ def main(argv: list[str] | None = None) -> int:
             for seed in range(1, seeds + 1)
         }
         best = min(finals.values())
+        given = known.get(task, np.inf) < best
+        best = min(best, known.get(task, np.inf))
         line("")
         line(
             f"## {task}: D = {problem.spline.dimension}, budget {problem.ga.budget} evaluations, "
-            f"best known {best:.10g}"
+            f"best known {best:.10g}" + (" (given by --best-known)" if given else "")
         )
         line(_lp_breaks(task))
         line("")

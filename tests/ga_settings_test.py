@@ -56,7 +56,7 @@ def test_operator_encoding_mismatch_named() -> None:
         parse_ga_settings({"encoding": "binary"})  # default preset's crossover is DE
     assert err.value.field == "ga.crossover"
     assert err.value.message == (
-        "crossover operator 'de' accepts encodings real, found encoding 'binary'"
+        "crossover operator 'lshade' accepts encodings real, found encoding 'binary'"
     )
 
 
@@ -71,9 +71,17 @@ def test_preset_fills_what_user_leaves_out() -> None:
 
 
 def test_operator_settings_merge_with_preset_when_names_agree() -> None:
-    s = GASettings.model_validate({"crossover": {"cr": 0.5}})
+    s = GASettings.model_validate({"crossover": {"p": 0.2}})
     d = s.crossover.as_dict()
-    assert d["name"] == "de" and d["cr"] == 0.5 and d["f"] == PRESETS["default"]["crossover"]["f"]
+    assert PRESETS["default"]["crossover"]["name"] == "lshade"
+    assert d == {
+        "name": "lshade",
+        "memory": 6,
+        "initial_f": 0.5,
+        "initial_cr": 0.5,
+        "p": 0.2,
+        "archive": 2.6,
+    }
     other = GASettings.model_validate({"crossover": "sbx", "mutation": "polynomial"})
     assert other.crossover.as_dict() == {
         "name": "sbx",

@@ -11,16 +11,17 @@ Both presets spend the same budget of 60,000 fitness evaluations
   tournament, uniform crossover, bit-flip mutation, inversion, the whole population replaced
   every generation (gap 1, no elitism: the paper mentions none; the engine still returns the
   best individual ever evaluated), 100 individuals, 600 generations.
-- ``default``: the strongest configuration measured on low-dimensional convex
-  piecewise-linear minimax problems with linear constraints (the kinematic jerk problem):
-  real coding, 80 individuals, 750 generations; DE/current-to-pbest/1/bin recombination
-  (F uniform in [0.4, 1.0] per trial, CR 0.95) on targets chosen by binary tournament; each
+- ``default``: real coding, 80 individuals, 750 generations; L-SHADE's success-history
+  adaptation of DE/current-to-pbest/1/bin (``crossover: lshade``, Tanabe and Fukunaga 2014,
+  on a fixed population: memory of 6, weighted Lehmer means, terminal CR, p 0.11, archive
+  2.6 P), every individual a target once per generation (``selection: permutation``); each
   trial replaces its own target unless worse under Deb's feasibility rules (DE's one-to-one
   survival keeps the population diverse far longer than (mu + lambda) on these nonsmooth
-  objectives). Measured on random minimax LPs with binding constraints, 20 seeds each: within
-  1 % of the HiGHS optimum on 20/20 seeds for 4, 8 and 16 parameters, 4/20 for 30 parameters
-  (median gap 1.8 %). It stops early when the best has not improved by 1e-6 (relative) for
-  60 generations, or (``solve``) once within ``target_gap`` 1e-6 of the certified bound.
+  objectives). Chosen on bench_speed (docs/operators.md, "L-SHADE"): against the fixed-F
+  DE it replaced (F uniform in [0.4, 1.0], CR 0.95, binary-tournament targets), it ends
+  closer to the best known on the D = 24 and 28 spacecraft tasks. It stops early when the
+  best has not improved by 1e-6 (relative) for 60 generations, or (``solve``) once within
+  ``target_gap`` 1e-6 of the certified bound.
 - ``nsga2``: Deb, Pratap, Agarwal and Meyarivan (2002) as published, for multi-objective
   problems: real coding, 100 individuals, binary crowded tournaments over two shuffles of
   the population (``shuffled-tournament``), SBX (probability 0.9,
@@ -29,7 +30,8 @@ Both presets spend the same budget of 60,000 fitness evaluations
   A child equal to a member or to an earlier child is bred again (``eliminate_duplicates``,
   an engine mechanism, as pymoo's NSGA-II does by default), so no evaluation is spent twice.
 - ``front``: the default for multi-objective problems: the same NSGA-II survival with
-  DE/current-to-pbest/1/bin variation (as ``default``, pbest among the best half by front
+  DE/current-to-pbest/1/bin variation (``crossover: de``: F uniform in [0.4, 1.0], CR 0.95,
+  pbest among the best half by front
   and crowding), 100 individuals, stopping when the front's hypervolume has grown by less
   than 1e-4 (relative) for 60 generations, or after 600.
 """
@@ -68,8 +70,15 @@ PRESETS: dict[str, dict[str, Any]] = {
         "generations": 750,
         "encoding": "real",
         "bits": 16,
-        "selection": {"name": "tournament", "size": 2},
-        "crossover": {"name": "de", "f": 0.7, "f_spread": 0.3, "cr": 0.95, "p": 0.1},
+        "selection": {"name": "permutation"},
+        "crossover": {
+            "name": "lshade",
+            "memory": 6,
+            "initial_f": 0.5,
+            "initial_cr": 0.5,
+            "p": 0.11,
+            "archive": 2.6,
+        },
         "mutation": {"name": "none"},
         "inversion": {"name": "none"},
         "elitism": 1,

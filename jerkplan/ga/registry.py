@@ -23,6 +23,7 @@ from typing import Any, TypeVar
 from jerkplan.ga.operators import (
     crossover,
     inversion,
+    lshade,
     mutation,
     nsga2,
     selection,
@@ -168,6 +169,6 @@ def _reset_plugins() -> None:
     _LOADED_ENTRY_POINTS.clear()
 
 
-for _module in (selection, crossover, shade, mutation, inversion, survival, nsga2):
+for _module in (selection, crossover, shade, lshade, mutation, inversion, survival, nsga2):
     for _op in _module.OPERATORS:
         _BUILTIN[(_op.kind, _op.name)] = _op

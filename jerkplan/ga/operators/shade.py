@@ -98,6 +98,40 @@ def donors(
     return r1, np.minimum(r2, union - 1)
 
 
+def pbest_trials(
+    rng: np.random.Generator,
+    x: Floats,
+    context: Context,
+    archive: Floats,
+    f: Floats,
+    cr: Floats,
+    n_best: Indices,
+) -> Genome:
+    """DE/current-to-pbest/1/bin trials of targets x (n, L), shape (1, n, L).
+
+    x_pbest uniform among the best n_best[i] (the context's ranks); r1 from the population,
+    r2 from the population joined with ``archive`` (a, L), r1, r2 and the target distinct;
+    v = x + F (x_pbest - x) + F (x_r1 - x_r2), a gene pushed below 0 (above 1) set halfway
+    between x and that bound; binomial crossover at rate cr with one forced gene j_rand.
+    f, cr, n_best: shape (n,). The targets' population indices are ``context.parents[0]``.
+    """
+    n, L = x.shape
+    pop = context.population
+    P = pop.shape[0]
+    order = np.argsort(context.ranks, kind="stable")
+    pbest = pop[order[(rng.random(n) * n_best).astype(np.intp)]]
+    union = np.concatenate([pop, archive]) if archive.shape[0] else pop
+    r1, r2 = donors(rng, context.parents[0], P, union.shape[0])
+    fc = f[:, None]
+    v = x + fc * (pbest - x) + fc * (pop[r1] - union[r2])
+    v = np.where(v < 0.0, 0.5 * x, v)
+    v = np.where(v > 1.0, 0.5 * (x + 1.0), v)
+    take = rng.random((n, L)) < cr[:, None]
+    take[np.arange(n), rng.integers(0, L, size=n)] = True
+    out: Genome = np.where(take, v, x)[None, :, :]
+    return out
+
+
 class SHADE:
     """One run's SHADE: memories ``m_f``, ``m_cr`` (H,), slot ``k``, ``archive`` (a, L)."""
 
@@ -112,37 +146,32 @@ class SHADE:
         self.f: Floats = np.empty(0)  # the last generation's F and CR per trial
         self.cr: Floats = np.empty(0)
 
-    def __call__(self, rng: np.random.Generator, parents: Genome, context: Context) -> Genome:
-        """One trial per target, parents (1, n, L) -> trials (1, n, L)."""
-        x = parents[0]
-        n, L = x.shape
+    name = "shade"
+
+    def targets(self, parents: Genome, context: Context) -> Floats:
+        """The targets (n, L) of parents (1, n, L); ValueError without their indices."""
+        x: Floats = parents[0]
+        n = x.shape[0]
         if context.parents.shape != (1, n):
             raise ValueError(
-                f"shade needs the targets' population indices, context.parents {(1, n)}, "
+                f"{self.name} needs the targets' population indices, context.parents {(1, n)}, "
                 f"found {context.parents.shape}"
             )
-        targets = context.parents[0]
-        pop = context.population
-        P = pop.shape[0]
+        return x
+
+    def __call__(self, rng: np.random.Generator, parents: Genome, context: Context) -> Genome:
+        """One trial per target, parents (1, n, L) -> trials (1, n, L)."""
+        x = self.targets(parents, context)
+        n = x.shape[0]
+        P = context.population.shape[0]
         r = rng.integers(0, self.size, size=n)
         cr = draw_cr(rng, self.m_cr[r])
         f = draw_f(rng, self.m_f[r])
         p_min = 2.0 / P
         p = rng.uniform(p_min, max(self.p_max, p_min), size=n)
         n_best = np.clip(np.rint(p * P).astype(np.intp), min(2, P), P)
-        order = np.argsort(context.ranks, kind="stable")
-        pbest = pop[order[(rng.random(n) * n_best).astype(np.intp)]]
-        union = np.concatenate([pop, self.archive]) if self.archive.shape[0] else pop
-        r1, r2 = donors(rng, targets, P, union.shape[0])
-        fc = f[:, None]
-        v = x + fc * (pbest - x) + fc * (pop[r1] - union[r2])
-        v = np.where(v < 0.0, 0.5 * x, v)
-        v = np.where(v > 1.0, 0.5 * (x + 1.0), v)
-        take = rng.random((n, L)) < cr[:, None]
-        take[np.arange(n), rng.integers(0, L, size=n)] = True
         self.f, self.cr = f, cr
-        out: Genome = np.where(take, v, x)[None, :, :]
-        return out
+        return pbest_trials(rng, x, context, self.archive, f, cr, n_best)
 
     def tell(self, rng: np.random.Generator, outcome: Outcome) -> None:
         """Archive the replaced targets; update memory slot k from the successful trials."""
@@ -152,10 +181,14 @@ class SHADE:
         if not success.any():
             return
         delta = improvement(outcome)[success]
-        self.m_cr[self.k], self.m_f[self.k] = memory_update(
+        self.m_cr[self.k], self.m_f[self.k] = self.slot_update(
             self.f[:n][success], self.cr[:n][success], delta
         )
         self.k = (self.k + 1) % self.size
+
+    def slot_update(self, f: Floats, cr: Floats, delta: Floats) -> tuple[float, float]:
+        """New (M_CR[k], M_F[k]) from the successful trials' F, CR and |delta f|, each (s,)."""
+        return memory_update(f, cr, delta)
 
     def _archive(self, rng: np.random.Generator, replaced: Floats) -> None:
         self.archive = np.concatenate([self.archive, replaced])
@@ -211,4 +244,5 @@ __all__ = [
     "draw_f",
     "improvement",
     "memory_update",
+    "pbest_trials",
 ]
