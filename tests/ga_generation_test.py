@@ -55,11 +55,25 @@ RECORDED = {
 }
 
 
+DEFAULT_AT_CA06056 = {
+    "selection": {"name": "tournament", "size": 2},
+    "crossover": {"name": "de", "f": 0.7, "f_spread": 0.3, "cr": 0.95, "p": 0.1},
+}
+"""The ``default`` preset's selection and recombination when the digests were recorded (it
+has since moved to L-SHADE's adaptation, tests/ga_lshade_test.py)."""
+
+
 @pytest.mark.parametrize(("engine", "preset"), sorted(RECORDED))
 def test_same_seed_same_bytes_as_before_the_shared_generation(engine: str, preset: str) -> None:
     # eliminate_duplicates (newer than the digests, on in nsga2) off: the engines as they were
     settings = GASettings.model_validate(
-        {"preset": preset, "population": 20, "generations": 25, "eliminate_duplicates": False}
+        {
+            "preset": preset,
+            "population": 20,
+            "generations": 25,
+            "eliminate_duplicates": False,
+            **(DEFAULT_AT_CA06056 if preset == "default" else {}),
+        }
     )
     if engine == "single":
         r = run_ga(_single, LOWER, UPPER, settings, seed=3, initial=START)
