@@ -21,7 +21,7 @@ command line does not expose it, and nothing the CLI reports is judged that way.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass, replace
@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jerkplan.limits.contract import Limit
+from jerkplan.limits.intervals import IntervalPeaks
 from jerkplan.limits.motion import (
     MotionSampler,
     PointMotion,
@@ -68,6 +69,9 @@ FEASIBILITY_TOLERANCE = 1e-9
 
 _WARM_POPULATION = 8
 """Up to this many trajectories at once start from the last single one's peaks."""
+
+_RECENT = 16
+"""Located peaks of this many recent trajectories (of small batches) are kept for `linearise`."""
 
 Resolution = Literal["exact", "screen", "grid"]
 """How a `LimitSet` judges a motion between its samples (see the module docstring)."""
@@ -167,6 +171,7 @@ class LimitSet:
         )
         self._last: tuple[FloatArray, SampledMotion] | None = None
         self._warm: WarmStart | None = None
+        self._recent: dict[bytes, Mapping[str, IntervalPeaks]] = {}
         self._around = False
 
     def motion(self, X: FloatArray) -> SampledMotion:
@@ -198,17 +203,17 @@ class LimitSet:
         """Motions of points around ``X[0]`` for finite differences: the peaks located for
         ``X[0]`` are read at the same times for every row (`frozen_peaks`)."""
         centre = X[:1]
-        if self._last is not None and np.array_equal(self._last[0], centre):
-            reference = self._last[1]  # the polish asked for x's values just before
-        else:
-            reference = self._exact(centre)
-        assert reference.peaks is not None
         spline = self.problem.spline
-        query = frozen_points(self.dynamic, reference.peaks, X.shape[0], spline)
+        reference = self._recent.get(centre.tobytes())
+        if reference is None:
+            found = self._exact(centre).peaks
+            assert found is not None
+            reference = found
+        else:  # judged just before (the SLP's accepted step): start the next ones from it
+            self._warm = WarmStart.of(reference, spline)
+        query = frozen_points(self.dynamic, reference, X.shape[0], spline)
         motion, points = self.sampler.with_points(X, query if query[0].size else None)
-        return replace(
-            motion, peaks=frozen_peaks(self.dynamic, reference.peaks, motion, spline, points)
-        )
+        return replace(motion, peaks=frozen_peaks(self.dynamic, reference, motion, spline, points))
 
     def _exact(self, X: FloatArray) -> SampledMotion:
         """An ``exact`` motion with dynamic limits. A few trajectories (the polish's candidates)
@@ -230,7 +235,25 @@ class LimitSet:
         peaks = interval_peaks(self.dynamic, motion, spline, evaluate, warm, self.every_peak)
         if X.shape[0] == 1:
             self._warm = WarmStart.of(peaks, spline)
+        if X.shape[0] <= _WARM_POPULATION:
+            self._remember(X, peaks)
         return replace(motion, peaks=peaks)
+
+    def _remember(self, X: FloatArray, peaks: Mapping[str, IntervalPeaks]) -> None:
+        """Keep the peaks of each of a few trajectories, by their knots' bytes, for
+        `linearise` at one of them (the polish linearises at the candidate it accepted)."""
+        for row in range(X.shape[0]):
+            self._recent[X[row].tobytes()] = {
+                kind: IntervalPeaks(
+                    found.excess[row : row + 1],
+                    found.time[row : row + 1],
+                    found.located[row : row + 1],
+                    found.bound[row : row + 1],
+                )
+                for kind, found in peaks.items()
+            }
+        while len(self._recent) > _RECENT:
+            del self._recent[next(iter(self._recent))]
 
     def exact_violations(self, motion: SampledMotion, rows: IntArray) -> FloatArray:
         """Normalised violations, (R, K), of trajectories ``rows`` (R,) of a motion of this

@@ -65,6 +65,9 @@ _FINE = 16
 BRACKET_DIVISIONS = 96
 """... and adds ``_FINE`` points spaced ``h / BRACKET_DIVISIONS`` around the samples' guess."""
 
+_SAME_TIME = 1e-9
+"""Points closer than this (a fraction of the interval) are one instant."""
+
 _CUBIC_THROUGH_FOUR = np.linalg.inv(np.vander(np.arange(4.0), 4, increasing=True))
 """Coefficients of the cubic through values at u = 0, 1, 2, 3: ``c = _CUBIC_THROUGH_FOUR @ f``."""
 
@@ -338,7 +341,6 @@ def interval_peaks(
     t0 = grid[k]
     width = h_norm[k]
     margin = np.concatenate([(job[3] - job[2])[job[4]] for job in jobs])  # M2 h^2 / 8
-    guess = np.concatenate([_vertex_guess(job[1], job[4], grid) for job in jobs])
     # a warm start: intervals whose peak was located at the previous call get a cluster
     # around that time, evaluated with the grid; the others a first round of their own
     warm_row = np.full(B, -1)
@@ -359,6 +361,13 @@ def interval_peaks(
     cold = np.flatnonzero(warm_row < 0)
     if cold.size:
         # round 1: a coarse grid of the interval and a fine cluster around the samples' guess
+        guess = np.empty(B)
+        first = np.concatenate([[0], np.cumsum([job[4][0].size for job in jobs])])
+        for index, job in enumerate(jobs):  # per limit kind
+            mine = cold[owner[cold] == index]
+            if mine.size:
+                local = mine - first[index]
+                guess[mine] = _vertex_guess(job[1], tuple(c[local] for c in job[4]), grid)
         coarse = t0[cold, None] + width[cold, None] * np.arange(1, _COARSE) / _COARSE
         inner = np.concatenate([coarse, _cluster(guess[cold], t0[cold], width[cold])], axis=1)
         times = np.concatenate([t0[cold, None], inner, (t0 + width)[cold, None]], axis=1)
@@ -462,18 +471,21 @@ def _finish(
 def _settled(
     times: FloatArray, values: FloatArray, width: FloatArray
 ) -> tuple[IntArray, NDArray[np.bool_]]:
-    """Best point per row, and whether it is resolved: at an end of the interval, or with
-    both neighbours at the fine spacing."""
+    """Best point per row, and whether it is resolved: at an end of the interval (a cluster
+    pushed against an end has a point at the end's own time: that counts as the end), or
+    with both neighbours at the fine spacing."""
     rows = np.arange(times.shape[0])
     best = np.argmax(values, axis=1)
     last = times.shape[1] - 1
+    at_end = (times[rows, best] - times[:, 0] <= _SAME_TIME * width) | (
+        times[:, last] - times[rows, best] <= _SAME_TIME * width
+    )
     j = np.clip(best, 1, last - 1)
     fine = 1.01 * width / BRACKET_DIVISIONS
     close = (times[rows, j] - times[rows, j - 1] <= fine) & (
         times[rows, j + 1] - times[rows, j] <= fine
     )
     close &= (times[rows, j] > times[rows, j - 1]) & (times[rows, j + 1] > times[rows, j])
-    at_end = (best == 0) | (best == last)
     return best, at_end | close
 
 
@@ -636,8 +648,12 @@ def frozen_peaks(
         motion: the grid motion of P trajectories near it.
         spline: the problem's spline.
         points: the dynamics at `frozen_points` of ``motion`` (None when there are none).
+
+    Returns:
+        per limit kind, `IntervalPeaks` whose ``bound`` is ``+inf``: these values are for
+        derivatives, never a verdict on feasibility.
     """
-    P = motion.population
+    P, Ns = motion.population, spline.samples_per_segment
     starts = (
         spline.knot_times[:-1, None] + spline.durations[:, None] * spline.normalised_grid[None, :-1]
     )
@@ -646,11 +662,13 @@ def frozen_peaks(
     found: dict[str, IntervalPeaks] = {}
     offset = 0
     for limit in present:
-        sampled = _sampled_sides(limit, motion, spline)
-        if sampled is None:
+        values = limit.source(motion)
+        if values is None:
             continue
-        excess, ends, bound = sampled
-        result = _unsearched(excess, ends, bound, starts, spline)
+        # values only (no coverage bound): a frozen motion is for derivatives, not a verdict
+        excess = _side_values(limit, values).reshape(P, spline.n_segments, Ns, -1)
+        ends = np.maximum(excess[:, :, :-1], excess[:, :, 1:])
+        result = _unsearched(excess, ends, np.full_like(ends, np.inf), starts, spline)
         interval, side = np.nonzero(reference[limit.kind].located[0])
         size = interval.size
         value, located, time = result.excess.copy(), result.located.copy(), result.time.copy()
