@@ -18,7 +18,7 @@ from jerkplan.bound.lp import kinematic_bound
 from jerkplan.limits import FEASIBILITY_TOLERANCE, LIMIT_KINDS, LimitSet
 from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, JointBounds, Problem
-from jerkplan.trajectory.extremes import segment_extremes
+from jerkplan.trajectory.extremes import sampled_bounds, segment_extremes
 from jerkplan.trajectory.spline import BoundaryState, KnotSpline
 from tests.problem_files import paper_task
 from tests.spline_reference import reference_coefficients
@@ -73,6 +73,38 @@ def test_exact_extremes_match_independent_root_finding_over_seeded_random_spline
             tolerance = 1e-9 * (1.0 + np.abs(np.stack([low, high])).max())
             np.testing.assert_allclose(extremes.maximum[p], high, rtol=0, atol=tolerance)
             np.testing.assert_allclose(extremes.minimum[p], low, rtol=0, atol=tolerance)
+
+
+def test_sampled_bounds_enclose_the_independent_extremes_over_seeded_random_splines() -> None:
+    # the polish's cheap test (no roots): below every minimum, above every maximum; and
+    # close, at grids that resolve the polynomial (the slack is M2 Delta^2 / 8)
+    rng = np.random.default_rng(1205)
+    for _ in range(60):
+        spline, X = _random_spline(rng)
+        samples = spline.samples(X)
+        bounds = [sampled_bounds(spline, X, samples, order) for order in range(4)]
+        for p, x in enumerate(X):
+            ref_low, ref_high = _reference_extremes(spline, x)
+            tolerance = 1e-9 * (1.0 + np.abs(np.stack([ref_low, ref_high])).max())
+            for order, (low, high) in enumerate(bounds):
+                assert (high[p] >= ref_high[order] - tolerance).all()
+                assert (low[p] <= ref_low[order] + tolerance).all()
+
+
+def test_a_near_only_judgement_gives_the_exact_verdict(kinematic_problem: Problem) -> None:
+    # LimitSet(every_peak=False) reads a limit from the sampled bounds when no segment can
+    # reach it: the verdict (feasible, and the violation of each kind) is the exact one
+    # around the LP optimum, where v binds (its exact extremes are needed) and q and a do not
+    bound = kinematic_bound(kinematic_problem)
+    assert bound.x is not None
+    rng = np.random.default_rng(31)
+    X = bound.x + rng.normal(size=(60, bound.x.size)) * rng.uniform(0.0, 0.02, (60, 1))
+    exact, near = LimitSet(kinematic_problem), LimitSet(kinematic_problem, every_peak=False)
+    reference = exact.violations(exact.motion(X))
+    judged = near.violations(near.motion(X))
+    assert 5 < int(exact.feasible(exact.motion(X)).sum()) < 55  # both verdicts occur
+    np.testing.assert_array_equal(near.feasible(near.motion(X)), exact.feasible(exact.motion(X)))
+    np.testing.assert_allclose(judged, reference, rtol=0, atol=1e-15)
 
 
 def test_the_argmax_is_where_the_maximum_is_attained() -> None:

@@ -34,7 +34,7 @@ from scipy.optimize import linprog
 
 from jerkplan.limits import LimitSet
 from jerkplan.problem.model import FloatArray, Problem
-from jerkplan.trajectory.extremes import segment_extremes
+from jerkplan.trajectory.extremes import sampled_bounds, segment_extremes
 from jerkplan.trajectory.objectives import objective_values, segment_peak_jerk
 
 CUT_TOLERANCE = 1e-10
@@ -171,12 +171,28 @@ class ConvexProgram:
         """
         if self.limit_set.resolution == "grid":  # held at the samples only (a benchmark's rule)
             return np.zeros((0, self.dimension)), np.zeros(0)
-        extremes = segment_extremes(self.spline, np.asarray(x)[None, :])
+        X = np.asarray(x, dtype=np.float64)[None, :]
+        samples = self.spline.samples(X)
+        near = []  # a limit can be broken between samples only where its sampled bound is over
+        for limit in self.limit_set.affine:
+            assert limit.order is not None
+            channel, sign, bound = limit.sides
+            low, high = sampled_bounds(self.spline, X, samples, limit.order)
+            reach = (np.where(sign > 0, high[0][:, channel], -low[0][:, channel]) - bound) / (
+                limit.scale[channel]
+            )
+            if (reach > LIMIT_CUT_TOLERANCE).any():
+                near.append(limit.order)
+        if not near:
+            return np.zeros((0, self.dimension)), np.zeros(0)
+        extremes = segment_extremes(self.spline, X, tuple(near))
         rows: list[FloatArray] = []
         rhs: list[FloatArray] = []
         family: list[FloatArray] = []
         for index, limit in enumerate(self.limit_set.affine):
             assert limit.order is not None
+            if limit.order not in near:
+                continue
             channel, sign, bound = limit.sides
             scale = limit.scale[channel]
             high = extremes.maximum[0, limit.order][:, channel]  # (S, K)

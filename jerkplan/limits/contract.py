@@ -135,7 +135,9 @@ class Limit:
         What "over time" means depends on what the motion carries (`SampledMotion`):
 
         - an affine limit on a motion with `SampledMotion.extremes`: the exact maximum over
-          each closed segment, shape (P, S * K), segment-major;
+          each closed segment, shape (P, S * K), segment-major (on a ``near_only`` motion
+          whose every segment is below the bound by `SampledMotion.sampled_bounds`, those
+          rigorous bounds instead: the same verdict, no roots);
         - a limit on a motion with `SampledMotion.peaks` for its kind: the dynamic limits'
           maximum over each closed sample interval, located on the exact dynamics where it
           can come near the bound, shape (P, I * K), interval-major; or the GA's screening
@@ -149,6 +151,13 @@ class Limit:
         channel, sign, rhs, _ = self._sides
         if motion.peaks is not None and self.kind in motion.peaks:
             return np.asarray(motion.peaks[self.kind].excess.reshape(motion.population, -1))
+        if self.order is not None and motion.near_only:
+            bounds = motion.sampled_bounds(self.order)
+            if bounds is not None:
+                low, high = bounds
+                covered = np.where(sign > 0, high[..., channel], -low[..., channel]) - rhs
+                if (covered <= 0.0).all():  # every segment is met: no root needs finding
+                    return np.asarray(covered.reshape(motion.population, -1))
         if self.order is not None and motion.extremes is not None:
             extremes = motion.extremes
             high = extremes.maximum[:, self.order][..., channel]  # (P, S, K)

@@ -136,7 +136,9 @@ class LimitSet:
         resolution: how motions are judged between samples (module docstring).
         every_peak: at ``exact`` resolution, locate every side's own maximum too, far from
             its limit (`Limit.peak` exact for every side, as the report and peak objectives
-            want); False locates only what can come near a limit (feasibility, the polish).
+            want); False locates only what can come near a limit (feasibility, the polish),
+            and an affine limit no segment can reach is met by rigorous sample bounds
+            without solving for its extremes (`SampledMotion.near_only`).
 
     Attributes:
         problem: the problem.
@@ -185,6 +187,8 @@ class LimitSet:
         if self._last is not None and np.array_equal(self._last[0], X):
             return self._last[1]  # the polish asks for one point's values, then its Jacobian
         motion = self._motion(X)
+        if self.resolution == "exact" and not self.every_peak:
+            motion = replace(motion, near_only=True)
         if X.shape[0] == 1:
             self._last = (X.copy(), motion)
         return motion
@@ -262,7 +266,9 @@ class LimitSet:
         ones (one more batched dynamics call, at the searched points only)."""
         spline = self.problem.spline
         orders = tuple(limit.order for limit in self.affine if limit.order is not None)
-        part = replace(motion.rows(rows), exact_spline=spline, extreme_orders=orders)
+        part = replace(
+            motion.rows(rows), exact_spline=spline, extreme_orders=orders, near_only=True
+        )
         if self.dynamic:
 
             def evaluate(

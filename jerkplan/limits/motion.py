@@ -14,7 +14,7 @@ from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.robot.attitude import attitude_rotations
 from jerkplan.robot.batch import BatchDynamics, DynamicsWorkspace, free_floating_dynamics
 from jerkplan.robot.vec3 import exp_so3, rotation_angle
-from jerkplan.trajectory.extremes import SegmentExtremes, segment_extremes
+from jerkplan.trajectory.extremes import SegmentExtremes, sampled_bounds, segment_extremes
 from jerkplan.trajectory.spline import KnotSpline, derivative_basis
 
 
@@ -38,6 +38,9 @@ class SampledMotion:
             sample, or None (no attitude limit); the start of each interval's dense attitude.
         base_spin: shape (P, S, Ns, 2, 3), the base's angular velocity (rad/s, base frame)
             and its derivative at every sample, or None.
+        near_only: the motion is judged for feasibility only: an affine limit whose every
+            segment is below its bound by `sampled_bounds` (rigorous, from the samples) reads
+            those bounds instead of solving for the exact extremes (`jerkplan.limits.Limit`).
     """
 
     x: FloatArray
@@ -51,6 +54,7 @@ class SampledMotion:
     peaks: Mapping[str, IntervalPeaks] | None = None
     base_rotation: FloatArray | None = None
     base_spin: FloatArray | None = None
+    near_only: bool = False
 
     @cached_property
     def extremes(self) -> SegmentExtremes | None:
@@ -58,6 +62,13 @@ class SampledMotion:
         if self.exact_spline is None:
             return None
         return segment_extremes(self.exact_spline, self.x, self.extreme_orders)
+
+    def sampled_bounds(self, order: int) -> tuple[FloatArray, FloatArray] | None:
+        """Rigorous (low, high) of derivative ``order`` per segment, each (P, S, n), from the
+        samples (`jerkplan.trajectory.extremes.sampled_bounds`); None without exact spline."""
+        if self.exact_spline is None:
+            return None
+        return sampled_bounds(self.exact_spline, self.x, self.samples, order)
 
     @property
     def population(self) -> int:

@@ -159,6 +159,35 @@ def segment_extremes(
     return SegmentExtremes(minimum=minimum, maximum=maximum, argmin=argmin, argmax=argmax)
 
 
+def sampled_bounds(
+    spline: KnotSpline, X: FloatArray, samples: FloatArray, order: int
+) -> tuple[FloatArray, FloatArray]:
+    """Rigorous bounds on derivative ``order`` over each segment from its samples alone.
+
+    Between samples ``Delta`` apart (normalised time), linear interpolation misses a function
+    by at most ``max |f''| Delta^2 / 8``; here ``f'' = Q^(order+2)(t) / T^order`` is a
+    polynomial in ``t`` in [0, 1], so ``max |f''| <= sum_k |coefficient_k|``. No root is
+    found: a cheap test of whether a segment can come near a bound at all.
+
+    Args:
+        spline: the problem's spline.
+        X: decision vectors, shape (P, D).
+        samples: shape (P, 4, S, Ns, n), ``spline.samples(X)``.
+        order: 0 = position .. 3 = jerk.
+
+    Returns:
+        ``(low, high)``, each (P, S, n): below the segment's minimum and above its maximum.
+    """
+    c = spline.coefficients(np.atleast_2d(np.asarray(X, dtype=np.float64)))  # (P, S, n, 6)
+    for _ in range(order + 2):
+        c = _derivative(c)
+    curvature = np.abs(c).sum(axis=-1) * spline.durations[None, :, None] ** -order  # (P, S, n)
+    delta = float(np.diff(spline.normalised_grid).max())
+    slack = curvature * delta * delta / 8.0
+    values = samples[:, order]  # (P, S, Ns, n)
+    return values.min(axis=2) - slack, values.max(axis=2) + slack
+
+
 @dataclass(frozen=True)
 class Extremes:
     """Exact minima and maxima of one trajectory.
