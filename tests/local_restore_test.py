@@ -58,7 +58,11 @@ def test_restoration_never_increases_the_violation_over_random_starts() -> None:
     for x0 in starts:
         result = restore_feasibility(problem, x0, settings)
         assert result.violation_after <= result.violation_before
-        assert _violation(problem, result.x) == pytest.approx(result.violation_after, abs=1e-12)
+        # a located peak's value depends on the points its search used (a warm start or
+        # not) by the interpolation error: ~1e-10 relative on these far-off starts
+        assert _violation(problem, result.x) == pytest.approx(
+            result.violation_after, rel=1e-9, abs=1e-12
+        )
         assert result.feasible == (result.violation_after <= FEASIBILITY_TOLERANCE)
         if result.stop == "already-feasible":
             assert np.array_equal(result.x, x0) and result.iterations == 0

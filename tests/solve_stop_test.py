@@ -57,7 +57,10 @@ def test_the_restored_lp_optimum_seeds_the_search_and_stall_stops_it(tmp_path: P
 
 
 def test_max_evaluations_is_never_exceeded(tmp_path: Path) -> None:
-    problem = _problem(tmp_path, "  population: 20\n  generations: 100000\n")
+    # no stall rule: the budget, not the GA's stagnation, must be what stops the run
+    problem = _problem(
+        tmp_path, "  population: 20\n  generations: 100000\n  stall_generations: null\n"
+    )
     for budget in (400, 2500):
         outcome = solve_problem(problem, SolveOptions(max_evaluations=budget))
         assert outcome.stop_reason == "max-evaluations"

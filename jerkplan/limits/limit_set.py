@@ -317,6 +317,35 @@ class LimitSet:
             return np.zeros((motion.population, 0))
         return np.concatenate(parts, axis=1)
 
+    def repeated(self, motion: SampledMotion) -> NDArray[np.bool_]:
+        """Which columns of `constraints` (the dynamic limits) restate another, (P, C).
+
+        An interval whose maximum is at its first sample shares that instant with the
+        interval before it (in the same segment, or the previous segment's last interval at a
+        knot, where the motion is continuous), whose maximum is at least as high: its
+        column says nothing the other does not. Only the motions that carry interval peaks
+        have any; the first interval of a trajectory never does.
+        """
+        parts = []
+        spline = self.problem.spline
+        grid = spline.normalised_grid
+        starts = (
+            spline.knot_times[:-1, None] + spline.durations[:, None] * grid[None, :-1]
+        ).ravel()
+        widths = (spline.durations[:, None] * np.diff(grid)[None, :]).ravel()  # (I,)
+        for limit in self.dynamic:
+            columns = limit.normalised(motion).shape[1]
+            peaks = motion.peaks.get(limit.kind) if motion.peaks is not None else None
+            if peaks is None or peaks.time.shape[1] != starts.size:
+                parts.append(np.zeros((motion.population, columns), dtype=bool))
+                continue
+            at_start = np.abs(peaks.time - starts[None, :, None]) <= 1e-9 * widths[None, :, None]
+            at_start[:, 0] = False
+            parts.append(at_start.reshape(motion.population, -1))
+        if not parts:
+            return np.zeros((motion.population, 0), dtype=bool)
+        return np.concatenate(parts, axis=1)
+
     def linearise(
         self, x: FloatArray, step: float, limits: tuple[Limit, ...] | None = None
     ) -> Linearisation:

@@ -389,7 +389,7 @@ def interval_peaks(
         if again.size:
             j = np.clip(best[again], 1, times.shape[1] - 2)
             vertex, _ = _parabola_vertex(*_triple(times[again], values[again], j))
-            second = _cluster(vertex, t0[rows[again]], width[rows[again]])
+            second = _cluster(vertex, t0[rows[again]], width[rows[again]], phase=0.25)
             pending.append((rows[again], times[again], values[again], second))
     if pending:
         every = np.concatenate([item[0] for item in pending])
@@ -428,13 +428,23 @@ def interval_peaks(
     return found
 
 
-def _cluster(centre: FloatArray, t0: FloatArray, width: FloatArray) -> FloatArray:
-    """`_FINE` points spaced ``width / BRACKET_DIVISIONS`` around ``centre``, kept in the
-    interval ``[t0, t0 + width]`` (shifted, not clipped, so the spacing stays); (C, _FINE)."""
-    half = (_FINE - 1) / 2.0 / BRACKET_DIVISIONS * width
-    middle = np.clip(centre, t0 + half, t0 + width - half)
-    offsets = (np.arange(_FINE) - (_FINE - 1) / 2.0) / BRACKET_DIVISIONS
-    return np.asarray(middle[:, None] + width[:, None] * offsets[None, :])
+def _cluster(
+    centre: FloatArray, t0: FloatArray, width: FloatArray, phase: float = 0.5
+) -> FloatArray:
+    """`_FINE` points spaced ``d = width / BRACKET_DIVISIONS`` around ``centre``, inside the
+    interval ``[t0, t0 + width]``, on the lattice ``t0 + (j + phase) d``; (C, _FINE).
+
+    On a lattice, a trajectory searched again nearby (the polish's next point) is evaluated
+    at the same instants, so its located value is the same combination of the dynamics at
+    the same times, smooth in the knots while the bracket stays (off the lattice it jittered
+    by the parabola's error, ~1e-11 normalised, which stalled SLSQP's line searches). The
+    first clusters take ``phase`` 1/2 (never an end sample nor a coarse point, which are
+    whole multiples of ``d``), the second 1/4 (never a point of the first).
+    """
+    first = np.round((centre - t0) / width * BRACKET_DIVISIONS - _FINE / 2.0)
+    first = np.clip(first, 0.0, BRACKET_DIVISIONS - _FINE)
+    j = first[:, None] + np.arange(_FINE)[None, :] + phase
+    return np.asarray(t0[:, None] + width[:, None] * j / BRACKET_DIVISIONS)
 
 
 def _sorted(times: FloatArray, values: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -447,8 +457,11 @@ def _finish(
 ) -> tuple[FloatArray, FloatArray, FloatArray]:
     """The located maximum of sorted evaluations, its time, and a bound over the interval.
 
-    The maximum is the vertex of the parabola through the best point and its two neighbours
-    (spaced ``h / BRACKET_DIVISIONS`` once settled), or the best point itself at an end of the
+    The maximum is that of the quartic through the best point and two neighbours on each
+    side where they are evenly spaced ``d = h / BRACKET_DIVISIONS`` (a cluster's lattice:
+    value error ~``M5 d^5``, so the value barely moves when the best point moves along the
+    lattice, which keeps the polish's constraints smooth), else the vertex of the parabola
+    through the best point and its two neighbours, or the best point itself at an end of the
     interval. The bound takes every gap between evaluated points with its own interpolation
     error ``M2 gap^2 / 8`` (``margin`` is ``M2 h^2 / 8``).
     """
@@ -463,9 +476,44 @@ def _finish(
     take = concave & (predicted > evaluated)
     peak = np.where(take, predicted, evaluated)
     peak_t = np.where(take, vertex, times[rows, best])
+    quartic, quartic_t, fitted = _quartic_peak(times, values, best, width)
+    fitted &= take & (quartic >= evaluated)
+    peak = np.where(fitted, quartic, peak)
+    peak_t = np.where(fitted, quartic_t, peak_t)
     gaps = np.diff(times, axis=1) / width[:, None]
     pieces = np.maximum(values[:, :-1], values[:, 1:]) + margin[:, None] * gaps**2
     return peak, peak_t, np.maximum(pieces.max(axis=1), peak)
+
+
+_QUARTIC = np.linalg.inv(np.vander(np.arange(-2.0, 3.0), 5, increasing=True))
+"""Coefficients (lowest first, in u = (t - t_best) / d) of the quartic through u = -2..2."""
+
+
+def _quartic_peak(
+    times: FloatArray, values: FloatArray, best: IntArray, width: FloatArray
+) -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+    """The maximum of the quartic through the best point and two evenly spaced neighbours on
+    each side: its value, its time and whether it applies (the five points evenly spaced
+    ``width / BRACKET_DIVISIONS``, the maximum within one spacing of the best point); (C,)."""
+    C, R = times.shape
+    rows = np.arange(C)
+    j = np.clip(best, 2, R - 3)
+    window = j[:, None] + np.arange(-2, 3)[None, :]  # (C, 5)
+    t = times[rows[:, None], window]
+    f = values[rows[:, None], window]
+    d = width / BRACKET_DIVISIONS
+    even = (np.abs(np.diff(t, axis=1) - d[:, None]) <= 1e-6 * d[:, None]).all(axis=1)
+    even &= (best == j) & (R >= 5)
+    c = f @ _QUARTIC.T  # (C, 5)
+    u = np.zeros(C)
+    for _ in range(4):  # Newton on p'(u) = 0 from the best point
+        slope = c[:, 1] + 2 * c[:, 2] * u + 3 * c[:, 3] * u**2 + 4 * c[:, 4] * u**3
+        curve = 2 * c[:, 2] + 6 * c[:, 3] * u + 12 * c[:, 4] * u**2
+        u = u - np.where(curve < 0.0, slope / np.where(curve < 0.0, curve, -1.0), 0.0)
+    curve = 2 * c[:, 2] + 6 * c[:, 3] * u + 12 * c[:, 4] * u**2
+    value = c[:, 0] + u * (c[:, 1] + u * (c[:, 2] + u * (c[:, 3] + u * c[:, 4])))
+    fitted = even & (np.abs(u) <= 1.0) & (curve < 0.0) & np.isfinite(value)
+    return value, t[:, 2] + u * d, fitted
 
 
 def _settled(

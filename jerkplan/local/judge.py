@@ -67,6 +67,13 @@ class Judge:
         self._charge(X.shape[0])
         return self.limit_set.constraints(self.limit_set.motion(X))
 
+    def repeated(self, x: FloatArray) -> NDArray[np.bool_]:
+        """Which dynamic constraints of ``x`` (D,) restate another (`LimitSet.repeated`), (C,).
+
+        Reads the motion `constraints` just computed for ``x`` (no evaluation is charged).
+        """
+        return np.asarray(self.limit_set.repeated(self.limit_set.motion(x[None, :]))[0], dtype=bool)
+
     def merit(self, X: FloatArray, force: bool = False) -> FloatArray:
         """Largest normalised constraint over every set limit, shape (P,); <= 0 is met.
 

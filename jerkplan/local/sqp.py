@@ -67,6 +67,9 @@ def local_phase(
             judge.improved(f)
         while hops < settings.max_hops:
             g = judge.constraints(x[None, :])[0]
+            # a row restating another (the same instant, counted in two sample intervals) is
+            # never worth dropping: the other holds the same limit there
+            g = np.where(judge.repeated(x), -np.inf, g)
             order = np.argsort(-g)
             moved = False
             for k in order[g[order] >= -_ACTIVE]:
