@@ -5,7 +5,7 @@ Pass ``--quick`` for short quality, front and speed runs. Each module also runs 
 ``python -m bench.bench_dynamics``, ``python -m bench.bench_quality``,
 ``python -m bench.bench_pareto``, ``python -m bench.bench_motion``,
 ``python -m bench.bench_sweep``, ``python -m bench.bench_speed`` and
-``python -m bench.bench_continuous`` (limits between samples; ``--before-path`` compares).
+``python -m bench.bench_continuous`` (limits between samples: what holding them costs).
 """
 
 from __future__ import annotations

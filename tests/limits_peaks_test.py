@@ -193,6 +193,17 @@ def test_the_attitude_between_samples_agrees_with_an_error_controlled_integratio
     # the located value carries the 50-sample grid's own integration error: 1e-9 rad here
     # (3e-8 of the 0.0349 rad limit), which is why the report also integrates
     assert located == pytest.approx(reference, abs=3e-9)
+    # the polish's and the GA's verdicts add twice the Richardson estimate of that error
+    # (against every other sample): an upper estimate, never below the reference
+    for judging in (LimitSet(problem, every_peak=False), LimitSet(problem, resolution="screen")):
+        motion = judging.motion(x[None, :])
+        assert motion.base_attitude_error is not None
+        assert 0.0 < float(motion.base_attitude_error.max()) <= 1e-8
+        upper = next(lm for lm in judging.dynamic if lm.kind == "base_attitude")
+        judged = float(upper.peak(motion)[0, 0])
+        assert judged >= reference - 1e-12
+        # located: above by the estimate only (the screen's bound adds its curvature term)
+        assert judging.resolution == "screen" or judged <= reference + 1e-8
     assert integrated.time == pytest.approx(float(times[np.argmax(angles)]), abs=1e-3)
 
 

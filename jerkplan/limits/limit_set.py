@@ -138,7 +138,9 @@ class LimitSet:
             its limit (`Limit.peak` exact for every side, as the report and peak objectives
             want); False locates only what can come near a limit (feasibility, the polish),
             and an affine limit no segment can reach is met by rigorous sample bounds
-            without solving for its extremes (`SampledMotion.near_only`).
+            without solving for its extremes (`SampledMotion.near_only`), and the attitude
+            carries its integration error estimate (as at ``screen`` resolution), so that a
+            point this set calls feasible meets the report's error-controlled attitude.
 
     Attributes:
         problem: the problem.
@@ -170,6 +172,10 @@ class LimitSet:
                 for limit in self.affine
                 if resolution == "exact" and limit.order is not None
             ),
+            # the verdicts the polish and the GA act on take the grid integration's error
+            # into account, so that the report's error-controlled attitude agrees with them;
+            # the quantity itself (the report's value, peak objectives) is the grid's
+            attitude_error=resolution == "screen" or (resolution == "exact" and not every_peak),
         )
         self._last: tuple[FloatArray, SampledMotion] | None = None
         self._warm: WarmStart | None = None

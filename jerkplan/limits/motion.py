@@ -38,6 +38,9 @@ class SampledMotion:
             sample, or None (no attitude limit); the start of each interval's dense attitude.
         base_spin: shape (P, S, Ns, 2, 3), the base's angular velocity (rad/s, base frame)
             and its derivative at every sample, or None.
+        base_attitude_error: shape (P, S, Ns), rad, an estimate of the grid integration's
+            error in the attitude, already added to ``base_attitude`` and to the attitude at
+            points between samples (`MotionSampler`), or None.
         near_only: the motion is judged for feasibility only: an affine limit whose every
             segment is below its bound by `sampled_bounds` (rigorous, from the samples) reads
             those bounds instead of solving for the exact extremes (`jerkplan.limits.Limit`).
@@ -55,6 +58,7 @@ class SampledMotion:
     base_rotation: FloatArray | None = None
     base_spin: FloatArray | None = None
     near_only: bool = False
+    base_attitude_error: FloatArray | None = None
 
     @cached_property
     def extremes(self) -> SegmentExtremes | None:
@@ -91,6 +95,7 @@ class SampledMotion:
             base_attitude=take(self.base_attitude),
             base_rotation=take(self.base_rotation),
             base_spin=take(self.base_spin),
+            base_attitude_error=take(self.base_attitude_error),
         )
 
     def kinematic(self, order: int) -> FloatArray:
@@ -166,6 +171,8 @@ class MotionSampler:
         attitude: also integrate the base attitude (when an attitude limit is set).
         extremes: the derivative orders whose exact extremes motions offer
             (`segment_extremes`); empty for none.
+        attitude_error: add the integration's error estimate (`_integration_error`) to the
+            attitude, so that it is an upper estimate (False: the grid's own values only).
 
     The sampler owns the work arrays of the batched dynamics (one `DynamicsWorkspace`), so
     one sampler serves one thread.
@@ -178,10 +185,12 @@ class MotionSampler:
         dynamics: bool,
         attitude: bool,
         extremes: tuple[int, ...] = (),
+        attitude_error: bool = True,
     ) -> None:
         self.problem = problem
         self.dynamics = dynamics
         self.attitude = attitude
+        self.attitude_error = attitude_error
         self.extremes = extremes
         self._times = problem.spline.sample_times.ravel()  # (S*Ns,)
         self._workspace = DynamicsWorkspace()
@@ -220,11 +229,16 @@ class MotionSampler:
         tau = everything.tau[:N].reshape(*grid_shape, n)
         twist = everything.base_twist[:N].reshape(population, -1, 6)
         accel = everything.base_accel[:N].reshape(population, -1, 6)
-        attitude = rotation = spin = None
+        attitude = rotation = spin = error = None
         if self.attitude:
             # the same fourth-order scheme as the CSV, from the dynamics already computed
             rotations = attitude_rotations(self._times, twist[..., 3:], accel[..., 3:])
             attitude = rotation_angle(rotations).reshape(grid_shape)
+            if self.attitude_error:
+                error = _integration_error(
+                    self._times, twist[..., 3:], accel[..., 3:], rotations
+                ).reshape(grid_shape)
+                attitude = attitude + error
             rotation = rotations.reshape(*grid_shape, 3, 3)
             spin = np.stack([twist[..., 3:], accel[..., 3:]], axis=-2).reshape(*grid_shape, 2, 3)
         motion = SampledMotion(
@@ -238,6 +252,7 @@ class MotionSampler:
             extreme_orders=orders,
             base_rotation=rotation,
             base_spin=spin,
+            base_attitude_error=error,
         )
         if points is None:
             return motion, None
@@ -268,6 +283,8 @@ class MotionSampler:
             w = np.stack([spin[:, 0], twist[:, 3:]], axis=1)  # (B, 2, 3)
             wd = np.stack([spin[:, 1], accel[:, 3:]], axis=1)
             attitude = rotation_angle(start @ _steps(times, w, wd))
+            if motion.base_attitude_error is not None:  # the estimate at the interval's end
+                attitude = attitude + motion.base_attitude_error[population, segment, sample + 1]
         return PointMotion(
             tau=dynamics.tau[offset:],
             base_force=np.linalg.norm(dynamics.base_force[offset:], axis=-1),
@@ -300,6 +317,35 @@ class MotionSampler:
         states = self._point_states(motion.x, points)
         dynamics = free_floating_dynamics(self.problem.robot, *states, workspace=self._workspace)
         return self._point_motion(motion, points, dynamics, 0)
+
+
+ATTITUDE_ERROR_SAFETY = 2.0
+"""The attitude's integration error is taken as this times its Richardson estimate."""
+
+
+def _integration_error(
+    times: FloatArray, w: FloatArray, wd: FloatArray, rotations: FloatArray
+) -> FloatArray:
+    """Estimated error (rad) of the grid's attitude at every sample, shape (P, N).
+
+    Richardson against the same fourth-order scheme on every other sample: the angle between
+    the two rotations over ``2^4 - 1``, times `ATTITUDE_ERROR_SAFETY`, as a running maximum
+    (the error accumulates along the motion); an odd sample takes the next even one's. It
+    bounds the angle's error, since an angle moves by at most the rotation between.
+
+    Args:
+        times: shape (N,), s; w, wd: shape (P, N, 3), rad/s and rad/s^2;
+        rotations: shape (P, N, 3, 3), the grid's `attitude_rotations`.
+    """
+    coarse = attitude_rotations(times[::2], w[:, ::2], wd[:, ::2])  # (P, M, 3, 3)
+    fine = rotations[:, ::2]
+    gap = rotation_angle(np.swapaxes(fine, -1, -2) @ coarse)  # (P, M)
+    running = np.maximum.accumulate(ATTITUDE_ERROR_SAFETY * gap / 15.0, axis=1)
+    N, M = times.size, running.shape[1]
+    error = np.empty((running.shape[0], N))
+    error[:, ::2] = running
+    error[:, 1::2] = running[:, np.minimum(np.arange(1, N // 2 + 1), M - 1)]
+    return error
 
 
 def _steps(times: FloatArray, w: FloatArray, wd: FloatArray) -> FloatArray:

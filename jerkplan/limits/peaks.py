@@ -15,24 +15,31 @@ f_{j+1}| / h^2`` over the stencils centred at ``k - 1 .. k + 2`` within the segm
 second difference equals ``f''`` at some point of its stencil, so the estimate holds whenever
 ``|f''|`` varies by less than a factor 2 across three samples (true at any sampling that
 resolves the motion; a segment with fewer than 3 samples has no estimate, and its bound is
-``+inf``). This bound is what the GA screens with (``screen`` resolution).
+``+inf``). It is an estimate, not a proof: a motion whose curvature changes by more than
+that across four samples (an unresolved oscillation) can beat it. This bound is what the GA
+screens with (``screen`` resolution), and what decides which intervals are searched.
 
 **Located peaks, on the exact dynamics.** Every interval whose bound comes within
 `REFINE_MARGIN` (normalised) of the limit, or reaches the side's largest sample (where the
 side's own maximum may be), is searched, all of them at once in one or two batched dynamics
 calls. Round 1: 7 equally spaced interior points and a cluster of 16 points spaced
-``h / 96`` around the maximum of the cubic through the four nearest samples. When the best
-point has cluster points on both sides (or is an end of the interval) the peak is
+``d = h / 96`` around the maximum of the cubic through the four nearest samples. When the
+best point has cluster points on both sides (or is an end of the interval) the peak is
 *settled*; otherwise round 2 puts a second cluster around the vertex of the parabola through
-the best point and its neighbours. The interval's maximum is the vertex of the parabola
-through the best point and its two neighbours (``d = h / 96`` apart): its time is located
-within that bracket, and parabolic interpolation misses the value by at most
-``M3 d^3 / (9 sqrt 3)`` with ``M3`` the largest third derivative (about 1e-10 N m on the
-demo's torque). A trajectory searched again nearby (the polish asks for one point after
-another) starts from the clusters around its previous peaks, evaluated in the same call as
-the grid. Intervals left unsearched keep the larger end sample and are covered by their
-bound, which is below the limit by the margin. Each searched interval also gets a bound from
-its evaluated points (each gap ``g`` with ``M2 g^2 / 8``).
+the best point and its neighbours. Clusters sit on a fixed lattice of the interval
+(``t_k + (j + 1/2) d``, the second round's ``t_k + (j + 1/4) d``), so a trajectory searched
+again nearby is evaluated at the same instants. The interval's maximum is that of the
+quartic through the best point and two lattice neighbours on each side (value error of
+order ``M5 d^5``; where the five points are not evenly spaced, the vertex of the parabola
+through three, error at most ``M3 d^3 / (9 sqrt 3)``, about 1e-10 N m on the demo's torque);
+its time is located within ``+- d``. The located value is then the same combination of the
+dynamics at the same times while the best point stays, so the polish's constraints are
+smooth in the knots (the parabola's ~1e-11 jitter from call to call stalled SLSQP's line
+searches). A trajectory searched again nearby (the polish asks for one point after another)
+starts from the clusters around its previous peaks, evaluated in the same call as the grid.
+Intervals left unsearched keep the larger end sample and are covered by their bound, which
+is below the limit by the margin. Each searched interval also gets a bound from its
+evaluated points (each gap ``g`` with ``M2 g^2 / 8``).
 """
 
 from __future__ import annotations
