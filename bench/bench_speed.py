@@ -435,8 +435,10 @@ def main(argv: list[str] | None = None) -> int:
                     for s in range(1, seeds + 1)
                 )
                 evals, secs = medians[(method, target)]
-                cma_secs = medians.get(("cma", target), (np.inf, np.inf))[1]
-                ratio = _ratio(secs, cma_secs)
+                if ("cma", target) in medians:
+                    ratio = _ratio(secs, medians[("cma", target)][1])
+                else:
+                    ratio = "no CMA-ES run"  # not "never": CMA-ES was not among --methods
                 row += f" {reached}/{seeds} | {_fmt(evals, 4)} | {_fmt(secs)} | {ratio} |"
             total = _median([results[(task, method, s)]["seconds"] for s in range(1, seeds + 1)])
             stops = sorted({str(results[(task, method, s)]["stop"]) for s in range(1, seeds + 1)})
