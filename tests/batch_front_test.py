@@ -84,6 +84,20 @@ def test_a_front_sweep_records_each_front_summary_on_every_executor(tmp_path: Pa
         assert entry["front"]["ends"] == ends and entry["front"]["knee"] == knee
 
 
+def test_a_front_run_s_progress_line_gives_its_front_not_an_objective(tmp_path: Path) -> None:
+    sweep = write_sweep(tmp_path, FRONT_SWEEP)
+    result = CliRunner().invoke(app, ["sweep", str(sweep), "-o", str(tmp_path / "s")])
+    assert result.exit_code in (0, 3), result.output
+    rows = runs_table(tmp_path / "s")
+    lines = [line for line in result.output.splitlines() if line.startswith("[")]
+    assert len(lines) == len(rows) == 2, result.output
+    for row in rows:  # each line names its run's own front, as runs.csv records it
+        line = next(line for line in lines if f" {row['run']}: " in line)
+        assert f"front of {row['front_size']} point" in line, line
+        assert f"hypervolume {float(row['front_hypervolume']):.6g}" in line, line
+        assert "objective" not in line, line
+
+
 def test_a_front_sweep_resumes_and_merges_to_the_same_manifest(tmp_path: Path) -> None:
     sweep = write_sweep(tmp_path, FRONT_SWEEP)
     whole = tmp_path / "whole"

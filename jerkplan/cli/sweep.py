@@ -34,11 +34,20 @@ class SweepInfeasibleError(JerkplanError):
 
 
 def _line(row: dict[str, str], done: int, total: int) -> str:
-    objective = row["objective"] or "-"
-    gap = f" gap {100 * float(row['gap']):.3g} %" if row["gap"] else ""
+    """One run's progress line: its objective and gap, or a front run's size and hypervolume."""
+    if row.get("front_size"):
+        knee = ", ".join(f"{value:.6g}" for value in json.loads(row["front_knee"]))
+        points = "point" if row["front_size"] == "1" else "points"
+        what = (
+            f"front of {row['front_size']} {points}, hypervolume "
+            f"{float(row['front_hypervolume']):.6g}, knee ({knee})"
+        )
+    else:
+        gap = f" gap {100 * float(row['gap']):.3g} %" if row["gap"] else ""
+        what = f"objective {row['objective'] or '-'}{gap}"
     wall = f" {float(row['wall_time_s']):.2f} s" if row["wall_time_s"] else ""
     error = f" {row['error']}" if row["error"] else ""
-    return f"[{done}/{total}] {row['run']}: {row['status']} objective {objective}{gap}{wall}{error}"
+    return f"[{done}/{total}] {row['run']}: {row['status']} {what}{wall}{error}"
 
 
 class _Reporter:
