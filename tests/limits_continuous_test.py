@@ -16,11 +16,10 @@ from numpy.polynomial import polynomial as npoly
 
 from jerkplan.bound.lp import kinematic_bound
 from jerkplan.limits import FEASIBILITY_TOLERANCE, LIMIT_KINDS, LimitSet
-from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, JointBounds, Problem
 from jerkplan.trajectory.extremes import sampled_bounds, segment_extremes
 from jerkplan.trajectory.spline import BoundaryState, KnotSpline
-from tests.problem_files import paper_task
+from tests.problem_files import paper_problem
 from tests.spline_reference import reference_coefficients
 
 
@@ -129,10 +128,7 @@ KINEMATIC = '  q: {lower: "-2*pi", upper: "2*pi"}\n  v: 1.2\n  a: 1.0\n  tau: no
 
 @pytest.fixture(scope="module")
 def kinematic_problem(tmp_path_factory: pytest.TempPathFactory) -> Problem:
-    folder: Path = tmp_path_factory.mktemp("continuous")
-    path = folder / "kinematic.yaml"
-    path.write_text(paper_task(KINEMATIC))
-    return load_problem(path)
+    return paper_problem(tmp_path_factory.mktemp("continuous"), KINEMATIC, "kinematic.yaml")
 
 
 def _dense_extremes(problem: Problem, x: FloatArray, order: int, points: int) -> FloatArray:
@@ -218,9 +214,7 @@ def test_a_jerk_limit_holds_at_every_instant_and_costs_what_it_must(
 
 
 def test_a_jerk_limit_in_a_problem_file_is_read_per_joint(tmp_path: Path) -> None:
-    path = tmp_path / "jerk.yaml"
-    path.write_text(paper_task(KINEMATIC + "  jerk: [2.0, 3.0]\n"))
-    problem = load_problem(path)
+    problem = paper_problem(tmp_path, KINEMATIC + "  jerk: [2.0, 3.0]\n", "jerk.yaml")
     assert problem.limits.jerk is not None
     np.testing.assert_array_equal(problem.limits.jerk.upper, [2.0, 3.0])
     np.testing.assert_array_equal(problem.limits.jerk.lower, [-2.0, -3.0])

@@ -12,17 +12,14 @@ References used here, none of which goes through `jerkplan.limits`:
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 from jerkplan.limits import FEASIBILITY_TOLERANCE, LIMIT_KINDS, LimitSet
-from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.robot.batch import free_floating_dynamics
 from jerkplan.trajectory.baseline import baseline_knots
-from tests.problem_files import paper_task
+from tests.problem_files import paper_problem
 
 ASYMMETRIC = (
     '  q: {lower: ["-pi/2", -1.0], upper: ["3*pi/2", 4.5]}\n'
@@ -37,10 +34,7 @@ ASYMMETRIC = (
 
 @pytest.fixture(scope="module")
 def problem(tmp_path_factory: pytest.TempPathFactory) -> Problem:
-    folder: Path = tmp_path_factory.mktemp("limits")
-    path = folder / "asymmetric.yaml"
-    path.write_text(paper_task(ASYMMETRIC))
-    return load_problem(path)
+    return paper_problem(tmp_path_factory.mktemp("limits"), ASYMMETRIC, "asymmetric.yaml")
 
 
 def _random_knots(problem: Problem, count: int, seed: int) -> FloatArray:

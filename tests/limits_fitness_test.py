@@ -10,7 +10,6 @@ exact rule does not when the peak is between samples).
 from __future__ import annotations
 
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,19 +17,16 @@ import pytest
 from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
 from jerkplan.limits.limit_set import sample_grid_only
 from jerkplan.planning.fitness import ProblemFitness
-from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, JointBounds, Problem
 from jerkplan.trajectory.baseline import baseline_knots
-from tests.problem_files import paper_task
+from tests.problem_files import paper_problem
 
 LIMITS = "  tau: 3.0\n  base_force: 5.0\n  base_moment: 3.0\n"
 
 
 @pytest.fixture(scope="module")
 def planar(tmp_path_factory: pytest.TempPathFactory) -> Problem:
-    path: Path = tmp_path_factory.mktemp("fitness") / "planar.yaml"
-    path.write_text(paper_task(LIMITS))
-    return load_problem(path)
+    return paper_problem(tmp_path_factory.mktemp("fitness"), LIMITS, "planar.yaml")
 
 
 def _limits_on(problem: Problem, x: FloatArray, resolution: str) -> Problem:

@@ -20,7 +20,7 @@ from jerkplan.problem.model import FloatArray, JointBounds, Problem
 from jerkplan.robot.attitude import attitude_angles
 from jerkplan.robot.batch import free_floating_dynamics
 from jerkplan.trajectory.baseline import baseline_knots
-from tests.problem_files import paper_task
+from tests.problem_files import paper_problem
 from tests.robot_helpers import INERTIAS, MASSES, lagrangian_dynamics
 
 DENSE = 5000
@@ -117,10 +117,7 @@ LIMITS = "  v: 3.0\n  a: 3.0\n  tau: 3.0\n  base_force: 5.0\n  base_moment: 3.0\
 
 @pytest.fixture(scope="module")
 def planar(tmp_path_factory: pytest.TempPathFactory) -> Problem:
-    folder: Path = tmp_path_factory.mktemp("peaks")
-    path = folder / "planar.yaml"
-    path.write_text(paper_task(LIMITS))
-    return load_problem(path)
+    return paper_problem(tmp_path_factory.mktemp("peaks"), LIMITS, "planar.yaml")
 
 
 def _on_the_grid_maximum(problem: Problem, x: FloatArray) -> Problem:

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from jerkplan.problem.loader import load_problem
+from jerkplan.problem.model import Problem
+
 ROOT = Path(__file__).resolve().parents[1]
 URDF = ROOT / "robots" / "planar2dof.urdf"
 KNOTS = ROOT / "configs" / "paper-knots.yaml"
@@ -24,3 +27,10 @@ def paper_task(limits: str, ga: str = "  population: 10\n  generations: 3\n") ->
         f"limits:\n{limits}"
         f"ga:\n{ga}"
     )
+
+
+def paper_problem(folder: Path, limits: str, name: str = "task.yaml") -> Problem:
+    """The paper's task with the given ``limits:`` body, written to ``folder/name`` and loaded."""
+    path = folder / name
+    path.write_text(paper_task(limits))
+    return load_problem(path)
