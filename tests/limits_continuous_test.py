@@ -205,7 +205,9 @@ def test_a_jerk_limit_holds_at_every_instant_and_costs_what_it_must(
     low, high = _reference_extremes(limited.spline, bound.x)
     assert high[3, :, 1].max() <= limit[1] * (1 + 1e-9) + 1e-12
     assert low[3, :, 1].min() >= -limit[1] * (1 + 1e-9) - 1e-12
-    assert bound.value >= free.value - 1e-12  # a tighter problem never has a lower optimum
+    # a tighter problem never has a lower optimum; each value is an LP relaxation's, which
+    # stops within CUT_TOLERANCE (1e-10 relative) of its own exact optimum
+    assert bound.value >= free.value * (1 - 2e-10)
     checker = LimitSet(limited)
     k = LIMIT_KINDS.index("jerk")
     assert checker.violations(checker.motion(bound.x[None, :]))[0, k] <= FEASIBILITY_TOLERANCE

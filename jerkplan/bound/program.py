@@ -30,8 +30,10 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
+from numpy.typing import NDArray
 from scipy.optimize import linprog
 
+from jerkplan.bound.incremental import IncrementalLP
 from jerkplan.limits import LimitSet
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.extremes import sampled_bounds, segment_extremes
@@ -45,7 +47,14 @@ LIMIT_CUT_TOLERANCE = 1e-10
 stop: a tenth of `jerkplan.limits.FEASIBILITY_TOLERANCE`."""
 
 _LIMIT_CLUSTER = np.array([0.0, -1e-2, 1e-2])
-"""Offsets (normalised time) of the limit cuts added around a violated extreme."""
+"""Offsets (normalised time) of the limit cuts added around a violated extreme (the QP's)."""
+
+_FILL_ROWS = 48
+"""Most rows added in one round between the row times that bracket a violated extreme."""
+
+_TIME_RESOLUTION = 1e-12
+"""A cut time this close (normalised) to a row time already held adds nothing; a violated
+extreme this close to one is the LP's round-off, not a missing row."""
 
 MAX_CUT_ROUNDS = 60
 """Cutting-plane rounds before giving up (convergence takes a handful in practice)."""
@@ -129,6 +138,9 @@ class ConvexProgram:
         self._build_limit_rows()
         self.cut_A = np.zeros((0, self.dimension))
         self.cut_b = np.zeros(0)
+        self.last_lp: IncrementalLP | None = None
+        # row times held per (affine limit, segment, side): the samples, then the cuts
+        self._cut_times: dict[tuple[int, int, int], FloatArray] = {}
 
     # -- kinematic limit rows ---------------------------------------------------------------
 
@@ -155,15 +167,25 @@ class ConvexProgram:
         )
         self.constant_violation = tuple(broken)
 
-    def limit_cuts(self, x: FloatArray) -> tuple[FloatArray, FloatArray]:
+    def limit_cuts(self, x: FloatArray, *, fill: bool = True) -> tuple[FloatArray, FloatArray]:
         """Cutting planes of the affine limits that ``x`` (shape (D,)) breaks between samples.
 
         For every limit, segment, joint and side whose exact extreme (`segment_extremes`)
         exceeds the bound by more than `LIMIT_CUT_TOLERANCE` (normalised), the rows of that
-        side at the extreme's time and at a cluster of times around it (`Limit.point_rows`).
-        Each row is the bound at one instant, so it holds for every feasible trajectory: the
-        rows are kept for the programme's later solves (``cut_A``, ``cut_b``; ``limit_A``
-        stays the grid rows).
+        side at the extreme's time and at more times around it (`Limit.point_rows`). Each
+        row is the bound at one instant, so it holds for every feasible trajectory: the rows
+        are kept for the programme's later solves (``cut_A``, ``cut_b``; ``limit_A`` stays
+        the grid rows).
+
+        The times around the extreme (``fill``, for the LP): an LP optimum over point rows
+        puts a peak between the two neighbouring row times that bracket the true optimum's
+        peak, at their middle, and overshoots by about ``|f''| gap^2 / 8``, ``f''`` the
+        second derivative in normalised time, ``gap`` the distance between those row times;
+        one row per round at the peak halves the gap each round. So the bracket of existing
+        row times around the extreme (sample times and earlier cuts) is filled evenly with
+        rows at the spacing whose overshoot is a quarter of the tolerance, at most
+        `_FILL_ROWS` of them (then the gap shrinks by that factor per round). Without
+        ``fill`` (the QP, whose solver dislikes nearly parallel rows): `_LIMIT_CLUSTER`.
 
         Returns:
             the new rows ``A`` (E, D) and ``b`` (E,), in each limit's unit; E = 0 when ``x``
@@ -186,9 +208,9 @@ class ConvexProgram:
         if not near:
             return np.zeros((0, self.dimension)), np.zeros(0)
         extremes = segment_extremes(self.spline, X, tuple(near))
+        coefficients = self.spline.coefficients(X)[0]  # (S, n, 6)
         rows: list[FloatArray] = []
         rhs: list[FloatArray] = []
-        family: list[FloatArray] = []
         for index, limit in enumerate(self.limit_set.affine):
             assert limit.order is not None
             if limit.order not in near:
@@ -206,15 +228,49 @@ class ConvexProgram:
             segment, side = np.nonzero(excess > LIMIT_CUT_TOLERANCE)
             if segment.size == 0:
                 continue
-            t = np.clip(when[segment, side][:, None] + _LIMIT_CLUSTER, 0.0, 1.0).ravel()
-            repeat = _LIMIT_CLUSTER.size
+            peak = when[segment, side]
+            if fill:
+                # |f''| at each peak, normalised: derivative order + 2 of the quintic
+                curve = coefficients[segment, channel[side]]  # (B, 6)
+                for _ in range(limit.order + 2):
+                    curve = curve[:, 1:] * np.arange(1, curve.shape[1])
+                powers = peak[:, None] ** np.arange(curve.shape[1])
+                curvature = np.abs((curve * powers).sum(axis=1)) / (
+                    self.spline.durations[segment] ** limit.order * scale[side]
+                )
+                spacing = np.sqrt(2.0 * LIMIT_CUT_TOLERANCE / np.maximum(curvature, 1e-300))
+            times_list: list[FloatArray] = []
+            for k in range(segment.size):
+                key = (index, int(segment[k]), int(side[k]))
+                known = self._cut_times.get(key, self.spline.normalised_grid)
+                if np.abs(known - peak[k]).min() <= _TIME_RESOLUTION:
+                    # a row holds at the peak already: what is left is the LP's round-off
+                    # (HiGHS's feasibility tolerance on the scaled row)
+                    times_list.append(np.zeros(0))
+                    continue
+                if fill:
+                    before = known[known < peak[k]]
+                    after = known[known > peak[k]]
+                    a = before[-1] if before.size else 0.0
+                    b = after[0] if after.size else 1.0
+                    count = int(np.clip(np.ceil((b - a) / spacing[k]) - 1, 0, _FILL_ROWS))
+                    times = np.append(np.linspace(a, b, count + 2)[1:-1], peak[k])
+                else:
+                    times = np.clip(peak[k] + _LIMIT_CLUSTER, 0.0, 1.0)
+                gap = np.abs(times[:, None] - known[None, :]).min(axis=1)
+                times = np.unique(times[gap > _TIME_RESOLUTION])
+                self._cut_times[key] = np.sort(np.concatenate([known, times]))
+                times_list.append(times)
+            counts = np.array([t.size for t in times_list])
             A, b = limit.point_rows(
-                self.spline, np.repeat(segment, repeat), t, np.repeat(side, repeat)
+                self.spline,
+                np.repeat(segment, counts),
+                np.concatenate(times_list),
+                np.repeat(side, counts),
             )
             live = np.any(A != 0.0, axis=1)
             rows.append(A[live])
             rhs.append(b[live])
-            family.append(np.full(int(live.sum()), index))
         if not rows:
             return np.zeros((0, self.dimension)), np.zeros(0)
         A, b = np.concatenate(rows), np.concatenate(rhs)
@@ -286,11 +342,26 @@ class ConvexProgram:
             return self._solve_qp(A, b, lo, hi)
         return self._solve_lp(A, b, lo, hi)
 
-    def _jerk_rows(self, segment: int, joint: int, t: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """Jerk of one segment and joint at normalised times t: rows (len(t), D), offsets."""
-        basis = np.stack([np.ones_like(t), t, t * t], axis=1)  # (T, 3)
-        rows = basis @ self.jerk_matrix[:, segment, joint, :].T  # (T, D)
-        return rows, basis @ self.jerk_offset[segment, joint]
+    def _jerk_cut_rows(
+        self, segment: NDArray[np.int64], joint: NDArray[np.int64], t: FloatArray, n_s: int
+    ) -> tuple[FloatArray, FloatArray]:
+        """Epigraph rows ``+-jerk_ij(t) <= s`` at B points, scaled to a largest entry of 1.
+
+        Args:
+            segment, joint, t: shape (B,), the segment, joint and normalised time of each.
+            n_s: epigraph variables, S (one per segment) or 1 (one in all).
+
+        Returns:
+            rows of shape (2B, D + n_s) over ``(x, s)`` and their right-hand sides (2B,):
+            first the upper side of every point, then the lower side.
+        """
+        basis = np.stack([np.ones_like(t), t, t * t], axis=1)  # (B, 3)
+        jerk = np.einsum("bk,dbk->bd", basis, self.jerk_matrix[:, segment, joint, :])  # (B, D)
+        offset = np.einsum("bk,bk->b", basis, self.jerk_offset[segment, joint])
+        s_col = np.zeros((t.size, n_s))
+        s_col[np.arange(t.size), segment if n_s > 1 else 0] = -1.0
+        rows = np.concatenate([np.hstack([jerk, s_col]), np.hstack([-jerk, s_col])])
+        return _scaled(rows, np.concatenate([-offset, offset]))
 
     def _solve_lp(
         self, A: FloatArray, b: FloatArray, lo: FloatArray, hi: FloatArray
@@ -299,74 +370,69 @@ class ConvexProgram:
         per_segment = self.kind == "segment-peak-sum"
         n_s = S if per_segment else 1
         cost = np.concatenate([np.zeros(D), np.ones(n_s)])
-        limit_rows = np.hstack([A, np.zeros((A.shape[0], n_s))])
-        limit_rows, limit_rhs = _scaled(limit_rows, b)
-        cut_rows: list[FloatArray] = []
-        cut_rhs: list[float] = []
-
-        def add_cuts(segment: int, joint: int, t: FloatArray) -> None:
-            rows, c = self._jerk_rows(segment, joint, t)
-            s_col = np.zeros((len(t), n_s))
-            s_col[:, segment if per_segment else 0] = -1.0
-            for sign in (1.0, -1.0):
-                full = np.hstack([sign * rows, s_col])
-                scale = np.abs(full).max(axis=1)
-                cut_rows.extend(full / scale[:, None])
-                cut_rhs.extend(-sign * c / scale)
-
-        cut_times: dict[tuple[int, int], list[float]] = {}
-        start = np.linspace(0.0, 1.0, 5)
-        for i in range(S):
-            for j in range(n):
-                times = start if i == S - 1 else np.array([0.0, 1.0])
-                add_cuts(i, j, times)
-                cut_times[(i, j)] = list(times)
-        bounds = np.concatenate([np.stack([lo, hi], axis=1), np.tile([0.0, np.inf], (n_s, 1))])
+        lp = IncrementalLP(
+            cost, np.concatenate([lo, np.zeros(n_s)]), np.concatenate([hi, np.full(n_s, np.inf)])
+        )
+        lp.add_rows(*_scaled(np.hstack([A, np.zeros((A.shape[0], n_s))]), b))
+        # jerk is linear in t on the quartic segments (both ends are exact), a parabola on
+        # the last (quintic) one: start it with five times, then cut at its vertex
+        ends = [(i, j, t) for i in range(S - 1) for j in range(n) for t in (0.0, 1.0)]
+        last = [(S - 1, j, t) for j in range(n) for t in np.linspace(0.0, 1.0, 5)]
+        start = np.array(ends + last, dtype=np.float64).reshape(-1, 3)
+        lp.add_rows(
+            *self._jerk_cut_rows(
+                start[:, 0].astype(np.int64), start[:, 1].astype(np.int64), start[:, 2], n_s
+            )
+        )
+        cut_times: dict[tuple[int, int], FloatArray] = {
+            (S - 1, j): np.linspace(0.0, 1.0, 5) for j in range(n)
+        }
         value = 0.0
         x = np.zeros(D)
         rounds = 0
         for _ in range(MAX_CUT_ROUNDS):
             rounds += 1
-            result = linprog(
-                cost,
-                A_ub=np.vstack([limit_rows, np.asarray(cut_rows)]),
-                b_ub=np.concatenate([limit_rhs, np.asarray(cut_rhs)]),
-                bounds=bounds,
-                method="highs",
-                options=_HIGHS_OPTIONS,
-            )
-            if result.status == 2:
-                return ProgramSolution("infeasible", None, None, None, result.message)
-            if result.status != 0:
+            result = lp.solve()
+            if result.status == "infeasible":
+                return ProgramSolution("infeasible", None, None, None, f"HiGHS: {result.message}")
+            if result.status != "optimal" or result.x is None or result.value is None:
                 return ProgramSolution("unsupported", None, None, None, f"HiGHS: {result.message}")
             x = result.x[:D]
             s = result.x[D:]
-            value = float(result.fun)
+            value = result.value
             poly = self.spline.jerk_polynomials(x[None, :])[0]  # (S, n, 3)
             peaks = segment_peak_jerk(poly)  # (S, n)
             levels = s if per_segment else np.full(S, s[0])
             excess = peaks - levels[:, None]
             tolerance = CUT_TOLERANCE * max(value, 1e-300)
-            added = False
+            cut_segment: list[int] = []
+            cut_joint: list[int] = []
+            cut_t: list[FloatArray] = []
             for i, j in zip(*np.nonzero(excess > tolerance), strict=True):
+                # only the quintic's jerk has an interior peak; a quartic segment is exact
                 p1, p2 = poly[i, j, 1], poly[i, j, 2]
                 vertex = float(np.clip(-p1 / (2.0 * p2), 0.0, 1.0)) if p2 != 0.0 else 0.5
-                known = np.asarray(cut_times[(int(i), int(j))])
+                known = cut_times.get((int(i), int(j)), np.array([0.0, 1.0]))
                 if np.min(np.abs(known - vertex)) < _VERTEX_RESOLUTION:
                     continue  # the cut is already there: what is left is LP round-off
                 # A cluster around the vertex: the cut polyhedron then misses the parabola's
                 # peak by at most |p2| (spacing)^2 / 4, so a round or two suffices.
                 times = np.unique(np.clip(vertex + _CLUSTER, 0.0, 1.0))
-                add_cuts(int(i), int(j), times)
-                cut_times[(int(i), int(j))].extend(times.tolist())
+                cut_segment += [int(i)] * times.size
+                cut_joint += [int(j)] * times.size
+                cut_t.append(times)
+                cut_times[(int(i), int(j))] = np.concatenate([known, times])
+            added = False
+            if cut_t:
+                lp.add_rows(
+                    *self._jerk_cut_rows(
+                        np.array(cut_segment), np.array(cut_joint), np.concatenate(cut_t), n_s
+                    )
+                )
                 added = True
             new_A, new_b = self.limit_cuts(x)
             if new_A.shape[0]:
-                padded, padded_b = _scaled(
-                    np.hstack([new_A, np.zeros((new_A.shape[0], n_s))]), new_b
-                )
-                limit_rows = np.vstack([limit_rows, padded])
-                limit_rhs = np.concatenate([limit_rhs, padded_b])
+                lp.add_rows(*_scaled(np.hstack([new_A, np.zeros((new_A.shape[0], n_s))]), new_b))
                 added = True
             if not added:
                 break
@@ -378,6 +444,7 @@ class ConvexProgram:
                 None,
                 f"cutting planes did not converge in {MAX_CUT_ROUNDS} rounds",
             )
+        self.last_lp = lp
         exact = float(objective_values(self.spline, x[None, :], self.kind)[0])
         bound = min(value, exact)
         if exact - bound > 1e-9 * max(1.0, abs(exact)):
@@ -426,7 +493,7 @@ class ConvexProgram:
             if isinstance(solved, ProgramSolution):
                 return solved
             x = solved
-            new_A, new_b = self.limit_cuts(x)
+            new_A, new_b = self.limit_cuts(x, fill=False)
             if new_A.shape[0] == 0:
                 break
             A, b = np.concatenate([A, new_A]), np.concatenate([b, new_b])
