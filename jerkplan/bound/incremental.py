@@ -44,12 +44,16 @@ class IncrementalLP:
     """``min cost @ z`` subject to ``A z <= b`` and ``lower <= z <= upper``, rows added over time.
 
     Attributes:
+        cost, lower, upper: shape (N,) each, as given.
         rows, rhs: every row added so far, shapes (M, N) and (M,), in the order added (what
             a cold solve of the same LP would be given).
     """
 
     def __init__(self, cost: FloatArray, lower: FloatArray, upper: FloatArray) -> None:
         """Args: cost, lower, upper: shape (N,) each; bounds may be infinite."""
+        self.cost = np.asarray(cost, dtype=np.float64)
+        self.lower = np.asarray(lower, dtype=np.float64)
+        self.upper = np.asarray(upper, dtype=np.float64)
         self._n = int(cost.size)
         # the bare solver: highspy.Highs adds Python log callbacks (and prints a banner)
         self._highs = _core._Highs()
@@ -63,23 +67,24 @@ class IncrementalLP:
         }
         for name, value in options.items():
             self._highs.setOptionValue(name, value)
-        self._highs.addVars(self._n, np.asarray(lower, np.float64), np.asarray(upper, np.float64))
-        self._highs.changeColsCost(
-            self._n, np.arange(self._n, dtype=np.int32), np.asarray(cost, np.float64)
-        )
+        self._highs.addVars(self._n, self.lower, self.upper)
+        self._highs.changeColsCost(self._n, np.arange(self._n, dtype=np.int32), self.cost)
         self._rows: list[FloatArray] = []
         self._rhs: list[FloatArray] = []
 
     @property
     def rows(self) -> FloatArray:
+        """Every row added, (M, N)."""
         return np.concatenate(self._rows) if self._rows else np.zeros((0, self._n))
 
     @property
     def rhs(self) -> FloatArray:
+        """Their right-hand sides, (M,)."""
         return np.concatenate(self._rhs) if self._rhs else np.zeros(0)
 
     @property
     def n_rows(self) -> int:
+        """M, as HiGHS counts it."""
         return int(self._highs.getNumRow())
 
     def add_rows(self, A: FloatArray, b: FloatArray) -> None:

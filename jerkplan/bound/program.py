@@ -27,6 +27,7 @@ polish adds linearised torque and base limits and its trust region.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any, Literal
 
 import numpy as np
@@ -34,9 +35,9 @@ from numpy.typing import NDArray
 from scipy.optimize import linprog
 
 from jerkplan.bound.incremental import IncrementalLP
-from jerkplan.limits import LimitSet
+from jerkplan.limits import Limit, LimitSet
 from jerkplan.problem.model import FloatArray, Problem
-from jerkplan.trajectory.extremes import sampled_bounds, segment_extremes
+from jerkplan.trajectory.extremes import signed_maxima
 from jerkplan.trajectory.objectives import objective_values, segment_peak_jerk
 
 CUT_TOLERANCE = 1e-10
@@ -51,6 +52,14 @@ _LIMIT_CLUSTER = np.array([0.0, -1e-2, 1e-2])
 
 _FILL_ROWS = 48
 """Most rows added in one round between the row times that bracket a violated extreme."""
+
+_FIRST_SAMPLES = 8
+"""An LP solve starts from the rows of about this many samples per segment (and its ends);
+the other grid rows enter when a solution breaks them."""
+
+_LAZY_MARGIN = 1e-10
+"""A waiting row is added when a solution breaks it by more than this (scaled row, as
+HiGHS's feasibility tolerance)."""
 
 _TIME_RESOLUTION = 1e-12
 """A cut time this close (normalised) to a row time already held adds nothing; a violated
@@ -71,10 +80,38 @@ _HIGHS_OPTIONS: dict[str, float | bool] = {
 _VERTEX_RESOLUTION = 1e-7
 """A vertex this close to an existing cut time is already cut (error <= |p2| 1e-14)."""
 
-_CLUSTER = np.array([0.0, -1e-2, 1e-2, -1e-3, 1e-3, -1e-4, 1e-4, -1e-5, 1e-5, -1e-6, 1e-6])
-"""Offsets of the cut times added around a violated vertex, normalised time."""
 
 SolveStatus = Literal["optimal", "infeasible", "unsupported"]
+
+_DERIVATIVE = np.zeros((6, 6, 6))
+"""``Q^(r)_k = _DERIVATIVE[r, j, k] Q_j``: the r-th derivative's coefficients (zero-padded)."""
+for _r in range(6):
+    for _k in range(6 - _r):
+        _DERIVATIVE[_r, _k + _r, _k] = float(np.prod(np.arange(_k + 1, _k + _r + 1)))
+
+
+@dataclass(frozen=True)
+class _SideTable:
+    """Every side of every affine limit of a programme, flattened, shape (K,) each.
+
+    Attributes:
+        order, channel, sign, bound, scale: the side's derivative order, joint, +1 / -1,
+            right-hand side and normalisation (`Limit.sides`, `Limit.scale`).
+        limit: index of its limit in ``limit_set.affine``.
+        first: shape (L,), the first flat index of each limit's sides.
+        power: shape (S, 4), ``T^-order delta^2 / 8``: the sampled bound's slack factor.
+        power_exact: shape (S, 4), ``T^-order``.
+    """
+
+    order: NDArray[np.int64]
+    channel: NDArray[np.int64]
+    sign: FloatArray
+    bound: FloatArray
+    scale: FloatArray
+    limit: NDArray[np.int64]
+    first: NDArray[np.int64]
+    power: FloatArray
+    power_exact: FloatArray
 
 
 @dataclass(frozen=True)
@@ -103,6 +140,34 @@ def _scaled(A: FloatArray, b: FloatArray) -> tuple[FloatArray, FloatArray]:
     return A / scale[:, None], b / scale
 
 
+def _new_times(known: FloatArray, times: FloatArray) -> FloatArray:
+    """``times`` (sorted, unique) less those within `_TIME_RESOLUTION` of ``known``."""
+    gap = np.abs(times[:, None] - known[None, :]).min(axis=1)
+    return np.unique(times[gap > _TIME_RESOLUTION])
+
+
+def _bracket_fill(known: FloatArray, peak: float, spacing: float) -> FloatArray:
+    """New cut times around a violated peak: its bracket filled evenly, and the peak itself.
+
+    An LP optimum over rows at times ``known`` puts the peak of the function it relaxes in
+    the middle of the two row times that bracket the true optimum's peak, and overshoots by
+    about ``|f''| gap^2 / 8`` (the gap between them): one row per round at the peak only
+    halves the gap. So the bracket ``(a, b)`` of ``known`` around ``peak`` gets rows at
+    ``spacing`` (the caller's, for an overshoot within tolerance), at most `_FILL_ROWS` of
+    them: then the gap shrinks by that factor per round.
+
+    Args:
+        known: shape (K,), the row times held (normalised, in [0, 1]).
+        peak: the violated peak's time.
+        spacing: the row spacing whose overshoot is within tolerance.
+    """
+    below, above = known[known < peak], known[known > peak]
+    a = float(below.max()) if below.size else 0.0
+    b = float(above.min()) if above.size else 1.0
+    count = int(np.clip(np.ceil((b - a) / max(spacing, 1e-300)) - 1, 0, _FILL_ROWS))
+    return _new_times(known, np.append(np.linspace(a, b, count + 2)[1:-1], peak))
+
+
 class ConvexProgram:
     """The kinematic programme of one problem, built once.
 
@@ -117,6 +182,9 @@ class ConvexProgram:
         limit_family: shape (R,), index into ``families`` of each row.
         cut_A, cut_b: the cutting planes found so far at exact extremes between samples
             (`limit_cuts`), shape (E, D), (E,); every solve holds them too.
+        cut_scale: shape (E,), the scale of each cut's limit side (its normalised unit).
+        last_lp: the model of the last LP solve (`IncrementalLP`, over ``(x, s)``: its rows
+            are those it ended with), or None.
         constant_violation: kinds whose limit is broken by a sample that does not depend on
             ``x`` at all (the start or goal state itself), in ``families`` order.
     """
@@ -138,6 +206,7 @@ class ConvexProgram:
         self._build_limit_rows()
         self.cut_A = np.zeros((0, self.dimension))
         self.cut_b = np.zeros(0)
+        self.cut_scale = np.zeros(0)
         self.last_lp: IncrementalLP | None = None
         # row times held per (affine limit, segment, side): the samples, then the cuts
         self._cut_times: dict[tuple[int, int, int], FloatArray] = {}
@@ -150,9 +219,13 @@ class ConvexProgram:
         rhs: list[FloatArray] = []
         family: list[FloatArray] = []
         broken: list[str] = []
+        position: list[NDArray[np.int64]] = []
         for index, limit in enumerate(self.limit_set.affine):
             A, b = limit.affine_rows(self.spline)
             constant = ~np.any(A != 0.0, axis=1)
+            sides = A.shape[0] // (self.spline.n_segments * self.spline.samples_per_segment)
+            sample = np.arange(A.shape[0]) // max(sides, 1)  # rows are sample-major
+            position.append((sample % self.spline.samples_per_segment)[~constant])
             # a sample fixed by the start or goal state: met or broken whatever x is
             if np.any(constant & (b < -1e-9 * np.maximum(1.0, np.abs(b)))):
                 broken.append(limit.kind)
@@ -166,6 +239,11 @@ class ConvexProgram:
             np.concatenate(family).astype(np.int64) if family else np.zeros(0, dtype=np.int64)
         )
         self.constant_violation = tuple(broken)
+        # the rows an LP solve starts from (`_solve_lp`): every few samples and segment ends
+        last = self.spline.samples_per_segment - 1
+        stride = max(1, last // _FIRST_SAMPLES)
+        at = np.concatenate(position) if position else np.zeros(0, dtype=np.int64)
+        self.limit_first = (at % stride == 0) | (at == last)
 
     def limit_cuts(self, x: FloatArray, *, fill: bool = True) -> tuple[FloatArray, FloatArray]:
         """Cutting planes of the affine limits that ``x`` (shape (D,)) breaks between samples.
@@ -191,92 +269,149 @@ class ConvexProgram:
             the new rows ``A`` (E, D) and ``b`` (E,), in each limit's unit; E = 0 when ``x``
             meets every affine limit at every instant.
         """
-        if self.limit_set.resolution == "grid":  # held at the samples only (a benchmark's rule)
-            return np.zeros((0, self.dimension)), np.zeros(0)
+        none = np.zeros((0, self.dimension)), np.zeros(0)
+        if self.limit_set.resolution == "grid" or not self.limit_set.affine:
+            return none  # grid: held at the samples only (a benchmark's rule)
+        table = self._side_table
+        spline = self.spline
         X = np.asarray(x, dtype=np.float64)[None, :]
-        samples = self.spline.samples(X)
-        near = []  # a limit can be broken between samples only where its sampled bound is over
-        for limit in self.limit_set.affine:
-            assert limit.order is not None
-            channel, sign, bound = limit.sides
-            low, high = sampled_bounds(self.spline, X, samples, limit.order)
-            reach = (np.where(sign > 0, high[0][:, channel], -low[0][:, channel]) - bound) / (
-                limit.scale[channel]
-            )
-            if (reach > LIMIT_CUT_TOLERANCE).any():
-                near.append(limit.order)
-        if not near:
-            return np.zeros((0, self.dimension)), np.zeros(0)
-        extremes = segment_extremes(self.spline, X, tuple(near))
-        coefficients = self.spline.coefficients(X)[0]  # (S, n, 6)
+        # Q^(r) of every segment and joint, r = 0..5, zero-padded: (S, n, 6, 6)
+        derivatives = np.einsum("snj,rjk->snrk", spline.coefficients(X)[0], _DERIVATIVE)
+        samples = spline.samples(X)[0]  # (4, S, Ns, n)
+        # 1. where a side can be broken between samples at all: the rigorous sampled bound of
+        #    `sampled_bounds` (largest sample + max |f''| delta^2 / 8), no root finding
+        curvature = np.abs(derivatives[:, :, 2:]).sum(axis=-1)  # (S, n, 4): of orders 0..3
+        order, channel, sign = table.order, table.channel, table.sign
+        slack = curvature[:, channel, order] * table.power[:, order]  # (S, K)
+        high = samples.max(axis=2)[order, :, channel].T  # (S, K)
+        low = samples.min(axis=2)[order, :, channel].T
+        reach = (np.where(sign > 0, high, -low) + slack - table.bound) / table.scale
+        segment, side = np.nonzero(reach > LIMIT_CUT_TOLERANCE)
+        if segment.size == 0:
+            return none
+        # 2. the exact extremes of those segments and sides only, one batched root finding
+        polynomials = derivatives[segment, channel[side], order[side]]  # (B, 6)
+        polynomials = polynomials * table.power_exact[segment, order[side]][:, None]
+        value, when = signed_maxima(polynomials, sign[side].astype(np.float64))
+        broken = (value - table.bound[side]) / table.scale[side] > LIMIT_CUT_TOLERANCE
+        if not broken.any():
+            return none
+        segment, side, when = segment[broken], side[broken], when[broken]
         rows: list[FloatArray] = []
         rhs: list[FloatArray] = []
-        for index, limit in enumerate(self.limit_set.affine):
-            assert limit.order is not None
-            if limit.order not in near:
-                continue
-            channel, sign, bound = limit.sides
-            scale = limit.scale[channel]
-            high = extremes.maximum[0, limit.order][:, channel]  # (S, K)
-            low = extremes.minimum[0, limit.order][:, channel]
-            excess = (np.where(sign > 0, high, -low) - bound) / scale
-            when = np.where(
-                sign > 0,
-                extremes.argmax[0, limit.order][:, channel],
-                extremes.argmin[0, limit.order][:, channel],
+        units: list[FloatArray] = []
+        for index in np.unique(table.limit[side]):
+            limit = self.limit_set.affine[int(index)]
+            mine = table.limit[side] == index
+            local = side[mine] - table.first[index]  # the side's index within its limit
+            times = self._cut_times_for(
+                int(index), limit, segment[mine], local, when[mine], derivatives, fill
             )
-            segment, side = np.nonzero(excess > LIMIT_CUT_TOLERANCE)
-            if segment.size == 0:
+            counts = np.array([t.size for t in times])
+            if counts.sum() == 0:
                 continue
-            peak = when[segment, side]
-            if fill:
-                # |f''| at each peak, normalised: derivative order + 2 of the quintic
-                curve = coefficients[segment, channel[side]]  # (B, 6)
-                for _ in range(limit.order + 2):
-                    curve = curve[:, 1:] * np.arange(1, curve.shape[1])
-                powers = peak[:, None] ** np.arange(curve.shape[1])
-                curvature = np.abs((curve * powers).sum(axis=1)) / (
-                    self.spline.durations[segment] ** limit.order * scale[side]
-                )
-                spacing = np.sqrt(2.0 * LIMIT_CUT_TOLERANCE / np.maximum(curvature, 1e-300))
-            times_list: list[FloatArray] = []
-            for k in range(segment.size):
-                key = (index, int(segment[k]), int(side[k]))
-                known = self._cut_times.get(key, self.spline.normalised_grid)
-                if np.abs(known - peak[k]).min() <= _TIME_RESOLUTION:
-                    # a row holds at the peak already: what is left is the LP's round-off
-                    # (HiGHS's feasibility tolerance on the scaled row)
-                    times_list.append(np.zeros(0))
-                    continue
-                if fill:
-                    before = known[known < peak[k]]
-                    after = known[known > peak[k]]
-                    a = before[-1] if before.size else 0.0
-                    b = after[0] if after.size else 1.0
-                    count = int(np.clip(np.ceil((b - a) / spacing[k]) - 1, 0, _FILL_ROWS))
-                    times = np.append(np.linspace(a, b, count + 2)[1:-1], peak[k])
-                else:
-                    times = np.clip(peak[k] + _LIMIT_CLUSTER, 0.0, 1.0)
-                gap = np.abs(times[:, None] - known[None, :]).min(axis=1)
-                times = np.unique(times[gap > _TIME_RESOLUTION])
-                self._cut_times[key] = np.sort(np.concatenate([known, times]))
-                times_list.append(times)
-            counts = np.array([t.size for t in times_list])
             A, b = limit.point_rows(
-                self.spline,
-                np.repeat(segment, counts),
-                np.concatenate(times_list),
-                np.repeat(side, counts),
+                spline,
+                np.repeat(segment[mine], counts),
+                np.concatenate(times),
+                np.repeat(local, counts),
             )
             live = np.any(A != 0.0, axis=1)
             rows.append(A[live])
             rhs.append(b[live])
+            units.append(np.repeat(table.scale[side[mine]], counts)[live])
         if not rows:
-            return np.zeros((0, self.dimension)), np.zeros(0)
+            return none
         A, b = np.concatenate(rows), np.concatenate(rhs)
         self.cut_A = np.concatenate([self.cut_A, A])
         self.cut_b = np.concatenate([self.cut_b, b])
+        self.cut_scale = np.concatenate([self.cut_scale, np.concatenate(units)])
         return A, b
+
+    @cached_property
+    def _side_table(self) -> _SideTable:
+        """Every side of every affine limit, flattened (`_SideTable`)."""
+        parts: dict[str, list[FloatArray]] = {
+            key: [] for key in ("order", "channel", "sign", "bound", "scale", "limit")
+        }
+        first = []
+        count = 0
+        for index, limit in enumerate(self.limit_set.affine):
+            assert limit.order is not None
+            channel, sign, bound = limit.sides
+            first.append(count)
+            count += channel.size
+            parts["order"].append(np.full(channel.size, limit.order))
+            parts["channel"].append(channel)
+            parts["sign"].append(sign)
+            parts["bound"].append(bound)
+            parts["scale"].append(limit.scale[channel])
+            parts["limit"].append(np.full(channel.size, index))
+        flat = {key: np.concatenate(value) for key, value in parts.items()}
+        durations = self.spline.durations
+        delta = 1.0 / (self.spline.samples_per_segment - 1)
+        power_exact = durations[:, None] ** -np.arange(4, dtype=np.float64)  # (S, 4)
+        return _SideTable(
+            order=flat["order"].astype(np.int64),
+            channel=flat["channel"].astype(np.int64),
+            sign=flat["sign"],
+            bound=flat["bound"],
+            scale=flat["scale"],
+            limit=flat["limit"].astype(np.int64),
+            first=np.array(first, dtype=np.int64),
+            power=power_exact * delta * delta / 8.0,
+            power_exact=power_exact,
+        )
+
+    def _cut_times_for(
+        self,
+        index: int,
+        limit: Limit,
+        segment: NDArray[np.int64],
+        side: NDArray[np.int64],
+        peak: FloatArray,
+        derivatives: FloatArray,
+        fill: bool,
+    ) -> list[FloatArray]:
+        """New row times (normalised) of one limit at its violated extremes (`limit_cuts`).
+
+        Args:
+            index: the limit's place in ``limit_set.affine``.
+            segment, side, peak: shape (B,), each violated extreme's segment, side and time.
+            derivatives: ``Q^(k)`` of the point, k = 0..5, zero-padded: (S, n, 6, 6).
+            fill: fill the bracket (the LP) or add `_LIMIT_CLUSTER` (the QP).
+
+        Returns:
+            B arrays of times, none already held; the held times are updated.
+        """
+        order = limit.order
+        assert order is not None
+        channel = limit.sides[0]
+        scale = limit.scale[channel]
+        if fill:
+            # |f''| at each peak, normalised: derivative order + 2 of the quintic
+            curve = derivatives[segment, channel[side], order + 2]  # (B, 6), zero-padded
+            powers = peak[:, None] ** np.arange(curve.shape[1])
+            curvature = np.abs((curve * powers).sum(axis=1)) / (
+                self.spline.durations[segment] ** order * scale[side]
+            )
+            spacing = np.sqrt(2.0 * LIMIT_CUT_TOLERANCE / np.maximum(curvature, 1e-300))
+        out: list[FloatArray] = []
+        for k in range(segment.size):
+            key = (index, int(segment[k]), int(side[k]))
+            known = self._cut_times.get(key, self.spline.normalised_grid)
+            if np.abs(known - peak[k]).min() <= _TIME_RESOLUTION:
+                # a row holds at the peak already: what is left is the LP's round-off
+                # (HiGHS's feasibility tolerance on the scaled row)
+                out.append(np.zeros(0))
+                continue
+            if fill:
+                times = _bracket_fill(known, float(peak[k]), float(spacing[k]))
+            else:
+                times = _new_times(known, np.clip(peak[k] + _LIMIT_CLUSTER, 0.0, 1.0))
+            self._cut_times[key] = np.sort(np.concatenate([known, times]))
+            out.append(times)
+        return out
 
     def limit_rows(self, families: tuple[str, ...] | None = None) -> tuple[FloatArray, FloatArray]:
         """Rows of the named limit kinds only (default: all), ``(A, b)`` with ``A @ x <= b``."""
@@ -325,9 +460,11 @@ class ConvexProgram:
         """
         A = np.concatenate([self.limit_A, self.cut_A])
         b = np.concatenate([self.limit_b, self.cut_b])
+        first = np.concatenate([self.limit_first, np.ones(self.cut_b.size, dtype=bool)])
         if extra_A is not None and extra_b is not None and extra_A.shape[0] > 0:
             A = np.concatenate([A, extra_A])
             b = np.concatenate([b, extra_b])
+            first = np.concatenate([first, np.ones(extra_b.size, dtype=bool)])
         lo = self.lower if lower is None else lower
         hi = self.upper if upper is None else upper
         if self.constant_violation:
@@ -340,16 +477,24 @@ class ConvexProgram:
             )
         if self.kind == "squared-integral":
             return self._solve_qp(A, b, lo, hi)
-        return self._solve_lp(A, b, lo, hi)
+        return self._solve_lp(A, b, lo, hi, first)
 
     def _jerk_cut_rows(
-        self, segment: NDArray[np.int64], joint: NDArray[np.int64], t: FloatArray, n_s: int
+        self,
+        segment: NDArray[np.int64],
+        joint: NDArray[np.int64],
+        t: FloatArray,
+        n_s: int,
+        unit: float = np.inf,
     ) -> tuple[FloatArray, FloatArray]:
         """Epigraph rows ``+-jerk_ij(t) <= s`` at B points, scaled to a largest entry of 1.
 
         Args:
             segment, joint, t: shape (B,), the segment, joint and normalised time of each.
             n_s: epigraph variables, S (one per segment) or 1 (one in all).
+            unit: the largest divisor of a row (rad/s^3): a row is divided by its largest
+                entry or by this, whichever is smaller, so that HiGHS's feasibility tolerance
+                on it is at most 1e-10 ``unit`` of jerk.
 
         Returns:
             rows of shape (2B, D + n_s) over ``(x, s)`` and their right-hand sides (2B,):
@@ -361,11 +506,27 @@ class ConvexProgram:
         s_col = np.zeros((t.size, n_s))
         s_col[np.arange(t.size), segment if n_s > 1 else 0] = -1.0
         rows = np.concatenate([np.hstack([jerk, s_col]), np.hstack([-jerk, s_col])])
-        return _scaled(rows, np.concatenate([-offset, offset]))
+        rhs = np.concatenate([-offset, offset])
+        divisor = np.minimum(np.abs(rows).max(axis=1), unit)
+        return rows / divisor[:, None], rhs / divisor
 
     def _solve_lp(
-        self, A: FloatArray, b: FloatArray, lo: FloatArray, hi: FloatArray
+        self,
+        A: FloatArray,
+        b: FloatArray,
+        lo: FloatArray,
+        hi: FloatArray,
+        first: NDArray[np.bool_],
     ) -> ProgramSolution:
+        """The LP by cutting planes in one warm-started model (`IncrementalLP`).
+
+        Rows ``A x <= b`` (R, D) enter lazily: the model starts from those marked ``first``
+        (R,); a row another solve's point breaks by more than HiGHS's feasibility tolerance is
+        added and the LP re-solved, before any cut is looked for. The LP ends with every row
+        met to that tolerance and optimal over a subset of them, so it is the optimum over
+        all of them. Then the jerk epigraph cuts and the limit cuts, each round re-solved from
+        the last basis, until no cut is needed.
+        """
         S, n, D = self.spline.n_segments, self.spline.n_joints, self.dimension
         per_segment = self.kind == "segment-peak-sum"
         n_s = S if per_segment else 1
@@ -373,7 +534,10 @@ class ConvexProgram:
         lp = IncrementalLP(
             cost, np.concatenate([lo, np.zeros(n_s)]), np.concatenate([hi, np.full(n_s, np.inf)])
         )
-        lp.add_rows(*_scaled(np.hstack([A, np.zeros((A.shape[0], n_s))]), b))
+        self.last_lp = lp
+        rows, rhs = _scaled(np.hstack([A, np.zeros((A.shape[0], n_s))]), b)
+        lp.add_rows(rows[first], rhs[first])
+        waiting, waiting_rhs = rows[~first], rhs[~first]
         # jerk is linear in t on the quartic segments (both ends are exact), a parabola on
         # the last (quintic) one: start it with five times, then cut at its vertex
         ends = [(i, j, t) for i in range(S - 1) for j in range(n) for t in (0.0, 1.0)]
@@ -390,14 +554,23 @@ class ConvexProgram:
         value = 0.0
         x = np.zeros(D)
         rounds = 0
-        for _ in range(MAX_CUT_ROUNDS):
-            rounds += 1
+        converged = False
+        while rounds < MAX_CUT_ROUNDS:
             result = lp.solve()
             if result.status == "infeasible":
                 return ProgramSolution("infeasible", None, None, None, f"HiGHS: {result.message}")
             if result.status != "optimal" or result.x is None or result.value is None:
                 return ProgramSolution("unsupported", None, None, None, f"HiGHS: {result.message}")
             x = result.x[:D]
+            if waiting_rhs.size:
+                broken = waiting @ result.x - waiting_rhs > _LAZY_MARGIN
+                if broken.any():
+                    lp.add_rows(waiting[broken], waiting_rhs[broken])
+                    waiting, waiting_rhs = waiting[~broken], waiting_rhs[~broken]
+                    # the limit cuts of this point too: its peaks are near the next one's
+                    self._add_limit_cuts(lp, x, n_s)
+                    continue
+            rounds += 1
             s = result.x[D:]
             value = result.value
             poly = self.spline.jerk_polynomials(x[None, :])[0]  # (S, n, 3)
@@ -415,28 +588,34 @@ class ConvexProgram:
                 known = cut_times.get((int(i), int(j)), np.array([0.0, 1.0]))
                 if np.min(np.abs(known - vertex)) < _VERTEX_RESOLUTION:
                     continue  # the cut is already there: what is left is LP round-off
-                # A cluster around the vertex: the cut polyhedron then misses the parabola's
-                # peak by at most |p2| (spacing)^2 / 4, so a round or two suffices.
-                times = np.unique(np.clip(vertex + _CLUSTER, 0.0, 1.0))
+                # The cut polyhedron misses the parabola's peak by |p2| gap^2 / 4 (gap: the
+                # cut times bracketing it): fill the bracket at a quarter of the tolerance.
+                spacing = np.sqrt(tolerance / max(abs(float(p2)), 1e-300))
+                times = _bracket_fill(known, vertex, float(spacing))
+                if times.size == 0:
+                    continue
                 cut_segment += [int(i)] * times.size
                 cut_joint += [int(j)] * times.size
                 cut_t.append(times)
-                cut_times[(int(i), int(j))] = np.concatenate([known, times])
+                cut_times[(int(i), int(j))] = np.sort(np.concatenate([known, times]))
             added = False
             if cut_t:
                 lp.add_rows(
                     *self._jerk_cut_rows(
-                        np.array(cut_segment), np.array(cut_joint), np.concatenate(cut_t), n_s
+                        np.array(cut_segment),
+                        np.array(cut_joint),
+                        np.concatenate(cut_t),
+                        n_s,
+                        # HiGHS's tolerance at most half the cut tolerance on these rows
+                        unit=0.5 * max(value, 1e-300),
                     )
                 )
                 added = True
-            new_A, new_b = self.limit_cuts(x)
-            if new_A.shape[0]:
-                lp.add_rows(*_scaled(np.hstack([new_A, np.zeros((new_A.shape[0], n_s))]), new_b))
-                added = True
+            added = self._add_limit_cuts(lp, x, n_s) or added
             if not added:
+                converged = True
                 break
-        else:
+        if not converged:
             return ProgramSolution(
                 "unsupported",
                 x,
@@ -444,7 +623,6 @@ class ConvexProgram:
                 None,
                 f"cutting planes did not converge in {MAX_CUT_ROUNDS} rounds",
             )
-        self.last_lp = lp
         exact = float(objective_values(self.spline, x[None, :], self.kind)[0])
         bound = min(value, exact)
         if exact - bound > 1e-9 * max(1.0, abs(exact)):
@@ -458,6 +636,20 @@ class ConvexProgram:
         return ProgramSolution(
             "optimal", x, bound, exact, f"LP optimum after {rounds} cutting-plane round(s)"
         )
+
+    def _add_limit_cuts(self, lp: IncrementalLP, x: FloatArray, n_s: int) -> bool:
+        """Add the limit cuts of ``x`` (`limit_cuts`) to ``lp``; whether there were any.
+
+        A row's unit is at most half its limit's scale, so that HiGHS's feasibility tolerance
+        on it is at most half `LIMIT_CUT_TOLERANCE` in normalised excess.
+        """
+        new_A, new_b = self.limit_cuts(x)
+        if new_A.shape[0] == 0:
+            return False
+        unit = np.minimum(np.abs(new_A).max(axis=1), 0.5 * self.cut_scale[-new_A.shape[0] :])
+        cut = np.hstack([new_A, np.zeros((new_A.shape[0], n_s))]) / unit[:, None]
+        lp.add_rows(cut, new_b / unit)
+        return True
 
     # -- squared integral ---------------------------------------------------------------------
 

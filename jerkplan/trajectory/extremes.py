@@ -103,6 +103,27 @@ def unit_interval_roots(coefficients: FloatArray) -> FloatArray:
     return roots.reshape(*shape, max(K - 1, 0))
 
 
+def signed_maxima(polynomials: FloatArray, sign: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Exact maximum over ``t`` in [0, 1] of ``sign * polynomial(t)``, and where, for a batch.
+
+    Args:
+        polynomials: shape (B, K), lowest order first (zero-padded ones are solved at their
+            true degree, `unit_interval_roots`).
+        sign: shape (B,), +1 (the maximum) or -1 (minus the minimum).
+
+    Returns:
+        the maxima (B,) and their normalised times (B,); candidates are both ends and the
+        real roots in (0, 1) of the derivative.
+    """
+    f = sign[:, None] * polynomials
+    roots = unit_interval_roots(_derivative(f))  # (B, K - 2)
+    times = np.concatenate([np.zeros((f.shape[0], 1)), np.ones((f.shape[0], 1)), roots], axis=1)
+    values = np.where(np.isnan(times), -np.inf, _polyval(f, np.nan_to_num(times, nan=0.0)))
+    best = np.argmax(values, axis=1)
+    rows = np.arange(f.shape[0])
+    return values[rows, best], times[rows, best]
+
+
 @dataclass(frozen=True)
 class SegmentExtremes:
     """Exact extremes of orders 0..3 of P trajectories, per segment and joint.
@@ -118,10 +139,63 @@ class SegmentExtremes:
     argmax: FloatArray
 
 
+_BATCH_ELEMENTS = 4096
+"""Polynomials (P * S * n * orders) up to which all orders are solved in one batch; above
+it, one order at a time (no padding: fewer operations, where their cost dominates)."""
+
+
+def _order_extremes(
+    derivatives: list[FloatArray], durations: FloatArray, orders: list[int]
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Extremes of the derivative orders given, solved together.
+
+    Their polynomials are zero-padded to one length; a padded polynomial is solved at its
+    true degree (`unit_interval_roots`) and Horner evaluates it to the same bits, so the
+    result does not depend on which orders share a batch.
+
+    Args:
+        derivatives: ``Q^(k)`` for k = 0..max(orders) + 1, shapes (P, S, n, 6 - k).
+        durations: segment durations, shape (S,).
+        orders: the orders, increasing.
+
+    Returns:
+        minimum, maximum, argmin, argmax, each (len(orders), P, S, n).
+    """
+    K = derivatives[orders[0]].shape[-1]
+    shape = (len(orders), *derivatives[0].shape[:-1])
+    polys = np.zeros((*shape, K))
+    slopes = np.zeros((*shape, K - 1))
+    for slot, order in enumerate(orders):
+        size = derivatives[order].shape[-1]
+        polys[slot, ..., :size] = derivatives[order]
+        slopes[slot, ..., : size - 1] = derivatives[order + 1]
+    roots = unit_interval_roots(slopes)  # (R, P, S, n, K - 2)
+    ends = np.broadcast_to(np.array([0.0, 1.0]), (*roots.shape[:-1], 2))
+    times = np.concatenate([ends, roots], axis=-1)
+    values = _polyval(polys, np.nan_to_num(times, nan=0.0))
+    power = -np.array(orders, dtype=np.float64)[:, None, None, None, None]
+    values = values * durations[None, None, :, None, None] ** power
+    valid = ~np.isnan(times)
+    high = np.where(valid, values, -np.inf)
+    low = np.where(valid, values, np.inf)
+    i_max = np.argmax(high, axis=-1)[..., None]
+    i_min = np.argmin(low, axis=-1)[..., None]
+    return (
+        np.take_along_axis(low, i_min, axis=-1)[..., 0],
+        np.take_along_axis(high, i_max, axis=-1)[..., 0],
+        np.take_along_axis(times, i_min, axis=-1)[..., 0],
+        np.take_along_axis(times, i_max, axis=-1)[..., 0],
+    )
+
+
 def segment_extremes(
     spline: KnotSpline, X: FloatArray, orders: tuple[int, ...] = (0, 1, 2, 3)
 ) -> SegmentExtremes:
     """Exact extremes of position, velocity, acceleration and jerk of each trajectory.
+
+    Small inputs solve every chosen order in one batch (numpy's per-call overhead is what
+    costs there), large ones one order at a time (`_BATCH_ELEMENTS`); the same bits either
+    way.
 
     Args:
         spline: the problem's spline.
@@ -130,33 +204,17 @@ def segment_extremes(
     """
     c = spline.coefficients(np.atleast_2d(np.asarray(X, dtype=np.float64)))  # (P, S, n, 6)
     P, S, n, _ = c.shape
-    minimum = np.full((P, EXTREME_ORDERS, S, n), np.nan)
-    maximum = minimum.copy()
-    argmin = minimum.copy()
-    argmax = minimum.copy()
-    poly = c
-    for order in range(EXTREME_ORDERS):
-        slope = _derivative(poly)  # degree 4 - order
-        if order not in orders:
-            poly = slope
-            continue
-        roots = unit_interval_roots(slope)  # (P, S, n, 5 - order - 1)
-        ends = np.broadcast_to(np.array([0.0, 1.0]), (P, S, n, 2))
-        times = np.concatenate([ends, roots], axis=-1)
-        values = _polyval(poly, np.nan_to_num(times, nan=0.0))
-        scale = spline.durations[None, :, None, None] ** -order
-        values = values * scale
-        valid = ~np.isnan(times)
-        high = np.where(valid, values, -np.inf)
-        low = np.where(valid, values, np.inf)
-        i_max = np.argmax(high, axis=-1)[..., None]
-        i_min = np.argmin(low, axis=-1)[..., None]
-        maximum[:, order] = np.take_along_axis(high, i_max, axis=-1)[..., 0]
-        minimum[:, order] = np.take_along_axis(low, i_min, axis=-1)[..., 0]
-        argmax[:, order] = np.take_along_axis(times, i_max, axis=-1)[..., 0]
-        argmin[:, order] = np.take_along_axis(times, i_min, axis=-1)[..., 0]
-        poly = slope
-    return SegmentExtremes(minimum=minimum, maximum=maximum, argmin=argmin, argmax=argmax)
+    out = np.full((4, P, EXTREME_ORDERS, S, n), np.nan)  # minimum, maximum, argmin, argmax
+    chosen = sorted(set(orders) & set(range(EXTREME_ORDERS)))
+    if chosen:
+        derivatives = [c]  # Q^(k): (P, S, n, 6 - k)
+        for _ in range(max(chosen) + 1):
+            derivatives.append(_derivative(derivatives[-1]))
+        batches = [chosen] if P * S * n * len(chosen) <= _BATCH_ELEMENTS else [[o] for o in chosen]
+        for batch in batches:
+            for slot, part in enumerate(_order_extremes(derivatives, spline.durations, batch)):
+                out[slot][:, batch] = np.moveaxis(part, 0, 1)
+    return SegmentExtremes(minimum=out[0], maximum=out[1], argmin=out[2], argmax=out[3])
 
 
 def sampled_bounds(
