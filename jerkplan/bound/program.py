@@ -539,18 +539,21 @@ class ConvexProgram:
         lp.add_rows(rows[first], rhs[first])
         waiting, waiting_rhs = rows[~first], rhs[~first]
         # jerk is linear in t on the quartic segments (both ends are exact), a parabola on
-        # the last (quintic) one: start it with five times, then cut at its vertex
+        # the last (quintic) one: start it with five times, the other sample times waiting
+        # like the grid rows, then cut at its vertex
+        grid = self.spline.normalised_grid
+        held = np.isin(np.arange(grid.size), np.linspace(0, grid.size - 1, 5).round())
         ends = [(i, j, t) for i in range(S - 1) for j in range(n) for t in (0.0, 1.0)]
-        last = [(S - 1, j, t) for j in range(n) for t in np.linspace(0.0, 1.0, 5)]
+        last = [(S - 1, j, t) for j in range(n) for t in grid]
         start = np.array(ends + last, dtype=np.float64).reshape(-1, 3)
-        lp.add_rows(
-            *self._jerk_cut_rows(
-                start[:, 0].astype(np.int64), start[:, 1].astype(np.int64), start[:, 2], n_s
-            )
+        jerk_rows, jerk_rhs = self._jerk_cut_rows(
+            start[:, 0].astype(np.int64), start[:, 1].astype(np.int64), start[:, 2], n_s
         )
-        cut_times: dict[tuple[int, int], FloatArray] = {
-            (S - 1, j): np.linspace(0.0, 1.0, 5) for j in range(n)
-        }
+        jerk_first = np.tile(np.concatenate([np.ones(len(ends), bool), np.tile(held, n)]), 2)
+        lp.add_rows(jerk_rows[jerk_first], jerk_rhs[jerk_first])
+        waiting = np.concatenate([waiting, jerk_rows[~jerk_first]])
+        waiting_rhs = np.concatenate([waiting_rhs, jerk_rhs[~jerk_first]])
+        cut_times: dict[tuple[int, int], FloatArray] = {(S - 1, j): grid for j in range(n)}
         value = 0.0
         x = np.zeros(D)
         rounds = 0
