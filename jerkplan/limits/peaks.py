@@ -649,6 +649,47 @@ def _unsearched(
     )
 
 
+@dataclass(frozen=True)
+class _Frozen:
+    """The located peaks of one limit of a reference motion, as `frozen_peaks` reads them.
+
+    Attributes:
+        interval, side: interval (segment-major) and side of each located peak, (L,) each.
+        segment, sample: its segment and the interval's first sample, (L,) each.
+        t: its normalised time in the segment, (L,).
+        end: the grid sample it is at (an end of its interval), or -1 between samples, (L,).
+    """
+
+    interval: IntArray
+    side: IntArray
+    segment: IntArray
+    sample: IntArray
+    t: FloatArray
+    end: IntArray
+
+    @staticmethod
+    def of(found: IntervalPeaks, spline: KnotSpline) -> _Frozen:
+        Ns = spline.samples_per_segment
+        interval, side = np.nonzero(found.located[0])
+        interval, side = interval.astype(np.int64), side.astype(np.int64)
+        segment, sample = np.divmod(interval, Ns - 1)
+        t = (found.time[0, interval, side] - spline.knot_times[segment]) / spline.durations[segment]
+        t = np.clip(t, 0.0, 1.0)
+        grid = spline.normalised_grid
+        width = grid[sample + 1] - grid[sample]
+        end = np.where(
+            np.abs(t - grid[sample]) <= _SAME_TIME * width,
+            sample,
+            np.where(np.abs(grid[sample + 1] - t) <= _SAME_TIME * width, sample + 1, -1),
+        )
+        return _Frozen(interval, side, segment, sample, t, end)
+
+    @property
+    def between(self) -> NDArray[np.bool_]:
+        """Which peaks lie between samples (the only ones read at points of their own)."""
+        return np.asarray(self.end < 0)
+
+
 def frozen_points(
     limits: tuple[Limit, ...],
     reference: Mapping[str, IntervalPeaks],
@@ -656,24 +697,17 @@ def frozen_points(
     spline: KnotSpline,
 ) -> PointQuery:
     """The points `frozen_peaks` reads: every located peak of ``reference`` (a motion of one
-    trajectory), for each of ``population`` trajectories, trajectory-major."""
-    Ns = spline.samples_per_segment
-    located = [
-        np.nonzero(reference[limit.kind].located[0]) for limit in limits if limit.kind in reference
+    trajectory) between samples (one at a sample reads the grid), for each of
+    ``population`` trajectories, trajectory-major."""
+    entries = [
+        _Frozen.of(reference[limit.kind], spline) for limit in limits if limit.kind in reference
     ]
-    intervals = np.concatenate([where[0] for where in located] or [np.zeros(0, dtype=np.int64)])
-    times = np.concatenate(
-        [
-            reference[limit.kind].time[0][where]
-            for limit, where in zip(
-                [lm for lm in limits if lm.kind in reference], located, strict=True
-            )
-        ]
-        or [np.zeros(0)]
-    )
-    seg, sample = np.divmod(intervals.astype(np.int64), Ns - 1)
-    t = np.clip((times - spline.knot_times[seg]) / spline.durations[seg], 0.0, 1.0)
-    count = intervals.size
+    keep = [entry.between for entry in entries]
+    empty = np.zeros(0, dtype=np.int64)
+    seg = np.concatenate([e.segment[k] for e, k in zip(entries, keep, strict=True)] or [empty])
+    sample = np.concatenate([e.sample[k] for e, k in zip(entries, keep, strict=True)] or [empty])
+    t = np.concatenate([e.t[k] for e, k in zip(entries, keep, strict=True)] or [np.zeros(0)])
+    count = t.size
     return (
         np.repeat(np.arange(population, dtype=np.int64), count),
         np.tile(seg, population),
@@ -692,10 +726,11 @@ def frozen_peaks(
     """Every motion's interval values at the peak times located for one reference motion.
 
     For finite differences around a reference point: an interval maximum located at time
-    ``t*`` there is read at that same ``t*`` for every motion, the rest at their larger end
-    sample. By the envelope theorem the derivative of a maximum is the derivative at its
-    argmax, so central differences of these values are those of the true maxima to second
-    order, at no search per motion.
+    ``t*`` there is read at that same ``t*`` for every motion (at the grid sample when
+    ``t*`` is one, as the search itself reads it), the rest at their larger end sample. By
+    the envelope theorem the derivative of a maximum is the derivative at its argmax, so
+    central differences of these values are those of the true maxima to second order, at no
+    search per motion.
 
     Args:
         limits: the dynamic limits of ``reference``.
@@ -713,10 +748,11 @@ def frozen_peaks(
         spline.knot_times[:-1, None] + spline.durations[:, None] * spline.normalised_grid[None, :-1]
     )
     present = [limit for limit in limits if limit.kind in reference]
-    count = sum(int(reference[limit.kind].located[0].sum()) for limit in present)
+    entries = [_Frozen.of(reference[limit.kind], spline) for limit in present]
+    count = sum(int(entry.between.sum()) for entry in entries)
     found: dict[str, IntervalPeaks] = {}
     offset = 0
-    for limit in present:
+    for limit, entry in zip(present, entries, strict=True):
         values = limit.source(motion)
         if values is None:
             continue
@@ -724,20 +760,29 @@ def frozen_peaks(
         excess = _side_values(limit, values).reshape(P, spline.n_segments, Ns, -1)
         ends = np.maximum(excess[:, :, :-1], excess[:, :, 1:])
         result = _unsearched(excess, ends, np.full_like(ends, np.inf), starts, spline)
-        interval, side = np.nonzero(reference[limit.kind].located[0])
-        size = interval.size
+        interval, side = entry.interval, entry.side
         value, located, time = result.excess.copy(), result.located.copy(), result.time.copy()
-        if size:
-            assert points is not None
-            raw = point_values(limit.kind, points)
-            assert raw is not None
-            channel, sign, rhs = limit.sides
-            columns = (np.arange(P)[:, None] * count + offset + np.arange(size)[None, :]).ravel()
-            which = np.tile(side, P)
-            at_peak = (sign[which] * raw[columns, channel[which]] - rhs[which]).reshape(P, size)
+        if interval.size:
+            at_peak = np.empty((P, interval.size))
+            at_sample = ~entry.between
+            at_peak[:, at_sample] = excess[
+                :, entry.segment[at_sample], entry.end[at_sample], side[at_sample]
+            ]
+            between = np.flatnonzero(entry.between)
+            if between.size:
+                assert points is not None
+                raw = point_values(limit.kind, points)
+                assert raw is not None
+                channel, sign, rhs = limit.sides
+                columns = (
+                    np.arange(P)[:, None] * count + offset + np.arange(between.size)[None, :]
+                ).ravel()
+                which = np.tile(side[between], P)
+                read = sign[which] * raw[columns, channel[which]] - rhs[which]
+                at_peak[:, between] = read.reshape(P, between.size)
+            offset += between.size
             value[:, interval, side] = at_peak
             located[:, interval, side] = True
             time[:, interval, side] = reference[limit.kind].time[0, interval, side]
-        offset += size
         found[limit.kind] = IntervalPeaks(value, time, located, result.bound)
     return found

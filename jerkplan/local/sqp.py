@@ -25,6 +25,16 @@ _ACTIVE = 1e-6
 _HOP_GAIN = 1e-10
 """Relative gain a hop must make: less is the same vertex again, to round-off."""
 
+_LINE_SEARCH = 5
+"""An SLSQP iteration that tries more trial points than this has a long line search."""
+
+_STALLED = 2
+"""SLSQP stops, at its current iterate, after this many long line searches (`_LineSearchWatch`)."""
+
+_SAME_RELAXED = 1e-8
+"""Relaxed points of two hops over one row this close (a fraction of the search box's width
+per variable) are one point, to SLSQP's convergence (ur5-light: 3e-10 apart)."""
+
 
 def local_phase(
     program: ConvexProgram,
@@ -58,6 +68,9 @@ def local_phase(
 
     sqp_improved = False
     hops = 0
+    # per dropped row, the relaxed point its last hop re-solved from (see `_seen`)
+    tried: dict[int, FloatArray] = {}
+    width = np.maximum(program.upper - program.lower, 1e-12)
     try:
         candidate = _sqp_phase(program, judge, x, step, max_iterations, reach)
         value = better(candidate, 0.0)
@@ -76,6 +89,9 @@ def local_phase(
                 relaxed = _sqp_phase(program, judge, x, step, max_iterations, reach, int(k))
                 if relaxed is None:
                     continue
+                if _seen(tried.get(int(k)), relaxed, width):
+                    continue  # the re-solve from there was judged already: no gain
+                tried[int(k)] = relaxed
                 candidate = _sqp_phase(program, judge, relaxed, step, max_iterations, reach)
                 value = better(candidate, _HOP_GAIN)
                 if candidate is not None and value is not None:
@@ -89,6 +105,45 @@ def local_phase(
     except BudgetSpentError:  # the budget ran out: the best judged so far stands
         pass
     return x, f, sqp_improved, hops
+
+
+def _seen(earlier: FloatArray | None, relaxed: FloatArray, width: FloatArray) -> bool:
+    """Whether a hop's relaxed point is the one an earlier hop over the same row reached.
+
+    The re-solve from it (deterministic, and continuous in its start) would return what the
+    earlier one returned, and that was judged then: accepted, so the incumbent is at least
+    as good, or rejected against an incumbent no better than today's. ``earlier`` and
+    ``relaxed``: knots (D,); the same within `_SAME_RELAXED` of the search box ``width`` (D,).
+    """
+    return earlier is not None and bool(np.all(np.abs(relaxed - earlier) <= _SAME_RELAXED * width))
+
+
+class _LineSearchWatch:
+    """Counts SLSQP's trial points per iteration and stops it once the line search stalls.
+
+    At a vertex where located peaks meet (ur5-light: two base-moment peaks and the attitude
+    at the end), SLSQP's quadratic subproblem is solved to ~1e-10 (normalised) only: its full
+    step then breaks a constraint by that much, looks worse than the iterate, and the line
+    search backs off until the step is round-off, iteration after iteration (today's main:
+    90 trial points in 19 iterations of one re-solve; 5-7 per solve on the grid's vertices,
+    one per iteration). After `_STALLED` iterations that took more than `_LINE_SEARCH` trial
+    points, `iterated` stops SLSQP at its iterate, which the caller judges exactly, as any.
+    """
+
+    def __init__(self) -> None:
+        self.trials = 0
+        self.long = 0
+
+    def trial(self) -> None:
+        """SLSQP evaluates the constraints at a trial point."""
+        self.trials += 1
+
+    def iterated(self, _: FloatArray) -> None:
+        """SLSQP's callback after each iteration; raises StopIteration to stop it."""
+        self.long += int(self.trials > _LINE_SEARCH)
+        self.trials = 0
+        if self.long >= _STALLED:
+            raise StopIteration
 
 
 def _sqp_phase(
@@ -180,7 +235,10 @@ def _sqp_phase(
     if epigraph:
         vertex_s[np.arange(S * n), np.repeat(segment_column, n)] = 1.0
 
+    watch = _LineSearchWatch()
+
     def nonlinear(z: FloatArray) -> FloatArray:
+        watch.trial()
         parts = [-dynamic_value(z)]
         if epigraph:
             value, _ = vertex(z)
@@ -231,6 +289,7 @@ def _sqp_phase(
                 method="SLSQP",
                 bounds=bounds,
                 constraints=constraints,
+                callback=watch.iterated,
                 options={"maxiter": max_iterations, "ftol": 1e-12},
             )
     except (ValueError, np.linalg.LinAlgError):  # pragma: no cover - solver failure
