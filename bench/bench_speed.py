@@ -19,6 +19,13 @@ Methods, all on the same `ProblemFitness` and the same evaluation budget (the ta
   (DE/current-to-pbest/1/bin, F uniform in [0.4, 1.0], CR 0.95, on tournament-chosen targets).
 - ``ga-shade``: the same with SHADE's recombination (``crossover: shade``, Tanabe and
   Fukunaga 2013) on permutation selection and parent replacement, as published.
+- ``ga-cma``: the GA engine alone with the ``cma`` preset (``crossover: cma``, CMA-ES as
+  in Hansen's 2016 tutorial, Table 1's parameters, inside the engine: offspring ranked by
+  Deb's feasibility rules, ``replacement: plus`` with elitism 1 keeping the incumbent), its
+  population (= lambda, the offspring per generation) set to 2 D and its generations to
+  spend the task's budget; same baseline start, no LP seed, no polish. 2 D is the measured
+  choice (docs/operators.md, "CMA-ES"): CMA-ES's own 4 + 3 ln D (10 at D = 8, 13 at D = 24)
+  was as fast on the paper task but ended 3-15 % above the best known at D = 24 and 28.
 - ``cma``: CMA-ES (pycma) in the unit box mapped onto the search box, from the baseline with
   sigma 0.3, IPOP restarts (population doubled, random start) while budget remains, on
   objective + 1000 * total normalised violation; each generation is one fitness call.
@@ -63,6 +70,7 @@ import numpy as np  # noqa: E402
 
 from jerkplan.bound.lp import kinematic_bound  # noqa: E402
 from jerkplan.ga import Evaluation, GASettings, run_ga  # noqa: E402
+from jerkplan.ga.presets import PRESETS  # noqa: E402
 from jerkplan.limits import LIMIT_KINDS, LimitSet  # noqa: E402
 from jerkplan.planning.fitness import ProblemFitness  # noqa: E402
 from jerkplan.planning.solve import SolveOptions, solve_problem  # noqa: E402
@@ -80,7 +88,7 @@ CERTIFIED_CONFIGS = (
     ROOT / "configs" / "ur5-spacecraft.yaml",
     ROOT / "configs" / "panda-spacecraft.yaml",
 )
-METHODS = ("solve", "ga", "ga-de", "ga-shade", "cma", "de")
+METHODS = ("solve", "ga", "ga-de", "ga-shade", "ga-cma", "cma", "de")
 PREVIOUS_DEFAULT: dict[str, Any] = {
     "selection": {"name": "tournament", "size": 2},
     "crossover": {"name": "de", "f": 0.7, "f_spread": 0.3, "cr": 0.95, "p": 0.1},
@@ -186,6 +194,23 @@ def _ga_de(task: str, seed: int) -> dict[str, Any]:
     return _ga_with(task, seed, PREVIOUS_DEFAULT)
 
 
+def cma_lambda(dimension: int) -> int:
+    """Method ``ga-cma``'s population = lambda (offspring per generation): 2 D."""
+    return 2 * dimension
+
+
+def _ga_cma(task: str, seed: int) -> dict[str, Any]:
+    """The GA engine with the ``cma`` preset, lambda = 2 D, generations spending the budget."""
+    problem = _problem(task)
+    lam = cma_lambda(problem.spline.dimension)
+    generations = (problem.ga.budget - lam) // lam + 1
+    return _ga_with(
+        task,
+        seed,
+        {**PRESETS["cma"], "preset": "cma", "population": lam, "generations": generations},
+    )
+
+
 def _cma(task: str, seed: int) -> dict[str, Any]:
     import cma
 
@@ -256,6 +281,7 @@ RUNNERS = {
     "ga": _ga,
     "ga-de": _ga_de,
     "ga-shade": _ga_shade,
+    "ga-cma": _ga_cma,
     "cma": _cma,
     "de": _de,
 }

@@ -34,13 +34,24 @@ Both presets spend the same budget of 60,000 fitness evaluations
   pbest among the best half by front
   and crowding), 100 individuals, stopping when the front's hypervolume has grown by less
   than 1e-4 (relative) for 60 generations, or after 600.
+- ``cma``: CMA-ES inside the engine (``crossover: cma``, Hansen 2016, Table 1's default
+  strategy parameters with active CMA's negative weights): each generation's offspring are
+  sampled from the search distribution, ranked by Deb's feasibility rules, and the
+  distribution is updated from that ranking; real coding, ``generation_gap`` 1, so
+  lambda (offspring per generation) is the population. The population is 50 and the run
+  600 generations (30,000 evaluations); CMA-ES's own default lambda = 4 + 3 ln D (10 at
+  D = 8) suits small problems, and on bench_speed's tasks about 2 D did best (16 at D = 8,
+  48-56 at D = 24-28; docs/operators.md, "CMA-ES"), so set ``population`` to about 2 D.
+  ``replacement: plus`` keeps the best 50 ever evaluated (with ``elitism`` 1 the incumbent
+  is always kept); selection is unused (``permutation``: every member once). Same stop
+  rules as ``default``.
 """
 
 from __future__ import annotations
 
 from typing import Any, Literal
 
-PresetName = Literal["default", "paper", "nsga2", "front"]
+PresetName = Literal["default", "paper", "nsga2", "front", "cma"]
 
 PRESETS: dict[str, dict[str, Any]] = {
     "paper": {
@@ -130,6 +141,27 @@ PRESETS: dict[str, dict[str, Any]] = {
         "stall_tolerance": 1e-4,
         "target": None,
         "target_gap": None,
+        "eliminate_duplicates": False,
+        "constraint_handling": "deb",
+        "penalty_weight": 1000.0,
+    },
+    "cma": {
+        "seed": 1,
+        "population": 50,
+        "generations": 600,
+        "encoding": "real",
+        "bits": 16,
+        "selection": {"name": "permutation"},
+        "crossover": {"name": "cma", "sigma": 0.3, "tol_x": 1e-12, "max_condition": 1e14},
+        "mutation": {"name": "none"},
+        "inversion": {"name": "none"},
+        "elitism": 1,
+        "generation_gap": 1.0,
+        "replacement": "plus",
+        "stall_generations": 60,
+        "stall_tolerance": 1e-6,
+        "target": None,
+        "target_gap": 1e-6,
         "eliminate_duplicates": False,
         "constraint_handling": "deb",
         "penalty_weight": 1000.0,

@@ -21,6 +21,7 @@ import warnings
 from typing import Any, TypeVar
 
 from jerkplan.ga.operators import (
+    cma,
     crossover,
     inversion,
     lshade,
@@ -169,6 +170,6 @@ def _reset_plugins() -> None:
     _LOADED_ENTRY_POINTS.clear()
 
 
-for _module in (selection, crossover, shade, lshade, mutation, inversion, survival, nsga2):
+for _module in (selection, crossover, shade, lshade, cma, mutation, inversion, survival, nsga2):
     for _op in _module.OPERATORS:
         _BUILTIN[(_op.kind, _op.name)] = _op
