@@ -152,7 +152,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "encoding": "real",
         "bits": 16,
         "selection": {"name": "permutation"},
-        "crossover": {"name": "cma", "sigma": 0.3, "tol_x": 1e-12, "max_condition": 1e14},
+        "crossover": {"name": "cma", "sigma": 0.15, "tol_x": 1e-12, "max_condition": 1e14},
         "mutation": {"name": "none"},
         "inversion": {"name": "none"},
         "elitism": 1,

@@ -70,7 +70,7 @@ from jerkplan.ga.operators.base import (
 class CMASettings(OperatorSettings):
     """CMA-ES's settings; the strategy parameters follow from lambda and L (Table 1)."""
 
-    sigma: float = Field(0.3, gt=0.0, le=1.0, description="initial step size (unit box)")
+    sigma: float = Field(0.15, gt=0.0, le=1.0, description="initial step size (unit box)")
     tol_x: float = Field(
         1e-12, ge=0.0, le=1.0, description="restart when sigma sqrt(max eig C) falls below"
     )
