@@ -37,7 +37,8 @@ Both presets spend the same budget of 60,000 fitness evaluations
 - ``cma``: CMA-ES inside the engine (``crossover: cma``, Hansen 2016, Table 1's default
   strategy parameters with active CMA's negative weights): each generation's offspring are
   sampled from the search distribution, ranked by Deb's feasibility rules, and the
-  distribution is updated from that ranking; real coding, ``generation_gap`` 1, so
+  distribution is updated from that ranking (initial step 0.15 of the box, from the best
+  member of the initial population); real coding, ``generation_gap`` 1, so
   lambda (offspring per generation) is the population. The population is 50 and the run
   600 generations (30,000 evaluations); CMA-ES's own default lambda = 4 + 3 ln D (10 at
   D = 8) suits small problems, and on bench_speed's tasks about 2 D did best (16 at D = 8,
