@@ -17,7 +17,9 @@ from jerkplan.trajectory.baseline import baseline_knots
 from tests.problem_files import paper_problem
 
 # limits near the baseline's own peaks, so that many intervals are searched
-LIMITS = "  v: 3.0\n  a: 3.0\n  tau: 1.2\n  base_force: 2.0\n  base_moment: 0.8\n"
+LIMITS = (
+    "  v: 3.0\n  a: 3.0\n  tau: 1.2\n  base_force: 2.0\n  base_moment: 0.8\n  base_attitude: 1.2\n"
+)
 
 
 @pytest.fixture(scope="module")

@@ -1,11 +1,12 @@
-"""The final local phase's two shortcuts: repeated hops and stalled SLSQP line searches."""
+"""The final local phase's two shortcuts: repeated hops and SLSQP at round-off."""
 
 from __future__ import annotations
 
 import numpy as np
 from scipy.optimize import minimize
 
-from jerkplan.local.sqp import _LINE_SEARCH, _SAME_RELAXED, _STALLED, _LineSearchWatch, _seen
+from jerkplan.limits import FEASIBILITY_TOLERANCE
+from jerkplan.local.sqp import _FLAT, _SAME_RELAXED, _seen, _StallWatch
 
 
 def test_a_relaxed_point_is_seen_only_when_it_is_the_earlier_one_to_the_tolerance() -> None:
@@ -19,31 +20,41 @@ def test_a_relaxed_point_is_seen_only_when_it_is_the_earlier_one_to_the_toleranc
     assert not _seen(earlier, apart, width)  # one variable beyond it is another point
 
 
-def test_the_watch_stops_after_the_stalled_count_of_long_line_searches() -> None:
-    watch = _LineSearchWatch()
-    pattern = [1, _LINE_SEARCH, _LINE_SEARCH + 1, 2, 1] + [_LINE_SEARCH + 6] * _STALLED
+def test_the_watch_stops_after_iterations_at_round_off_with_the_rows_met() -> None:
+    objective = {"f": 1.0}
+    watch = _StallWatch(lambda z: objective["f"], 1e-12)
+    # (objective, smallest nonlinear row) after each iteration
+    steps = [
+        (1.0, 0.0),  # the first iterate: nothing to compare with
+        (0.9, 0.0),  # progress
+        (0.9, -1e-6),  # flat, but a row broken by 1e-6: not at round-off
+        (0.9, -1e-10),  # flat, rows met within the tolerance: 1
+        (0.9 - 1e-14, 0.0),  # flat: 2, stops
+        (0.8, 0.0),
+    ]
     stopped_at = None
-    for iteration, trials in enumerate(pattern):
-        for _ in range(trials):
-            watch.trial()
+    for iteration, (f, row) in enumerate(steps):
+        objective["f"] = f
+        watch.trial(np.array([row, 1.0]))
         try:
             watch.iterated(np.zeros(1))
         except StopIteration:
             stopped_at = iteration
             break
-    # the long ones are iterations 2, 5, 6: the second of them stops it
-    assert stopped_at == 5
-    assert _STALLED == 2
+    assert _FLAT == 2
+    assert stopped_at == 4
+    assert FEASIBILITY_TOLERANCE >= 1e-10
 
 
 def test_slsqp_stopped_by_the_watch_returns_its_own_iterate() -> None:
-    # a smooth problem SLSQP solves with one trial point per iteration: never stopped; a stop
-    # (forced here) leaves the iterate SLSQP has after that many iterations
-    def run(watch: _LineSearchWatch | None, maxiter: int = 100) -> tuple[np.ndarray, int]:
+    # a smooth problem SLSQP solves by its own test: never stopped; a stop (forced here)
+    # leaves the iterate SLSQP has after that many iterations
+    def run(watch: _StallWatch | None, maxiter: int = 100) -> tuple[np.ndarray, int]:
         def constraint(z: np.ndarray) -> np.ndarray:
+            rows = np.array([1.0 - z @ z])
             if watch is not None:
-                watch.trial()
-            return np.array([1.0 - z @ z])
+                watch.trial(rows)
+            return rows
 
         result = minimize(
             lambda z: (float(z.sum()), np.ones(2)),
@@ -56,15 +67,17 @@ def test_slsqp_stopped_by_the_watch_returns_its_own_iterate() -> None:
         )
         return np.asarray(result.x), int(result.nit)
 
-    x, iterations = run(_LineSearchWatch())
+    plain, iterations = run(None)
+    x, watched = run(_StallWatch(lambda z: float(z.sum()), 1e-12))
+    np.testing.assert_array_equal(x, plain)
+    assert watched == iterations
     np.testing.assert_allclose(x, [-np.sqrt(0.5)] * 2, atol=1e-6)
-    assert iterations > _STALLED
 
-    class Forced(_LineSearchWatch):
+    class Forced(_StallWatch):
         def iterated(self, z: np.ndarray) -> None:
-            self.trials = _LINE_SEARCH + 1  # every iteration counts as a long line search
+            self.previous, self.violation = self.objective(z), 0.0  # every iteration flat
             super().iterated(z)
 
-    stopped, iterations = run(Forced())
-    assert iterations == _STALLED
-    np.testing.assert_array_equal(stopped, run(None, maxiter=_STALLED)[0])
+    stopped, count = run(Forced(lambda z: float(z.sum()), 1e-12))
+    assert count == _FLAT
+    np.testing.assert_array_equal(stopped, run(None, maxiter=_FLAT)[0])

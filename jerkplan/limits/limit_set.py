@@ -211,7 +211,10 @@ class LimitSet:
 
     def _frozen(self, X: FloatArray) -> SampledMotion:
         """Motions of points around ``X[0]`` for finite differences: the peaks located for
-        ``X[0]`` are read at the same times for every row (`frozen_peaks`)."""
+        ``X[0]`` are read at the same times for every row (`frozen_peaks`), and every row's
+        attitude carries ``X[0]``'s integration error estimate (its value keeps the estimate;
+        in the differences a shared offset cancels, and the estimate's own derivative, ~1e-6
+        of the attitude's, is left out)."""
         centre = X[:1]
         spline = self.problem.spline
         reference = self._recent.get(centre.tobytes())
@@ -222,7 +225,9 @@ class LimitSet:
         else:  # judged just before (the SLP's accepted step): start the next ones from it
             self._warm = WarmStart.of(reference, spline)
         query = frozen_points(self.dynamic, reference, X.shape[0], spline)
-        motion, points = self.sampler.with_points(X, query if query[0].size else None)
+        motion, points = self.sampler.with_points(
+            X, query if query[0].size else None, first_error=True
+        )
         return replace(motion, peaks=frozen_peaks(self.dynamic, reference, motion, spline, points))
 
     def _exact(self, X: FloatArray) -> SampledMotion:

@@ -200,7 +200,7 @@ class MotionSampler:
         return self.with_points(X, None)[0]
 
     def with_points(
-        self, X: FloatArray, points: PointQuery | None
+        self, X: FloatArray, points: PointQuery | None, *, first_error: bool = False
     ) -> tuple[SampledMotion, PointMotion | None]:
         """The grid motion of ``X`` (P, D) and the dynamics at extra points of it, in ONE
         batched dynamics call (see `at_points` for the points)."""
@@ -235,9 +235,11 @@ class MotionSampler:
             rotations = attitude_rotations(self._times, twist[..., 3:], accel[..., 3:])
             attitude = rotation_angle(rotations).reshape(grid_shape)
             if self.attitude_error:
+                rows = slice(0, 1) if first_error else slice(None)
                 error = _integration_error(
-                    self._times, twist[..., 3:], accel[..., 3:], rotations
-                ).reshape(grid_shape)
+                    self._times, twist[rows, :, 3:], accel[rows, :, 3:], rotations[rows]
+                )
+                error = np.broadcast_to(error, (population, error.shape[1])).reshape(grid_shape)
                 attitude = attitude + error
             rotation = rotations.reshape(*grid_shape, 3, 3)
             spin = np.stack([twist[..., 3:], accel[..., 3:]], axis=-2).reshape(*grid_shape, 2, 3)

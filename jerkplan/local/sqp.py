@@ -9,11 +9,14 @@ local optimum that can be better (planar2dof: the joint-1 torque pinned at sampl
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
 from jerkplan.bound.program import ConvexProgram
+from jerkplan.limits import FEASIBILITY_TOLERANCE
 from jerkplan.local.judge import BudgetSpentError, Judge
 from jerkplan.local.outcome import PolishSettings
 from jerkplan.problem.model import FloatArray
@@ -25,11 +28,8 @@ _ACTIVE = 1e-6
 _HOP_GAIN = 1e-10
 """Relative gain a hop must make: less is the same vertex again, to round-off."""
 
-_LINE_SEARCH = 5
-"""An SLSQP iteration that tries more trial points than this has a long line search."""
-
-_STALLED = 2
-"""SLSQP stops, at its current iterate, after this many long line searches (`_LineSearchWatch`)."""
+_FLAT = 2
+"""SLSQP stops after this many iterations in a row at round-off (`_StallWatch`)."""
 
 _SAME_RELAXED = 1e-8
 """Relaxed points of two hops over one row this close (a fraction of the search box's width
@@ -118,31 +118,39 @@ def _seen(earlier: FloatArray | None, relaxed: FloatArray, width: FloatArray) ->
     return earlier is not None and bool(np.all(np.abs(relaxed - earlier) <= _SAME_RELAXED * width))
 
 
-class _LineSearchWatch:
-    """Counts SLSQP's trial points per iteration and stops it once the line search stalls.
+class _StallWatch:
+    """Stops SLSQP once it only moves at round-off: its objective flat and its rows met.
 
     At a vertex where located peaks meet (ur5-light: two base-moment peaks and the attitude
-    at the end), SLSQP's quadratic subproblem is solved to ~1e-10 (normalised) only: its full
-    step then breaks a constraint by that much, looks worse than the iterate, and the line
-    search backs off until the step is round-off, iteration after iteration (today's main:
-    90 trial points in 19 iterations of one re-solve; 5-7 per solve on the grid's vertices,
-    one per iteration). After `_STALLED` iterations that took more than `_LINE_SEARCH` trial
-    points, `iterated` stops SLSQP at its iterate, which the caller judges exactly, as any.
+    at the end), SLSQP's quadratic subproblem is solved to ~1e-10 (normalised) only, so its
+    own test (the sum of the rows' violations below ``ftol`` = 1e-12) never passes there: it
+    keeps stepping by ~1e-9, its objective changing in the 15th digit, and its line search
+    backs off to round-off (today's main: 90 trial points in 19 iterations of one re-solve;
+    one trial point an iteration on the grid's vertices). After `_FLAT` iterations in a row
+    that changed the objective by at most ``ftol`` relative, at an iterate whose nonlinear
+    rows are met within `FEASIBILITY_TOLERANCE`, `iterated` stops SLSQP there; the caller
+    judges that iterate exactly, as any other.
     """
 
-    def __init__(self) -> None:
-        self.trials = 0
-        self.long = 0
+    def __init__(self, objective: Callable[[FloatArray], float], ftol: float) -> None:
+        self.objective = objective
+        self.ftol = ftol
+        self.previous: float | None = None
+        self.violation = np.inf
+        self.flat = 0
 
-    def trial(self) -> None:
-        """SLSQP evaluates the constraints at a trial point."""
-        self.trials += 1
+    def trial(self, rows: FloatArray) -> None:
+        """SLSQP evaluated its nonlinear rows ``rows >= 0`` (C,) at a trial point."""
+        self.violation = float(max(0.0, -rows.min())) if rows.size else 0.0
 
-    def iterated(self, _: FloatArray) -> None:
-        """SLSQP's callback after each iteration; raises StopIteration to stop it."""
-        self.long += int(self.trials > _LINE_SEARCH)
-        self.trials = 0
-        if self.long >= _STALLED:
+    def iterated(self, z: FloatArray) -> None:
+        """SLSQP's callback after each iteration, at its iterate ``z`` (the last trial point);
+        raises StopIteration to stop it."""
+        f = self.objective(z)
+        flat = self.previous is not None and abs(f - self.previous) <= self.ftol * max(1.0, abs(f))
+        self.previous = f
+        self.flat = self.flat + 1 if flat and self.violation <= FEASIBILITY_TOLERANCE else 0
+        if self.flat >= _FLAT:
             raise StopIteration
 
 
@@ -235,16 +243,15 @@ def _sqp_phase(
     if epigraph:
         vertex_s[np.arange(S * n), np.repeat(segment_column, n)] = 1.0
 
-    watch = _LineSearchWatch()
-
     def nonlinear(z: FloatArray) -> FloatArray:
-        watch.trial()
         parts = [-dynamic_value(z)]
         if epigraph:
             value, _ = vertex(z)
             s_rep = vertex_s @ z[D:]
             parts += [s_rep - value, s_rep + value]
-        return np.concatenate(parts)
+        rows = np.concatenate(parts)
+        watch.trial(rows)
+        return rows
 
     def nonlinear_jac(z: FloatArray) -> FloatArray:
         jac = dynamic_jacobian(z)
@@ -270,6 +277,8 @@ def _sqp_phase(
         def fun(z: FloatArray) -> tuple[float, FloatArray]:
             return float(0.5 * z @ H @ z + g_lin @ z + const), H @ z + g_lin
 
+    ftol = 1e-12
+    watch = _StallWatch(lambda z: fun(z)[0], ftol)
     bounds: list[tuple[float, float | None]] = [
         (float(lo), float(hi)) for lo, hi in zip(lower, upper, strict=True)
     ]
@@ -290,7 +299,7 @@ def _sqp_phase(
                 bounds=bounds,
                 constraints=constraints,
                 callback=watch.iterated,
-                options={"maxiter": max_iterations, "ftol": 1e-12},
+                options={"maxiter": max_iterations, "ftol": ftol},
             )
     except (ValueError, np.linalg.LinAlgError):  # pragma: no cover - solver failure
         return None
