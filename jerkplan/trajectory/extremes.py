@@ -44,6 +44,12 @@ def _polyval(coefficients: FloatArray, t: FloatArray) -> FloatArray:
     return value
 
 
+def _without_nan(t: FloatArray, value: float) -> FloatArray:
+    """``t`` with NaN replaced by ``value`` (``numpy.nan_to_num`` without its inf handling,
+    which costs more than the rest for a few polynomials; times here are finite or NaN)."""
+    return np.where(np.isnan(t), value, t)
+
+
 def _low_degree_roots(c: FloatArray) -> FloatArray:
     """Real roots in (0, 1) of linear or quadratic polynomials c (B, 2 or 3), NaN elsewhere;
     the quadratic by the cancellation-free form q = -(b + sign(b) sqrt(disc)) / 2."""
@@ -94,8 +100,9 @@ def unit_interval_roots(coefficients: FloatArray) -> FloatArray:
         t = np.where(real, eig.real, np.nan)
         slope = _derivative(c)
         for _ in range(2):  # Newton on the root itself: the eigenvalues are good to ~1e-8
-            f = _polyval(c, np.nan_to_num(t, nan=0.5))
-            fp = _polyval(slope, np.nan_to_num(t, nan=0.5))
+            guess = _without_nan(t, 0.5)
+            f = _polyval(c, guess)
+            fp = _polyval(slope, guess)
             step = np.where(np.abs(fp) > 0.0, f / np.where(fp != 0.0, fp, 1.0), 0.0)
             t = np.where(np.abs(step) < 1e-3, t - step, t)
         t = np.where((t > 0.0) & (t < 1.0), t, np.nan)
@@ -118,7 +125,7 @@ def signed_maxima(polynomials: FloatArray, sign: FloatArray) -> tuple[FloatArray
     f = sign[:, None] * polynomials
     roots = unit_interval_roots(_derivative(f))  # (B, K - 2)
     times = np.concatenate([np.zeros((f.shape[0], 1)), np.ones((f.shape[0], 1)), roots], axis=1)
-    values = np.where(np.isnan(times), -np.inf, _polyval(f, np.nan_to_num(times, nan=0.0)))
+    values = np.where(np.isnan(times), -np.inf, _polyval(f, _without_nan(times, 0.0)))
     best = np.argmax(values, axis=1)
     rows = np.arange(f.shape[0])
     return values[rows, best], times[rows, best]
@@ -172,7 +179,7 @@ def _order_extremes(
     roots = unit_interval_roots(slopes)  # (R, P, S, n, K - 2)
     ends = np.broadcast_to(np.array([0.0, 1.0]), (*roots.shape[:-1], 2))
     times = np.concatenate([ends, roots], axis=-1)
-    values = _polyval(polys, np.nan_to_num(times, nan=0.0))
+    values = _polyval(polys, _without_nan(times, 0.0))
     power = -np.array(orders, dtype=np.float64)[:, None, None, None, None]
     values = values * durations[None, None, :, None, None] ** power
     valid = ~np.isnan(times)
