@@ -570,8 +570,6 @@ class ConvexProgram:
                 if broken.any():
                     lp.add_rows(waiting[broken], waiting_rhs[broken])
                     waiting, waiting_rhs = waiting[~broken], waiting_rhs[~broken]
-                    # the limit cuts of this point too: its peaks are near the next one's
-                    self._add_limit_cuts(lp, x, n_s)
                     continue
             rounds += 1
             s = result.x[D:]
