@@ -322,18 +322,15 @@ def interval_peaks(
     left = np.concatenate([job[1][job[4][0], job[4][1], job[4][2], job[4][3]] for job in jobs])
     right = np.concatenate([job[1][job[4][0], job[4][1], job[4][2] + 1, job[4][3]] for job in jobs])
 
-    def values_at(chosen: IntArray, t: FloatArray) -> FloatArray:
-        """Side excess of the chosen intervals at normalised times t (C, R), shape (C, R)."""
-        R = t.shape[1]
+    def values_at(*parts: tuple[IntArray, FloatArray]) -> list[FloatArray]:
+        """Side excess of chosen intervals at normalised times, in ONE batched call: per
+        part, (chosen (C,), t (C, R)) -> (C, R)."""
+        rows = np.concatenate([np.repeat(chosen, t.shape[1]) for chosen, t in parts])
         points = evaluate(
-            np.repeat(p[chosen], R),
-            np.repeat(seg[chosen], R),
-            np.repeat(k[chosen], R),
-            t.reshape(-1),
+            p[rows], seg[rows], k[rows], np.concatenate([t.ravel() for _, t in parts])
         )
-        out = np.empty(chosen.size * R)
-        owners = np.repeat(owner[chosen], R)
-        sides = np.repeat(side[chosen], R)
+        out = np.empty(rows.size)
+        owners, sides = owner[rows], side[rows]
         for index, job in enumerate(jobs):
             mine = owners == index
             if not mine.any():
@@ -343,11 +340,47 @@ def interval_peaks(
             channel, sign, rhs = job[0].sides
             which = sides[mine]
             out[mine] = sign[which] * raw[mine, channel[which]] - rhs[which]
-        return out.reshape(chosen.size, R)
+        sizes = np.cumsum([t.size for _, t in parts])[:-1]
+        return [
+            chunk.reshape(t.shape)
+            for chunk, (_, t) in zip(np.split(out, sizes), parts, strict=True)
+        ]
 
     t0 = grid[k]
     width = h_norm[k]
     margin = np.concatenate([(job[3] - job[2])[job[4]] for job in jobs])  # M2 h^2 / 8
+    peak, peak_t, whole = np.empty(B), np.empty(B), np.empty(B)
+
+    def settle(
+        rows: IntArray, times: FloatArray, values: FloatArray
+    ) -> tuple[IntArray, FloatArray, FloatArray, FloatArray] | None:
+        """Finish the rows' search on sorted evaluations; for those whose maximum fell outside
+        the fine cluster, round 2: a cluster around the vertex of the parabola through the
+        best point and its neighbours (rows, their times and values, the new times)."""
+        best, settled = _settled(times, values, width[rows])
+        peak[rows], peak_t[rows], whole[rows] = _finish(
+            times, values, best, width[rows], margin[rows]
+        )
+        again = np.flatnonzero(~settled)
+        if not again.size:
+            return None
+        j = np.clip(best[again], 1, times.shape[1] - 2)
+        vertex, _ = _parabola_vertex(*_triple(times[again], values[again], j))
+        second = _cluster(vertex, t0[rows[again]], width[rows[again]], phase=0.25)
+        return rows[again], times[again], values[again], second
+
+    def finish_second(
+        pending: tuple[IntArray, FloatArray, FloatArray, FloatArray], fresh: FloatArray
+    ) -> None:
+        rows, times, values, second = pending
+        times2, values2 = _sorted(
+            np.concatenate([times, second], axis=1), np.concatenate([values, fresh], axis=1)
+        )
+        best2, _ = _settled(times2, values2, width[rows])
+        peak[rows], peak_t[rows], whole[rows] = _finish(
+            times2, values2, best2, width[rows], margin[rows]
+        )
+
     # a warm start: intervals whose peak was located at the previous call get a cluster
     # around that time, evaluated with the grid; the others a first round of their own
     warm_row = np.full(B, -1)
@@ -355,8 +388,8 @@ def interval_peaks(
     if warm is not None and warm.count:
         key = np.stack([p, owner, seg * (Ns - 1) + k, side], axis=1)
         warm_row, warm_times, warm_values = warm.match(key, jobs, spline)
-    groups: list[tuple[IntArray, FloatArray, FloatArray]] = []
     hot = np.flatnonzero(warm_row >= 0)
+    hot_pending = None
     if hot.size:
         times = np.concatenate(
             [t0[hot, None], warm_times[warm_row[hot]], (t0 + width)[hot, None]], axis=1
@@ -364,8 +397,11 @@ def interval_peaks(
         values = np.concatenate(
             [left[hot, None], warm_values[warm_row[hot]], right[hot, None]], axis=1
         )
-        groups.append((hot, times, values))
+        hot_pending = settle(hot, *_sorted(times, values))
+    # one call for the cold intervals' round 1 and the warm ones' round 2, one more for the
+    # cold ones' round 2
     cold = np.flatnonzero(warm_row < 0)
+    parts: list[tuple[IntArray, FloatArray]] = []
     if cold.size:
         # round 1: a coarse grid of the interval and a fine cluster around the samples' guess
         guess = np.empty(B)
@@ -377,42 +413,19 @@ def interval_peaks(
                 guess[mine] = _vertex_guess(job[1], tuple(c[local] for c in job[4]), grid)
         coarse = t0[cold, None] + width[cold, None] * np.arange(1, _COARSE) / _COARSE
         inner = np.concatenate([coarse, _cluster(guess[cold], t0[cold], width[cold])], axis=1)
-        times = np.concatenate([t0[cold, None], inner, (t0 + width)[cold, None]], axis=1)
-        values = np.concatenate(
-            [left[cold, None], values_at(cold, inner), right[cold, None]], axis=1
-        )
-        groups.append((cold, times, values))
-    peak, peak_t, whole = np.empty(B), np.empty(B), np.empty(B)
-    sorted_groups = [(rows, *_sorted(times, values)) for rows, times, values in groups]
-    # round 2, where the maximum fell outside the fine cluster: a cluster around the vertex
-    # of the parabola through the best point and its neighbours, one call for every group
-    pending: list[tuple[IntArray, FloatArray, FloatArray, FloatArray]] = []
-    for rows, times, values in sorted_groups:
-        best, settled = _settled(times, values, width[rows])
-        peak[rows], peak_t[rows], whole[rows] = _finish(
-            times, values, best, width[rows], margin[rows]
-        )
-        again = np.flatnonzero(~settled)
-        if again.size:
-            j = np.clip(best[again], 1, times.shape[1] - 2)
-            vertex, _ = _parabola_vertex(*_triple(times[again], values[again], j))
-            second = _cluster(vertex, t0[rows[again]], width[rows[again]], phase=0.25)
-            pending.append((rows[again], times[again], values[again], second))
-    if pending:
-        every = np.concatenate([item[0] for item in pending])
-        fresh = values_at(every, np.concatenate([item[3] for item in pending]))
-        offset = 0
-        for rows, times, values, second in pending:
-            count = rows.size
-            times2, values2 = _sorted(
-                np.concatenate([times, second], axis=1),
-                np.concatenate([values, fresh[offset : offset + count]], axis=1),
-            )
-            offset += count
-            best2, _ = _settled(times2, values2, width[rows])
-            peak[rows], peak_t[rows], whole[rows] = _finish(
-                times2, values2, best2, width[rows], margin[rows]
-            )
+        parts.append((cold, inner))
+    if hot_pending is not None:
+        parts.append((hot_pending[0], hot_pending[3]))
+    if parts:
+        fresh = values_at(*parts)
+        if hot_pending is not None:
+            finish_second(hot_pending, fresh[-1])
+        if cold.size:
+            times = np.concatenate([t0[cold, None], inner, (t0 + width)[cold, None]], axis=1)
+            values = np.concatenate([left[cold, None], fresh[0], right[cold, None]], axis=1)
+            cold_pending = settle(cold, *_sorted(times, values))
+            if cold_pending is not None:
+                finish_second(cold_pending, values_at((cold_pending[0], cold_pending[3]))[0])
     for index, job in enumerate(jobs):
         limit, excess, ends, bound, chosen = job
         mine = owner == index
@@ -740,13 +753,11 @@ def frozen_peaks(
         points: the dynamics at `frozen_points` of ``motion`` (None when there are none).
 
     Returns:
-        per limit kind, `IntervalPeaks` whose ``bound`` is ``+inf``: these values are for
+        per limit kind, `IntervalPeaks` whose ``bound`` is ``+inf`` and whose times and
+        located flags are the reference's (read-only views): these values are for
         derivatives, never a verdict on feasibility.
     """
     P, Ns = motion.population, spline.samples_per_segment
-    starts = (
-        spline.knot_times[:-1, None] + spline.durations[:, None] * spline.normalised_grid[None, :-1]
-    )
     present = [limit for limit in limits if limit.kind in reference]
     entries = [_Frozen.of(reference[limit.kind], spline) for limit in present]
     count = sum(int(entry.between.sum()) for entry in entries)
@@ -758,14 +769,11 @@ def frozen_peaks(
             continue
         # values only (no coverage bound): a frozen motion is for derivatives, not a verdict
         excess = _side_values(limit, values).reshape(P, spline.n_segments, Ns, -1)
-        ends = np.maximum(excess[:, :, :-1], excess[:, :, 1:])
-        result = _unsearched(excess, ends, np.full_like(ends, np.inf), starts, spline)
+        value = np.maximum(excess[:, :, :-1], excess[:, :, 1:]).reshape(P, -1, excess.shape[-1])
         interval, side = entry.interval, entry.side
-        value, located, time = result.excess.copy(), result.located.copy(), result.time.copy()
         if interval.size:
-            at_peak = np.empty((P, interval.size))
             at_sample = ~entry.between
-            at_peak[:, at_sample] = excess[
+            value[:, interval[at_sample], side[at_sample]] = excess[
                 :, entry.segment[at_sample], entry.end[at_sample], side[at_sample]
             ]
             between = np.flatnonzero(entry.between)
@@ -779,10 +787,14 @@ def frozen_peaks(
                 ).ravel()
                 which = np.tile(side[between], P)
                 read = sign[which] * raw[columns, channel[which]] - rhs[which]
-                at_peak[:, between] = read.reshape(P, between.size)
+                value[:, interval[between], side[between]] = read.reshape(P, between.size)
             offset += between.size
-            value[:, interval, side] = at_peak
-            located[:, interval, side] = True
-            time[:, interval, side] = reference[limit.kind].time[0, interval, side]
-        found[limit.kind] = IntervalPeaks(value, time, located, result.bound)
+        # the reference's times and located flags stand for every motion's
+        shape = value.shape
+        found[limit.kind] = IntervalPeaks(
+            value,
+            np.broadcast_to(reference[limit.kind].time[:1], shape),
+            np.broadcast_to(reference[limit.kind].located[:1], shape),
+            np.broadcast_to(np.inf, shape),
+        )
     return found
