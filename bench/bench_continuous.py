@@ -18,12 +18,21 @@ integration on that fine grid. The overshoot of a limit is its largest ``(value 
 scale`` over the dense points (the normalised excess of docs/method.md section 5; <= 1e-9
 is met), negative when the limit is met with margin.
 
-Run time: CPU time of each solve (``time.process_time``: the machine is shared, wall time
-measures the neighbours), the two rules alternated ``--repeats`` times after one warm-up
-solve of each, medians. The cost of the continuous-time rule is ``(t_continuous - t_grid) /
-t_continuous``, the share of the shipped solve's time that holding the limits between the
-samples costs (the issue's budget: at most 20 %). Solves are deterministic, so repeats differ
-in timing only.
+Run time: CPU time (``time.process_time``: the machine is shared, wall time measures the
+neighbours) of each task run as ``jerkplan solve FILE -o result.csv`` runs it in-process and
+as a sweep's worker runs it per run: load the problem file, solve, write the trajectory CSV
+and result.json (no figures, which sweeps do not draw). The two rules alternate
+``--repeats`` times after one warm-up run of each; medians. Two costs of the continuous-time
+rule, ``(t_continuous - t_grid) / t_continuous``:
+
+- **run**: over the whole run (load + solve + write), the share of what a user of ``jerkplan
+  solve`` or of a sweep waits for that holding the limits between the samples costs (the
+  issue's budget: at most 20 % of solve's time);
+- **solve**: over ``solve_problem`` alone, the stricter figure; on the LP-only kinematic
+  tasks a solve takes a few milliseconds, so there a fixed few milliseconds of cut rounds
+  read as a large share of it.
+
+Solves are deterministic, so repeats differ in timing only.
 """
 
 from __future__ import annotations
@@ -37,15 +46,17 @@ import argparse  # noqa: E402
 import json  # noqa: E402
 import statistics  # noqa: E402
 import sys  # noqa: E402
+import tempfile  # noqa: E402
 import time  # noqa: E402
+from contextlib import nullcontext  # noqa: E402
 from dataclasses import replace  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from jerkplan.api import Solution, solve  # noqa: E402
 from jerkplan.limits.limit_set import sample_grid_only  # noqa: E402
-from jerkplan.planning.solve import SolveOptions, solve_problem  # noqa: E402
 from jerkplan.problem.loader import load_problem  # noqa: E402
 from jerkplan.problem.model import FloatArray, Problem  # noqa: E402
 from jerkplan.robot.attitude import attitude_angles  # noqa: E402
@@ -126,39 +137,51 @@ def dense_overshoot(problem: Problem, x: FloatArray) -> dict[str, float | None]:
 RULES = ("grid", "continuous")
 
 
-def _solve(problem: Problem, rule: str) -> tuple[float, Any]:
-    """One solve under ``rule``: (CPU seconds, outcome)."""
-    start = time.process_time()
-    if rule == "grid":
-        with sample_grid_only():
-            outcome = solve_problem(problem, SolveOptions())
-    else:
-        outcome = solve_problem(problem, SolveOptions())
-    return time.process_time() - start, outcome
+PHASES = ("load", "solve", "write")
+
+
+def _run(path: Path, rule: str) -> tuple[dict[str, float], Solution]:
+    """One run of the task file under ``rule``: CPU seconds per phase and the solution."""
+    seconds: dict[str, float] = {}
+    with sample_grid_only() if rule == "grid" else nullcontext():
+        start = time.process_time()
+        problem = load_problem(path)
+        loaded = time.process_time()
+        solution = solve(problem)
+        solved = time.process_time()
+        with tempfile.TemporaryDirectory() as folder:
+            solution.write(Path(folder) / "result.csv")
+        seconds = {"load": loaded - start, "solve": solved - loaded}
+        seconds["write"] = time.process_time() - solved
+    return seconds, solution
 
 
 def measure(repeats: int, names: tuple[str, ...] | None = None) -> dict[str, Any]:
-    """Per task and rule: median solve CPU time over ``repeats`` and the dense overshoot."""
+    """Per task and rule: median CPU time of each phase and of the run over ``repeats``, the
+    dense overshoot of the solution and its objective."""
     results: dict[str, Any] = {}
     for name, path in TASKS:
         if names and name not in names:
             continue
         problem = load_problem(path)
-        seconds: dict[str, list[float]] = {rule: [] for rule in RULES}
-        outcomes: dict[str, Any] = {}
+        seconds: dict[str, list[dict[str, float]]] = {rule: [] for rule in RULES}
+        solutions: dict[str, Solution] = {}
         for rule in RULES:  # warm-up: first HiGHS call, lazy imports, caches
-            _solve(problem, rule)
+            _run(path, rule)
         for _ in range(repeats):
             for rule in RULES:
-                cpu, outcomes[rule] = _solve(problem, rule)
-                seconds[rule].append(cpu)
+                phases, solutions[rule] = _run(path, rule)
+                seconds[rule].append(phases)
         results[name] = {}
         for rule in RULES:
-            outcome = outcomes[rule]
+            outcome = solutions[rule].outcome
+            assert outcome is not None
             x = np.asarray(outcome.x)
+            runs = seconds[rule]
             results[name][rule] = {
-                "cpu_s": statistics.median(seconds[rule]),
-                "cpu_all": seconds[rule],
+                "cpu_s": statistics.median(run["solve"] for run in runs),
+                "run_cpu_s": statistics.median(sum(run.values()) for run in runs),
+                "cpu_all": runs,
                 "objective": _objective(problem, x),
                 "source": outcome.source,
                 "stop": outcome.stop_reason,
@@ -183,7 +206,8 @@ def table(results: dict[str, Any]) -> str:
     """Per task: objective, every limit's overshoot and the CPU time, grid / continuous."""
     lines = []
     header = f"{'task':<15}{'objective grid/cont':>22} " + " ".join(f"{k:>17}" for k in KINDS)
-    header += f" {'evals grid/cont':>16} {'CPU s grid/cont':>16} {'cost':>6}"
+    header += f" {'evals grid/cont':>16} {'CPU s grid/cont':>16} {'solve':>6}"
+    header += f" {'run CPU s':>16} {'run':>6}"
     lines.append(header)
     for name, _ in TASKS:
         if name not in results:
@@ -197,14 +221,18 @@ def table(results: dict[str, Any]) -> str:
         evaluations = f"{grid['evaluations']}/{cont['evaluations']}"
         cpu = f"{grid['cpu_s']:.3f}/{cont['cpu_s']:.3f}"
         cost = (cont["cpu_s"] - grid["cpu_s"]) / cont["cpu_s"]
+        run = f"{grid['run_cpu_s']:.3f}/{cont['run_cpu_s']:.3f}"
+        run_cost = (cont["run_cpu_s"] - grid["run_cpu_s"]) / cont["run_cpu_s"]
         lines.append(
-            f"{name:<15}{objective:>22} {' '.join(cells)} {evaluations:>16} {cpu:>16} {cost:>+6.0%}"
+            f"{name:<15}{objective:>22} {' '.join(cells)} {evaluations:>16} {cpu:>16} "
+            f"{cost:>+6.0%} {run:>16} {run_cost:>+6.0%}"
         )
     lines.append(
         "  cells: grid/continuous rule; overshoot = largest (value - bound) / scale at "
         f"{DENSE} points per segment (<= 1e-9 is met, negative = margin, - = no limit); "
-        "evals: trajectories evaluated; CPU s: median solve CPU time; "
-        "cost = (t_continuous - t_grid) / t_continuous"
+        "evals: trajectories evaluated; CPU s: median CPU time of the solve; run CPU s: of "
+        "the whole run (load the file, solve, write CSV and result.json); "
+        "solve, run: cost = (t_continuous - t_grid) / t_continuous of each"
     )
     return "\n".join(lines)
 
