@@ -28,8 +28,7 @@ def test_the_watch_stops_after_iterations_at_round_off_with_the_rows_met() -> No
         (1.0, 0.0),  # the first iterate: nothing to compare with
         (0.9, 0.0),  # progress
         (0.9, -1e-6),  # flat, but a row broken by 1e-6: not at round-off
-        (0.9, -1e-10),  # flat, rows met within the tolerance: 1
-        (0.9 - 1e-14, 0.0),  # flat: 2, stops
+        (0.9, -1e-10),  # flat, rows met within the tolerance: stops
         (0.8, 0.0),
     ]
     stopped_at = None
@@ -41,8 +40,8 @@ def test_the_watch_stops_after_iterations_at_round_off_with_the_rows_met() -> No
         except StopIteration:
             stopped_at = iteration
             break
-    assert _FLAT == 2
-    assert stopped_at == 4
+    assert _FLAT == 1
+    assert stopped_at == 3
     assert FEASIBILITY_TOLERANCE >= 1e-10
 
 

@@ -28,8 +28,9 @@ _ACTIVE = 1e-6
 _HOP_GAIN = 1e-10
 """Relative gain a hop must make: less is the same vertex again, to round-off."""
 
-_FLAT = 2
-"""SLSQP stops after this many iterations in a row at round-off (`_StallWatch`)."""
+_FLAT = 1
+"""SLSQP stops after this many iterations in a row at round-off (`_StallWatch`): its own test
+with the rows met within `FEASIBILITY_TOLERANCE` instead of a violation sum below ``ftol``."""
 
 _SAME_RELAXED = 1e-8
 """Relaxed points of two hops over one row this close (a fraction of the search box's width
