@@ -196,3 +196,23 @@ def test_samples_outside_the_box_are_clipped_and_the_mean_stays_inside() -> None
 def test_too_few_offspring_is_refused() -> None:
     with pytest.raises(ValueError, match="at least 2 offspring"):
         Parameters.default(1, 3)
+
+
+def test_a_collapsed_distribution_restarts_at_the_best_member() -> None:
+    op = CMA(_run(2, 4), CMASettings(sigma=0.1, tol_x=0.05))
+    pop = np.array([[0.9, 0.9], [0.2, 0.7], [0.5, 0.5], [0.1, 0.1]])
+    ranks = np.array([3, 0, 1, 2])  # member 1 is the best
+    ctx = Context(population=pop, ranks=ranks, progress=0.0, encoding="real")
+    rng = np.random.default_rng(0)
+    op(rng, pop[None, :, :], ctx)
+    assert op.strategy is not None and op.restarts == 0
+    np.testing.assert_array_equal(op.strategy.mean, pop[1])  # the start: the best member
+    op.strategy.mean = np.array([0.4, 0.4])
+    op.strategy.sigma = 0.01  # sigma sqrt(max eig C) = 0.01 < tol_x
+    op(rng, pop[None, :, :], ctx)
+    assert op.restarts == 1 and op.strategy.sigma == 0.1
+    np.testing.assert_array_equal(op.strategy.mean, pop[1])
+    np.testing.assert_array_equal(op.strategy.C, np.eye(2))
+    op.strategy.d = np.array([1.0, 1e-8])  # condition 1e16 > max_condition
+    op(rng, pop[None, :, :], ctx)
+    assert op.restarts == 2
