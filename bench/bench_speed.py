@@ -317,11 +317,12 @@ def _fmt(value: float, digits: int = 3) -> str:
 
 
 def _ratio(value: float, cma: float) -> str:
-    """``value / cma`` of two medians; ``0 (CMA-ES: never)`` when only the method reached it."""
+    """``value / cma`` of two medians; ``CMA-ES never`` when only the method reached it (the
+    ratio to an infinite median, which would print as a misleading 0)."""
     if not np.isfinite(value):
         return "-"
     if not np.isfinite(cma):
-        return "0 (CMA-ES: never)"
+        return "CMA-ES never"
     return _fmt(value / cma, 2)
 
 
