@@ -12,8 +12,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+import highspy
 import numpy as np
-from highspy import _core
+
+try:  # the bare solver: highspy.Highs adds Python log callbacks and prints a banner
+    from highspy._core import _Highs as _Solver
+except ImportError:  # another highspy layout: the public class (it prints the HiGHS banner)
+    from highspy import Highs as _Solver
 
 from jerkplan.problem.model import FloatArray
 
@@ -55,8 +60,7 @@ class IncrementalLP:
         self.lower = np.asarray(lower, dtype=np.float64)
         self.upper = np.asarray(upper, dtype=np.float64)
         self._n = int(cost.size)
-        # the bare solver: highspy.Highs adds Python log callbacks (and prints a banner)
-        self._highs = _core._Highs()
+        self._highs = _Solver()
         options: dict[str, bool | int | float | str] = {
             "output_flag": False,
             "primal_feasibility_tolerance": FEASIBILITY_TOLERANCE,
@@ -112,13 +116,13 @@ class IncrementalLP:
         self._highs.run()
         status = self._highs.getModelStatus()
         message = self._highs.modelStatusToString(status)
-        if status == _core.HighsModelStatus.kOptimal:
+        if status == highspy.HighsModelStatus.kOptimal:
             x = np.asarray(self._highs.getSolution().col_value, dtype=np.float64)
             value = float(self._highs.getInfo().objective_function_value)
             return LPResult("optimal", x, value, message)
         if status in (
-            _core.HighsModelStatus.kInfeasible,
-            _core.HighsModelStatus.kUnboundedOrInfeasible,
+            highspy.HighsModelStatus.kInfeasible,
+            highspy.HighsModelStatus.kUnboundedOrInfeasible,
         ):
             return LPResult("infeasible", None, None, message)
         return LPResult("failed", None, None, message)
