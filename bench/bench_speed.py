@@ -76,6 +76,7 @@ from jerkplan.planning.fitness import ProblemFitness  # noqa: E402
 from jerkplan.planning.solve import SolveOptions, solve_problem  # noqa: E402
 from jerkplan.problem.loader import load_problem  # noqa: E402
 from jerkplan.problem.model import FloatArray, Problem  # noqa: E402
+from jerkplan.problem.overrides import parse_overrides  # noqa: E402
 from jerkplan.trajectory.baseline import baseline_knots  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -102,9 +103,15 @@ Point = tuple[float, int, float]
 """(seconds since the method started, evaluations spent, feasible objective)."""
 
 
+GENERATIONS: int | None = None
+"""``--generations``: every task's ``ga.generations`` instead of its file's (set before the
+workers fork, so they inherit it)."""
+
+
 @cache
 def _problem(task: str) -> Problem:
-    return load_problem(TASKS[task])
+    texts = () if GENERATIONS is None else (f"ga.generations={GENERATIONS}",)
+    return load_problem(TASKS[task], parse_overrides(texts))
 
 
 class Recorder:
@@ -374,6 +381,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--methods", nargs="+", choices=METHODS, default=list(METHODS))
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument(
+        "--generations",
+        type=int,
+        default=None,
+        help="every task's ga.generations (the budget is population x generations for every "
+        "method); default: the task file's",
+    )
+    parser.add_argument(
         "--best-known",
         nargs="+",
         default=[],
@@ -385,6 +399,8 @@ def main(argv: list[str] | None = None) -> int:
         ),
     )
     args = parser.parse_args(argv)
+    global GENERATIONS
+    GENERATIONS = args.generations
     known: dict[str, float] = {}
     for item in args.best_known:
         task, _, value = item.partition("=")
