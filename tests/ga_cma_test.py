@@ -9,9 +9,10 @@ import pytest
 from numpy.typing import NDArray
 
 from jerkplan.ga import Evaluation, GASettings, registry, run_ga
-from jerkplan.ga.operators.base import Context, Outcome, RunInfo
+from jerkplan.ga.operators.base import Context, Outcome
 from jerkplan.ga.operators.cma import CMA, CMASettings, Parameters, Strategy, shorten
 from jerkplan.ga.presets import PRESETS
+from tests.ga_shade_test import real_run
 
 
 def test_parameters_by_hand_for_lambda_4_in_2_dimensions() -> None:
@@ -103,22 +104,10 @@ def test_shorten_caps_the_mahalanobis_length_of_repaired_steps() -> None:
     np.testing.assert_allclose(out, [[cap, 0.0], [0.1, 0.0]], rtol=1e-15)
 
 
-def _run(length: int, offspring: int) -> RunInfo:
-    return RunInfo(
-        seed=0,
-        population=offspring,
-        offspring=offspring,
-        generations=10,
-        encoding="real",
-        length=length,
-        dims=length,
-    )
-
-
 def test_tell_ranks_by_debs_rules_feasible_first() -> None:
     # the infeasible children have the lowest objectives (0 and 1); Deb's rules rank the
     # feasible ones first (by objective: child 2, then child 1), then the infeasible ones
-    op = CMA(_run(2, 4), CMASettings(sigma=0.1))
+    op = CMA(real_run(2, 4), CMASettings(sigma=0.1))
     pop = np.full((4, 2), 0.5)
     ctx = Context(population=pop, ranks=np.arange(4), progress=0.0, encoding="real")
     children = op(np.random.default_rng(3), pop[None, :, :], ctx)[0]
@@ -199,7 +188,7 @@ def test_too_few_offspring_is_refused() -> None:
 
 
 def test_a_collapsed_distribution_restarts_at_the_best_member() -> None:
-    op = CMA(_run(2, 4), CMASettings(sigma=0.1, tol_x=0.05))
+    op = CMA(real_run(2, 4), CMASettings(sigma=0.1, tol_x=0.05))
     pop = np.array([[0.9, 0.9], [0.2, 0.7], [0.5, 0.5], [0.1, 0.1]])
     ranks = np.array([3, 0, 1, 2])  # member 1 is the best
     ctx = Context(population=pop, ranks=ranks, progress=0.0, encoding="real")

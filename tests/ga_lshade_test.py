@@ -7,23 +7,14 @@ import pytest
 from numpy.typing import NDArray
 
 from jerkplan.ga import Evaluation, GASettings, registry, run_ga
-from jerkplan.ga.operators.base import Context, RunInfo
+from jerkplan.ga.operators.base import Context
 from jerkplan.ga.operators.lshade import LSHADE, LSHADESettings, lehmer_mean, weights
 from jerkplan.ga.presets import PRESETS
-from tests.ga_shade_test import POP, outcome
+from tests.ga_shade_test import POP, outcome, real_run
 
 
 def lshade(memory: int = 2, population: int = 4, length: int = 2, **kw: float) -> LSHADE:
-    run = RunInfo(
-        seed=0,
-        population=population,
-        offspring=population,
-        generations=10,
-        encoding="real",
-        length=length,
-        dims=length,
-    )
-    return LSHADE(run, LSHADESettings(memory=memory, **kw))  # type: ignore[arg-type]
+    return LSHADE(real_run(length, population), LSHADESettings(memory=memory, **kw))  # type: ignore[arg-type]
 
 
 def test_memory_update_by_hand_is_the_weighted_lehmer_mean_of_f_and_cr() -> None:

@@ -23,11 +23,21 @@ POP = np.array([[0.1, 0.1], [0.2, 0.2], [0.3, 0.3], [0.4, 0.4]])
 KIDS = np.array([[0.15, 0.1], [0.25, 0.2], [0.35, 0.3], [0.45, 0.4]])
 
 
-def shade(memory: int = 2) -> SHADE:
-    run = RunInfo(
-        seed=0, population=4, offspring=4, generations=10, encoding="real", length=2, dims=2
+def real_run(length: int = 2, population: int = 4) -> RunInfo:
+    """A real-coded run of ``population`` members, as many offspring, ``length`` genes."""
+    return RunInfo(
+        seed=0,
+        population=population,
+        offspring=population,
+        generations=10,
+        encoding="real",
+        length=length,
+        dims=length,
     )
-    return SHADE(run, SHADESettings(memory=memory))
+
+
+def shade(memory: int = 2) -> SHADE:
+    return SHADE(real_run(), SHADESettings(memory=memory))
 
 
 def outcome(
