@@ -15,6 +15,7 @@ import pytest
 
 from jerkplan.limits import FEASIBILITY_TOLERANCE, LIMIT_KINDS, LimitSet
 from jerkplan.limits.attitude_check import attitude_maximum
+from jerkplan.planning.report import build_report
 from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, JointBounds, Problem
 from jerkplan.robot.attitude import attitude_angles
@@ -202,6 +203,36 @@ def test_the_attitude_between_samples_agrees_with_an_error_controlled_integratio
         # located: above by the estimate only (the screen's bound adds its curvature term)
         assert judging.resolution == "screen" or judged <= reference + 1e-8
     assert integrated.time == pytest.approx(float(times[np.argmax(angles)]), abs=1e-3)
+
+
+@pytest.mark.parametrize("seed", [0, 5])
+def test_a_binding_attitude_the_polish_calls_met_is_met_in_the_report(seed: int) -> None:
+    # Two UR5 motions whose attitude peak lies between samples (a grid coverage term of
+    # 2.6e-7 and 8e-7 rad): the report's error-controlled maximum must be an upper estimate of
+    # the true one (a fourth-order integration 256 times finer than the grid, error < 1e-12
+    # rad) within its error estimate, and that estimate must be below the margin the polish's
+    # rule keeps (twice Richardson's estimate of the grid's error: 8e-9 and 3e-8 rad here), so
+    # that with the limit at the polish's verdict both agree that it is met.
+    problem = load_problem(Path(__file__).resolve().parents[1] / "configs" / "ur5-spacecraft.yaml")
+    base = baseline_knots(problem.spline)
+    x = base + 0.2 * np.random.default_rng(seed).normal(size=base.size)
+    integrated = attitude_maximum(problem, x)
+    _, angles = _fine_attitude(problem, x, 256 * (problem.spline.samples_per_segment - 1) + 1)
+    reference = float(angles.max())
+    assert integrated.error_estimate <= 5e-10
+    assert -1e-12 <= integrated.value - reference <= integrated.error_estimate
+    exact = LimitSet(problem)
+    attitude = LIMIT_KINDS.index("base_attitude")
+    located = float(exact.limits[attitude].peak(exact.motion(x[None, :]))[0, 0])
+    near = replace(problem, limits=replace(problem.limits, base_attitude=located))
+    polish_rule = LimitSet(near, every_peak=False)  # located peak plus twice Richardson's
+    judged = float(polish_rule.limits[attitude].peak(polish_rule.motion(x[None, :]))[0, 0])
+    assert judged >= reference - 1e-12
+    binding = replace(problem, limits=replace(problem.limits, base_attitude=judged + 1e-12))
+    judging = LimitSet(binding, every_peak=False)
+    assert judging.violations(judging.motion(x[None, :]))[0, attitude] <= FEASIBILITY_TOLERANCE
+    report = next(lm for lm in build_report(binding, x).limits if lm.kind == "base_attitude")
+    assert not report.violated  # x breaks other limits of the file: they do not matter here
 
 
 def _fine_attitude(
