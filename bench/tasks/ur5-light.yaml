@@ -44,6 +44,8 @@ ga:
   preset: default
   seed: 1
   population: 100
-  generations: 300
+  # The paper task's budget (60,000 evaluations), so that no method gets less at D = 24-28
+  # than at D = 8; solve's stall rule ends its GA long before (generation 61).
+  generations: 600
 sampling:
   per_segment: 50
