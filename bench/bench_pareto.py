@@ -23,9 +23,24 @@ evaluations actually spent, and the issue's two targets (jerkplan nsga2 median >
 jerkplan front at <= E / 2 evaluations >= pymoo's median at E). ``--diagnose`` adds pymoo
 with Deb et al. 2002's choices where its defaults differ (SBX eta 20, every child mutated,
 the mating tournament by rank then crowding instead of domination then crowding) and
-jerkplan ``nsga2`` keeping duplicate children (``eliminate_duplicates: false``); they do not
-move the reference point. Seeds run on a pool of 2
-worker processes (one BLAS thread each).
+jerkplan ``nsga2`` keeping duplicate children (``eliminate_duplicates: false``) and
+``jerkplan NSGA-II with pymoo's parameters`` (the ``nsga2`` preset with pymoo's SBX eta 15 and
+a mutation rate of 0.9 / D per gene, the per-gene rate of pymoo's ``PM(prob=0.9)``: the
+implementations compared at the same settings); they do not move the reference point.
+``--extra`` adds any of these rows, or pymoo's defaults with one of Deb's choices at a time
+(``pymoo-eta20``, ``pymoo-pm1``, ``pymoo-rank``), to learn which default carries a
+difference. With extras (or ``--intervals``) each method's median ratio to pymoo's is
+printed with a 90 % bootstrap interval over the seeds (each method's seeds resampled
+separately, 2,000 resamples, fixed generator).
+
+Every run's front is deterministic per seed, so runs can be kept and re-reported:
+``--save FILE.npz`` stores them; ``--load FILE.npz`` (repeatable, later files replacing
+earlier runs of the same method and seed) reports from stored runs instead of running,
+taking seeds 1 .. ``--seeds`` only, so a 30-seed run also gives the exact 10-seed report
+(the reference point is recomputed from the fronts of the seeds reported).
+``--methods`` limits what runs (for example only ``nsga2`` after a change to it, loaded
+with an earlier run's pymoo and front runs of the same fitness). Seeds run on a pool of
+``--workers`` (default 2) worker processes (one BLAS thread each).
 """
 
 from __future__ import annotations
@@ -40,7 +55,7 @@ import multiprocessing  # noqa: E402
 import statistics  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
-from dataclasses import dataclass  # noqa: E402
+from dataclasses import dataclass, replace  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -63,6 +78,28 @@ POPULATION = 100
 POLISH_RESERVE = 300
 Floats = NDArray[np.float64]
 
+MAIN = {"nsga2": "jerkplan nsga2", "pymoo": "pymoo NSGA2", "front": "jerkplan front"}
+"""The methods of the issue's targets: only their fronts set the reference point."""
+EXTRA = {
+    "pymoo-deb": "pymoo as Deb",
+    "nsga2-duplicates": "jerkplan nsga2, duplicates kept",
+    "nsga2-pymoo": "jerkplan NSGA-II with pymoo's parameters",
+    "pymoo-eta20": "pymoo, SBX eta 20 only",
+    "pymoo-pm1": "pymoo, every child mutated only",
+    "pymoo-rank": "pymoo, rank tournament only",
+}
+"""Diagnostic rows (``--extra``): labels by key."""
+DIAGNOSE = ("pymoo-deb", "nsga2-duplicates", "nsga2-pymoo")
+PYMOO_DEFAULTS = {"eta": 15.0, "mutated": 0.9, "tournament": "comp_by_dom_and_crowding"}
+PYMOO_VARIANTS = {
+    "pymoo": {},
+    "pymoo-deb": {"eta": 20.0, "mutated": 1.0, "tournament": "comp_by_rank_and_crowding"},
+    "pymoo-eta20": {"eta": 20.0},
+    "pymoo-pm1": {"mutated": 1.0},
+    "pymoo-rank": {"tournament": "comp_by_rank_and_crowding"},
+}
+"""pymoo's NSGA2 settings that differ from its defaults, per method key."""
+
 
 @dataclass(frozen=True)
 class Run:
@@ -73,10 +110,9 @@ class Run:
     seconds: float
 
 
-def _jerkplan(
-    task: Path, preset: str, seed: int, evaluations: int, duplicates: bool | None = None
-) -> Run:
+def _jerkplan(task: Path, method: str, seed: int, evaluations: int) -> Run:
     problem = load_problem(task)
+    preset = "front" if method == "front" else "nsga2"
     generations = max(2, evaluations // POPULATION)
     if preset == "front":
         # seeding spends SEED_SHARE of the front run's budget per non-jerk objective and the
@@ -85,31 +121,41 @@ def _jerkplan(
         share = 1.0 + SEED_SHARE * sum(k != problem.objective for k in problem.objectives)
         generations = max(2, int((evaluations / 2 - POLISH_RESERVE) / share) // POPULATION)
     started = time.perf_counter()
-    problem = _with_preset(problem, preset, duplicates)
+    problem = _with_preset(problem, preset, _overrides(method, problem.spline.dimension))
     outcome = solve_front(
         problem, SolveOptions(seed=seed, generations=generations, population=POPULATION)
     )
     seconds = time.perf_counter() - started
     front = outcome.objectives if outcome.feasible else np.zeros((0, len(problem.objectives)))
-    name = f"jerkplan {preset}" + ("" if duplicates is None else ", duplicates kept")
-    return Run(name, seed, front, outcome.evaluations, seconds)
+    return Run(method, seed, front, outcome.evaluations, seconds)
 
 
-def _with_preset(problem: Problem, preset: str, duplicates: bool | None = None) -> Problem:
-    from dataclasses import replace
+def _overrides(method: str, dimension: int) -> dict[str, object]:
+    """GA settings of a jerkplan method beyond its preset's."""
+    if method == "nsga2-duplicates":
+        return {"eliminate_duplicates": False}
+    if method == "nsga2-pymoo":
+        # pymoo's SBX(eta=15) and PM(prob=0.9): each child mutated with probability 0.9, each
+        # of its genes then with 1/D, is a per-gene rate of 0.9 / D (jerkplan draws the genes
+        # independently, pymoo the child first: the same rate, slightly different joint law)
+        return {
+            "crossover": {"name": "sbx", "probability": 0.9, "eta": 15.0, "per_variable": 0.5},
+            "mutation": {"name": "polynomial", "probability": 0.9 / dimension, "eta": 20.0},
+        }
+    return {}
 
+
+def _with_preset(problem: Problem, preset: str, overrides: dict[str, object]) -> Problem:
     from jerkplan.ga import GASettings
 
-    settings: dict[str, object] = {"preset": preset, "seed": 1}
-    if duplicates is not None:
-        settings["eliminate_duplicates"] = not duplicates
+    settings: dict[str, object] = {"preset": preset, "seed": 1, **overrides}
     return replace(problem, ga=GASettings.model_validate(settings))
 
 
-def _pymoo(task: Path, seed: int, evaluations: int, as_deb: bool = False) -> Run:
-    """pymoo's NSGA2 with its defaults; ``as_deb``: with Deb et al. 2002's choices instead
-    where pymoo's defaults differ (SBX eta 20, every child mutated, the mating tournament by
-    rank then crowding), duplicates still eliminated."""
+def _pymoo(task: Path, method: str, seed: int, evaluations: int) -> Run:
+    """pymoo's NSGA2 with its defaults, or with those of `PYMOO_VARIANTS` [method] changed
+    (SBX eta; the share of children mutated; the mating tournament's type), duplicates
+    always eliminated."""
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.problem import Problem as PymooProblem
     from pymoo.operators.crossover.sbx import SBX
@@ -136,32 +182,86 @@ def _pymoo(task: Path, seed: int, evaluations: int, as_deb: bool = False) -> Run
             out["G"] = ev.violation  # >= 0 violated, 0 met: pymoo's CV is their sum
 
     started = time.perf_counter()
+    changed = PYMOO_VARIANTS[method]
     algorithm = NSGA2()
-    if as_deb:
-        algorithm = NSGA2(crossover=SBX(eta=20, prob=0.9), mutation=PM(eta=20, prob=1.0))
-        algorithm.tournament_type = "comp_by_rank_and_crowding"
+    if changed:
+        choice = {**PYMOO_DEFAULTS, **changed}
+        algorithm = NSGA2(
+            crossover=SBX(eta=choice["eta"], prob=0.9), mutation=PM(eta=20, prob=choice["mutated"])
+        )
+        algorithm.tournament_type = choice["tournament"]
     result = minimize(Wrapped(), algorithm, ("n_eval", evaluations), seed=seed, verbose=False)
     seconds = time.perf_counter() - started
     pop = result.pop
     F = pop.get("F")
     cv = pop.get("CV").reshape(-1)
     keep = feasible_front(F, np.where(cv <= 0.0, 0.0, cv))
-    # judged again exactly, as jerkplan's solve_front judges the front its GA returns
-    judged = ObjectivesFitness(problem, problem.objectives, resolution="exact")(pop.get("X")[keep])
-    front = judged.objectives[feasible_front(judged.objectives, judged.violation.sum(axis=1))]
-    name = "pymoo as Deb" if as_deb else "pymoo NSGA2"
-    return Run(name, seed, front, fitness.evaluations, seconds)
+    front = np.zeros((0, len(problem.objectives)))
+    if keep.size:
+        # judged again exactly, as jerkplan's solve_front judges the front its GA returns
+        exact = ObjectivesFitness(problem, problem.objectives, resolution="exact")
+        judged = exact(pop.get("X")[keep])
+        front = judged.objectives[feasible_front(judged.objectives, judged.violation.sum(axis=1))]
+    return Run(method, seed, front, fitness.evaluations, seconds)
 
 
 def _job(args: tuple[str, str, int, int]) -> Run:
     method, task, seed, evaluations = args
-    if method == "pymoo":
-        return _pymoo(Path(task), seed, evaluations)
-    if method == "pymoo-deb":
-        return _pymoo(Path(task), seed, evaluations, as_deb=True)
-    if method == "nsga2-duplicates":
-        return _jerkplan(Path(task), "nsga2", seed, evaluations, duplicates=True)
+    if method in PYMOO_VARIANTS:
+        return _pymoo(Path(task), method, seed, evaluations)
     return _jerkplan(Path(task), method, seed, evaluations)
+
+
+def _label(method: str) -> str:
+    return MAIN.get(method) or EXTRA[method]
+
+
+def _save(path: Path, runs: list[Run], task: str, evaluations: int) -> None:
+    """Every run's front and counts in one .npz (keys run<i>_front; a table of the rest)."""
+    arrays: dict[str, NDArray[np.generic]] = {f"run{i}_front": r.front for i, r in enumerate(runs)}
+    arrays["methods"] = np.array([r.method for r in runs])
+    arrays["seeds"] = np.array([r.seed for r in runs])
+    arrays["evaluations"] = np.array([r.evaluations for r in runs])
+    arrays["seconds"] = np.array([r.seconds for r in runs])
+    arrays["task"] = np.array(task)
+    arrays["budget"] = np.array(evaluations)
+    tmp = path.with_name(path.name + ".part.npz")
+    np.savez(tmp, **arrays)  # type: ignore[arg-type]
+    os.replace(tmp, path)
+
+
+def _load(paths: list[Path], task: str, evaluations: int) -> dict[tuple[str, int], Run]:
+    """Runs by (method, seed) from .npz files written by ``--save``, later files winning."""
+    runs: dict[tuple[str, int], Run] = {}
+    for path in paths:
+        with np.load(path) as data:
+            if str(data["task"]) != task or int(data["budget"]) != evaluations:
+                raise SystemExit(
+                    f"{path}: runs of {data['task']} at E = {int(data['budget'])}, "
+                    f"expected {task} at E = {evaluations}"
+                )
+            for i, method in enumerate(data["methods"]):
+                run = Run(
+                    str(method),
+                    int(data["seeds"][i]),
+                    np.asarray(data[f"run{i}_front"], dtype=np.float64),
+                    int(data["evaluations"][i]),
+                    float(data["seconds"][i]),
+                )
+                runs[(run.method, run.seed)] = run
+    return runs
+
+
+def _median_ratio_interval(
+    mine: list[float], theirs: list[float], rng: np.random.Generator, resamples: int = 2000
+) -> tuple[float, float]:
+    """5th and 95th percentiles of median(mine*) / median(theirs*) over bootstrap resamples
+    of each list separately (the methods' seeds are not paired)."""
+    a, b = np.asarray(mine), np.asarray(theirs)
+    ra = np.median(a[rng.integers(0, a.size, size=(resamples, a.size))], axis=1)
+    rb = np.median(b[rng.integers(0, b.size, size=(resamples, b.size))], axis=1)
+    low, high = np.percentile(ra / rb, [5.0, 95.0])
+    return float(low), float(high)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -173,70 +273,124 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--diagnose",
         action="store_true",
-        help="also run pymoo with Deb's choices and jerkplan nsga2 keeping duplicates",
+        help="also run pymoo with Deb's choices, jerkplan nsga2 keeping duplicates and jerkplan "
+        "NSGA-II with pymoo's parameters",
+    )
+    parser.add_argument(
+        "--extra", action="append", choices=sorted(EXTRA), default=[], help="add a diagnostic row"
+    )
+    parser.add_argument(
+        "--methods",
+        default=",".join(MAIN),
+        help="comma-separated main methods to run (default: all three)",
+    )
+    parser.add_argument("--intervals", action="store_true", help="print bootstrap intervals")
+    parser.add_argument("--save", type=Path, help="store every run's front (.npz)")
+    parser.add_argument(
+        "--load", type=Path, action="append", default=[], help="report from stored runs"
     )
     args = parser.parse_args(argv)
     task = TASKS[args.task]
     E = args.evaluations
-    jobs = [
-        (method, str(task), seed, E)
-        for seed in range(1, args.seeds + 1)
-        for method in ("nsga2", "pymoo", "front")
-        + (("pymoo-deb", "nsga2-duplicates") if args.diagnose else ())
-    ]
+    extras = list(dict.fromkeys([*(DIAGNOSE if args.diagnose else ()), *args.extra]))
+    chosen = [m for m in args.methods.split(",") if m]
+    unknown = [m for m in chosen if m not in MAIN]
+    if unknown:
+        parser.error(f"--methods: unknown {', '.join(unknown)}; expected some of {', '.join(MAIN)}")
+    wanted = [*chosen, *extras]
+    seeds = range(1, args.seeds + 1)
     started = time.perf_counter()
-    with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
-        runs = pool.map(_job, jobs)
-    wall = time.perf_counter() - started
-    main = ("jerkplan nsga2", "pymoo NSGA2", "jerkplan front")  # only these set the reference
-    fronts = [r.front for r in runs if r.front.shape[0] and r.method in main]
+    stored = _load(args.load, task.name, E)
+    if args.load:
+        runs = [stored[key] for key in sorted(stored) if key[1] in seeds]
+        wall = 0.0
+    else:
+        jobs = [(method, str(task), seed, E) for seed in seeds for method in wanted]
+        with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
+            runs = pool.map(_job, jobs)
+        wall = time.perf_counter() - started
+    if args.save:
+        _save(args.save, runs, task.name, E)
+        print(f"saved {len(runs)} runs to {args.save}")
+    present = {r.method for r in runs}
+    if not set(MAIN) <= present:
+        print(
+            f"no report: the runs hold {', '.join(sorted(present))}, not all of {', '.join(MAIN)}"
+        )
+        return 0
+    methods = [*MAIN, *[m for m in EXTRA if m in {r.method for r in runs}]]
+    counts = {m: sum(r.method == m for r in runs) for m in methods}
+    fronts = [r.front for r in runs if r.front.shape[0] and r.method in MAIN]
     union = np.vstack(fronts)
     reference = 1.1 * union.max(axis=0)
-    methods = ("jerkplan nsga2", "pymoo NSGA2", "jerkplan front") + (
-        ("pymoo as Deb", "jerkplan nsga2, duplicates kept") if args.diagnose else ()
-    )
     load = os.getloadavg()[0]
     print(f"bench_pareto: {task.relative_to(ROOT)}, E = {E} evaluations, {args.seeds} seeds")
+    if args.load:
+        print(f"runs loaded from {', '.join(str(p) for p in args.load)}, seeds 1..{args.seeds}")
+        if len(set(counts.values())) > 1:
+            print(f"runs per method: {counts}")
     print(f"reference point (1.1 x nadir of all fronts): {np.array2string(reference, precision=4)}")
-    print(f"wall {wall:.0f} s on {args.workers} workers; load average {load:.1f} at the end")
+    if not args.load:
+        print(f"wall {wall:.0f} s on {args.workers} workers; load average {load:.1f} at the end")
     print()
+    width = max(31, *(len(_label(m)) for m in methods))
     print(
-        f"{'method':31s} {'median HV':>12s} {'min HV':>10s} {'max HV':>10s} "
+        f"{'method':{width}s} {'median HV':>12s} {'min HV':>10s} {'max HV':>10s} "
         f"{'median evals':>13s} {'median s':>9s} {'median size':>12s}"
     )
     medians: dict[str, float] = {}
+    volumes: dict[str, list[float]] = {}
     for method in methods:
         mine = [r for r in runs if r.method == method]
         hv = [pareto.hypervolume(r.front, reference) if r.front.size else 0.0 for r in mine]
+        volumes[method] = hv
         medians[method] = statistics.median(hv)
         print(
-            f"{method:31s} {medians[method]:12.5g} {min(hv):10.5g} {max(hv):10.5g} "
+            f"{_label(method):{width}s} {medians[method]:12.5g} {min(hv):10.5g} {max(hv):10.5g} "
             f"{statistics.median(r.evaluations for r in mine):13.0f} "
             f"{statistics.median(r.seconds for r in mine):9.1f} "
             f"{statistics.median(r.front.shape[0] for r in mine):12.0f}"
         )
     print()
-    ratio = medians["jerkplan nsga2"] / medians["pymoo NSGA2"]
-    front_evals = statistics.median(r.evaluations for r in runs if r.method == "jerkplan front")
+    ratio = medians["nsga2"] / medians["pymoo"]
+    front_evals = statistics.median(r.evaluations for r in runs if r.method == "front")
     print(
         f"target 1: jerkplan nsga2 median HV >= pymoo's: ratio {ratio:.4f} "
         f"({'met' if ratio >= 1.0 else 'NOT met'})"
     )
-    ratio2 = medians["jerkplan front"] / medians["pymoo NSGA2"]
+    ratio2 = medians["front"] / medians["pymoo"]
     half = front_evals <= E / 2
     print(
         f"target 2: jerkplan front with {front_evals:.0f} evaluations (<= {E // 2}: "
         f"{'yes' if half else 'no'}) reaches pymoo's median HV at {E}: ratio {ratio2:.4f} "
         f"({'met' if ratio2 >= 1.0 and half else 'NOT met'})"
     )
-    if args.diagnose:
+    if {"pymoo-deb", "nsga2-duplicates"} <= set(methods):
         print(
             "diagnosis: jerkplan nsga2 / pymoo as Deb: "
-            f"{medians['jerkplan nsga2'] / medians['pymoo as Deb']:.4f}; pymoo as Deb / pymoo "
-            f"NSGA2: {medians['pymoo as Deb'] / medians['pymoo NSGA2']:.4f}; jerkplan nsga2 / "
+            f"{medians['nsga2'] / medians['pymoo-deb']:.4f}; pymoo as Deb / pymoo "
+            f"NSGA2: {medians['pymoo-deb'] / medians['pymoo']:.4f}; jerkplan nsga2 / "
             f"its run keeping duplicates: "
-            f"{medians['jerkplan nsga2'] / medians['jerkplan nsga2, duplicates kept']:.4f}"
+            f"{medians['nsga2'] / medians['nsga2-duplicates']:.4f}"
         )
+    if len(methods) > len(MAIN) or args.intervals:
+        print()
+        print("median HV / pymoo NSGA2's median, with a 90 % bootstrap interval over the seeds:")
+        rng = np.random.default_rng(0)
+        for method in methods:
+            if method == "pymoo":
+                continue
+            low, high = _median_ratio_interval(volumes[method], volumes["pymoo"], rng)
+            print(
+                f"  {_label(method):{width}s} {medians[method] / medians['pymoo']:.4f} "
+                f"[{low:.4f}, {high:.4f}]"
+            )
+        if "nsga2-pymoo" in methods:
+            low, high = _median_ratio_interval(volumes["nsga2"], volumes["nsga2-pymoo"], rng)
+            print(
+                f"  jerkplan nsga2 / jerkplan NSGA-II with pymoo's parameters: "
+                f"{medians['nsga2'] / medians['nsga2-pymoo']:.4f} [{low:.4f}, {high:.4f}]"
+            )
     return 0
 
 
