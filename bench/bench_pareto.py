@@ -252,6 +252,12 @@ def _load(paths: list[Path], task: str, evaluations: int) -> dict[tuple[str, int
     return runs
 
 
+def _ratio(a: float, b: float) -> float:
+    """a / b; inf (or nan for 0 / 0) when b is 0, as for a method that found nothing feasible."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return float(np.float64(a) / np.float64(b))
+
+
 def _median_ratio_interval(
     mine: list[float], theirs: list[float], rng: np.random.Generator, resamples: int = 2000
 ) -> tuple[float, float]:
@@ -260,7 +266,8 @@ def _median_ratio_interval(
     a, b = np.asarray(mine), np.asarray(theirs)
     ra = np.median(a[rng.integers(0, a.size, size=(resamples, a.size))], axis=1)
     rb = np.median(b[rng.integers(0, b.size, size=(resamples, b.size))], axis=1)
-    low, high = np.percentile(ra / rb, [5.0, 95.0])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        low, high = np.percentile(ra / rb, [5.0, 95.0])
     return float(low), float(high)
 
 
@@ -352,13 +359,13 @@ def main(argv: list[str] | None = None) -> int:
             f"{statistics.median(r.front.shape[0] for r in mine):12.0f}"
         )
     print()
-    ratio = medians["nsga2"] / medians["pymoo"]
+    ratio = _ratio(medians["nsga2"], medians["pymoo"])
     front_evals = statistics.median(r.evaluations for r in runs if r.method == "front")
     print(
         f"target 1: jerkplan nsga2 median HV >= pymoo's: ratio {ratio:.4f} "
         f"({'met' if ratio >= 1.0 else 'NOT met'})"
     )
-    ratio2 = medians["front"] / medians["pymoo"]
+    ratio2 = _ratio(medians["front"], medians["pymoo"])
     half = front_evals <= E / 2
     print(
         f"target 2: jerkplan front with {front_evals:.0f} evaluations (<= {E // 2}: "
@@ -368,10 +375,10 @@ def main(argv: list[str] | None = None) -> int:
     if {"pymoo-deb", "nsga2-duplicates"} <= set(methods):
         print(
             "diagnosis: jerkplan nsga2 / pymoo as Deb: "
-            f"{medians['nsga2'] / medians['pymoo-deb']:.4f}; pymoo as Deb / pymoo "
-            f"NSGA2: {medians['pymoo-deb'] / medians['pymoo']:.4f}; jerkplan nsga2 / "
+            f"{_ratio(medians['nsga2'], medians['pymoo-deb']):.4f}; pymoo as Deb / pymoo "
+            f"NSGA2: {_ratio(medians['pymoo-deb'], medians['pymoo']):.4f}; jerkplan nsga2 / "
             f"its run keeping duplicates: "
-            f"{medians['nsga2'] / medians['nsga2-duplicates']:.4f}"
+            f"{_ratio(medians['nsga2'], medians['nsga2-duplicates']):.4f}"
         )
     if len(methods) > len(MAIN) or args.intervals:
         print()
@@ -382,14 +389,14 @@ def main(argv: list[str] | None = None) -> int:
                 continue
             low, high = _median_ratio_interval(volumes[method], volumes["pymoo"], rng)
             print(
-                f"  {_label(method):{width}s} {medians[method] / medians['pymoo']:.4f} "
+                f"  {_label(method):{width}s} {_ratio(medians[method], medians['pymoo']):.4f} "
                 f"[{low:.4f}, {high:.4f}]"
             )
         if "nsga2-pymoo" in methods:
             low, high = _median_ratio_interval(volumes["nsga2"], volumes["nsga2-pymoo"], rng)
             print(
                 f"  jerkplan nsga2 / jerkplan NSGA-II with pymoo's parameters: "
-                f"{medians['nsga2'] / medians['nsga2-pymoo']:.4f} [{low:.4f}, {high:.4f}]"
+                f"{_ratio(medians['nsga2'], medians['nsga2-pymoo']):.4f} [{low:.4f}, {high:.4f}]"
             )
     return 0
 

@@ -1,0 +1,81 @@
+"""bench_pareto's stored runs and its bootstrap interval (no GA run: synthetic fronts)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bench import bench_pareto
+from bench.bench_pareto import Run, _load, _median_ratio_interval, _save
+
+TASK = "planar2dof-tradeoff.yaml"
+
+
+def _runs() -> list[Run]:
+    """Three seeds of the three main methods; seed 3's pymoo front has a far nadir point."""
+    runs = []
+    for seed in (1, 2, 3):
+        for method, scale in (("nsga2", 1.0), ("pymoo", 1.0), ("front", 1.0)):
+            front = np.array([[1.0, 3.0], [2.0, 2.0], [3.0, 1.0]]) * scale
+            if method == "pymoo" and seed == 3:
+                front = np.array([[1.0, 30.0], [30.0, 1.0]])
+            runs.append(Run(method, seed, front, 100 * seed, 0.5))
+    runs.append(Run("nsga2-pymoo", 1, np.zeros((0, 2)), 100, 0.5))  # nothing feasible
+    return runs
+
+
+def test_saved_runs_load_as_they_were_and_later_files_win(tmp_path: Path) -> None:
+    runs = _runs()
+    first, second = tmp_path / "a.npz", tmp_path / "b.npz"
+    _save(first, runs, TASK, 1000)
+    changed = Run("nsga2", 2, np.array([[0.5, 0.5]]), 7, 1.0)
+    _save(second, [changed], TASK, 1000)
+    loaded = _load([first], TASK, 1000)
+    assert len(loaded) == len(runs)
+    for run in runs:
+        got = loaded[(run.method, run.seed)]
+        assert np.array_equal(got.front, run.front) and got.front.shape == run.front.shape
+        assert (got.evaluations, got.seconds) == (run.evaluations, run.seconds)
+    assert loaded[("nsga2", 2)].evaluations == 200
+    both = _load([first, second], TASK, 1000)
+    assert np.array_equal(both[("nsga2", 2)].front, changed.front)
+    assert both[("nsga2", 2)].evaluations == 7
+    with pytest.raises(SystemExit, match="expected"):
+        _load([first], TASK, 2000)
+    with pytest.raises(SystemExit, match="expected"):
+        _load([first], "other.yaml", 1000)
+
+
+def test_a_report_from_stored_runs_takes_the_reference_of_its_own_seeds(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "runs.npz"
+    _save(path, _runs(), TASK, 10_000)
+    bench_pareto.main(["--load", str(path), "--seeds", "2"])
+    two = capsys.readouterr().out
+    # seeds 1-2: every front is (1,3) (2,2) (3,1): nadir (3, 3), reference (3.3, 3.3)
+    assert "[3.3 3.3]" in two
+    # equal fronts: ratio 1; the staircase's three rectangles, by hand
+    hv = (2.0 - 1.0) * (3.3 - 3.0) + (3.0 - 2.0) * (3.3 - 2.0) + (3.3 - 3.0) * (3.3 - 1.0)
+    assert f"{hv:.5g}" in two
+    assert "ratio 1.0000 (met)" in two
+    bench_pareto.main(["--load", str(path), "--seeds", "3"])
+    three = capsys.readouterr().out
+    assert "[33. 33.]" in three  # seed 3's pymoo front moves the nadir to (30, 30)
+
+
+def test_bootstrap_interval_of_the_median_ratio() -> None:
+    rng = np.random.default_rng(5)
+    mine = list(rng.uniform(2.0, 3.0, 15))
+    theirs = list(rng.uniform(2.0, 3.0, 21))
+    low, high = _median_ratio_interval(mine, theirs, np.random.default_rng(0))
+    assert low < np.median(mine) / np.median(theirs) < high
+    # the ratio of medians scales with either method's hypervolumes: so does the interval
+    scaled = _median_ratio_interval([2.5 * v for v in mine], theirs, np.random.default_rng(0))
+    assert scaled == pytest.approx((2.5 * low, 2.5 * high), rel=1e-12)
+    # a resample's median lies between the smallest and largest value of its list
+    assert low >= min(mine) / max(theirs) and high <= max(mine) / min(theirs)
+    # one seed each: no spread to resample
+    assert _median_ratio_interval([2.0], [4.0], np.random.default_rng(0)) == (0.5, 0.5)
