@@ -1,0 +1,80 @@
+"""Judgements shared by the `LimitSet`s of one problem (`limit_set._SharedJudgements`).
+
+The reference is the same judgement computed with nothing shared (the share emptied before
+every call): a shared motion must be the one a fresh set computes, to the last bit, and a set
+that reads one must go on (its warm start for the next point) exactly as if it had computed it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from jerkplan.limits import LimitSet
+from jerkplan.limits.limit_set import _shared
+from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.trajectory.baseline import baseline_knots
+from tests.problem_files import paper_problem
+
+# limits near the baseline's own peaks, so that many intervals are searched
+LIMITS = (
+    "  v: 3.0\n  a: 3.0\n  tau: 1.2\n  base_force: 2.0\n  base_moment: 0.8\n  base_attitude: 1.2\n"
+)
+
+
+@pytest.fixture(scope="module")
+def planar(tmp_path_factory: pytest.TempPathFactory) -> Problem:
+    return paper_problem(tmp_path_factory.mktemp("shared"), LIMITS, "planar.yaml")
+
+
+def _points(problem: Problem, seed: int) -> FloatArray:
+    """Two nearby knot vectors around the baseline, shape (2, D)."""
+    rng = np.random.default_rng(seed)
+    x = baseline_knots(problem.spline) + 0.05 * rng.standard_normal(problem.spline.dimension)
+    return np.stack([x, x + 1e-4 * rng.standard_normal(x.size)])
+
+
+def _judged(limit_set: LimitSet, X: FloatArray) -> bytes:
+    """Every verdict and located peak of the motion of ``X``, as bytes."""
+    motion = limit_set.motion(X)
+    assert motion.peaks is not None
+    parts = [limit_set.violations(motion), limit_set.margins(motion)]
+    for found in motion.peaks.values():
+        parts += [found.excess, found.time, found.bound]
+    return b"".join(np.ascontiguousarray(part).tobytes() for part in parts)
+
+
+@pytest.mark.parametrize("every_peak", [True, False])
+@pytest.mark.parametrize("seed", range(4))
+def test_a_shared_judgement_is_the_one_a_fresh_set_computes(
+    planar: Problem, seed: int, every_peak: bool
+) -> None:
+    X = _points(planar, seed)
+    _shared.clear()
+    alone = LimitSet(planar, every_peak=every_peak)
+    first, second = _judged(alone, X[:1]), _judged(alone, X[1:])  # the second one warm
+    _shared.clear()
+    LimitSet(planar, every_peak=every_peak).motion(X[:1])  # fills the share
+    reader = LimitSet(planar, every_peak=every_peak)
+    shared = reader.motion(X[:1])
+    assert shared is LimitSet(planar, every_peak=every_peak).motion(X[:1])
+    assert _judged(reader, X[:1]) == first
+    # the reader starts the next point from the shared peaks, as a set that searched them
+    assert _judged(reader, X[1:]) == second
+
+
+def test_a_set_with_a_warm_start_or_another_problem_does_not_read_the_share(
+    planar: Problem,
+) -> None:
+    X = _points(planar, 7)
+    _shared.clear()
+    shared = LimitSet(planar).motion(X[1:])
+    warm = LimitSet(planar)
+    warm.motion(X[:1])
+    assert warm.motion(X[1:]) is not shared  # its own search, from X[0]'s peaks
+    other = replace(planar, objective=planar.objective)  # an equal problem, another object
+    assert LimitSet(other).motion(X[1:]) is not shared
+    assert LimitSet(planar, resolution="grid").motion(X[1:]) is not shared
+    assert LimitSet(planar, every_peak=False).motion(X[1:]) is not shared
