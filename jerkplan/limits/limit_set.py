@@ -143,6 +143,12 @@ def sample_grid_only() -> Iterator[None]:
         _GRID_ONLY.reset(token)
 
 
+def _first_error(motion: SampledMotion) -> FloatArray | None:
+    """The first trajectory's attitude error estimate, (S, Ns), or None."""
+    error = motion.base_attitude_error
+    return None if error is None else error[0]
+
+
 def _kinematic(order: int, motion: SampledMotion) -> FloatArray:
     return motion.kinematic(order)
 
@@ -229,7 +235,8 @@ class LimitSet:
         )
         self._last: tuple[FloatArray, SampledMotion] | None = None
         self._warm: WarmStart | None = None
-        self._recent: dict[bytes, Mapping[str, IntervalPeaks]] = {}
+        # per recent trajectory: its located peaks and its attitude error estimate (S, Ns)
+        self._recent: dict[bytes, tuple[Mapping[str, IntervalPeaks], FloatArray | None]] = {}
         self._around = False
 
     def motion(self, X: FloatArray) -> SampledMotion:
@@ -251,7 +258,7 @@ class LimitSet:
             if key is not None:
                 _shared.put(key, self.problem, motion)
         elif motion.peaks is not None and self.resolution == "exact" and self.dynamic:
-            self._learn(X, motion.peaks)  # what `_exact` would have kept
+            self._learn(X, motion)  # what `_exact` would have kept
         if X.shape[0] == 1:
             self._last = (X.copy(), motion)
         return motion
@@ -281,16 +288,18 @@ class LimitSet:
         of the attitude's, is left out)."""
         centre = X[:1]
         spline = self.problem.spline
-        reference = self._recent.get(centre.tobytes())
-        if reference is None:
-            found = self._exact(centre).peaks
-            assert found is not None
-            reference = found
+        recent = self._recent.get(centre.tobytes())
+        if recent is None:
+            judged = self._exact(centre)
+            assert judged.peaks is not None
+            reference, error = judged.peaks, _first_error(judged)
         else:  # judged just before (the SLP's accepted step): start the next ones from it
+            reference, error = recent
             self._warm = WarmStart.of(reference, spline)
         query = frozen_points(self.dynamic, reference, X.shape[0], spline)
+        # the centre's attitude error was estimated when it was judged: every row reads it
         motion, points = self.sampler.with_points(
-            X, query if query[0].size else None, first_error=True
+            X, query if query[0].size else None, first_error=True, error=error
         )
         return replace(motion, peaks=frozen_peaks(self.dynamic, reference, motion, spline, points))
 
@@ -312,30 +321,37 @@ class LimitSet:
             return self.sampler.at_points(motion, population, segment, sample, t)
 
         peaks = interval_peaks(self.dynamic, motion, spline, evaluate, warm, self.every_peak)
-        self._learn(X, peaks)
-        return replace(motion, peaks=peaks)
+        judged = replace(motion, peaks=peaks)
+        self._learn(X, judged)
+        return judged
 
-    def _learn(self, X: FloatArray, peaks: Mapping[str, IntervalPeaks]) -> None:
-        """Keep the peaks just located for ``X``: the next single trajectory starts from
-        those of the last one (`WarmStart`), and `linearise` reads those of a recent one."""
+    def _learn(self, X: FloatArray, motion: SampledMotion) -> None:
+        """Keep the peaks just located for ``X`` (in ``motion``): the next single trajectory
+        starts from those of the last one (`WarmStart`), and `linearise` reads those of a
+        recent one, with its attitude error estimate."""
+        assert motion.peaks is not None
         if X.shape[0] == 1:
-            self._warm = WarmStart.of(peaks, self.problem.spline)
+            self._warm = WarmStart.of(motion.peaks, self.problem.spline)
         if X.shape[0] <= _WARM_POPULATION:
-            self._remember(X, peaks)
+            self._remember(X, motion)
 
-    def _remember(self, X: FloatArray, peaks: Mapping[str, IntervalPeaks]) -> None:
-        """Keep the peaks of each of a few trajectories, by their knots' bytes, for
-        `linearise` at one of them (the polish linearises at the candidate it accepted)."""
+    def _remember(self, X: FloatArray, motion: SampledMotion) -> None:
+        """Keep the peaks and attitude error of each of a few trajectories, by their knots'
+        bytes, for `linearise` at one of them (the polish linearises at the candidate it
+        accepted)."""
+        assert motion.peaks is not None
+        error = motion.base_attitude_error
         for row in range(X.shape[0]):
-            self._recent[X[row].tobytes()] = {
+            peaks = {
                 kind: IntervalPeaks(
                     found.excess[row : row + 1],
                     found.time[row : row + 1],
                     found.located[row : row + 1],
                     found.bound[row : row + 1],
                 )
-                for kind, found in peaks.items()
+                for kind, found in motion.peaks.items()
             }
+            self._recent[X[row].tobytes()] = (peaks, None if error is None else error[row])
         while len(self._recent) > _RECENT:
             del self._recent[next(iter(self._recent))]
 

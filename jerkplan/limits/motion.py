@@ -200,10 +200,19 @@ class MotionSampler:
         return self.with_points(X, None)[0]
 
     def with_points(
-        self, X: FloatArray, points: PointQuery | None, *, first_error: bool = False
+        self,
+        X: FloatArray,
+        points: PointQuery | None,
+        *,
+        first_error: bool = False,
+        error: FloatArray | None = None,
     ) -> tuple[SampledMotion, PointMotion | None]:
         """The grid motion of ``X`` (P, D) and the dynamics at extra points of it, in ONE
-        batched dynamics call (see `at_points` for the points)."""
+        batched dynamics call (see `at_points` for the points).
+
+        With an attitude error estimate (``attitude_error``), every row carries its own, or
+        the first row's (``first_error``), or ``error`` (shape (S, Ns), rad: an estimate
+        already made, e.g. the first row's in an earlier call)."""
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
         spline = self.problem.spline
         samples = spline.samples(X)
@@ -235,12 +244,18 @@ class MotionSampler:
             rotations = attitude_rotations(self._times, twist[..., 3:], accel[..., 3:])
             attitude = rotation_angle(rotations).reshape(grid_shape)
             if self.attitude_error:
-                rows = slice(0, 1) if first_error else slice(None)
-                error = _integration_error(
-                    self._times, twist[rows, :, 3:], accel[rows, :, 3:], rotations[rows]
+                if error is None:
+                    rows = slice(0, 1) if first_error else slice(None)
+                    error = _integration_error(
+                        self._times, twist[rows, :, 3:], accel[rows, :, 3:], rotations[rows]
+                    )
+                error = np.broadcast_to(
+                    error.reshape(-1, N // population), (population, N // population)
                 )
-                error = np.broadcast_to(error, (population, error.shape[1])).reshape(grid_shape)
+                error = error.reshape(grid_shape)
                 attitude = attitude + error
+            else:
+                error = None
             rotation = rotations.reshape(*grid_shape, 3, 3)
             spin = np.stack([twist[..., 3:], accel[..., 3:]], axis=-2).reshape(*grid_shape, 2, 3)
         motion = SampledMotion(

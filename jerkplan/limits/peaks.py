@@ -88,20 +88,6 @@ def _side_values(limit: Limit, values: FloatArray) -> FloatArray:
     return np.asarray(sign * values[..., channel] - rhs)
 
 
-def _sampled_sides(
-    limit: Limit, motion: SampledMotion, spline: KnotSpline
-) -> tuple[FloatArray, FloatArray, FloatArray] | None:
-    """A limit's side excess at the samples (P, S, Ns, K), with each interval's larger end
-    and coverage bound (P, S, Ns - 1, K); None when the motion lacks the quantity."""
-    values = limit.source(motion)
-    if values is None:
-        return None
-    P, S, Ns = motion.population, spline.n_segments, spline.samples_per_segment
-    excess = _side_values(limit, values).reshape(P, S, Ns, -1)
-    ends, bound = coverage_bounds(spline, excess)
-    return excess, ends, bound
-
-
 def coverage_bounds(spline: KnotSpline, excess: FloatArray) -> tuple[FloatArray, FloatArray]:
     """The larger end and the coverage bound of every sample interval.
 
@@ -178,6 +164,8 @@ class WarmStart:
         kinds: limit kind of each entry, (L,).
         interval, side: interval index (segment-major) and side of each entry, (L,) each.
         t: normalised time of each entry's peak, (L,).
+        segment, sample: each entry's segment and its interval's first sample, (L,) each.
+        cluster: each entry's cluster times (normalised, in the segment), (L, _FINE).
         points: the dynamics at `query` for the current trajectory, or None before the call.
     """
 
@@ -185,6 +173,9 @@ class WarmStart:
     interval: IntArray
     side: IntArray
     t: FloatArray
+    segment: IntArray
+    sample: IntArray
+    cluster: FloatArray
     points: PointMotion | None = None
 
     @property
@@ -209,27 +200,31 @@ class WarmStart:
                 (found.time[0, interval, side] - spline.knot_times[seg]) / spline.durations[seg]
             )
         empty = np.zeros(0, dtype=np.int64)
+        interval = np.concatenate(intervals or [empty]).astype(np.int64)
+        t = np.concatenate(times or [np.zeros(0)])
+        segment, sample = np.divmod(interval, Ns - 1)
+        grid = spline.normalised_grid
+        width = grid[sample + 1] - grid[sample]
+        cluster = _cluster(np.clip(t, grid[sample], grid[sample + 1]), grid[sample], width)
         return WarmStart(
             tuple(kinds),
-            np.concatenate(intervals or [empty]).astype(np.int64),
+            interval,
             np.concatenate(sides or [empty]).astype(np.int64),
-            np.concatenate(times or [np.zeros(0)]),
+            t,
+            segment,
+            sample,
+            cluster,
         )
 
     def query(self, spline: KnotSpline, population: int = 1) -> PointQuery:
         """The cluster points of every entry for each of ``population`` trajectories
         (trajectory-major, then entry, then point)."""
-        Ns = spline.samples_per_segment
-        seg, sample = np.divmod(self.interval, Ns - 1)
-        grid = spline.normalised_grid
-        width = grid[sample + 1] - grid[sample]
-        cluster = _cluster(np.clip(self.t, grid[sample], grid[sample + 1]), grid[sample], width)
         per = self.count * _FINE
         return (
             np.repeat(np.arange(population, dtype=np.int64), per),
-            np.tile(np.repeat(seg, _FINE), population),
-            np.tile(np.repeat(sample, _FINE), population),
-            np.tile(cluster.reshape(-1), population),
+            np.tile(np.repeat(self.segment, _FINE), population),
+            np.tile(np.repeat(self.sample, _FINE), population),
+            np.tile(self.cluster.reshape(-1), population),
         )
 
     def match(
@@ -241,16 +236,15 @@ class WarmStart:
         assert self.points is not None
         L = self.count
         population = self.points.tau.shape[0] // (L * _FINE)
-        _, _, _, t = self.query(spline, population)
-        times = t.reshape(population * L, _FINE)
+        times = np.tile(self.cluster, (population, 1))
         values = np.full((population * L, _FINE), -np.inf)
-        row = np.full(key.shape[0], -1)
         kinds = np.array(self.kinds)
-        for index, job in enumerate(jobs):
-            limit = job[0]
+        job = np.full(L, -1)  # each entry's job, -1 for a kind no job has
+        for index, (limit, *_) in enumerate(jobs):
             mine = np.flatnonzero(kinds == limit.kind)
             if mine.size == 0:
                 continue
+            job[mine] = index
             raw = point_values(limit.kind, self.points)
             assert raw is not None
             channel, sign, rhs = limit.sides
@@ -259,12 +253,19 @@ class WarmStart:
             columns = rows[:, None] * _FINE + np.arange(_FINE)[None, :]
             which = np.tile(side, population)
             values[rows] = sign[which, None] * raw[columns, channel[which, None]] - rhs[which, None]
-            # rows of this job: match (trajectory, interval, side) against the entries
-            code = key[:, 2] * 1_000_003 + key[:, 3]
-            entry_code = self.interval[mine] * 1_000_003 + side
-            for position, entry in enumerate(mine):
-                hit = np.flatnonzero((key[:, 1] == index) & (code == entry_code[position]))
-                row[hit] = key[hit, 0] * L + entry
+        # rows whose (job, interval, side) is an entry's (each entry is one such triple)
+        row = np.full(key.shape[0], -1)
+        present = np.flatnonzero(job >= 0)
+        if present.size:
+            span = max(int(key[:, 2].max(initial=0)), int(self.interval.max(initial=0))) + 1
+            sides = max(int(key[:, 3].max(initial=0)), int(self.side.max(initial=0))) + 1
+            entry_code = (job[present] * span + self.interval[present]) * sides + self.side[present]
+            order = np.argsort(entry_code, kind="stable")
+            ordered = entry_code[order]
+            code = (key[:, 1] * span + key[:, 2]) * sides + key[:, 3]
+            at = np.minimum(np.searchsorted(ordered, code), ordered.size - 1)
+            hit = ordered[at] == code
+            row[hit] = key[hit, 0] * L + present[order[at[hit]]]
         return row, times, values
 
 
@@ -297,20 +298,36 @@ def interval_peaks(
     h_norm = np.diff(grid)  # (Ns-1,)
     starts = spline.knot_times[:-1, None] + spline.durations[:, None] * grid[None, :-1]
     found: dict[str, IntervalPeaks] = {}
+    # every limit's sides side by side (columns), so that each step runs once for all
+    present = [(limit, values) for limit in limits if (values := limit.source(motion)) is not None]
+    if not present:
+        return found
+    S = spline.n_segments
+    all_excess = np.concatenate(
+        [_side_values(limit, values).reshape(P, S, Ns, -1) for limit, values in present], axis=3
+    )  # (P, S, Ns, columns)
+    all_ends, all_bound = coverage_bounds(spline, all_excess)
+    scale = np.concatenate([limit.scale[limit.sides[0]] for limit, _ in present])
+    # near the limit, or where the side's own maximum may be (so `Limit.peak` is exact)
+    top = all_excess.max(axis=2, keepdims=True).max(axis=1, keepdims=True)  # (P, 1, 1, columns)
+    wanted = (all_bound / scale >= -REFINE_MARGIN) | ((all_bound >= top) & every_peak)
+    offsets = np.cumsum([0, *(limit.sides[0].size for limit, _ in present)])
     jobs: list[tuple[Limit, FloatArray, FloatArray, FloatArray, tuple[IntArray, ...]]] = []
-    for limit in limits:
-        sampled = _sampled_sides(limit, motion, spline)
-        if sampled is None:
-            continue
-        excess, ends, bound = sampled
-        scale = limit.scale[limit.sides[0]]
-        # near the limit, or where the side's own maximum may be (so `Limit.peak` is exact)
-        top = excess.max(axis=2, keepdims=True).max(axis=1, keepdims=True)  # (P, 1, 1, K)
-        chosen = np.nonzero((bound / scale >= -REFINE_MARGIN) | ((bound >= top) & every_peak))
-        jobs.append((limit, excess, ends, bound, chosen))
+    for (limit, _), start, stop in zip(present, offsets[:-1], offsets[1:], strict=True):
+        columns = slice(int(start), int(stop))
+        jobs.append(
+            (
+                limit,
+                all_excess[..., columns],
+                all_ends[..., columns],
+                all_bound[..., columns],
+                np.nonzero(wanted[..., columns]),
+            )
+        )
     if not any(job[4][0].size for job in jobs):
-        for limit, excess, ends, bound, _ in jobs:
-            found[limit.kind] = _unsearched(excess, ends, bound, starts, spline)
+        unsearched = _unsearched(all_excess, all_ends, all_bound, starts, spline)
+        for (limit, _), start, stop in zip(present, offsets[:-1], offsets[1:], strict=True):
+            found[limit.kind] = _columns(unsearched, int(start), int(stop))
         return found
     # ---- one batched search over every chosen interval of every limit -------------------
     owner = np.concatenate([np.full(job[4][0].size, i) for i, job in enumerate(jobs)])
@@ -426,26 +443,35 @@ def interval_peaks(
             cold_pending = settle(cold, *_sorted(times, values))
             if cold_pending is not None:
                 finish_second(cold_pending, values_at((cold_pending[0], cold_pending[3]))[0])
-    for index, job in enumerate(jobs):
-        limit, excess, ends, bound, chosen = job
-        mine = owner == index
-        result = _unsearched(excess, ends, bound, starts, spline)
-        K = ends.shape[-1]
-        value = result.excess.reshape(ends.shape).copy()
-        when = result.time.reshape(ends.shape).copy()
-        located = np.zeros(ends.shape, dtype=bool)
-        tight = bound.copy()
-        value[chosen] = peak[mine]
-        when[chosen] = spline.knot_times[chosen[1]] + spline.durations[chosen[1]] * peak_t[mine]
-        located[chosen] = True
-        tight[chosen] = whole[mine]
-        found[limit.kind] = IntervalPeaks(
-            excess=value.reshape(P, -1, K),
-            time=when.reshape(P, -1, K),
-            located=located.reshape(P, -1, K),
-            bound=tight.reshape(P, -1, K),
-        )
+    # the unsearched intervals' values, with the searched ones written over them
+    result = _unsearched(all_excess, all_ends, all_bound, starts, spline)
+    shape = all_ends.shape
+    value = result.excess.reshape(shape)
+    when = result.time.reshape(shape)
+    located = result.located.reshape(shape)
+    tight = all_bound.copy()
+    column = side + offsets[owner]
+    value[p, seg, k, column] = peak
+    when[p, seg, k, column] = spline.knot_times[seg] + spline.durations[seg] * peak_t
+    located[p, seg, k, column] = True
+    tight[p, seg, k, column] = whole
+    merged = IntervalPeaks(value, when, located, tight)
+    for (limit, _), start, stop in zip(present, offsets[:-1], offsets[1:], strict=True):
+        found[limit.kind] = _columns(merged, int(start), int(stop))
     return found
+
+
+def _columns(peaks: IntervalPeaks, start: int, stop: int) -> IntervalPeaks:
+    """One limit's sides, columns ``start:stop`` of peaks of several (each (P, S, Ns - 1,
+    columns)), as its own contiguous `IntervalPeaks` of shape (P, I, K)."""
+    P = peaks.excess.shape[0]
+
+    def part(values: NDArray[Any]) -> NDArray[Any]:
+        return np.ascontiguousarray(values[..., start:stop]).reshape(P, -1, stop - start)
+
+    return IntervalPeaks(
+        part(peaks.excess), part(peaks.time), part(peaks.located), part(peaks.bound)
+    )
 
 
 def _cluster(
