@@ -93,9 +93,13 @@ def certified(problem: Problem, bound: KinematicBound) -> bool:
     """Whether the bound's knots meet every limit of ``problem``, dynamic ones included.
 
     If they do, the bound is attained by a feasible trajectory: it is the global optimum of
-    the whole problem. Judged exactly as the GA is judged (`LimitSet.feasible`).
+    the whole problem. Judged by the polish's rule (`LimitSet` with ``every_peak=False``):
+    every limit at every instant, the dynamic ones searched where they can come near their
+    bound and the attitude with its integration error estimate added (so a certified
+    optimum meets the report's error-controlled attitude); the far sides' own maxima,
+    which only the report needs, are not searched.
     """
     if bound.status != "optimal" or bound.x is None:
         return False
-    limit_set = LimitSet(problem)
+    limit_set = LimitSet(problem, every_peak=False)
     return bool(limit_set.feasible(limit_set.motion(np.asarray(bound.x)[None, :]))[0])

@@ -268,7 +268,9 @@ class LimitSet:
         this set judges from a cold start (no warm peaks, not around a point); else None."""
         if X.shape[0] != 1 or self._around or (self._warm is not None and self._warm.count):
             return None
-        return (id(self.problem), self.resolution, self.every_peak, X.tobytes())
+        # every_peak changes an exact judgement only (the others read the samples)
+        every_peak = self.every_peak or self.resolution != "exact"
+        return (id(self.problem), self.resolution, every_peak, X.tobytes())
 
     def _motion(self, X: FloatArray) -> SampledMotion:
         if self._around:
