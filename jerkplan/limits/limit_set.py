@@ -48,6 +48,7 @@ from jerkplan.limits.motion import (
 from jerkplan.limits.peaks import (
     IntArray,
     WarmStart,
+    frozen_entries,
     frozen_peaks,
     frozen_points,
     interval_peaks,
@@ -298,12 +299,14 @@ class LimitSet:
         else:  # judged just before (the SLP's accepted step): start the next ones from it
             reference, error = recent
             self._warm = WarmStart.of(reference, spline)
-        query = frozen_points(self.dynamic, reference, X.shape[0], spline)
+        entries = frozen_entries(self.dynamic, reference, spline)
+        query = frozen_points(self.dynamic, reference, X.shape[0], spline, entries)
         # the centre's attitude error was estimated when it was judged: every row reads it
         motion, points = self.sampler.with_points(
             X, query if query[0].size else None, first_error=True, error=error
         )
-        return replace(motion, peaks=frozen_peaks(self.dynamic, reference, motion, spline, points))
+        peaks = frozen_peaks(self.dynamic, reference, motion, spline, points, entries)
+        return replace(motion, peaks=peaks)
 
     def _exact(self, X: FloatArray) -> SampledMotion:
         """An ``exact`` motion with dynamic limits. A few trajectories (the polish's candidates)

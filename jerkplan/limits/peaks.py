@@ -729,18 +729,28 @@ class _Frozen:
         return np.asarray(self.end < 0)
 
 
+def frozen_entries(
+    limits: tuple[Limit, ...], reference: Mapping[str, IntervalPeaks], spline: KnotSpline
+) -> list[_Frozen]:
+    """The located peaks of ``reference`` per limit it has, as `frozen_points` and
+    `frozen_peaks` read them (computed once for both)."""
+    return [
+        _Frozen.of(reference[limit.kind], spline) for limit in limits if limit.kind in reference
+    ]
+
+
 def frozen_points(
     limits: tuple[Limit, ...],
     reference: Mapping[str, IntervalPeaks],
     population: int,
     spline: KnotSpline,
+    entries: list[_Frozen] | None = None,
 ) -> PointQuery:
     """The points `frozen_peaks` reads: every located peak of ``reference`` (a motion of one
     trajectory) between samples (one at a sample reads the grid), for each of
-    ``population`` trajectories, trajectory-major."""
-    entries = [
-        _Frozen.of(reference[limit.kind], spline) for limit in limits if limit.kind in reference
-    ]
+    ``population`` trajectories, trajectory-major. ``entries``: `frozen_entries`, if made."""
+    if entries is None:
+        entries = frozen_entries(limits, reference, spline)
     keep = [entry.between for entry in entries]
     empty = np.zeros(0, dtype=np.int64)
     seg = np.concatenate([e.segment[k] for e, k in zip(entries, keep, strict=True)] or [empty])
@@ -761,6 +771,7 @@ def frozen_peaks(
     motion: SampledMotion,
     spline: KnotSpline,
     points: PointMotion | None,
+    entries: list[_Frozen] | None = None,
 ) -> dict[str, IntervalPeaks]:
     """Every motion's interval values at the peak times located for one reference motion.
 
@@ -777,6 +788,7 @@ def frozen_peaks(
         motion: the grid motion of P trajectories near it.
         spline: the problem's spline.
         points: the dynamics at `frozen_points` of ``motion`` (None when there are none).
+        entries: `frozen_entries` of ``reference``, if already made.
 
     Returns:
         per limit kind, `IntervalPeaks` whose ``bound`` is ``+inf`` and whose times and
@@ -785,7 +797,8 @@ def frozen_peaks(
     """
     P, Ns = motion.population, spline.samples_per_segment
     present = [limit for limit in limits if limit.kind in reference]
-    entries = [_Frozen.of(reference[limit.kind], spline) for limit in present]
+    if entries is None:
+        entries = frozen_entries(limits, reference, spline)
     count = sum(int(entry.between.sum()) for entry in entries)
     found: dict[str, IntervalPeaks] = {}
     offset = 0
