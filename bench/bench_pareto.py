@@ -36,8 +36,10 @@ separately, 2,000 resamples, fixed generator).
 Every run's front is deterministic per seed, so runs can be kept and re-reported:
 ``--save FILE.npz`` stores them; ``--load FILE.npz`` (repeatable, later files replacing
 earlier runs of the same method and seed) reports from stored runs instead of running,
-taking seeds 1 .. ``--seeds`` only, so a 30-seed run also gives the exact 10-seed report
-(the reference point is recomputed from the fronts of the seeds reported).
+taking seeds 1 .. ``--seeds`` only (``--first-seed`` F: F .. F + seeds - 1, for a run too), so
+a 30-seed run also gives the exact 10-seed report (the reference point is recomputed from
+the fronts of the seeds reported), and a run of seeds 31-100 loaded with one of 1-30 gives
+the 100-seed report.
 ``--methods`` limits what runs (for example only ``nsga2`` after a change to it, loaded
 with an earlier run's pymoo and front runs of the same fitness). Seeds run on a pool of
 ``--workers`` (default 2) worker processes (one BLAS thread each).
@@ -276,6 +278,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--task", choices=sorted(TASKS), default="planar")
     parser.add_argument("--evaluations", type=int, default=10_000, help="E, per run")
     parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument(
+        "--first-seed", type=int, default=1, help="seeds first .. first + seeds - 1 (default 1)"
+    )
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument(
         "--diagnose",
@@ -305,7 +310,7 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:
         parser.error(f"--methods: unknown {', '.join(unknown)}; expected some of {', '.join(MAIN)}")
     wanted = [*chosen, *extras]
-    seeds = range(1, args.seeds + 1)
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
     started = time.perf_counter()
     stored = _load(args.load, task.name, E)
     if args.load:
@@ -332,8 +337,9 @@ def main(argv: list[str] | None = None) -> int:
     reference = 1.1 * union.max(axis=0)
     load = os.getloadavg()[0]
     print(f"bench_pareto: {task.relative_to(ROOT)}, E = {E} evaluations, {args.seeds} seeds")
-    if args.load:
-        print(f"runs loaded from {', '.join(str(p) for p in args.load)}, seeds 1..{args.seeds}")
+    if args.load or args.first_seed != 1:
+        origin = f"loaded from {', '.join(str(p) for p in args.load)}" if args.load else "run"
+        print(f"runs {origin}, seeds {seeds.start}..{seeds.stop - 1}")
         if len(set(counts.values())) > 1:
             print(f"runs per method: {counts}")
     print(f"reference point (1.1 x nadir of all fronts): {np.array2string(reference, precision=4)}")
