@@ -34,7 +34,8 @@ printed with a 90 % bootstrap interval over the seeds (each method's seeds resam
 separately, 2,000 resamples, fixed generator).
 
 Every run's front is deterministic per seed, so runs can be kept and re-reported:
-``--save FILE.npz`` stores them; ``--load FILE.npz`` (repeatable, later files replacing
+``--save FILE.npz`` stores them (after every run; ``--resume`` keeps the runs already in the
+file and runs only the others); ``--load FILE.npz`` (repeatable, later files replacing
 earlier runs of the same method and seed) reports from stored runs instead of running,
 taking seeds 1 .. ``--seeds`` only (``--first-seed`` F: F .. F + seeds - 1, for a run too), so
 a 30-seed run also gives the exact 10-seed report (the reference point is recomputed from
@@ -299,9 +300,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--intervals", action="store_true", help="print bootstrap intervals")
     parser.add_argument("--save", type=Path, help="store every run's front (.npz)")
     parser.add_argument(
+        "--resume", action="store_true", help="keep the runs already in --save's file"
+    )
+    parser.add_argument(
         "--load", type=Path, action="append", default=[], help="report from stored runs"
     )
     args = parser.parse_args(argv)
+    if args.resume and not args.save:
+        parser.error("--resume needs --save")
     task = TASKS[args.task]
     E = args.evaluations
     extras = list(dict.fromkeys([*(DIAGNOSE if args.diagnose else ()), *args.extra]))
@@ -317,13 +323,18 @@ def main(argv: list[str] | None = None) -> int:
         runs = [stored[key] for key in sorted(stored) if key[1] in seeds]
         wall = 0.0
     else:
-        jobs = [(method, str(task), seed, E) for seed in seeds for method in wanted]
+        done = _load([args.save], task.name, E) if args.resume and args.save.exists() else {}
+        runs = [done[(m, s)] for s in seeds for m in wanted if (m, s) in done]
+        jobs = [(m, str(task), s, E) for s in seeds for m in wanted if (m, s) not in done]
         with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
-            runs = pool.map(_job, jobs)
+            for run in pool.imap(_job, jobs):
+                runs.append(run)
+                if args.save:  # after every run, so that --resume loses nothing
+                    _save(args.save, runs, task.name, E)
         wall = time.perf_counter() - started
-    if args.save:
-        _save(args.save, runs, task.name, E)
-        print(f"saved {len(runs)} runs to {args.save}")
+        runs.sort(key=lambda r: (r.method, r.seed))  # the order of a report from --load
+        if args.save:
+            print(f"saved {len(runs)} runs to {args.save} ({len(done)} of them from before)")
     present = {r.method for r in runs}
     if not set(MAIN) <= present:
         print(
