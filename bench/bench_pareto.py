@@ -35,15 +35,15 @@ separately, 2,000 resamples, fixed generator).
 
 Every run's front is deterministic per seed, so runs can be kept and re-reported:
 ``--save FILE.npz`` stores them (after every run; ``--resume`` keeps the runs already in the
-file and runs only the others); ``--load FILE.npz`` (repeatable, later files replacing
-earlier runs of the same method and seed) reports from stored runs instead of running,
-taking seeds 1 .. ``--seeds`` only (``--first-seed`` F: F .. F + seeds - 1, for a run too), so
-a 30-seed run also gives the exact 10-seed report (the reference point is recomputed from
-the fronts of the seeds reported), and a run of seeds 31-100 loaded with one of 1-30 gives
-the 100-seed report.
-``--methods`` limits what runs (for example only ``nsga2`` after a change to it, loaded
-with an earlier run's pymoo and front runs of the same fitness). Seeds run on a pool of
-``--workers`` (default 2) worker processes (one BLAS thread each).
+file, reported or not, and runs only the missing ones); ``--load FILE.npz`` (repeatable,
+later files replacing earlier runs of the same method and seed) reports from stored runs
+instead of running, taking seeds 1 .. ``--seeds`` only (``--first-seed`` F: F .. F + seeds
+- 1, for a run too), so a 30-seed run also gives the exact 10-seed report (the reference
+point is recomputed from the fronts of the seeds reported), and a run of seeds 31-100
+loaded with one of 1-30 gives the 100-seed report. ``--methods`` limits what runs (for
+example only ``nsga2`` after a change to it, loaded with an earlier run's pymoo and front
+runs of the same fitness). Seeds run on a pool of ``--workers`` (default 2) worker
+processes (one BLAS thread each).
 """
 
 from __future__ import annotations
@@ -325,16 +325,18 @@ def main(argv: list[str] | None = None) -> int:
     else:
         done = _load([args.save], task.name, E) if args.resume and args.save.exists() else {}
         runs = [done[(m, s)] for s in seeds for m in wanted if (m, s) in done]
+        others = [r for key, r in done.items() if key[0] not in wanted or key[1] not in seeds]
         jobs = [(m, str(task), s, E) for s in seeds for m in wanted if (m, s) not in done]
         with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
             for run in pool.imap(_job, jobs):
                 runs.append(run)
                 if args.save:  # after every run, so that --resume loses nothing
-                    _save(args.save, runs, task.name, E)
+                    _save(args.save, runs + others, task.name, E)
         wall = time.perf_counter() - started
         runs.sort(key=lambda r: (r.method, r.seed))  # the order of a report from --load
         if args.save:
-            print(f"saved {len(runs)} runs to {args.save} ({len(done)} of them from before)")
+            kept = f", and {len(others)} other runs kept" if others else ""
+            print(f"saved {len(runs)} runs to {args.save} ({len(jobs)} run now){kept}")
     present = {r.method for r in runs}
     if not set(MAIN) <= present:
         print(

@@ -79,3 +79,22 @@ def test_bootstrap_interval_of_the_median_ratio() -> None:
     assert low >= min(mine) / max(theirs) and high <= max(mine) / min(theirs)
     # one seed each: no spread to resample
     assert _median_ratio_interval([2.0], [4.0], np.random.default_rng(0)) == (0.5, 0.5)
+
+
+def test_resume_with_every_run_saved_runs_nothing_and_reports_as_load(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "runs.npz"
+    _save(path, _runs(), TASK, 10_000)
+    bench_pareto.main(["--load", str(path), "--seeds", "2"])
+    loaded = capsys.readouterr().out
+    bench_pareto.main(["--save", str(path), "--resume", "--seeds", "2", "--workers", "1"])
+    resumed = capsys.readouterr().out
+    assert "saved 6 runs" in resumed and "(0 run now), and 4 other runs kept" in resumed
+    # the same reference, rows of the main methods and targets as from --load
+    lines = [ln for ln in loaded.splitlines() if ln.startswith(("reference", "jerkplan", "pymoo"))]
+    lines += [ln for ln in loaded.splitlines() if ln.startswith("target")]
+    lines = [ln for ln in lines if "pymoo's parameters" not in ln]
+    words = {" ".join(ln.split()) for ln in resumed.splitlines()}  # column widths may differ
+    assert len(lines) == 6 and all(" ".join(ln.split()) in words for ln in lines)
+    assert len(_load([path], TASK, 10_000)) == len(_runs())  # seed 3 and nsga2-pymoo kept
