@@ -6,7 +6,9 @@
    (no polish) is feasible and within 1 % of the optimum, median and worst gap; the same
    after polish (`solve_problem(..., polish=True)`; the polish's own result, before the
    certification step that substitutes the LP optimum when it is feasible); and the
-   ``paper`` preset's median gap. Seeds 1..N.
+   ``paper`` preset's median gap; and the GA engine alone with the ``cma`` preset
+   (bench_speed's ``ga-cma``: lambda = 2 D, the task's budget, from the baseline, no polish).
+   Seeds 1..N.
 2. The full configs/planar2dof.yaml (torque and base limits binding): ``default`` GA (no
    polish / with polish) against CMA-ES (pycma) with the same evaluation budget and the same
    `ProblemFitness`, penalised as objective + 1e3 * total normalised violation, in the unit
@@ -38,6 +40,7 @@ from typing import Any  # noqa: E402
 import numpy as np  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
+from bench.bench_speed import cma_engine_settings  # noqa: E402
 from bench.quality_lp import own_kinematic_lp  # noqa: E402
 from bench.quality_tasks import (  # noqa: E402
     FULL_TASK,
@@ -160,6 +163,25 @@ def _paper_job(name: str, seed: int) -> Record:
     return {"ga": objective if feasible else float("inf"), "evaluations": result.evaluations}
 
 
+def _engine_cma_job(name: str, seed: int) -> Record:
+    """The GA engine alone with the ``cma`` preset (bench_speed's ``ga-cma``: lambda = 2 D,
+    the task's budget), from the baseline, no LP seed, no polish."""
+    problem = _problem(name)
+    settings = GASettings.model_validate(cma_engine_settings(problem))
+    result = run_ga(
+        ProblemFitness(problem),
+        problem.search_lower,
+        problem.search_upper,
+        settings,
+        seed=seed,
+        initial=np.clip(baseline_knots(problem.spline), problem.search_lower, problem.search_upper)[
+            None, :
+        ],
+    )
+    objective, feasible = _assess(problem, result.best_x)
+    return {"ga": objective if feasible else float("inf"), "evaluations": result.evaluations}
+
+
 def _cma_job(name: str, seed: int, budget: int) -> Record:
     import cma
 
@@ -226,6 +248,8 @@ def run_job(job: tuple[str, str, int, int]) -> tuple[tuple[str, str, int, int], 
         return job, _solve_job(name, seed)
     if kind == "paper":
         return job, _paper_job(name, seed)
+    if kind == "engine-cma":
+        return job, _engine_cma_job(name, seed)
     return job, _cma_job(name, seed, budget)
 
 
@@ -302,6 +326,7 @@ def main(argv: list[str] | None = None) -> int:
     for task in sorted(KINEMATIC_TASKS, key=lambda t: not t.name.startswith("ur5")):
         jobs += [("solve", task.name, seed, 0) for seed in range(1, kin_seeds + 1)]
         jobs += [("paper", task.name, seed, 0) for seed in range(1, paper_seeds + 1)]
+        jobs += [("engine-cma", task.name, seed, 0) for seed in range(1, kin_seeds + 1)]
     results: dict[tuple[str, str, int, int], Record] = {}
     context = multiprocessing.get_context("fork")
     with context.Pool(args.workers) as pool:
@@ -324,7 +349,7 @@ def main(argv: list[str] | None = None) -> int:
     header = (
         f"{'task':<16}{'D':>3} {'LP optimum':>11} {'own LP':>9} {'v/a use':>11} | "
         f"{'GA <=1%':>7} {'med gap':>8} {'worst':>8} | {'pol <=1%':>8} {'med gap':>8} "
-        f"{'worst':>8} | {'cert':>5} | {'paper med':>9}"
+        f"{'worst':>8} | {'cert':>5} | {'cma <=1%':>8} {'med gap':>8} | {'paper med':>9}"
     )
     line(header)
     line("-" * len(header))
@@ -345,6 +370,9 @@ def main(argv: list[str] | None = None) -> int:
         ga_gaps = [_gap(r["ga"], optimum) for r in records]
         pol_gaps = [_gap(r["polish"], optimum) for r in records]
         certified = sum(bool(r["certified"]) for r in records)
+        engine_cma = [results[("engine-cma", task.name, s, 0)] for s in range(1, kin_seeds + 1)]
+        cma_gaps = [_gap(r["ga"], optimum) for r in engine_cma]
+        cma_ok = sum(g <= WITHIN for g in cma_gaps)
         paper = [results[("paper", task.name, s, 0)] for s in range(1, paper_seeds + 1)]
         paper_gaps = [_gap(r["ga"], optimum) for r in paper]
         strict_missed += sum(np.isfinite(r["ga"]) and not r["ga_strict"] for r in records)
@@ -355,13 +383,15 @@ def main(argv: list[str] | None = None) -> int:
             f"{use:>11} | {ga_ok:>3}/{kin_seeds:<3} {_pct(_median(ga_gaps)):>8} "
             f"{_pct(max(ga_gaps)):>8} | {pol_ok:>4}/{kin_seeds:<3} {_pct(_median(pol_gaps)):>8} "
             f"{_pct(max(pol_gaps)):>8} | {certified:>2}/{kin_seeds:<2} | "
+            f"{cma_ok:>4}/{kin_seeds:<3} {_pct(_median(cma_gaps)):>8} | "
             f"{_pct(_median(paper_gaps)):>9} "
             f"({sum(np.isfinite(g) for g in paper_gaps)}/{paper_seeds} feas.)"
         )
         if kin_seeds - ga_ok > kin_seeds / 20:
             shortfalls.append(
                 f"{task.name}: GA alone within 1% on {ga_ok}/{kin_seeds} seeds "
-                f"(target >= 19/20); after polish {pol_ok}/{kin_seeds}"
+                f"(target >= 19/20); after polish {pol_ok}/{kin_seeds}; the engine with the "
+                f"cma preset {cma_ok}/{kin_seeds}"
             )
     line(
         "  own LP: relative difference of the bench's independent LP; v/a use: max |v|/limit "
@@ -370,6 +400,10 @@ def main(argv: list[str] | None = None) -> int:
     line(
         "  pol: the polish step's own result; cert: runs where solve_problem then certified "
         "the LP optimum (feasible) and returned it."
+    )
+    line(
+        "  cma: the GA engine alone with the cma preset (CMA-ES inside the engine, lambda = 2 D, "
+        "the task's budget; bench_speed's ga-cma), from the baseline, no polish."
     )
     line(
         f"  feasible = every normalised violation <= {BENCH_TOLERANCE:g}; {strict_missed} "

@@ -206,16 +206,17 @@ def cma_lambda(dimension: int) -> int:
     return 2 * dimension
 
 
-def _ga_cma(task: str, seed: int) -> dict[str, Any]:
-    """The GA engine with the ``cma`` preset, lambda = 2 D, generations spending the budget."""
-    problem = _problem(task)
+def cma_engine_settings(problem: Problem) -> dict[str, Any]:
+    """GA settings of method ``ga-cma`` on ``problem``: the ``cma`` preset, lambda = 2 D,
+    generations spending the problem's budget (population x generations of its file)."""
     lam = cma_lambda(problem.spline.dimension)
     generations = (problem.ga.budget - lam) // lam + 1
-    return _ga_with(
-        task,
-        seed,
-        {**PRESETS["cma"], "preset": "cma", "population": lam, "generations": generations},
-    )
+    return {**PRESETS["cma"], "preset": "cma", "population": lam, "generations": generations}
+
+
+def _ga_cma(task: str, seed: int) -> dict[str, Any]:
+    """The GA engine with the ``cma`` preset, lambda = 2 D, generations spending the budget."""
+    return _ga_with(task, seed, cma_engine_settings(_problem(task)))
 
 
 def _cma(task: str, seed: int) -> dict[str, Any]:
