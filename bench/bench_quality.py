@@ -16,7 +16,8 @@
    generation's candidates are one fitness call. Median best-feasible objective over seeds.
 3. Wall time (median of 3) and evaluations of ``jerkplan solve configs/planar2dof.yaml``.
 
-Seeds run on a pool of 2 worker processes (one BLAS thread each). ``--quick``: fewer seeds.
+Seeds run on a pool of worker processes (``--workers``, default 2; one BLAS thread each).
+``--quick``: fewer seeds.
 """
 
 from __future__ import annotations
@@ -476,8 +477,8 @@ def main(argv: list[str] | None = None) -> int:
     solve_seconds = np.median([r["seconds"] for r in full_records])
     cma_seconds = np.median([c["seconds"] for c in cma_records])
     line(
-        f"  median seconds per run (inside the 2-worker pool): solve {solve_seconds:.1f}, "
-        f"CMA-ES {cma_seconds:.1f}"
+        f"  median seconds per run (inside the {args.workers}-worker pool): "
+        f"solve {solve_seconds:.1f}, CMA-ES {cma_seconds:.1f}"
     )
     line("")
     line(f"3. jerkplan solve {FULL_TASK.relative_to(ROOT)} --quiet -o /tmp/x.csv ({cli_runs} runs)")
