@@ -325,12 +325,13 @@ def _fmt(value: float, digits: int = 3) -> str:
 
 
 def _ratio(value: float, cma: float) -> str:
-    """``value / cma`` of two medians; ``CMA-ES never`` when only the method reached it (the
-    ratio to an infinite median, which would print as a misleading 0)."""
+    """``value / cma`` of two medians; ``CMA-ES median never`` when only the method's median
+    reached the target (CMA-ES's median, over seeds that never reach it counted as infinite,
+    is infinite: a ratio to it would print as a misleading 0; some of its seeds may reach it)."""
     if not np.isfinite(value):
         return "-"
     if not np.isfinite(cma):
-        return "CMA-ES never"
+        return "CMA-ES median never"
     return _fmt(value / cma, 2)
 
 
