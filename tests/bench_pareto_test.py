@@ -26,6 +26,14 @@ def _runs() -> list[Run]:
     return runs
 
 
+def _stored_report(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> tuple[Path, str]:
+    """`_runs` saved at 10,000 evaluations, and the report of seeds 1-2 loaded from them."""
+    path = tmp_path / "runs.npz"
+    _save(path, _runs(), TASK, 10_000)
+    bench_pareto.main(["--load", str(path), "--seeds", "2"])
+    return path, capsys.readouterr().out
+
+
 def test_saved_runs_load_as_they_were_and_later_files_win(tmp_path: Path) -> None:
     runs = _runs()
     first, second = tmp_path / "a.npz", tmp_path / "b.npz"
@@ -51,10 +59,7 @@ def test_saved_runs_load_as_they_were_and_later_files_win(tmp_path: Path) -> Non
 def test_a_report_from_stored_runs_takes_the_reference_of_its_own_seeds(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    path = tmp_path / "runs.npz"
-    _save(path, _runs(), TASK, 10_000)
-    bench_pareto.main(["--load", str(path), "--seeds", "2"])
-    two = capsys.readouterr().out
+    path, two = _stored_report(tmp_path, capsys)
     # seeds 1-2: every front is (1,3) (2,2) (3,1): nadir (3, 3), reference (3.3, 3.3)
     assert "[3.3 3.3]" in two
     # equal fronts: ratio 1; the staircase's three rectangles, by hand
@@ -84,10 +89,7 @@ def test_bootstrap_interval_of_the_median_ratio() -> None:
 def test_resume_with_every_run_saved_runs_nothing_and_reports_as_load(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    path = tmp_path / "runs.npz"
-    _save(path, _runs(), TASK, 10_000)
-    bench_pareto.main(["--load", str(path), "--seeds", "2"])
-    loaded = capsys.readouterr().out
+    path, loaded = _stored_report(tmp_path, capsys)
     bench_pareto.main(["--save", str(path), "--resume", "--seeds", "2", "--workers", "1"])
     resumed = capsys.readouterr().out
     assert "saved 6 runs" in resumed and "(0 run now), and 4 other runs kept" in resumed
