@@ -22,7 +22,7 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/ruff check jerkplan tests bench
-	$(BIN)/mypy jerkplan
+	$(BIN)/mypy jerkplan bench
 	$(BIN)/lint-imports
 	$(BIN)/python -m pytest -n 2 -q
 
@@ -31,7 +31,7 @@ lint: $(STAMP)
 	$(BIN)/ruff format --check jerkplan tests bench
 
 typecheck: $(STAMP)
-	$(BIN)/mypy jerkplan
+	$(BIN)/mypy jerkplan bench
 	$(BIN)/lint-imports
 
 bench: $(STAMP)

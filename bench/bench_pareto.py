@@ -93,8 +93,12 @@ EXTRA = {
 }
 """Diagnostic rows (``--extra``): labels by key."""
 DIAGNOSE = ("pymoo-deb", "nsga2-duplicates", "nsga2-pymoo")
-PYMOO_DEFAULTS = {"eta": 15.0, "mutated": 0.9, "tournament": "comp_by_dom_and_crowding"}
-PYMOO_VARIANTS = {
+PYMOO_DEFAULTS: dict[str, float | str] = {
+    "eta": 15.0,
+    "mutated": 0.9,
+    "tournament": "comp_by_dom_and_crowding",
+}
+PYMOO_VARIANTS: dict[str, dict[str, float | str]] = {
     "pymoo": {},
     "pymoo-deb": {"eta": 20.0, "mutated": 1.0, "tournament": "comp_by_rank_and_crowding"},
     "pymoo-eta20": {"eta": 20.0},

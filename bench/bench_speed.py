@@ -226,7 +226,7 @@ def _cma(task: str, seed: int) -> dict[str, Any]:
     budget = problem.ga.budget
     lower, upper = problem.search_lower, problem.search_upper
     width = upper - lower
-    dimension = lower.shape[0]
+    dimension = int(lower.shape[0])
     recorder = Recorder(problem)
     rng = np.random.default_rng(seed)
     z0: FloatArray = np.clip((baseline_knots(problem.spline) - lower) / width, 0.0, 1.0)
@@ -248,7 +248,7 @@ def _cma(task: str, seed: int) -> dict[str, Any]:
             es.tell(list(Z), list(recorder.penalised(lower + Z * width)))
         restarts += 1
         popsize *= 2
-        z0 = rng.uniform(0.0, 1.0, dimension)
+        z0 = rng.uniform(0.0, 1.0, size=dimension)
     return {
         "trace": recorder.trace,
         "evaluations": recorder.evaluations,
@@ -264,7 +264,7 @@ def _de(task: str, seed: int) -> dict[str, Any]:
     budget = problem.ga.budget
     lower, upper = problem.search_lower, problem.search_upper
     width = upper - lower
-    dimension = lower.shape[0]
+    dimension = int(lower.shape[0])
     recorder = Recorder(problem)
     population = 15 * dimension
     result = differential_evolution(
@@ -479,12 +479,13 @@ def main(argv: list[str] | None = None) -> int:
                     _reach(results[(task, method, s)]["trace"], best * (1 + target)) is not None
                     for s in range(1, seeds + 1)
                 )
-                evals, secs = medians[(method, target)]
+                median_evals, median_secs = medians[(method, target)]
                 if ("cma", target) in medians:
-                    ratio = _ratio(secs, medians[("cma", target)][1])
+                    ratio = _ratio(median_secs, medians[("cma", target)][1])
                 else:
                     ratio = "no CMA-ES run"  # not "never": CMA-ES was not among --methods
-                row += f" {reached}/{seeds} | {_fmt(evals, 4)} | {_fmt(secs)} | {ratio} |"
+                evals_text, secs_text = _fmt(median_evals, 4), _fmt(median_secs)
+                row += f" {reached}/{seeds} | {evals_text} | {secs_text} | {ratio} |"
             total = _median([results[(task, method, s)]["seconds"] for s in range(1, seeds + 1)])
             stops = sorted({str(results[(task, method, s)]["stop"]) for s in range(1, seeds + 1)})
             line(row + f" {total:.3g} | {', '.join(stops)[:40]} |")

@@ -54,7 +54,7 @@ def _cluster(workers: int) -> Iterator[str]:
     from distributed import Client, LocalCluster
 
     with (
-        LocalCluster(
+        LocalCluster(  # type: ignore[no-untyped-call]
             n_workers=workers,
             threads_per_worker=1,
             processes=True,
@@ -62,7 +62,7 @@ def _cluster(workers: int) -> Iterator[str]:
             dashboard_address="127.0.0.1:0",  # its HTTP server: loopback, any free port
             silence_logs=logging.ERROR,
         ) as cluster,
-        Client(cluster) as client,
+        Client(cluster) as client,  # type: ignore[no-untyped-call]
     ):
         client.run(__import__, "jerkplan.api")  # warm: imports are start-up, not overhead
         yield str(cluster.scheduler_address)
