@@ -1,12 +1,18 @@
-"""The final local phase's two shortcuts: repeated hops and SLSQP at round-off."""
+"""The final local phase's shortcuts: repeated hops, SLSQP at round-off, restarts at its reach."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
+import pytest
 from scipy.optimize import minimize
 
-from jerkplan.limits import FEASIBILITY_TOLERANCE
-from jerkplan.local.sqp import _FLAT, _SAME_RELAXED, _seen, _StallWatch
+from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
+from jerkplan.local import PolishSettings, polish
+from jerkplan.local.sqp import _AT_REACH, _FLAT, _SAME_RELAXED, _at_reach, _seen, _StallWatch
+from jerkplan.problem.loader import load_problem
+from tests.bound_polish_test import CONFIG, CONTINUOUS_OPTIMUM, INSIDE_START
 
 
 def test_a_relaxed_point_is_seen_only_when_it_is_the_earlier_one_to_the_tolerance() -> None:
@@ -80,3 +86,33 @@ def test_slsqp_stopped_by_the_watch_returns_its_own_iterate() -> None:
     stopped, count = run(Forced(lambda z: float(z.sum()), 1e-12))
     assert count == _FLAT
     np.testing.assert_array_equal(stopped, run(None, maxiter=_FLAT)[0])
+
+
+def test_a_solve_is_at_its_reach_when_one_variable_moved_by_all_of_it() -> None:
+    start = np.array([0.0, 1.0, -2.0])
+    assert _at_reach(start, start + np.array([0.0, -0.1, 0.03]), 0.1)
+    assert _at_reach(start, start + np.array([0.0, _AT_REACH * 0.1, 0.0]), 0.1)
+    assert not _at_reach(start, start + np.array([0.05, -0.099, 0.0999]), 0.1)
+    assert not _at_reach(start, start, 0.1)
+
+
+def test_restarts_carry_slsqp_past_its_reach_to_the_continuous_optimum() -> None:
+    # no SLP step and a reach of 0.005: one SLSQP solve from INSIDE_START (2.5106) is stopped
+    # by its box well short of the continuous-time optimum; the restarts (limits at every
+    # instant: no vertex hops) take it there, and without them (max_hops 0) it stays short
+    problem = load_problem(CONFIG)
+    settings = PolishSettings(max_iterations=0, hop_reach=0.005)
+    result = polish(problem, INSIDE_START, settings)
+    assert result.restarts >= 1
+    assert result.hops == 0
+    assert "restart(s) beyond its reach" in result.message
+    assert result.objective_after == pytest.approx(CONTINUOUS_OPTIMUM, rel=1e-8)
+    # every limit met at 2,000 samples per segment (no peak search: the samples alone)
+    fine = dataclasses.replace(
+        problem, spline=dataclasses.replace(problem.spline, samples_per_segment=2000)
+    )
+    grid = LimitSet(fine, resolution="grid")
+    assert grid.violations(grid.motion(result.x[None, :])).max() <= FEASIBILITY_TOLERANCE
+    short = polish(problem, INSIDE_START, dataclasses.replace(settings, max_hops=0))
+    assert short.restarts == 0
+    assert short.objective_after > CONTINUOUS_OPTIMUM * (1.0 + 1e-5)

@@ -74,7 +74,10 @@ class PolishResult:
         accepted: steps accepted (SLP steps, SQP improvement and hops).
         stop: why the SLP stopped.
         sqp_improved: whether the final SQP phase improved on the SLP's point.
-        hops: hops to a better neighbouring vertex of the sample grid.
+        hops: hops to a better neighbouring vertex of the sample grid (limits held at the
+            samples only).
+        restarts: SLSQP restarts from its own result after a solve its reach stopped
+            (limits held at every instant, `jerkplan.local.sqp`), each an improvement.
         evaluations: trajectories whose motion (and dynamics) the polish computed, the
             restoration's included.
         restoration: the feasibility restoration of an ``x0`` that broke a limit, else None.
@@ -90,6 +93,7 @@ class PolishResult:
     hops: int = 0
     evaluations: int = 0
     restoration: RestoreResult | None = None
+    restarts: int = 0
 
     @property
     def feasible(self) -> bool:
@@ -110,4 +114,6 @@ class PolishResult:
             text += "; SQP phase improved it"
         if self.hops:
             text += f" ({self.hops} hop(s) to a better neighbouring vertex)"
+        if self.restarts:
+            text += f" ({self.restarts} restart(s) beyond its reach)"
         return text

@@ -19,7 +19,8 @@ around the incumbent ``x`` inside an infinity-norm trust region ``|z - x| <= r``
 
 The SLP stops, correctly, at a vertex (as many active rows as variables, positive
 multipliers). A final local phase (`jerkplan.local.sqp`) then runs SLSQP on the epigraph
-form and hops between neighbouring vertices of the sample grid.
+form and, with limits at the samples only, hops between neighbouring vertices of the sample
+grid; with limits at every instant it restarts SLSQP while its reach stopped it.
 
 The result is never worse than its start. An ``x0`` that breaks a limit is first taken to a
 nearby feasible point by `jerkplan.local.restore.restore_feasibility`, and the polish starts
@@ -120,11 +121,11 @@ def polish(
     except BudgetSpentError:
         stop = "budget"
     x, f = state.x, state.f
-    hops = 0
+    hops = restarts = 0
     sqp_improved = False
     if settings.sqp_iterations > 0 and stop != "budget":
-        x, f, sqp_improved, hops = local_phase(program, judge, x, f, settings)
-        state.accepted += int(sqp_improved) + hops
+        x, f, sqp_improved, hops, restarts = local_phase(program, judge, x, f, settings)
+        state.accepted += int(sqp_improved) + hops + restarts
     return PolishResult(
         x,
         f0,
@@ -136,6 +137,7 @@ def polish(
         hops,
         judge.evaluations,
         restoration,
+        restarts,
     )
 
 

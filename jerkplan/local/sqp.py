@@ -1,10 +1,16 @@
-"""The polish's final local phase: SLSQP on the epigraph form, then vertex hops.
+"""The polish's final local phase: SLSQP on the epigraph form, then vertex hops or restarts.
 
-The dynamic limits hold at grid samples only, so an optimum typically pins a continuous limit
-between two adjacent samples, and the vertex with the pin one sample along is another strict
-local optimum that can be better (planar2dof: the joint-1 torque pinned at samples 79-80 gives
-2.5083895, at 78-79 2.5083415). Every candidate of this phase is judged exactly by the
-`Judge` and kept only when it improves.
+When the dynamic limits hold at grid samples only (``grid`` resolution), an optimum
+typically pins a continuous limit between two adjacent samples, and the vertex with the pin
+one sample along is another strict local optimum that can be better (planar2dof: the joint-1
+torque pinned at samples 79-80 gives 2.5083895, at 78-79 2.5083415): the phase hops between
+such vertices. When they hold at every instant (each sample interval's located maximum),
+those vertices do not exist: dropping an interval's row only lets its peak rise to the
+samples around it, and the re-solve walks back to the vertex it left (planar2dof, ur5-light:
+every such hop that did not reach beyond SLSQP's reach returned there). The phase then
+restarts SLSQP from its own result instead, for as long as a solve was stopped by its reach
+(``hop_reach``) and improved. Every candidate of this phase is judged exactly by the `Judge`
+and kept only when it improves.
 """
 
 from __future__ import annotations
@@ -43,10 +49,10 @@ def local_phase(
     x: FloatArray,
     f: float,
     settings: PolishSettings,
-) -> tuple[FloatArray, float, bool, int]:
-    """SQP from the SLP's point, then hops between neighbouring vertices of the sample grid.
+) -> tuple[FloatArray, float, bool, int, int]:
+    """SQP from the SLP's point, then vertex hops (``grid``) or restarts (every instant).
 
-    The torque and base limits hold at grid samples only, so the optimum usually pins the
+    With the torque and base limits held at grid samples only, the optimum usually pins the
     continuous limit with two adjacent samples, a strict vertex (as many active rows as
     variables, positive multipliers) the SLP stops at correctly. The neighbouring vertices,
     the pin moved one sample along, are local optima too and can be better. A hop drops one
@@ -54,8 +60,13 @@ def local_phase(
     active), then restores the row and re-solves from there; the result is kept only when
     the exact evaluation improves and meets every limit.
 
+    At every instant (``exact`` resolution) the hops are replaced by restarts (module
+    docstring): SLSQP again from its result while the last solve moved ``x`` by the whole
+    reach (``hop_reach``, in some variable) and improved it, at most ``max_hops`` times.
+
     Returns:
-        ``(x, f, sqp_improved, hops)``; when the judge's budget runs out, those reached.
+        ``(x, f, sqp_improved, hops, restarts)``; when the judge's budget runs out, those
+        reached.
     """
     step, max_iterations, reach = settings.step, settings.sqp_iterations, settings.hop_reach
 
@@ -68,18 +79,29 @@ def local_phase(
         return value if feasible[0] and value < f - gain * max(1.0, abs(f)) else None
 
     sqp_improved = False
-    hops = 0
+    hops = restarts = 0
+    at_every_instant = judge.limit_set.resolution != "grid"
     # per dropped row, the relaxed point its last hop re-solved from (see `_seen`)
     tried: dict[int, FloatArray] = {}
     width = np.maximum(program.upper - program.lower, 1e-12)
     try:
+        start = x
         candidate = _sqp_phase(program, judge, x, step, max_iterations, reach)
         value = better(candidate, 0.0)
         if candidate is not None and value is not None:
             x, f = candidate, value
             sqp_improved = True
             judge.improved(f)
-        while hops < settings.max_hops:
+            while at_every_instant and restarts < settings.max_hops and _at_reach(start, x, reach):
+                start = x
+                candidate = _sqp_phase(program, judge, x, step, max_iterations, reach)
+                value = better(candidate, _HOP_GAIN)
+                if candidate is None or value is None:
+                    break
+                x, f = candidate, value
+                restarts += 1
+                judge.improved(f)
+        while not at_every_instant and hops < settings.max_hops:
             g = judge.constraints(x[None, :])[0]
             # a row restating another (the same instant, counted in two sample intervals) is
             # never worth dropping: the other holds the same limit there
@@ -105,7 +127,17 @@ def local_phase(
             hops += 1
     except BudgetSpentError:  # the budget ran out: the best judged so far stands
         pass
-    return x, f, sqp_improved, hops
+    return x, f, sqp_improved, hops, restarts
+
+
+_AT_REACH = 1.0 - 1e-9
+"""A solve whose step is this fraction of the reach or more (in some variable) was stopped by
+the reach, not at an optimum."""
+
+
+def _at_reach(start: FloatArray, x: FloatArray, reach: float) -> bool:
+    """Whether SLSQP from ``start`` to ``x`` (both (D,)) moved a variable by the whole reach."""
+    return bool(np.abs(x - start).max() >= _AT_REACH * reach)
 
 
 def _seen(earlier: FloatArray | None, relaxed: FloatArray, width: FloatArray) -> bool:
