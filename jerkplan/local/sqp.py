@@ -7,10 +7,10 @@ torque pinned at samples 79-80 gives 2.5083895, at 78-79 2.5083415): the phase h
 such vertices. When they hold at every instant (each sample interval's located maximum),
 those vertices do not exist: dropping an interval's row only lets its peak rise to the
 samples around it, and the re-solve walks back to the vertex it left (planar2dof, ur5-light:
-every such hop that did not reach beyond SLSQP's reach returned there). The phase then
-restarts SLSQP from its own result instead, for as long as a solve was stopped by its reach
-(``hop_reach``) and improved. Every candidate of this phase is judged exactly by the `Judge`
-and kept only when it improves.
+every hop from a vertex returned there; the one that improved started where SLSQP's reach had
+stopped it). The phase then restarts SLSQP from its own result instead, for as long as a
+solve was stopped by its reach (``hop_reach``) and improved. Every candidate of this phase is
+judged exactly by the `Judge` and kept only when it improves.
 """
 
 from __future__ import annotations
