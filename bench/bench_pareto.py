@@ -29,9 +29,13 @@ a mutation rate of 0.9 / D per gene, the per-gene rate of pymoo's ``PM(prob=0.9)
 implementations compared at the same settings); they do not move the reference point.
 ``--extra`` adds any of these rows, or pymoo's defaults with one of Deb's choices at a time
 (``pymoo-eta20``, ``pymoo-pm1``, ``pymoo-rank``), to learn which default carries a
-difference. With extras (or ``--intervals``) each method's median ratio to pymoo's is
-printed with a 90 % bootstrap interval over the seeds (each method's seeds resampled
-separately, 2,000 resamples, fixed generator).
+difference, or jerkplan's ``nsga2`` mating otherwise: the tournament reading the crowding of
+parents and offspring and the winners of consecutive tournaments mated (``nsga2-crowded``:
+the crowded comparison, ``selection: crowded-tournament``; ``nsga2-reference``: Deb's
+reference code's tournament, ``selection: dominance-tournament``; ``nsga2-pymoo-mating``:
+that at pymoo's parameters). With extras (or ``--intervals``) each method's median ratio
+to pymoo's is printed with a 90 % bootstrap interval over the seeds (each method's seeds
+resampled separately, 2,000 resamples, fixed generator).
 
 Every run's front is deterministic per seed, so runs can be kept and re-reported:
 ``--save FILE.npz`` stores them (after every run; ``--resume`` keeps the runs already in the
@@ -90,8 +94,19 @@ EXTRA = {
     "pymoo-eta20": "pymoo, SBX eta 20 only",
     "pymoo-pm1": "pymoo, every child mutated only",
     "pymoo-rank": "pymoo, rank tournament only",
+    "nsga2-crowded": "jerkplan nsga2, pool's crowding, Deb's pairs",
+    "nsga2-reference": "jerkplan nsga2, Deb's code's mating",
+    "nsga2-pymoo-mating": "jerkplan NSGA-II, pymoo's parameters and mating",
 }
 """Diagnostic rows (``--extra``): labels by key."""
+MATING = {
+    "nsga2-crowded": "crowded-tournament",
+    "nsga2-reference": "dominance-tournament",
+    "nsga2-pymoo-mating": "dominance-tournament",
+}
+"""The selection of the jerkplan rows that mate otherwise than ``nsga2``'s
+``shuffled-tournament``: both read the crowding of parents and offspring and mate the
+winners of consecutive tournaments (docs/operators.md, "NSGA-II")."""
 DIAGNOSE = ("pymoo-deb", "nsga2-duplicates", "nsga2-pymoo")
 PYMOO_DEFAULTS: dict[str, float | str] = {
     "eta": 15.0,
@@ -139,17 +154,19 @@ def _jerkplan(task: Path, method: str, seed: int, evaluations: int) -> Run:
 
 def _overrides(method: str, dimension: int) -> dict[str, object]:
     """GA settings of a jerkplan method beyond its preset's."""
+    mating: dict[str, object] = {"selection": MATING[method]} if method in MATING else {}
     if method == "nsga2-duplicates":
         return {"eliminate_duplicates": False}
-    if method == "nsga2-pymoo":
+    if method in ("nsga2-pymoo", "nsga2-pymoo-mating"):
         # pymoo's SBX(eta=15) and PM(prob=0.9): each child mutated with probability 0.9, each
         # of its genes then with 1/D, is a per-gene rate of 0.9 / D (jerkplan draws the genes
         # independently, pymoo the child first: the same rate, slightly different joint law)
         return {
             "crossover": {"name": "sbx", "probability": 0.9, "eta": 15.0, "per_variable": 0.5},
             "mutation": {"name": "polynomial", "probability": 0.9 / dimension, "eta": 20.0},
+            **mating,
         }
-    return {}
+    return mating
 
 
 def _with_preset(problem: Problem, preset: str, overrides: dict[str, object]) -> Problem:

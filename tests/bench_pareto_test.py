@@ -100,3 +100,21 @@ def test_resume_with_every_run_saved_runs_nothing_and_reports_as_load(
     words = {" ".join(ln.split()) for ln in resumed.splitlines()}  # column widths may differ
     assert len(lines) == 6 and all(" ".join(ln.split()) in words for ln in lines)
     assert len(_load([path], TASK, 10_000)) == len(_runs())  # seed 3 and nsga2-pymoo kept
+
+
+def test_mating_rows_are_the_nsga2_preset_with_one_selection_changed() -> None:
+    from jerkplan.ga import GASettings, registry
+
+    for method, selection in bench_pareto.MATING.items():
+        assert method in bench_pareto.EXTRA
+        assert registry.selection_op(selection).needs_front
+        settings = GASettings.model_validate(
+            {"preset": "nsga2", **bench_pareto._overrides(method, 8)}
+        )
+        assert settings.selection.name == selection
+    pymoo_parameters = bench_pareto._overrides("nsga2-pymoo", 8)
+    assert bench_pareto._overrides("nsga2-pymoo-mating", 8) == {
+        **pymoo_parameters,
+        "selection": "dominance-tournament",
+    }
+    assert bench_pareto._overrides("nsga2-reference", 8) == {"selection": "dominance-tournament"}

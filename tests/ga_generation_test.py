@@ -62,19 +62,18 @@ DEFAULT_AT_CA06056 = {
 """The ``default`` preset's selection and recombination when the digests were recorded (it
 has since moved to L-SHADE's adaptation, tests/ga_lshade_test.py)."""
 
+NSGA2_MATING_RECORDED = {
+    ("single", "dominance-tournament"): "59ef68286cc7f0db",
+    ("front", "dominance-tournament"): "b51bf5f3c4908ccc",
+    ("single", "crowded-tournament"): "ce309d6475341bdc",
+    ("front", "crowded-tournament"): "6d3f821d48de5b8e",
+}
+"""The ``nsga2`` preset with the selections that read the pool's crowding, recorded when they
+were added (tests/ga_tournament_test.py checks them by hand-worked cases)."""
 
-@pytest.mark.parametrize(("engine", "preset"), sorted(RECORDED))
-def test_same_seed_same_bytes_as_before_the_shared_generation(engine: str, preset: str) -> None:
-    # eliminate_duplicates (newer than the digests, on in nsga2) off: the engines as they were
-    settings = GASettings.model_validate(
-        {
-            "preset": preset,
-            "population": 20,
-            "generations": 25,
-            "eliminate_duplicates": False,
-            **(DEFAULT_AT_CA06056 if preset == "default" else {}),
-        }
-    )
+
+def _run_digest(engine: str, settings: GASettings) -> str:
+    """The digest of one run of ``settings`` in ``engine`` ("single" or "front")."""
     if engine == "single":
         r = run_ga(_single, LOWER, UPPER, settings, seed=3, initial=START)
         got = _digest(
@@ -88,7 +87,36 @@ def test_same_seed_same_bytes_as_before_the_shared_generation(engine: str, prese
         f = run_front_ga(_front, LOWER, UPPER, settings, seed=5, initial=START)
         hv = [h.hypervolume for h in f.history]
         got = _digest(f.x, f.objectives, f.violation, f.reference, hv, f.evaluations)
-    assert got == RECORDED[(engine, preset)]
+    return got
+
+
+@pytest.mark.parametrize(("engine", "preset"), sorted(RECORDED))
+def test_same_seed_same_bytes_as_before_the_shared_generation(engine: str, preset: str) -> None:
+    # eliminate_duplicates (newer than the digests, on in nsga2) off: the engines as they were
+    settings = GASettings.model_validate(
+        {
+            "preset": preset,
+            "population": 20,
+            "generations": 25,
+            "eliminate_duplicates": False,
+            **(DEFAULT_AT_CA06056 if preset == "default" else {}),
+        }
+    )
+    assert _run_digest(engine, settings) == RECORDED[(engine, preset)]
+
+
+@pytest.mark.parametrize(("engine", "selection"), sorted(NSGA2_MATING_RECORDED))
+def test_nsga2_with_the_pool_crowding_selections_same_bytes(engine: str, selection: str) -> None:
+    settings = GASettings.model_validate(
+        {
+            "preset": "nsga2",
+            "population": 20,
+            "generations": 25,
+            "eliminate_duplicates": False,
+            "selection": selection,
+        }
+    )
+    assert _run_digest(engine, settings) == NSGA2_MATING_RECORDED[(engine, selection)]
 
 
 def _start(settings: GASettings, lower: np.ndarray, upper: np.ndarray, seed: int):  # type: ignore[no-untyped-def]

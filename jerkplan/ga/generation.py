@@ -16,9 +16,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from jerkplan.ga import ranking, registry
+from jerkplan.ga import pareto, ranking, registry
 from jerkplan.ga.encoding import Encoding
-from jerkplan.ga.operators.base import Context, Outcome, Pool
+from jerkplan.ga.operators.base import Context, FrontRecord, Outcome, Pool
 from jerkplan.ga.settings import GASettings
 from jerkplan.ga.startup import RunStart
 
@@ -112,6 +112,18 @@ class Brood:
     genomes: NDArray[Any]
 
 
+def front_record(pop: Members, crowding: Floats | None = None) -> FrontRecord:
+    """The population's :class:`FrontRecord` for a ``needs_front`` selection operator.
+
+    crowding (P,): the engine's crowding distances; default, each member's within its front
+    of ``pop`` under constrained domination (objectives, total violation).
+    """
+    if crowding is None:
+        fronts = pareto.front_ranks(pop.objectives, pop.total)
+        crowding = pareto.crowding_distance(pop.objectives, fronts)
+    return FrontRecord(pop.objectives, pop.total, crowding)
+
+
 def breed(
     rng: np.random.Generator,
     start: RunStart,
@@ -121,14 +133,22 @@ def breed(
     order: NDArray[np.intp],
     objective: Floats,
     generation: int,
+    crowding: Floats | None = None,
 ) -> Brood:
     """Select parents by the ranks of ``order`` (indices best first, (P,)), recombine, mutate
-    and invert; variation operators see ``objective`` (P,) as the population's objective."""
+    and invert; variation operators see ``objective`` (P,) as the population's objective.
+
+    A ``needs_front`` selection operator also gets the :func:`front_record` of ``pop`` with
+    ``crowding`` (P,) (computed from ``pop`` when None); no other operator is affected."""
     P = order.shape[0]
     cx_op = registry.crossover_op(settings.crossover.name)
     ranks = np.empty(P, dtype=np.intp)
     ranks[order] = np.arange(P, dtype=np.intp)
-    idx = start.select(rng, ranks, start.matings * cx_op.n_parents)
+    wanted = start.matings * cx_op.n_parents
+    if start.select_needs_front:
+        idx = start.select(rng, ranks, wanted, front_record(pop, crowding))
+    else:
+        idx = start.select(rng, ranks, wanted)
     mates = idx.reshape(cx_op.n_parents, start.matings)
     # the parent each child descends from: child c of a mating from its parent c
     lineage = mates[np.minimum(np.arange(cx_op.n_children), cx_op.n_parents - 1)]
@@ -172,6 +192,7 @@ def breed_unique(
     order: NDArray[np.intp],
     objective: Floats,
     generation: int,
+    crowding: Floats | None = None,
 ) -> Brood:
     """:func:`breed` without repeated genomes: children equal to a member of the population or
     to an earlier child are dropped and more are bred in their place (``eliminate_duplicates``).
@@ -181,12 +202,12 @@ def breed_unique(
     ``settings.offspring`` evaluations. ``parents`` holds every round's matings.
     """
     n = settings.offspring
-    first = breed(rng, start, settings, encoding, pop, order, objective, generation)
+    first = breed(rng, start, settings, encoding, pop, order, objective, generation, crowding)
     fresh = _unseen(pop.genomes, first.genomes)
     genomes, lineage, parents = [first.genomes[fresh]], [first.lineage[fresh]], [first.parents]
     kept, last, rounds = int(fresh.sum()), first, 1
     while kept < n and rounds < UNIQUE_ROUNDS:
-        last = breed(rng, start, settings, encoding, pop, order, objective, generation)
+        last = breed(rng, start, settings, encoding, pop, order, objective, generation, crowding)
         fresh = _unseen(np.concatenate([pop.genomes, *genomes]), last.genomes)
         genomes.append(last.genomes[fresh])
         lineage.append(last.lineage[fresh])

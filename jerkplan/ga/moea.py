@@ -2,9 +2,12 @@
 
 A generation: order the population by Deb's constrained domination and crowding
 (:func:`jerkplan.ga.pareto.crowded_order`; the selection operators see those ranks, so a
-binary tournament is NSGA-II's crowded tournament), select, recombine, mutate, invert,
-evaluate the offspring, then the survival operator (``nsga2`` for fronts) picks the next
-population from parents and offspring, reading every objective from ``Pool.objectives``.
+binary tournament is NSGA-II's crowded tournament; a ``needs_front`` operator also gets the
+members' objectives, violations and crowding distances, the crowding as computed within the
+fronts of the parents-and-offspring pool that survival cut, as in Deb's reference code),
+select, recombine, mutate, invert, evaluate the offspring, then the survival operator
+(``nsga2`` for fronts) picks the next population from parents and offspring, reading every
+objective from ``Pool.objectives``.
 The operators are the registry's, started afresh per run, with one Generator per run.
 
 Stop rules for a front: the generation limit, or the hypervolume's stall: ``stall_generations``
@@ -197,6 +200,7 @@ def run_front_ga(
         if on_generation is not None:
             on_generation(history[-1])
 
+    crowding: Floats | None = None  # the survivors' crowding in the last pool (needs_front)
     try:
         order = pareto.crowded_order(pop.objectives, pop.total)
         record()
@@ -212,7 +216,7 @@ def run_front_ga(
             scalar = np.empty(P)
             scalar[order] = np.arange(P, dtype=np.float64)
             make = breed_unique if settings.eliminate_duplicates else breed
-            brood = make(rng, start, settings, encoding, pop, order, scalar, generation)
+            brood = make(rng, start, settings, encoding, pop, order, scalar, generation, crowding)
             off = evaluate(brood.genomes)
             both = Members.concat(pop, off)
             both_order = pareto.crowded_order(both.objectives, both.total)
@@ -223,6 +227,9 @@ def run_front_ga(
             tell_operators(
                 rng, start, settings, generation, pop, scalar, brood, off, both_rank[P:], survivors
             )
+            if start.select_needs_front:
+                fronts = pareto.front_ranks(both.objectives, both.total)
+                crowding = pareto.crowding_distance(both.objectives, fronts)[survivors]
             pop = both.take(survivors)
             order = pareto.crowded_order(pop.objectives, pop.total)
             record()

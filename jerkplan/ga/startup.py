@@ -24,6 +24,7 @@ class RunStart:
 
     matings: crossover calls per generation, enough for ``settings.offspring`` children.
     genomes: the initial population, shape (population, encoding.length).
+    select_needs_front: the selection operator takes a front record (``needs_front``).
     """
 
     run: RunInfo
@@ -34,6 +35,7 @@ class RunStart:
     invert: Instance
     survive: Instance
     genomes: Genome
+    select_needs_front: bool = False
 
     @property
     def instances(self) -> tuple[Instance, ...]:
@@ -67,7 +69,8 @@ def start_run(
         penalty_weight=settings.penalty_weight,
         elitism=settings.elitism,
     )
-    select = registry.selection_op(settings.selection.name).start(run, settings.selection.settings)
+    select_op = registry.selection_op(settings.selection.name)
+    select = select_op.start(run, settings.selection.settings)
     cross = cx_op.start(run, settings.crossover.settings)
     mutate = registry.mutation_op(settings.mutation.name).start(run, settings.mutation.settings)
     invert = registry.inversion_op(settings.inversion.name).start(run, settings.inversion.settings)
@@ -83,4 +86,6 @@ def start_run(
             )
         genomes[: init.shape[0]] = encoding.encode(init)
     matings = -(-settings.offspring // cx_op.n_children)
-    return RunStart(run, matings, select, cross, mutate, invert, survive, genomes)
+    return RunStart(
+        run, matings, select, cross, mutate, invert, survive, genomes, select_op.needs_front
+    )

@@ -22,7 +22,9 @@ The engine turns every declaration into a per-run :class:`Instance` with
 :meth:`Operator.start`; stateless declarations need nothing for that. Variation operators
 (crossover, mutation, inversion) see a :class:`Context`: the population with its objectives,
 total violations and ranks, and the population index of each child's parent(s). Selection
-sees ranks only, so every scheme applies the run's constraint handling alike. Survival sees a
+sees ranks only, so every scheme applies the run's constraint handling alike; an operator
+declared with ``needs_front=True`` also gets a read-only :class:`FrontRecord` (objectives,
+total violation, crowding distance), for tournaments by domination. Survival sees a
 :class:`Pool` (population then offspring) and returns the indices of the next population.
 Every random draw must come from the ``rng`` handed in: one Generator per run.
 """
@@ -131,6 +133,26 @@ class Context:
 
 
 @dataclass(frozen=True)
+class FrontRecord:
+    """What a ``needs_front`` selection operator sees besides the ranks (read-only arrays).
+
+    objectives: (P, M), every one minimised, NaN -> inf. violation: (P,), the total
+    normalised violation (0 = feasible). crowding: (P,), each member's crowding distance
+    within its non-dominated front (inf at a front's extremes), as the engine computed it.
+    """
+
+    objectives: Floats
+    violation: Floats
+    crowding: Floats
+
+    def __post_init__(self) -> None:
+        for name in ("objectives", "violation", "crowding"):
+            arr = np.array(getattr(self, name), dtype=np.float64)
+            arr.flags.writeable = False
+            object.__setattr__(self, name, arr)
+
+
+@dataclass(frozen=True)
 class Pool:
     """What survival chooses from: the population (indices 0..P-1) then the offspring.
 
@@ -227,6 +249,7 @@ class Outcome:
 
 
 SelectionFn = Callable[[np.random.Generator, Indices, int, Any], Indices]
+FrontSelectionFn = Callable[[np.random.Generator, Indices, int, FrontRecord, Any], Indices]
 CrossoverFn = Callable[[np.random.Generator, Genome, Context, Any], Genome]
 VariationFn = Callable[[np.random.Generator, Genome, Context, Any], Genome]
 SurvivalFn = Callable[[np.random.Generator, Pool, Any], Indices]
@@ -338,10 +361,15 @@ class SelectionOperator(Operator[S]):
     ranks: 0 = best. A selection operator sees ranks only, never raw objectives, so Deb's
     feasibility rules or the static penalty apply to every selection scheme alike.
     A stateful instance is called ``instance(rng, ranks, n)``.
+
+    needs_front: the operator compares members by domination and crowding, so it is called
+    ``fn(rng, ranks, n, front, settings)`` with a :class:`FrontRecord` of the population
+    (a stateful instance ``instance(rng, ranks, n, front)``). Off for every other operator.
     """
 
     kind: ClassVar[OperatorKind] = "selection"
-    function: SelectionFn | None = None
+    function: SelectionFn | FrontSelectionFn | None = None
+    needs_front: bool = False
 
     def check(self, out: Any, *inputs: Any) -> Indices:
         ranks, n = inputs[0], int(inputs[1])

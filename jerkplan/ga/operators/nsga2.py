@@ -6,6 +6,23 @@ individual enters exactly two tournaments per generation of P parents), the smal
 winning; in a front run the rank is the crowded-comparison order, so this is NSGA-II's
 crowded tournament selection.
 
+Selection ``dominance-tournament``: the same pairs, judged as in Deb's reference
+implementation of NSGA-II (the KanGAL ``nsga2`` C code, ``tselect.c``, whose ``tournament``
+calls ``check_dominance``, i.e. constrained domination, then compares ``crowd_dist``): the
+contestant that constrained-dominates the other wins (feasible over infeasible, the smaller
+violation among infeasible ones, Pareto domination among feasible ones); when neither
+dominates, the larger crowding distance wins, whichever fronts they are in; equal crowding
+is a fair coin. The winners of consecutive tournaments are mated, as in that code's
+``selection``. pymoo's NSGA-II mates the same way (``comp_by_dom_and_crowding``).
+
+Selection ``crowded-tournament``: the same pairs and pairing, judged by the paper's crowded
+comparison (the lower front, then the larger crowding distance; then the lower index).
+
+Both read the engine's ``FrontRecord`` (``needs_front``): in a front run, each survivor's
+crowding within its front of the parents-and-offspring pool, before survival cut that front
+(Deb et al. 2002's main loop; ``shuffled-tournament``'s ranks recompute it on the
+survivors), and they judge by constrained domination whatever ``constraint_handling``.
+
 Survival ``nsga2``:
 The next population is the best P of parents and offspring together under Deb's
 constrained domination (:mod:`jerkplan.ga.pareto`): whole non-dominated fronts in turn, the
@@ -23,6 +40,7 @@ from jerkplan.ga import pareto
 from jerkplan.ga.operators.base import (
     ALL_ENCODINGS,
     Floats,
+    FrontRecord,
     Indices,
     NoSettings,
     Pool,
@@ -46,6 +64,14 @@ def nsga2(rng: np.random.Generator, pool: Pool, settings: NoSettings) -> Indices
     return pareto.nsga2_select(F, cv, pool.size)
 
 
+def _contestants(rng: np.random.Generator, P: int, n: int) -> tuple[Indices, Indices]:
+    """The n pairs (a, b), each (n,): consecutive entries of random permutations of 0..P-1."""
+    needed = 2 * n
+    perms = -(-needed // P)
+    order = np.concatenate([rng.permutation(P) for _ in range(perms)])[:needed]
+    return order[0::2], order[1::2]
+
+
 def shuffled_tournament(
     rng: np.random.Generator, ranks: Indices, n: int, settings: NoSettings
 ) -> Indices:
@@ -53,11 +79,63 @@ def shuffled_tournament(
     P = ranks.shape[0]
     if P == 1:
         return np.zeros(n, dtype=np.intp)
-    needed = 2 * n
-    perms = -(-needed // P)
-    order = np.concatenate([rng.permutation(P) for _ in range(perms)])[:needed]
-    a, b = order[0::2], order[1::2]
+    a, b = _contestants(rng, P, n)
     return np.where(ranks[a] <= ranks[b], a, b).astype(np.intp)
+
+
+def dominance_tournament(
+    rng: np.random.Generator, ranks: Indices, n: int, front: FrontRecord, settings: NoSettings
+) -> Indices:
+    """n winners of Deb's reference-code tournaments over two-permutation pairs, shape (n,).
+
+    a beats b when a constrained-dominates b (and b beats a the other way round); otherwise
+    the larger crowding distance wins; equal crowding is decided by a coin, drawn for every
+    tournament (one ``rng.random(n)``) so the stream does not depend on the outcomes. The
+    winners of tournaments 2k and 2k + 1 are mated (:func:`consecutive_pairs`).
+    """
+    P = ranks.shape[0]
+    if P == 1:
+        return np.zeros(n, dtype=np.intp)
+    a, b = _contestants(rng, P, n)
+    coin = rng.random(n) <= 0.5
+    dom = pareto.domination_matrix(front.objectives, front.violation)
+    crowd = front.crowding
+    a_wins = dom[a, b] | (~dom[b, a] & ((crowd[a] > crowd[b]) | ((crowd[a] == crowd[b]) & coin)))
+    return consecutive_pairs(np.where(a_wins, a, b).astype(np.intp))
+
+
+def crowded_tournament(
+    rng: np.random.Generator, ranks: Indices, n: int, front: FrontRecord, settings: NoSettings
+) -> Indices:
+    """n winners of crowded-comparison tournaments over two-permutation pairs, shape (n,).
+
+    The lower constrained-domination front wins, then the larger crowding distance of the
+    record (in a front run, the pool's, before the cut), then the lower population index
+    (deterministic, as ``crowded_order``). The winners of tournaments 2k and 2k + 1 are
+    mated (:func:`consecutive_pairs`).
+    """
+    P = ranks.shape[0]
+    if P == 1:
+        return np.zeros(n, dtype=np.intp)
+    a, b = _contestants(rng, P, n)
+    fronts = pareto.front_ranks(front.objectives, front.violation)
+    order = np.lexsort((np.arange(P), -front.crowding, fronts))
+    place = np.empty(P, dtype=np.intp)
+    place[order] = np.arange(P, dtype=np.intp)
+    return consecutive_pairs(np.where(place[a] <= place[b], a, b).astype(np.intp))
+
+
+def consecutive_pairs(winners: Indices) -> Indices:
+    """The winners (n,) of tournaments 0..n-1 reordered so the engine mates 2k with 2k + 1.
+
+    The engine mates selected parents k and n/2 + k of a two-parent crossover (``breed``
+    reshapes them to (2, n/2)); Deb's reference code mates the winners of consecutive
+    tournaments of one shuffle. Returning the even-numbered tournaments' winners, then the
+    odd-numbered ones', gives the reference code's pairs (an odd n is returned as it is).
+    """
+    if winners.shape[0] % 2:
+        return winners
+    return np.concatenate([winners[0::2], winners[1::2]])
 
 
 OPERATORS: tuple[SelectionOperator[NoSettings] | SurvivalOperator[NoSettings], ...] = (
@@ -67,6 +145,24 @@ OPERATORS: tuple[SelectionOperator[NoSettings] | SurvivalOperator[NoSettings], .
         encodings=ALL_ENCODINGS,
         function=shuffled_tournament,
         description="binary tournaments over two random permutations (NSGA-II's mating)",
+    ),
+    SelectionOperator(
+        name="dominance-tournament",
+        settings_model=NoSettings,
+        encodings=ALL_ENCODINGS,
+        function=dominance_tournament,
+        needs_front=True,
+        description="two-permutation binary tournaments by constrained domination, then "
+        "crowding, then a coin, Deb's code's pairs (Deb's NSGA-II reference code)",
+    ),
+    SelectionOperator(
+        name="crowded-tournament",
+        settings_model=NoSettings,
+        encodings=ALL_ENCODINGS,
+        function=crowded_tournament,
+        needs_front=True,
+        description="two-permutation binary tournaments by the crowded comparison on the "
+        "crowding of parents and offspring (Deb et al. 2002's main loop), Deb's code's pairs",
     ),
     SurvivalOperator(
         name="nsga2",
