@@ -46,7 +46,10 @@ instead of running, taking seeds 1 .. ``--seeds`` only (``--first-seed`` F: F ..
 point is recomputed from the fronts of the seeds reported), and a run of seeds 31-100
 loaded with one of 1-30 gives the 100-seed report. ``--methods`` limits what runs (for
 example only ``nsga2`` after a change to it, loaded with an earlier run's pymoo and front
-runs of the same fitness). Seeds run on a pool of ``--workers`` (default 2) worker
+runs of the same fitness). ``--baseline METHOD`` takes every median ratio against METHOD
+instead of pymoo, with intervals, and reports runs without all three main methods (for
+example two jerkplan rows on seeds that have no pymoo runs); a target is printed only when
+its methods have runs of equally many seeds. Seeds run on a pool of ``--workers`` (default 2) worker
 processes (one BLAS thread each).
 """
 
@@ -319,6 +322,13 @@ def main(argv: list[str] | None = None) -> int:
         help="comma-separated main methods to run (default: all three)",
     )
     parser.add_argument("--intervals", action="store_true", help="print bootstrap intervals")
+    parser.add_argument(
+        "--baseline",
+        choices=sorted([*MAIN, *EXTRA]),
+        default="pymoo",
+        help="the method the median ratios are taken against (default pymoo); another "
+        "baseline reports runs without all three main methods, with intervals",
+    )
     parser.add_argument("--save", type=Path, help="store every run's front (.npz)")
     parser.add_argument(
         "--resume", action="store_true", help="keep the runs already in --save's file"
@@ -359,14 +369,19 @@ def main(argv: list[str] | None = None) -> int:
             kept = f", and {len(others)} other runs kept" if others else ""
             print(f"saved {len(runs)} runs to {args.save} ({len(jobs)} run now){kept}")
     present = {r.method for r in runs}
-    if not set(MAIN) <= present:
+    base = args.baseline
+    if base == "pymoo" and not set(MAIN) <= present:
         print(
             f"no report: the runs hold {', '.join(sorted(present))}, not all of {', '.join(MAIN)}"
         )
         return 0
-    methods = [*MAIN, *[m for m in EXTRA if m in {r.method for r in runs}]]
+    if base not in present or len(present) < 2:
+        print(f"no report: the runs hold {', '.join(sorted(present))}, not {base} and another")
+        return 0
+    methods = [m for m in [*MAIN, *EXTRA] if m in present]
     counts = {m: sum(r.method == m for r in runs) for m in methods}
-    fronts = [r.front for r in runs if r.front.shape[0] and r.method in MAIN]
+    setters = set(MAIN) & present or present  # the methods whose fronts set the reference
+    fronts = [r.front for r in runs if r.front.shape[0] and r.method in setters]
     union = np.vstack(fronts)
     reference = 1.1 * union.max(axis=0)
     load = os.getloadavg()[0]
@@ -399,20 +414,23 @@ def main(argv: list[str] | None = None) -> int:
             f"{statistics.median(r.front.shape[0] for r in mine):12.0f}"
         )
     print()
-    ratio = _ratio(medians["nsga2"], medians["pymoo"])
-    front_evals = statistics.median(r.evaluations for r in runs if r.method == "front")
-    print(
-        f"target 1: jerkplan nsga2 median HV >= pymoo's: ratio {ratio:.4f} "
-        f"({'met' if ratio >= 1.0 else 'NOT met'})"
-    )
-    ratio2 = _ratio(medians["front"], medians["pymoo"])
-    half = front_evals <= E / 2
-    print(
-        f"target 2: jerkplan front with {front_evals:.0f} evaluations (<= {E // 2}: "
-        f"{'yes' if half else 'no'}) reaches pymoo's median HV at {E}: ratio {ratio2:.4f} "
-        f"({'met' if ratio2 >= 1.0 and half else 'NOT met'})"
-    )
-    if {"pymoo-deb", "nsga2-duplicates"} <= set(methods):
+    level = {"pymoo": counts.get("pymoo")}  # a target compares runs of equally many seeds
+    if {"nsga2", "pymoo"} <= present and counts["nsga2"] == level["pymoo"]:
+        ratio = _ratio(medians["nsga2"], medians["pymoo"])
+        print(
+            f"target 1: jerkplan nsga2 median HV >= pymoo's: ratio {ratio:.4f} "
+            f"({'met' if ratio >= 1.0 else 'NOT met'})"
+        )
+    if {"front", "pymoo"} <= present and counts["front"] == level["pymoo"]:
+        front_evals = statistics.median(r.evaluations for r in runs if r.method == "front")
+        ratio2 = _ratio(medians["front"], medians["pymoo"])
+        half = front_evals <= E / 2
+        print(
+            f"target 2: jerkplan front with {front_evals:.0f} evaluations (<= {E // 2}: "
+            f"{'yes' if half else 'no'}) reaches pymoo's median HV at {E}: ratio {ratio2:.4f} "
+            f"({'met' if ratio2 >= 1.0 and half else 'NOT met'})"
+        )
+    if {"pymoo-deb", "nsga2-duplicates", "nsga2", "pymoo"} <= present:
         print(
             "diagnosis: jerkplan nsga2 / pymoo as Deb: "
             f"{_ratio(medians['nsga2'], medians['pymoo-deb']):.4f}; pymoo as Deb / pymoo "
@@ -420,19 +438,21 @@ def main(argv: list[str] | None = None) -> int:
             f"its run keeping duplicates: "
             f"{_ratio(medians['nsga2'], medians['nsga2-duplicates']):.4f}"
         )
-    if len(methods) > len(MAIN) or args.intervals:
+    if len(methods) > len(MAIN) or args.intervals or base != "pymoo":
         print()
-        print("median HV / pymoo NSGA2's median, with a 90 % bootstrap interval over the seeds:")
+        print(
+            f"median HV / {_label(base)}'s median, with a 90 % bootstrap interval over the seeds:"
+        )
         rng = np.random.default_rng(0)
         for method in methods:
-            if method == "pymoo":
+            if method == base:
                 continue
-            low, high = _median_ratio_interval(volumes[method], volumes["pymoo"], rng)
+            low, high = _median_ratio_interval(volumes[method], volumes[base], rng)
             print(
-                f"  {_label(method):{width}s} {_ratio(medians[method], medians['pymoo']):.4f} "
+                f"  {_label(method):{width}s} {_ratio(medians[method], medians[base]):.4f} "
                 f"[{low:.4f}, {high:.4f}]"
             )
-        if "nsga2-pymoo" in methods:
+        if base == "pymoo" and "nsga2-pymoo" in methods:
             low, high = _median_ratio_interval(volumes["nsga2"], volumes["nsga2-pymoo"], rng)
             print(
                 f"  jerkplan nsga2 / jerkplan NSGA-II with pymoo's parameters: "

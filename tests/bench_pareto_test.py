@@ -118,3 +118,25 @@ def test_mating_rows_are_the_nsga2_preset_with_one_selection_changed() -> None:
         "selection": "dominance-tournament",
     }
     assert bench_pareto._overrides("nsga2-reference", 8) == {"selection": "dominance-tournament"}
+
+
+def test_another_baseline_reports_runs_without_pymoo(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # seeds 1-3 of nsga2 (the staircase) and nsga2-crowded (one point (1, 1)); no pymoo run.
+    # Reference 1.1 x the nadir of nsga2's fronts alone (the extra row does not move it):
+    # (3.3, 3.3). nsga2's hypervolume is the staircase's; nsga2-crowded's 2.3 x 2.3.
+    stairs = np.array([[1.0, 3.0], [2.0, 2.0], [3.0, 1.0]])
+    runs = [Run("nsga2", s, stairs, 100, 0.5) for s in (1, 2, 3)]
+    runs += [Run("nsga2-crowded", s, np.array([[1.0, 1.0]]), 100, 0.5) for s in (1, 2, 3)]
+    path = tmp_path / "runs.npz"
+    _save(path, runs, TASK, 10_000)
+    bench_pareto.main(["--load", str(path), "--seeds", "3"])
+    assert "no report" in capsys.readouterr().out  # the default baseline, pymoo, is missing
+    bench_pareto.main(["--load", str(path), "--seeds", "3", "--baseline", "nsga2"])
+    out = capsys.readouterr().out
+    assert "[3.3 3.3]" in out
+    staircase = 1.0 * 0.3 + 1.0 * 1.3 + 0.3 * 2.3
+    ratio = (2.3 * 2.3) / staircase  # every seed equal, so every resample too
+    assert f"{ratio:.4f} [{ratio:.4f}, {ratio:.4f}]" in out
+    assert "target 1" not in out and "target 2" not in out
