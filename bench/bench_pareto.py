@@ -29,11 +29,12 @@ a mutation rate of 0.9 / D per gene, the per-gene rate of pymoo's ``PM(prob=0.9)
 implementations compared at the same settings); they do not move the reference point.
 ``--extra`` adds any of these rows, or pymoo's defaults with one of Deb's choices at a time
 (``pymoo-eta20``, ``pymoo-pm1``, ``pymoo-rank``), to learn which default carries a
-difference, or jerkplan's ``nsga2`` mating otherwise: the tournament reading the crowding of
-parents and offspring and the winners of consecutive tournaments mated (``nsga2-crowded``:
-the crowded comparison, ``selection: crowded-tournament``; ``nsga2-reference``: Deb's
-reference code's tournament, ``selection: dominance-tournament``; ``nsga2-pymoo-mating``:
-that at pymoo's parameters). With extras (or ``--intervals``) each method's median ratio
+difference, or jerkplan's ``nsga2`` mating otherwise (``nsga2-shuffled``: the preset's
+selection before it read the pool's crowding, ``selection: shuffled-tournament``, the
+crowding recomputed on the survivors and winner k mated with winner P/2 + k;
+``nsga2-reference``: Deb's reference code's tournament, constrained domination before
+crowding, ``selection: dominance-tournament``; ``nsga2-pymoo-mating``: that at pymoo's
+parameters). With extras (or ``--intervals``) each method's median ratio
 to pymoo's is printed with a 90 % bootstrap interval over the seeds (each method's seeds
 resampled separately, 2,000 resamples, fixed generator).
 
@@ -97,19 +98,18 @@ EXTRA = {
     "pymoo-eta20": "pymoo, SBX eta 20 only",
     "pymoo-pm1": "pymoo, every child mutated only",
     "pymoo-rank": "pymoo, rank tournament only",
-    "nsga2-crowded": "jerkplan nsga2, pool's crowding, Deb's pairs",
+    "nsga2-shuffled": "jerkplan nsga2, survivors' crowding (before)",
     "nsga2-reference": "jerkplan nsga2, Deb's code's mating",
     "nsga2-pymoo-mating": "jerkplan NSGA-II, pymoo's parameters and mating",
 }
 """Diagnostic rows (``--extra``): labels by key."""
 MATING = {
-    "nsga2-crowded": "crowded-tournament",
+    "nsga2-shuffled": "shuffled-tournament",
     "nsga2-reference": "dominance-tournament",
     "nsga2-pymoo-mating": "dominance-tournament",
 }
 """The selection of the jerkplan rows that mate otherwise than ``nsga2``'s
-``shuffled-tournament``: both read the crowding of parents and offspring and mate the
-winners of consecutive tournaments (docs/operators.md, "NSGA-II")."""
+``crowded-tournament`` (docs/operators.md, "NSGA-II")."""
 DIAGNOSE = ("pymoo-deb", "nsga2-duplicates", "nsga2-pymoo")
 PYMOO_DEFAULTS: dict[str, float | str] = {
     "eta": 15.0,

@@ -105,9 +105,10 @@ def test_resume_with_every_run_saved_runs_nothing_and_reports_as_load(
 def test_mating_rows_are_the_nsga2_preset_with_one_selection_changed() -> None:
     from jerkplan.ga import GASettings, registry
 
+    preset = GASettings.model_validate({"preset": "nsga2"}).selection.name
     for method, selection in bench_pareto.MATING.items():
         assert method in bench_pareto.EXTRA
-        assert registry.selection_op(selection).needs_front
+        assert selection != preset
         settings = GASettings.model_validate(
             {"preset": "nsga2", **bench_pareto._overrides(method, 8)}
         )
@@ -123,12 +124,12 @@ def test_mating_rows_are_the_nsga2_preset_with_one_selection_changed() -> None:
 def test_another_baseline_reports_runs_without_pymoo(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    # seeds 1-3 of nsga2 (the staircase) and nsga2-crowded (one point (1, 1)); no pymoo run.
+    # seeds 1-3 of nsga2 (the staircase) and nsga2-shuffled (one point (1, 1)); no pymoo run.
     # Reference 1.1 x the nadir of nsga2's fronts alone (the extra row does not move it):
-    # (3.3, 3.3). nsga2's hypervolume is the staircase's; nsga2-crowded's 2.3 x 2.3.
+    # (3.3, 3.3). nsga2's hypervolume is the staircase's; nsga2-shuffled's 2.3 x 2.3.
     stairs = np.array([[1.0, 3.0], [2.0, 2.0], [3.0, 1.0]])
     runs = [Run("nsga2", s, stairs, 100, 0.5) for s in (1, 2, 3)]
-    runs += [Run("nsga2-crowded", s, np.array([[1.0, 1.0]]), 100, 0.5) for s in (1, 2, 3)]
+    runs += [Run("nsga2-shuffled", s, np.array([[1.0, 1.0]]), 100, 0.5) for s in (1, 2, 3)]
     path = tmp_path / "runs.npz"
     _save(path, runs, TASK, 10_000)
     bench_pareto.main(["--load", str(path), "--seeds", "3"])

@@ -62,6 +62,10 @@ DEFAULT_AT_CA06056 = {
 """The ``default`` preset's selection and recombination when the digests were recorded (it
 has since moved to L-SHADE's adaptation, tests/ga_lshade_test.py)."""
 
+NSGA2_AT_E6BF689 = {"selection": "shuffled-tournament"}
+"""The ``nsga2`` preset's selection when the digests were recorded (it has since moved to
+``crowded-tournament``, whose digests are `NSGA2_MATING_RECORDED`'s)."""
+
 NSGA2_MATING_RECORDED = {
     ("single", "dominance-tournament"): "59ef68286cc7f0db",
     ("front", "dominance-tournament"): "b51bf5f3c4908ccc",
@@ -100,6 +104,7 @@ def test_same_seed_same_bytes_as_before_the_shared_generation(engine: str, prese
             "generations": 25,
             "eliminate_duplicates": False,
             **(DEFAULT_AT_CA06056 if preset == "default" else {}),
+            **(NSGA2_AT_E6BF689 if preset == "nsga2" else {}),
         }
     )
     assert _run_digest(engine, settings) == RECORDED[(engine, preset)]
@@ -117,6 +122,14 @@ def test_nsga2_with_the_pool_crowding_selections_same_bytes(engine: str, selecti
         }
     )
     assert _run_digest(engine, settings) == NSGA2_MATING_RECORDED[(engine, selection)]
+
+
+@pytest.mark.parametrize("engine", ["single", "front"])
+def test_the_nsga2_preset_mates_by_the_pools_crowded_comparison(engine: str) -> None:
+    settings = GASettings.model_validate(
+        {"preset": "nsga2", "population": 20, "generations": 25, "eliminate_duplicates": False}
+    )
+    assert _run_digest(engine, settings) == NSGA2_MATING_RECORDED[(engine, "crowded-tournament")]
 
 
 def _start(settings: GASettings, lower: np.ndarray, upper: np.ndarray, seed: int):  # type: ignore[no-untyped-def]

@@ -23,8 +23,10 @@ Both presets spend the same budget of 60,000 fitness evaluations
   best has not improved by 1e-6 (relative) for 60 generations, or (``solve``) once within
   ``target_gap`` 1e-6 of the certified bound.
 - ``nsga2``: Deb, Pratap, Agarwal and Meyarivan (2002) as published, for multi-objective
-  problems: real coding, 100 individuals, binary crowded tournaments over two shuffles of
-  the population (``shuffled-tournament``), SBX (probability 0.9,
+  problems: real coding, 100 individuals, binary crowded tournaments (front, then crowding)
+  that read the fronts and crowding of parents and offspring together, as the paper's main
+  loop assigns them before the cut, with the winners of consecutive tournaments mated, as in
+  Deb's reference code (``crowded-tournament``), SBX (probability 0.9,
   eta 20, each variable with probability 0.5), polynomial mutation (probability 1/D, eta 20),
   NSGA-II survival of parents and offspring together; 600 generations (60,000 evaluations).
   A child equal to a member or to an earlier child is bred again (``eliminate_duplicates``,
@@ -110,7 +112,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "generations": 600,
         "encoding": "real",
         "bits": 16,
-        "selection": "shuffled-tournament",
+        "selection": "crowded-tournament",
         "crossover": {"name": "sbx", "probability": 0.9, "eta": 20.0, "per_variable": 0.5},
         "mutation": {"name": "polynomial", "probability": None, "eta": 20.0, "eta_final": None},
         "inversion": {"name": "none"},
