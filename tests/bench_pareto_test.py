@@ -103,7 +103,7 @@ def test_resume_with_every_run_saved_runs_nothing_and_reports_as_load(
 
 
 def test_mating_rows_are_the_nsga2_preset_with_one_selection_changed() -> None:
-    from jerkplan.ga import GASettings, registry
+    from jerkplan.ga import GASettings
 
     preset = GASettings.model_validate({"preset": "nsga2"}).selection.name
     for method, selection in bench_pareto.MATING.items():
