@@ -1,6 +1,6 @@
 """The warm-started cutting-plane LP: the optimum of a cold solve of the rows it ends with.
 
-`IncrementalLP` re-solves from its last basis after rows are added; `ConvexProgram._solve_lp`
+`IncrementalLP` re-solves from its last basis after rows are added; `CuttingPlaneLP`
 holds the grid rows lazily and adds cuts round by round. Both are checked against scipy's
 ``linprog`` (HiGHS, from nothing, presolve on) on the same rows: over seeded random LPs, the
 bench tasks and seeded random limits. Objectives agree to 1e-9 relative (both solvers stop
@@ -19,7 +19,8 @@ import pytest
 from scipy.optimize import linprog
 
 from jerkplan.bound.incremental import IncrementalLP
-from jerkplan.bound.program import ConvexProgram, _scaled
+from jerkplan.bound.program import ConvexProgram
+from jerkplan.bound.rows import scaled
 from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
 from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, JointBounds, Problem
@@ -90,7 +91,7 @@ def _check_against_cold(problem: Problem) -> float:
     lp = program.last_lp
     assert lp is not None
     n_s = lp.cost.size - program.dimension
-    grid, grid_b = _scaled(
+    grid, grid_b = scaled(
         np.hstack([program.limit_A, np.zeros((program.limit_A.shape[0], n_s))]), program.limit_b
     )
     rows, rhs = np.concatenate([grid, lp.rows]), np.concatenate([grid_b, lp.rhs])
