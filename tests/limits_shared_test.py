@@ -1,20 +1,22 @@
-"""Judgements shared by the `LimitSet`s of one problem (`limit_set._SharedJudgements`).
+"""Judgements shared by the `LimitSet`s of one problem (`Problem.judgements`).
 
-The reference is the same judgement computed with nothing shared (the share emptied before
-every call): a shared motion must be the one a fresh set computes, to the last bit, and a set
-that reads one must go on (its warm start for the next point) exactly as if it had computed it.
+The reference is the same judgement computed with nothing shared (the problem's judgements
+emptied before every call): a shared motion must be the one a fresh set computes, to the last
+bit, and a set that reads one must go on (its warm start for the next point) exactly as if it
+had computed it. The share belongs to one problem object: another one, a copy made by
+`dataclasses.replace` or by pickling included, starts empty.
 """
 
 from __future__ import annotations
 
+import pickle
 from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from jerkplan.limits import LimitSet
-from jerkplan.limits.limit_set import _shared
-from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.problem.model import JUDGEMENTS_KEPT, FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots
 from tests.problem_files import paper_problem
 
@@ -52,10 +54,10 @@ def test_a_shared_judgement_is_the_one_a_fresh_set_computes(
     planar: Problem, seed: int, every_peak: bool
 ) -> None:
     X = _points(planar, seed)
-    _shared.clear()
+    planar.judgements.clear()
     alone = LimitSet(planar, every_peak=every_peak)
     first, second = _judged(alone, X[:1]), _judged(alone, X[1:])  # the second one warm
-    _shared.clear()
+    planar.judgements.clear()
     LimitSet(planar, every_peak=every_peak).motion(X[:1])  # fills the share
     reader = LimitSet(planar, every_peak=every_peak)
     shared = reader.motion(X[:1])
@@ -69,7 +71,7 @@ def test_a_set_with_a_warm_start_or_another_problem_does_not_read_the_share(
     planar: Problem,
 ) -> None:
     X = _points(planar, 7)
-    _shared.clear()
+    planar.judgements.clear()
     shared = LimitSet(planar).motion(X[1:])
     warm = LimitSet(planar)
     warm.motion(X[:1])
@@ -78,3 +80,18 @@ def test_a_set_with_a_warm_start_or_another_problem_does_not_read_the_share(
     assert LimitSet(other).motion(X[1:]) is not shared
     assert LimitSet(planar, resolution="grid").motion(X[1:]) is not shared
     assert LimitSet(planar, every_peak=False).motion(X[1:]) is not shared
+    # the judgements a problem made are its own: a copy of it starts with none
+    assert len(planar.judgements) > 0
+    assert len(other.judgements) == 1  # its own, just made
+    assert len(pickle.loads(pickle.dumps(planar)).judgements) == 0
+
+
+def test_a_problem_keeps_the_last_few_cold_judgements(planar: Problem) -> None:
+    planar.judgements.clear()
+    X = np.concatenate([_points(planar, seed) for seed in range(JUDGEMENTS_KEPT + 1)])
+    first = LimitSet(planar).motion(X[:1])
+    for row in range(1, JUDGEMENTS_KEPT + 1):
+        LimitSet(planar).motion(X[row : row + 1])
+    assert len(planar.judgements) == JUDGEMENTS_KEPT
+    assert LimitSet(planar).motion(X[-1:]) is LimitSet(planar).motion(X[-1:])
+    assert LimitSet(planar).motion(X[:1]) is not first  # the oldest was dropped

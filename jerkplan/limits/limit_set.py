@@ -21,9 +21,6 @@ command line does not expose it, and nothing the CLI reports is judged that way.
 
 from __future__ import annotations
 
-import threading
-import weakref
-from collections import OrderedDict
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from contextvars import ContextVar
@@ -77,55 +74,11 @@ _WARM_POPULATION = 8
 _RECENT = 16
 """Located peaks of this many recent trajectories (of small batches) are kept for `linearise`."""
 
-_SHARED = 4
-"""Motions of this many single trajectories, judged from a cold start, are shared by every
-`LimitSet` of the same problem and rule (`_SharedJudgements`)."""
-
 Resolution = Literal["exact", "screen", "grid"]
 """How a `LimitSet` judges a motion between its samples (see the module docstring)."""
 
-_JudgementKey = tuple[int, str, bool, bytes]
-
-
-class _SharedJudgements:
-    """The last `_SHARED` motions of single trajectories judged by a fresh `LimitSet` (one
-    that has no warm start, so its motion is a function of the problem, the rule and the
-    knots alone), shared by every `LimitSet` of the same problem and rule.
-
-    A run judges its answer several times from scratch: the certificate, the infeasibility
-    list and the report each build a `LimitSet` and ask for the same knots' motion. The
-    motion is the same to the last bit each time (the same deterministic computation), so
-    the later ones read the first. Entries hold a weak reference to their problem: one of a
-    problem since freed never matches an id the allocator reused. Thread-safe.
-    """
-
-    def __init__(self) -> None:
-        self._entries: OrderedDict[
-            _JudgementKey, tuple[weakref.ReferenceType[Problem], SampledMotion]
-        ] = OrderedDict()
-        self._lock = threading.Lock()
-
-    def get(self, key: _JudgementKey, problem: Problem) -> SampledMotion | None:
-        with self._lock:
-            entry = self._entries.get(key)
-            if entry is None or entry[0]() is not problem:
-                return None
-            self._entries.move_to_end(key)
-            return entry[1]
-
-    def put(self, key: _JudgementKey, problem: Problem, motion: SampledMotion) -> None:
-        with self._lock:
-            self._entries[key] = (weakref.ref(problem), motion)
-            self._entries.move_to_end(key)
-            while len(self._entries) > _SHARED:
-                self._entries.popitem(last=False)
-
-    def clear(self) -> None:
-        with self._lock:
-            self._entries.clear()
-
-
-_shared = _SharedJudgements()
+_JudgementKey = tuple[str, bool, bytes]
+"""A cold judgement's key in `Problem.judgements`: resolution, every_peak, the knots' bytes."""
 
 _GRID_ONLY: ContextVar[bool] = ContextVar("jerkplan_sample_grid_only", default=False)
 
@@ -251,13 +204,14 @@ class LimitSet:
         if self._last is not None and np.array_equal(self._last[0], X):
             return self._last[1]  # the polish asks for one point's values, then its Jacobian
         key = self._cold_key(X)
-        motion = None if key is None else _shared.get(key, self.problem)
+        shared = None if key is None else self.problem.judgements.get(key)
+        motion = shared if isinstance(shared, SampledMotion) else None
         if motion is None:
             motion = self._motion(X)
             if self.resolution == "exact" and not self.every_peak:
                 motion = replace(motion, near_only=True)
             if key is not None:
-                _shared.put(key, self.problem, motion)
+                self.problem.judgements.put(key, motion)
         elif motion.peaks is not None and self.resolution == "exact" and self.dynamic:
             self._learn(X, motion)  # what `_exact` would have kept
         if X.shape[0] == 1:
@@ -265,13 +219,18 @@ class LimitSet:
         return motion
 
     def _cold_key(self, X: FloatArray) -> _JudgementKey | None:
-        """The key of ``X``'s motion in the shared judgements, when it is a single trajectory
-        this set judges from a cold start (no warm peaks, not around a point); else None."""
+        """The key of ``X``'s motion in `Problem.judgements`, when it is a single trajectory
+        this set judges from a cold start (no warm peaks, not around a point); else None.
+
+        Such a motion is a function of the problem, the rule and the knots alone (the same
+        deterministic computation, the same to the last bit each time), so every `LimitSet`
+        of the problem may read it: one judged by another reads as its own.
+        """
         if X.shape[0] != 1 or self._around or (self._warm is not None and self._warm.count):
             return None
         # every_peak changes an exact judgement only (the others read the samples)
         every_peak = self.every_peak or self.resolution != "exact"
-        return (id(self.problem), self.resolution, every_peak, X.tobytes())
+        return (self.resolution, every_peak, X.tobytes())
 
     def _motion(self, X: FloatArray) -> SampledMotion:
         if self._around:

@@ -10,11 +10,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jerkplan.ga.settings import GASettings
+from jerkplan.problem.memo import Memo
 from jerkplan.robot.model import Robot
 from jerkplan.trajectory.objectives import ObjectiveKind
 from jerkplan.trajectory.spline import KnotSpline
 
 FloatArray = NDArray[np.float64]
+
+JUDGEMENTS_KEPT = 4
+"""Motions of this many single trajectories, judged from a cold start, a `Problem` keeps for
+every `LimitSet` of it (`Problem.judgements`)."""
 
 
 @dataclass(frozen=True)
@@ -84,6 +89,12 @@ class Problem:
             parsed VALUE, in the order given (empty when none).
         objectives: every objective of a multi-objective problem (or one that is not a jerk
             kind), in the file's order; empty when ``objective`` alone is minimised.
+        judgements: the last `JUDGEMENTS_KEPT` motions its `LimitSet`s judged from a cold
+            start, shared by all of them (`jerkplan.limits.limit_set`): a run judges its
+            answer several times (the certificate, the polish's start, the infeasibility
+            list, the report) and every one after the first reads it. Not a field of the
+            problem: not compared, not copied by `dataclasses.replace` (the new problem
+            starts empty), pickled empty.
     """
 
     path: Path
@@ -97,6 +108,9 @@ class Problem:
     config: dict[str, Any] = field(default_factory=dict)
     overrides: dict[str, Any] = field(default_factory=dict)
     objectives: tuple[str, ...] = ()
+    judgements: Memo = field(
+        default_factory=lambda: Memo(JUDGEMENTS_KEPT), init=False, repr=False, compare=False
+    )
 
     @property
     def has_front(self) -> bool:
