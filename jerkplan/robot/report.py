@@ -8,10 +8,10 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from jerkplan.robot.configuration import pin_configuration, pin_velocity
+from jerkplan.robot.configuration import pin_configurations, pin_velocities
 from jerkplan.robot.manipulability import manipulability
 from jerkplan.robot.model import Robot
-from jerkplan.robot.pinocchio_dynamics import generalized_jacobian, sample_dynamics
+from jerkplan.robot.pinocchio_dynamics import generalized_jacobians, samples_dynamics
 from jerkplan.robot.vec3 import rotation_angle
 
 Array = NDArray[np.float64]
@@ -59,53 +59,59 @@ def integrate_base_pose(
     it, xi_i = dt (v_i + v_{i+1}) / 2 (trapezoidal, second order, local error O(dt^3)); with it,
     the fourth-order Hermite-Magnus step xi_i = dt (v_i + v_{i+1}) / 2
     + dt^2 (a_i - a_{i+1}) / 12 + dt^2 [v_i, v_{i+1}] / 12 (local error O(dt^5)), with
-    [., .] the se(3) bracket (``pin.Motion.cross``). Steps with dt = 0 (repeated knots) leave
-    the pose unchanged.
+    [., .] the se(3) bracket (Pinocchio's ``Motion.cross``, here over all steps at once).
+    Steps with dt = 0 (repeated knots) leave the pose unchanged. The steps are one array
+    operation; their composition is sequential (one ``exp6`` and product a step).
     """
+    dt = np.diff(np.asarray(times, dtype=float))[:, None]  # (N-1, 1)
+    v0, v1 = base_twist[:-1], base_twist[1:]
+    xi = 0.5 * dt * (v0 + v1)
+    if base_accel is not None:
+        h2 = dt * dt / 12.0
+        bracket = np.concatenate(
+            [
+                np.cross(v0[:, 3:], v1[:, :3]) + np.cross(v0[:, :3], v1[:, 3:]),
+                np.cross(v0[:, 3:], v1[:, 3:]),
+            ],
+            axis=1,
+        )
+        xi = xi + h2 * (base_accel[:-1] - base_accel[1:]) + h2 * bracket
     poses = [pin.SE3.Identity()]
-    for i in range(len(times) - 1):
-        dt = float(times[i + 1] - times[i])
-        xi = 0.5 * dt * (base_twist[i] + base_twist[i + 1])
-        if base_accel is not None:
-            h2 = dt * dt / 12.0
-            bracket = pin.Motion(base_twist[i]).cross(pin.Motion(base_twist[i + 1]))
-            xi = xi + h2 * (base_accel[i] - base_accel[i + 1]) + h2 * np.array(bracket.vector)
-        poses.append(poses[-1] * pin.exp6(pin.Motion(xi)))
+    for step in xi:
+        poses.append(poses[-1] * pin.exp6(pin.Motion(step)))
     return poses
 
 
 def motion_report(robot: Robot, times: Array, q: Array, qd: Array, qdd: Array) -> MotionReport:
     """Report of a motion sampled at ``times`` (N,) with q, qd, qdd of shape (N, n).
 
-    A Python loop over samples with Pinocchio (the reference path; the GA uses ``batch``).
+    The reference path (the GA uses ``batch``): Pinocchio once a sample for what it computes
+    per state (`samples_dynamics`, `generalized_jacobians`, the centroidal momentum, each
+    step of the base pose), every other step one array operation over the samples.
     """
     model = robot.model
     data = model.createData()
     N, n = np.shape(q)
-    dyn = [sample_dynamics(robot, q[i], qd[i], qdd[i], data) for i in range(N)]
-    twist = np.array([d.base_twist for d in dyn]).reshape(N, 6)
-    accel = np.array([d.base_accel for d in dyn]).reshape(N, 6)
-    poses = integrate_base_pose(np.asarray(times, dtype=float), twist, accel)
-    J = np.empty((N, 6, n))
-    ee = np.empty((N, 3))
-    mom = np.empty((N, 6))
-    for i in range(N):
-        J[i], oMf = generalized_jacobian(robot, q[i], poses[i], data)
-        ee[i] = oMf.translation
-        x = pin_configuration(robot, q[i], poses[i])
-        hg = pin.computeCentroidalMomentum(model, data, x, pin_velocity(robot, qd[i], twist[i]))
-        mom[i] = np.array(hg.vector)
+    dyn = samples_dynamics(robot, q, qd, qdd, data)
+    twist = dyn.base_twist
+    poses = integrate_base_pose(np.asarray(times, dtype=float), twist, dyn.base_accel)
+    J, placements = generalized_jacobians(robot, q, poses, data)
+    X = pin_configurations(robot, q, poses)
+    V = pin_velocities(robot, qd, twist)
+    mom = np.array(
+        [pin.computeCentroidalMomentum(model, data, X[i], V[i]).vector for i in range(N)]
+    )
     rot = np.array([M.rotation for M in poses]).reshape(N, 3, 3)
     return MotionReport(
         times=np.asarray(times, dtype=float),
-        tau=np.array([d.tau for d in dyn]).reshape(N, n),
+        tau=dyn.tau.reshape(N, n),
         base_twist=twist,
         base_pose=np.array([pin.SE3ToXYZQUAT(M) for M in poses]).reshape(N, 7),
-        base_force=np.array([d.base_force for d in dyn]).reshape(N, 3),
-        base_moment=np.array([d.base_moment for d in dyn]).reshape(N, 3),
+        base_force=dyn.base_force,
+        base_moment=dyn.base_moment,
         base_attitude=rotation_angle(rot),
-        ee_position=ee,
+        ee_position=np.array([oMf.translation for oMf in placements]).reshape(N, 3),
         jacobian=J,
         manipulability=manipulability(J, robot.task_rows),
-        momentum=mom,
+        momentum=mom.reshape(N, 6),
     )
