@@ -10,6 +10,7 @@ import pytest
 from numpy.typing import NDArray
 
 from jerkplan.ga import Evaluation, GASettings, GenerationStats, ranking, run_ga
+from jerkplan.ga.types import GAResult
 
 D = 5
 LOWER, UPPER = -np.ones(D), 2.0 * np.ones(D)
@@ -156,6 +157,47 @@ def test_stall_stops_when_best_no_longer_improves() -> None:
     r = run_ga(flat, LOWER, UPPER, small(generations=500, stall_generations=4), seed=0)
     assert r.stop_reason == "stall" and r.generations_run == 5
     assert r.best_violation.shape == (0,) and r.feasible
+
+
+def test_stall_in_evaluations_counts_the_evaluations_since_the_last_improvement() -> None:
+    def flat(X: NDArray[np.float64]) -> Evaluation:
+        return Evaluation(np.ones(X.shape[0]), np.zeros((X.shape[0], 0)))
+
+    # nothing ever improves on the initial 20: the rule is reached once 20 + k * 10 - 20 >=
+    # 35 evaluations, i.e. after k = 4 generations of 10 offspring (generation_gap 0.5)
+    settings = small(generations=500, generation_gap=0.5, stall_evaluations=35)
+    r = run_ga(flat, LOWER, UPPER, settings, seed=0)
+    assert r.stop_reason == "stall" and r.generations_run == 5 and r.evaluations == 60
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_stall_in_evaluations_is_stall_in_generations_of_that_many_offspring(seed: int) -> None:
+    # a second way to write the same rule: G generations of O offspring are G * O evaluations
+    by_generations = small(generations=300, generation_gap=0.5, stall_generations=6)
+    by_evaluations = small(
+        generations=300, generation_gap=0.5, stall_generations=None, stall_evaluations=6 * 10
+    )
+    a = run_ga(sphere, LOWER, UPPER, by_generations, seed=seed)
+    b = run_ga(sphere, LOWER, UPPER, by_evaluations, seed=seed)
+    assert a.stop_reason == b.stop_reason == "stall"
+    assert a.best_x.tobytes() == b.best_x.tobytes() and a.evaluations == b.evaluations
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_longer_stall_window_only_continues_the_same_run(seed: int) -> None:
+    # the rule only decides when to stop: a longer window replays the shorter run's
+    # generations exactly, then goes on, so its best is never worse
+    def cma(window: int) -> GAResult:
+        settings = GASettings.model_validate(
+            {"preset": "cma", "population": 10, "generations": 400, "stall_evaluations": window}
+        )
+        return run_ga(sphere, LOWER, UPPER, settings, seed=seed)
+
+    short, long = cma(200), cma(2000)
+    n = short.generations_run
+    assert short.stop_reason == "stall" and long.generations_run > n
+    assert long.history.best_objective[:n].tobytes() == short.history.best_objective.tobytes()
+    assert long.best_objective <= short.best_objective
 
 
 def test_initial_individuals_are_evaluated_first() -> None:

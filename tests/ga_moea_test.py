@@ -69,6 +69,19 @@ def test_hypervolume_stall_stops_a_converged_run() -> None:
     assert hv[-1] > 0.0
 
 
+def test_hypervolume_stall_in_evaluations() -> None:
+    def flat(X: np.ndarray) -> FrontEvaluation:
+        return FrontEvaluation(np.ones((len(X), 2)), np.zeros((len(X), 0)))
+
+    # one point, never beaten: after the initial 30 the rule is reached once k * 30 >= 75,
+    # k = 3 generations
+    settings = GASettings.model_validate(
+        {"preset": "front", "population": 30, "generations": 2000, "stall_evaluations": 75}
+    )
+    result = run_front_ga(flat, np.array([-5.0]), np.array([5.0]), settings, seed=1)
+    assert result.stop_reason == "stall" and result.evaluations == 30 + 3 * 30
+
+
 def test_nsga2_survival_in_the_single_objective_engine() -> None:
     # with one objective, NSGA-II survival is (mu + lambda) under Deb's rules
     def sphere(X: np.ndarray) -> Evaluation:

@@ -181,7 +181,8 @@ _STOP_TEXT = {
     "kinematically-infeasible": "no knots meet the kinematic limits (no search)",
     "target-gap": "within ga.target_gap of the certified lower bound",
     "target": "reached ga.target",
-    "stall": "no improvement for ga.stall_generations generations",
+    "stall": "no improvement for ga.stall_generations generations or ga.stall_evaluations "
+    "evaluations",
     "generations": "ran ga.generations generations",
     "time-limit": "the --time-limit ran out",
     "max-evaluations": "the --max-evaluations budget ran out",

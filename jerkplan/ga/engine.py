@@ -113,7 +113,8 @@ def run_ga(
         pop.violation[best_i].copy(),
         float(pop.total[best_i]),
     )
-    stall = 0
+    stall = 0  # generations without a significant improvement of the best
+    improved_at = evaluate.count  # evaluations when the best last improved significantly
     stop: StopReason = "generations"
     generation = 1
 
@@ -129,7 +130,7 @@ def run_ga(
             if reached_target():
                 stop = "target"
                 break
-            if settings.stall_generations is not None and stall >= settings.stall_generations:
+            if settings.stall_reached(stall, evaluate.count - improved_at):
                 stop = "stall"
                 break
             if generation >= settings.generations:
@@ -168,6 +169,7 @@ def run_ga(
                     float(off.total[o_best]),
                 )
                 stall = 0 if improved else stall + 1
+                improved_at = evaluate.count if improved else improved_at
             else:
                 stall += 1
 

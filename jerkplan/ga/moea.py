@@ -135,9 +135,11 @@ class _HypervolumeStall:
         self.reference: Floats | None = None
         self.best: Floats | None = None
         self.stalled = 0
+        self.improved_at = 0  # evaluations when the best front was last replaced
 
-    def update(self, front: Floats) -> float:
-        """Take the new front (F, M); returns its hypervolume against the current reference."""
+    def update(self, front: Floats, evaluations: int) -> float:
+        """Take the new front (F, M), reached after ``evaluations`` evaluations; returns its
+        hypervolume against the current reference."""
         if front.shape[0] == 0:
             self.stalled = 0 if self.best is None else self.stalled + 1
             return 0.0
@@ -152,6 +154,7 @@ class _HypervolumeStall:
         if self.best is None or now - best > self.tolerance * max(abs(best), 1e-300):
             self.best = front
             self.stalled = 0
+            self.improved_at = evaluations
         else:
             self.stalled += 1
         return now
@@ -186,7 +189,7 @@ def run_front_ga(
 
     def record() -> None:
         front = feasible_front(pop.objectives, pop.total)
-        hv = stall.update(pop.objectives[front])
+        hv = stall.update(pop.objectives[front], evaluate.count)
         history.append(
             FrontGenerationStats(
                 generation=generation,
@@ -205,8 +208,7 @@ def run_front_ga(
         order = pareto.crowded_order(pop.objectives, pop.total)
         record()
         while True:
-            patience = settings.stall_generations
-            if patience is not None and stall.stalled >= patience:
+            if settings.stall_reached(stall.stalled, evaluate.count - stall.improved_at):
                 stop = "stall"
                 break
             if generation >= settings.generations:

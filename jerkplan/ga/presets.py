@@ -46,8 +46,11 @@ Both presets spend the same budget of 60,000 fitness evaluations
   D = 8) suits small problems, and on bench_speed's tasks about 2 D did best (16 at D = 8,
   48-56 at D = 24-28; docs/operators.md, "CMA-ES"), so set ``population`` to about 2 D.
   ``replacement: plus`` keeps the best 50 ever evaluated (with ``elitism`` 1 the incumbent
-  is always kept); selection is unused (``permutation``: every member once). Same stop
-  rules as ``default``.
+  is always kept); selection is unused (``permutation``: every member once). It stops when
+  the best has not improved by 1e-6 (relative) for 6,000 evaluations (``stall_evaluations``:
+  the ``default`` preset's 60 generations of 100; counted in generations, a small lambda
+  would stop after a few hundred evaluations), or (``solve``) once within ``target_gap``
+  1e-6 of the certified bound.
 """
 
 from __future__ import annotations
@@ -71,6 +74,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "generation_gap": 1.0,
         "replacement": "generational",
         "stall_generations": None,
+        "stall_evaluations": None,
         "stall_tolerance": 0.0,
         "target": None,
         "target_gap": None,
@@ -99,6 +103,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "generation_gap": 1.0,
         "replacement": "parent",
         "stall_generations": 60,
+        "stall_evaluations": None,
         "stall_tolerance": 1e-6,
         "target": None,
         "target_gap": 1e-6,
@@ -120,6 +125,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "generation_gap": 1.0,
         "replacement": "nsga2",
         "stall_generations": None,
+        "stall_evaluations": None,
         "stall_tolerance": 0.0,
         "target": None,
         "target_gap": None,
@@ -141,6 +147,7 @@ PRESETS: dict[str, dict[str, Any]] = {
         "generation_gap": 1.0,
         "replacement": "nsga2",
         "stall_generations": 60,
+        "stall_evaluations": None,
         "stall_tolerance": 1e-4,
         "target": None,
         "target_gap": None,
@@ -161,7 +168,8 @@ PRESETS: dict[str, dict[str, Any]] = {
         "elitism": 1,
         "generation_gap": 1.0,
         "replacement": "plus",
-        "stall_generations": 60,
+        "stall_generations": None,
+        "stall_evaluations": 6000,
         "stall_tolerance": 1e-6,
         "target": None,
         "target_gap": 1e-6,

@@ -188,6 +188,15 @@ class GASettings(BaseModel):
         ge=1,
         description="stop after this many generations without improvement of the best",
     )
+    stall_evaluations: int | None = Field(
+        _DEFAULT["stall_evaluations"],
+        ge=1,
+        description=(
+            "stop after this many evaluations without improvement of the best (with "
+            "stall_generations, whichever comes first); a window that does not depend on "
+            "how many offspring a generation has"
+        ),
+    )
     stall_tolerance: float = Field(
         _DEFAULT["stall_tolerance"],
         ge=0.0,
@@ -321,6 +330,15 @@ class GASettings(BaseModel):
     @field_serializer("replacement")
     def _serialize_survival(self, choice: OperatorChoice) -> str | dict[str, Any]:
         return choice.as_value()
+
+    def stall_reached(self, generations: int, evaluations: int) -> bool:
+        """Whether the stall rule ends a run whose best has not improved by
+        ``stall_tolerance`` for ``generations`` generations and ``evaluations`` evaluations:
+        ``stall_generations`` or ``stall_evaluations``, whichever is set and reached first."""
+        by_generations, by_evaluations = self.stall_generations, self.stall_evaluations
+        return (by_generations is not None and generations >= by_generations) or (
+            by_evaluations is not None and evaluations >= by_evaluations
+        )
 
     @property
     def offspring(self) -> int:
