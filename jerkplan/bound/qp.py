@@ -7,6 +7,15 @@ HiGHS's QP solver (`highspy`), with the limit cuts added until the solution meet
 affine limit between samples, and certified by the Frank-Wolfe bound
 ``f(x) + min over the feasible set of grad f(x) . (z - x)`` (an LP), which is a lower bound
 of a convex ``f`` from any ``x``.
+
+HiGHS's active-set QP solver is not robust on the polish's programmes (thousands of rows,
+most of them the same limit at neighbouring instants, inside a small trust region): it can
+cycle without end (HiGHS issues 1583 and 2894; a squared-integral polish of the paper's task
+spent minutes in one solve, deaf to signals), or refuse an optimum for a primal
+infeasibility of 1e-10 against its 1e-10 tolerance. So each solve keeps only the rows that
+some point of the box can break, caps HiGHS's iterations (`QP_ITERATION_LIMIT`, a count, so
+that the same problem gives the same bytes), accepts an answer HiGHS flags that meets every
+row to `QP_ROW_TOLERANCE`, and otherwise re-solves with SLSQP from HiGHS's last point.
 """
 
 from __future__ import annotations
@@ -14,7 +23,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from scipy.optimize import linprog
+from scipy.optimize import linprog, minimize
 
 from jerkplan.bound.cut_times import MAX_CUT_ROUNDS
 from jerkplan.bound.jerk_rows import JerkMap
@@ -27,6 +36,14 @@ from jerkplan.trajectory.spline import KnotSpline
 
 QP_TOLERANCE = 1e-6
 """Largest relative Frank-Wolfe gap accepted for a squared-integral optimum."""
+
+QP_ITERATION_LIMIT = 20_000
+"""HiGHS QP iterations per solve (a D = 8 solve of about 100 rows takes tens; a cycling one
+reaches the limit in about 0.03 s)."""
+
+QP_ROW_TOLERANCE = 1e-9
+"""Largest excess over a row (each row scaled to a largest coefficient of 1) of an answer
+accepted from a solve that did not end optimal: the limits' own normalised tolerance."""
 
 
 def quadratic(spline: KnotSpline, jerk: JerkMap) -> tuple[FloatArray, FloatArray, float]:
@@ -131,14 +148,71 @@ def _qp_once(
     H: FloatArray,
     g: FloatArray,
 ) -> FloatArray | ProgramSolution:
-    """One HiGHS QP solve over the rows ``A x <= b`` and the box: its x (D,), or why not."""
-    D = lo.size
+    """One QP solve over the rows ``A x <= b`` (R, D) and the box [lo, hi] (D,): its x (D,),
+    or why not (module docstring: HiGHS, then SLSQP where HiGHS fails)."""
     A_s, b_s = scaled(A, b)
+    # a row no point of the box can break (its largest value over the box, summed term by
+    # term, is below its bound) does not change the programme
+    reach = np.maximum(A_s * lo, A_s * hi).sum(axis=1)
+    breakable = reach >= b_s - QP_ROW_TOLERANCE
+    A_s, b_s = A_s[breakable], b_s[breakable]
+    h = _highs_qp(highspy, A_s, b_s, lo, hi, H, g)
+    h.run()
+    status = h.getModelStatus()
+    if status == highspy.HighsModelStatus.kInfeasible:
+        message = h.modelStatusToString(status)
+        return ProgramSolution("infeasible", None, None, None, f"HiGHS QP: {message}")
+    x = np.clip(np.asarray(h.getSolution().col_value, dtype=np.float64), lo, hi)
+    if status == highspy.HighsModelStatus.kOptimal or (
+        status == highspy.HighsModelStatus.kSolveError and _meets_rows(A_s, b_s, x)
+    ):
+        return x
+    # HiGHS cycled or failed: SLSQP on the same rows from its last point, else from the
+    # box's centre (from a point already at the optimum to rounding SLSQP can stop with
+    # "positive directional derivative", not success)
+    for start in (x, 0.5 * (lo + hi)):
+        fallback = minimize(
+            lambda z: 0.5 * z @ H @ z + g @ z,
+            start,
+            jac=lambda z: H @ z + g,
+            method="SLSQP",
+            bounds=np.stack([lo, hi], axis=1),
+            constraints=[{"type": "ineq", "fun": lambda z: b_s - A_s @ z, "jac": lambda z: -A_s}],
+            options={"maxiter": _SLSQP_ITERATIONS, "ftol": 1e-15},
+        )
+        z = np.clip(np.asarray(fallback.x, dtype=np.float64), lo, hi)
+        if fallback.success and _meets_rows(A_s, b_s, z):
+            return z
+    message = h.modelStatusToString(status)
+    return ProgramSolution("unsupported", None, None, None, f"HiGHS QP: {message}")
+
+
+_SLSQP_ITERATIONS = 500
+"""SLSQP iterations of the fallback solve."""
+
+
+def _meets_rows(A_s: FloatArray, b_s: FloatArray, x: FloatArray) -> bool:
+    """Whether ``x`` (D,) meets every scaled row (R, D) to `QP_ROW_TOLERANCE`."""
+    return A_s.shape[0] == 0 or float((A_s @ x - b_s).max()) <= QP_ROW_TOLERANCE
+
+
+def _highs_qp(
+    highspy: Any,
+    A_s: FloatArray,
+    b_s: FloatArray,
+    lo: FloatArray,
+    hi: FloatArray,
+    H: FloatArray,
+    g: FloatArray,
+) -> Any:
+    """A HiGHS model of ``min x @ H @ x / 2 + g @ x`` over ``A_s x <= b_s`` and the box."""
+    D = lo.size
     h = highspy.Highs()
     h.setOptionValue("output_flag", False)
     h.setOptionValue("primal_feasibility_tolerance", 1e-10)
     h.setOptionValue("dual_feasibility_tolerance", 1e-10)
     h.setOptionValue("qp_regularization_value", 0.0)
+    h.setOptionValue("qp_iteration_limit", QP_ITERATION_LIMIT)
     h.addVars(D, lo, hi)
     h.changeColsCost(D, np.arange(D, dtype=np.int32), g)
     if A_s.shape[0]:
@@ -160,10 +234,4 @@ def _qp_once(
     index_h = np.concatenate(csc_index).astype(np.int32)
     values_h = np.concatenate([lower_tri[ix, col] for col, ix in enumerate(csc_index)])
     h.passHessian(D, len(values_h), 1, starts_h, index_h, values_h)
-    h.run()
-    status = h.modelStatusToString(h.getModelStatus())
-    if h.getModelStatus() == highspy.HighsModelStatus.kInfeasible:
-        return ProgramSolution("infeasible", None, None, None, f"HiGHS QP: {status}")
-    if h.getModelStatus() != highspy.HighsModelStatus.kOptimal:
-        return ProgramSolution("unsupported", None, None, None, f"HiGHS QP: {status}")
-    return np.clip(np.asarray(h.getSolution().col_value, dtype=np.float64), lo, hi)
+    return h
