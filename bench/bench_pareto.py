@@ -260,7 +260,9 @@ def _save(path: Path, runs: list[Run], task: str, evaluations: int) -> None:
 def _load(paths: list[Path], task: str, evaluations: int) -> dict[tuple[str, int], Run]:
     """Runs by (method, seed) from .npz files written by ``--save``, later files winning."""
     runs: dict[tuple[str, int], Run] = {}
+    known = {*MAIN, *EXTRA}
     for path in paths:
+        unknown: set[str] = set()
         with np.load(path) as data:
             if str(data["task"]) != task or int(data["budget"]) != evaluations:
                 raise SystemExit(
@@ -275,7 +277,12 @@ def _load(paths: list[Path], task: str, evaluations: int) -> dict[tuple[str, int
                     int(data["evaluations"][i]),
                     float(data["seconds"][i]),
                 )
+                if run.method not in known:  # a row since removed or renamed
+                    unknown.add(run.method)
+                    continue
                 runs[(run.method, run.seed)] = run
+        if unknown:
+            print(f"{path}: runs of methods this bench no longer has left out: {sorted(unknown)}")
     return runs
 
 

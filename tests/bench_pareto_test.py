@@ -141,3 +141,14 @@ def test_another_baseline_reports_runs_without_pymoo(
     ratio = (2.3 * 2.3) / staircase  # every seed equal, so every resample too
     assert f"{ratio:.4f} [{ratio:.4f}, {ratio:.4f}]" in out
     assert "target 1" not in out and "target 2" not in out
+
+
+def test_runs_of_a_removed_row_are_left_out_with_a_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # 'nsga2-crowded' was a row until the nsga2 preset took its selection
+    path = tmp_path / "old.npz"
+    _save(path, [*_runs(), Run("nsga2-crowded", 1, np.array([[1.0, 1.0]]), 100, 0.5)], TASK, 10_000)
+    loaded = _load([path], TASK, 10_000)
+    assert len(loaded) == len(_runs()) and ("nsga2-crowded", 1) not in loaded
+    assert "no longer has left out: ['nsga2-crowded']" in capsys.readouterr().out

@@ -32,7 +32,15 @@ def _case(name: str) -> tuple[np.ndarray, ...]:
     return tuple(DATA[f"{name}_{key}"] for key in ("A", "b", "lo", "hi", "H", "g"))
 
 
-def _frank_wolfe_gap(A, b, lo, hi, H, g, x):  # type: ignore[no-untyped-def]
+def _frank_wolfe_gap(
+    A: np.ndarray,
+    b: np.ndarray,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    H: np.ndarray,
+    g: np.ndarray,
+    x: np.ndarray,
+) -> float:
     gradient = H @ x + g
     lp = linprog(gradient, A_ub=A, b_ub=b, bounds=np.stack([lo, hi], axis=1), method="highs")
     assert lp.status == 0
@@ -63,10 +71,15 @@ def test_highs_is_capped_by_an_iteration_count() -> None:
 
 
 def test_rows_no_point_of_the_box_can_break_are_left_out() -> None:
-    # a programme with one far row added that holds on the whole box gives the same answer
-    A, b, lo, hi, H, g = _case("flagged")
-    far = np.ones((1, A.shape[1]))
-    with_far = qp._qp_once(highspy, np.vstack([A, far]), np.append(b, far @ hi + 1.0), lo, hi, H, g)
-    alone = qp._qp_once(highspy, A, b, lo, hi, H, g)
-    assert isinstance(with_far, np.ndarray) and isinstance(alone, np.ndarray)
-    assert with_far.tobytes() == alone.tobytes()
+    # hand-worked on the box [0, 1]^2: x0 + x1 <= 2.5 holds everywhere (largest value 2);
+    # x0 - x1 <= 0.5 is broken at (1, 0); -x0 <= 0 holds with equality at x0 = 0 (kept: it
+    # can bind); x0 + x1 <= 2 + 5e-10 comes within the tolerance at (1, 1) (kept)
+    A = np.array([[1.0, 1.0], [1.0, -1.0], [-1.0, 0.0], [1.0, 1.0]])
+    b = np.array([2.5, 0.5, 0.0, 2.0 + 5e-10])
+    lo, hi = np.zeros(2), np.ones(2)
+    assert qp.breakable_rows(A, b, lo, hi).tolist() == [False, True, True, True]
+    # and on a recorded step: the rows left out hold at 2,000 random points of its box
+    A, b, lo, hi, _, _ = _case("cycling")
+    kept = qp.breakable_rows(A, b, lo, hi)
+    points = np.random.default_rng(0).uniform(lo, hi, size=(2000, lo.size))
+    assert np.all(points @ A[~kept].T <= b[~kept])

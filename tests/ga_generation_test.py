@@ -129,6 +129,7 @@ def test_the_nsga2_preset_mates_by_the_pools_crowded_comparison(engine: str) -> 
     settings = GASettings.model_validate(
         {"preset": "nsga2", "population": 20, "generations": 25, "eliminate_duplicates": False}
     )
+    assert settings.selection.name == "crowded-tournament"
     assert _run_digest(engine, settings) == NSGA2_MATING_RECORDED[(engine, "crowded-tournament")]
 
 

@@ -82,6 +82,19 @@ def test_hypervolume_stall_in_evaluations() -> None:
     assert result.stop_reason == "stall" and result.evaluations == 30 + 3 * 30
 
 
+@pytest.mark.parametrize("rule", [{"stall_generations": 3}, {"stall_evaluations": 75}])
+def test_a_run_with_no_feasible_front_yet_does_not_stall(rule: dict[str, int]) -> None:
+    def never_feasible(X: np.ndarray) -> FrontEvaluation:
+        ev = _schaffer(X)
+        return FrontEvaluation(ev.objectives, np.ones((len(X), 1)))
+
+    settings = GASettings.model_validate(
+        {"preset": "front", "population": 30, "generations": 40, **rule}
+    )
+    result = run_front_ga(never_feasible, np.array([-5.0]), np.array([5.0]), settings, seed=1)
+    assert result.stop_reason == "generations" and result.evaluations == 30 * 40
+
+
 def test_nsga2_survival_in_the_single_objective_engine() -> None:
     # with one objective, NSGA-II survival is (mu + lambda) under Deb's rules
     def sphere(X: np.ndarray) -> Evaluation:

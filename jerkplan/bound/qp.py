@@ -13,9 +13,10 @@ most of them the same limit at neighbouring instants, inside a small trust regio
 cycle without end (HiGHS issues 1583 and 2894; a squared-integral polish of the paper's task
 spent minutes in one solve, deaf to signals), or refuse an optimum for a primal
 infeasibility of 1e-10 against its 1e-10 tolerance. So each solve keeps only the rows that
-some point of the box can break, caps HiGHS's iterations (`QP_ITERATION_LIMIT`, a count, so
-that the same problem gives the same bytes), accepts an answer HiGHS flags that meets every
-row to `QP_ROW_TOLERANCE`, and otherwise re-solves with SLSQP from HiGHS's last point.
+some point of the box can break (`breakable_rows`), caps HiGHS's iterations
+(`QP_ITERATION_LIMIT`, a count, so that the same problem gives the same bytes), accepts an
+answer HiGHS flags that meets every row to `QP_ROW_TOLERANCE`, and otherwise re-solves with
+SLSQP from HiGHS's last point, then from the box's centre.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 from scipy.optimize import linprog, minimize
 
 from jerkplan.bound.cut_times import MAX_CUT_ROUNDS
@@ -39,7 +41,10 @@ QP_TOLERANCE = 1e-6
 
 QP_ITERATION_LIMIT = 20_000
 """HiGHS QP iterations per solve (a D = 8 solve of about 100 rows takes tens; a cycling one
-reaches the limit in about 0.03 s)."""
+of 94 rows reached 10,000 in 0.03 s, so the limit costs about 0.05 s)."""
+
+_SLSQP_ITERATIONS = 500
+"""SLSQP iterations of the fallback solve."""
 
 QP_ROW_TOLERANCE = 1e-9
 """Largest excess over a row (each row scaled to a largest coefficient of 1) of an answer
@@ -151,10 +156,7 @@ def _qp_once(
     """One QP solve over the rows ``A x <= b`` (R, D) and the box [lo, hi] (D,): its x (D,),
     or why not (module docstring: HiGHS, then SLSQP where HiGHS fails)."""
     A_s, b_s = scaled(A, b)
-    # a row no point of the box can break (its largest value over the box, summed term by
-    # term, is below its bound) does not change the programme
-    reach = np.maximum(A_s * lo, A_s * hi).sum(axis=1)
-    breakable = reach >= b_s - QP_ROW_TOLERANCE
+    breakable = breakable_rows(A_s, b_s, lo, hi)
     A_s, b_s = A_s[breakable], b_s[breakable]
     h = _highs_qp(highspy, A_s, b_s, lo, hi, H, g)
     h.run()
@@ -187,8 +189,16 @@ def _qp_once(
     return ProgramSolution("unsupported", None, None, None, f"HiGHS QP: {message}")
 
 
-_SLSQP_ITERATIONS = 500
-"""SLSQP iterations of the fallback solve."""
+def breakable_rows(
+    A_s: FloatArray, b_s: FloatArray, lo: FloatArray, hi: FloatArray
+) -> NDArray[np.bool_]:
+    """Which scaled rows ``A_s x <= b_s`` (R, D) some point of the box [lo, hi] (D,) breaks,
+    or comes within `QP_ROW_TOLERANCE` of: (R,). The others hold on the whole box (a row's
+    largest value over it is the sum of each term's larger end), so leaving them out does
+    not change the programme."""
+    reach = np.maximum(A_s * lo, A_s * hi).sum(axis=1)
+    breakable: NDArray[np.bool_] = reach >= b_s - QP_ROW_TOLERANCE
+    return breakable
 
 
 def _meets_rows(A_s: FloatArray, b_s: FloatArray, x: FloatArray) -> bool:

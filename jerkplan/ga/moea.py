@@ -11,8 +11,9 @@ objective from ``Pool.objectives``.
 The operators are the registry's, started afresh per run, with one Generator per run.
 
 Stop rules for a front: the generation limit, or the hypervolume's stall: ``stall_generations``
-generations in a row in which the feasible front's hypervolume grew by at most
-``stall_tolerance`` (relative) over the best front so far. Both are measured against one
+generations in a row (or ``stall_evaluations`` evaluations) in which the feasible front's
+hypervolume grew by at most ``stall_tolerance`` (relative) over the best front so far; a run
+with no feasible front yet does not stall. Both are measured against one
 reference point (the larger, per objective, of the previous reference and the nadir of the
 two fronts plus 10 % of their range), so a growing front cannot look like progress through
 a moving reference. The run returns the final population's feasible non-dominated points (or, when
@@ -141,7 +142,10 @@ class _HypervolumeStall:
         """Take the new front (F, M), reached after ``evaluations`` evaluations; returns its
         hypervolume against the current reference."""
         if front.shape[0] == 0:
-            self.stalled = 0 if self.best is None else self.stalled + 1
+            if self.best is None:  # no feasible front yet: nothing to stall on
+                self.stalled, self.improved_at = 0, evaluations
+            else:
+                self.stalled += 1
             return 0.0
         union = front if self.best is None else np.vstack([front, self.best])
         nadir, ideal = union.max(axis=0), union.min(axis=0)

@@ -45,7 +45,8 @@ class PolishSettings:
         max_radius: the region never grows beyond this (the linearisation's reach).
         step: finite-difference step h of the dynamic Jacobian.
         sqp_iterations: SLSQP iterations per solve of the final local phase; 0 skips it.
-        max_hops: vertex hops of the final local phase at most.
+        max_hops: vertex hops (limits at the samples) or SLSQP restarts (at every instant)
+            of the final local phase at most.
         hop_reach: each SLSQP solve keeps x within this of its start.
         restore: settings of the feasibility restoration of an infeasible start.
     """

@@ -485,6 +485,7 @@ def _polish_block(polished: PolishResult | None) -> dict[str, Any] | None:
         "accepted": polished.accepted,
         "stop": polished.stop,
         "hops": polished.hops,
+        "restarts": polished.restarts,
         "evaluations": polished.evaluations,
         "message": polished.message,
     }
