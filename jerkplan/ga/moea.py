@@ -225,7 +225,10 @@ def run_front_ga(
             brood = make(rng, start, settings, encoding, pop, order, scalar, generation, crowding)
             off = evaluate(brood.genomes)
             both = Members.concat(pop, off)
-            both_order = pareto.crowded_order(both.objectives, both.total)
+            # the pool's fronts and crowding, once: its order, and the tournament's record
+            both_fronts = pareto.front_ranks(both.objectives, both.total)
+            both_crowding = pareto.crowding_distance(both.objectives, both_fronts)
+            both_order = pareto.order_by_front_and_crowding(both_fronts, both_crowding)
             both_rank = np.empty(both_order.shape[0])
             both_rank[both_order] = np.arange(both_order.shape[0], dtype=np.float64)
             survivors = survive(rng, start, settings, both, brood, both_rank, both.objectives)
@@ -234,8 +237,7 @@ def run_front_ga(
                 rng, start, settings, generation, pop, scalar, brood, off, both_rank[P:], survivors
             )
             if start.select_needs_front:
-                fronts = pareto.front_ranks(both.objectives, both.total)
-                crowding = pareto.crowding_distance(both.objectives, fronts)[survivors]
+                crowding = both_crowding[survivors]
             pop = both.take(survivors)
             order = pareto.crowded_order(pop.objectives, pop.total)
             record()

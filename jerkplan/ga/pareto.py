@@ -107,9 +107,13 @@ def crowding_distance(F: Any, ranks: Any | None = None) -> Floats:
 def crowded_order(F: Any, cv: Any | None = None) -> Indices:
     """Indices best first by front, then crowding (larger first), then index. Shape (n,)."""
     rank = front_ranks(F, cv)
-    crowd = crowding_distance(F, rank)
+    return order_by_front_and_crowding(rank, crowding_distance(F, rank))
+
+
+def order_by_front_and_crowding(rank: Indices, crowd: Any) -> Indices:
+    """`crowded_order` from the fronts (n,) and crowding distances (n,) already computed."""
     n = rank.shape[0]
-    return np.lexsort((np.arange(n), -crowd, rank)).astype(np.intp)
+    return np.lexsort((np.arange(n), -np.asarray(crowd), rank)).astype(np.intp)
 
 
 def nsga2_select(F: Any, cv: Any | None, size: int) -> Indices:

@@ -22,6 +22,7 @@ from scipy.optimize import minimize
 from threadpoolctl import threadpool_limits
 
 from jerkplan.bound.program import ConvexProgram
+from jerkplan.bound.rows import scaled
 from jerkplan.limits import FEASIBILITY_TOLERANCE
 from jerkplan.local.judge import BudgetSpentError, Judge
 from jerkplan.local.outcome import PolishSettings
@@ -241,11 +242,7 @@ def _sqp_phase(
             for sign in (1.0, -1.0):
                 rows.append(np.concatenate([sign * row_x, -s_cols], axis=-1).reshape(-1, D + n_s))
                 rhs.append((-sign * c).reshape(-1))
-    A_lin = np.concatenate(rows)
-    b_lin = np.concatenate(rhs)
-    scale = np.abs(A_lin).max(axis=1)
-    scale = np.where(scale > 0.0, scale, 1.0)
-    A_lin, b_lin = A_lin / scale[:, None], b_lin / scale
+    A_lin, b_lin = scaled(np.concatenate(rows), np.concatenate(rhs))
 
     # dynamic rows that can bind in the box (first- and second-order reach from x)
     lin = judge.linearise(x, step)
