@@ -91,14 +91,14 @@ def test_sampled_bounds_enclose_the_independent_extremes_over_seeded_random_spli
 
 
 def test_a_near_only_judgement_gives_the_exact_verdict(kinematic_problem: Problem) -> None:
-    # LimitSet(every_peak=False) reads a limit from the sampled bounds when no segment can
+    # LimitSet(search="near") reads a limit from the sampled bounds when no segment can
     # reach it: the verdict (feasible, and the violation of each kind) is the exact one
     # around the LP optimum, where v binds (its exact extremes are needed) and q and a do not
     bound = kinematic_bound(kinematic_problem)
     assert bound.x is not None
     rng = np.random.default_rng(31)
     X = bound.x + rng.normal(size=(60, bound.x.size)) * rng.uniform(0.0, 0.02, (60, 1))
-    exact, near = LimitSet(kinematic_problem), LimitSet(kinematic_problem, every_peak=False)
+    exact, near = LimitSet(kinematic_problem), LimitSet(kinematic_problem, search="near")
     reference = exact.violations(exact.motion(X))
     judged = near.violations(near.motion(X))
     assert 5 < int(exact.feasible(exact.motion(X)).sum()) < 55  # both verdicts occur

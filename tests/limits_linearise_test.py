@@ -35,7 +35,7 @@ def test_frozen_peaks_differentiate_like_a_fresh_search_at_every_point(planar: P
     checked = {"sample": 0, "between": 0}
     for _ in range(3):
         x = base + 0.2 * rng.normal(size=base.size)
-        limit_set = LimitSet(planar, every_peak=False)
+        limit_set = LimitSet(planar, search="near")
         motion = limit_set.motion(x[None, :])
         exact = limit_set.constraints(motion)[0]
         assert motion.peaks is not None
@@ -56,7 +56,7 @@ def test_frozen_peaks_differentiate_like_a_fresh_search_at_every_point(planar: P
         np.testing.assert_allclose(lin.values, exact, rtol=0, atol=1e-9)
         # at a sample, the grid's value itself (a batch of 2 D + 1 changes round-off only)
         np.testing.assert_allclose(lin.values[at_sample], exact[at_sample], rtol=0, atol=1e-12)
-        fresh = LimitSet(planar, every_peak=False)
+        fresh = LimitSet(planar, search="near")
         for d in range(x.size):
             e = np.zeros_like(x)
             e[d] = step

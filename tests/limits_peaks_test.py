@@ -193,7 +193,7 @@ def test_the_attitude_between_samples_agrees_with_an_error_controlled_integratio
     assert located == pytest.approx(reference, abs=3e-9)
     # the polish's and the GA's verdicts add twice the Richardson estimate of that error
     # (against every other sample): an upper estimate, never below the reference
-    for judging in (LimitSet(problem, every_peak=False), LimitSet(problem, resolution="screen")):
+    for judging in (LimitSet(problem, search="near"), LimitSet(problem, resolution="screen")):
         motion = judging.motion(x[None, :])
         assert motion.base_attitude_error is not None
         assert 0.0 < float(motion.base_attitude_error.max()) <= 1e-8
@@ -225,11 +225,11 @@ def test_a_binding_attitude_the_polish_calls_met_is_met_in_the_report(seed: int)
     attitude = LIMIT_KINDS.index("base_attitude")
     located = float(exact.limits[attitude].peak(exact.motion(x[None, :]))[0, 0])
     near = replace(problem, limits=replace(problem.limits, base_attitude=located))
-    polish_rule = LimitSet(near, every_peak=False)  # located peak plus twice Richardson's
+    polish_rule = LimitSet(near, search="near")  # located peak plus twice Richardson's
     judged = float(polish_rule.limits[attitude].peak(polish_rule.motion(x[None, :]))[0, 0])
     assert judged >= reference - 1e-12
     binding = replace(problem, limits=replace(problem.limits, base_attitude=judged + 1e-12))
-    judging = LimitSet(binding, every_peak=False)
+    judging = LimitSet(binding, search="near")
     assert judging.violations(judging.motion(x[None, :]))[0, attitude] <= FEASIBILITY_TOLERANCE
     report = next(lm for lm in build_report(binding, x).limits if lm.kind == "base_attitude")
     assert not report.violated  # x breaks other limits of the file: they do not matter here

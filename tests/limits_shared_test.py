@@ -9,6 +9,7 @@ had computed it. The share belongs to one problem object: another one, a copy ma
 
 from __future__ import annotations
 
+import itertools
 import pickle
 from dataclasses import replace
 
@@ -16,6 +17,7 @@ import numpy as np
 import pytest
 
 from jerkplan.limits import LimitSet
+from jerkplan.limits.peaks import PeakSearch
 from jerkplan.problem.model import JUDGEMENTS_KEPT, FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots
 from tests.problem_files import paper_problem
@@ -48,23 +50,42 @@ def _judged(limit_set: LimitSet, X: FloatArray) -> bytes:
     return b"".join(np.ascontiguousarray(part).tobytes() for part in parts)
 
 
-@pytest.mark.parametrize("every_peak", [True, False])
+@pytest.mark.parametrize("search", ["every", "worst", "near"])
 @pytest.mark.parametrize("seed", range(4))
 def test_a_shared_judgement_is_the_one_a_fresh_set_computes(
-    planar: Problem, seed: int, every_peak: bool
+    planar: Problem, seed: int, search: PeakSearch
 ) -> None:
     X = _points(planar, seed)
     planar.judgements.clear()
-    alone = LimitSet(planar, every_peak=every_peak)
+    alone = LimitSet(planar, search=search)
     first, second = _judged(alone, X[:1]), _judged(alone, X[1:])  # the second one warm
     planar.judgements.clear()
-    LimitSet(planar, every_peak=every_peak).motion(X[:1])  # fills the share
-    reader = LimitSet(planar, every_peak=every_peak)
+    LimitSet(planar, search=search).motion(X[:1])  # fills the share
+    reader = LimitSet(planar, search=search)
     shared = reader.motion(X[:1])
-    assert shared is LimitSet(planar, every_peak=every_peak).motion(X[:1])
+    assert shared is LimitSet(planar, search=search).motion(X[:1])
     assert _judged(reader, X[:1]) == first
     # the reader starts the next point from the shared peaks, as a set that searched them
     assert _judged(reader, X[1:]) == second
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_a_judgement_on_samples_another_rule_made_is_the_one_a_fresh_set_computes(
+    planar: Problem, seed: int
+) -> None:
+    # the certificate (near) and the report (worst) of one answer: the second reads the
+    # first's grid motion, and its own rule's attitude error estimate is added to it or not
+    X = _points(planar, seed)[:1]
+    fresh = {}
+    searches: tuple[PeakSearch, ...] = ("near", "worst", "every")
+    for search in searches:
+        planar.judgements.clear()
+        fresh[search] = _judged(LimitSet(planar, search=search), X)
+    assert fresh["near"] != fresh["worst"]  # the attitude error estimate, at least
+    for first, second in itertools.permutations(searches, 2):
+        planar.judgements.clear()
+        LimitSet(planar, search=first).motion(X)
+        assert _judged(LimitSet(planar, search=second), X) == fresh[second], (first, second)
 
 
 def test_a_set_with_a_warm_start_or_another_problem_does_not_read_the_share(
@@ -79,10 +100,10 @@ def test_a_set_with_a_warm_start_or_another_problem_does_not_read_the_share(
     other = replace(planar, objective=planar.objective)  # an equal problem, another object
     assert LimitSet(other).motion(X[1:]) is not shared
     assert LimitSet(planar, resolution="grid").motion(X[1:]) is not shared
-    assert LimitSet(planar, every_peak=False).motion(X[1:]) is not shared
+    assert LimitSet(planar, search="near").motion(X[1:]) is not shared
     # the judgements a problem made are its own: a copy of it starts with none
     assert len(planar.judgements) > 0
-    assert len(other.judgements) == 1  # its own, just made
+    assert len(other.judgements) == 2  # its own judgement and grid motion, just made
     assert len(pickle.loads(pickle.dumps(planar)).judgements) == 0
 
 
@@ -92,6 +113,6 @@ def test_a_problem_keeps_the_last_few_cold_judgements(planar: Problem) -> None:
     first = LimitSet(planar).motion(X[:1])
     for row in range(1, JUDGEMENTS_KEPT + 1):
         LimitSet(planar).motion(X[row : row + 1])
-    assert len(planar.judgements) == JUDGEMENTS_KEPT
+    assert len(planar.judgements) == 2 * JUDGEMENTS_KEPT  # each judgement and its samples
     assert LimitSet(planar).motion(X[-1:]) is LimitSet(planar).motion(X[-1:])
     assert LimitSet(planar).motion(X[:1]) is not first  # the oldest was dropped

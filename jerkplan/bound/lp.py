@@ -93,13 +93,19 @@ def certified(problem: Problem, bound: KinematicBound) -> bool:
     """Whether the bound's knots meet every limit of ``problem``, dynamic ones included.
 
     If they do, the bound is attained by a feasible trajectory: it is the global optimum of
-    the whole problem. Judged by the polish's rule (`LimitSet` with ``every_peak=False``):
+    the whole problem. Judged by the polish's rule (`LimitSet` with ``search="near"``):
     every limit at every instant, the dynamic ones searched where they can come near their
     bound and the attitude with its integration error estimate added (so a certified
-    optimum meets the report's error-controlled attitude); the far sides' own maxima,
-    which only the report needs, are not searched.
+    optimum meets the report's error-controlled attitude); the limits' worst instants far
+    from their bounds, which only the report needs, are not searched. With no dynamic limit
+    set, the report's rule instead (``search="worst"``: every exact extreme): its verdict is
+    the same (the polish's rule reads rigorous sample bounds only where they show a limit
+    met), and the report then reads this judgement instead of solving for the same
+    extremes again.
     """
     if bound.status != "optimal" or bound.x is None:
         return False
-    limit_set = LimitSet(problem, every_peak=False)
+    limit_set = LimitSet(problem, search="near")
+    if not limit_set.dynamic:
+        limit_set = LimitSet(problem, search="worst")
     return bool(limit_set.feasible(limit_set.motion(np.asarray(bound.x)[None, :]))[0])

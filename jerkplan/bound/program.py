@@ -66,7 +66,7 @@ class ConvexProgram:
         self.jerk_matrix = self.jerk.matrix
         self.jerk_offset = self.jerk.offset
         # the polish judges feasibility: only peaks that can come near a limit matter
-        self.limit_set = LimitSet(problem, every_peak=False)
+        self.limit_set = LimitSet(problem, search="near")
         rows = limit_rows(self.limit_set, spline)
         self.families = rows.families
         self.limit_A, self.limit_b = rows.A, rows.b

@@ -44,6 +44,7 @@ from jerkplan.limits.motion import (
 )
 from jerkplan.limits.peaks import (
     IntArray,
+    PeakSearch,
     WarmStart,
     frozen_entries,
     frozen_peaks,
@@ -77,8 +78,8 @@ _RECENT = 16
 Resolution = Literal["exact", "screen", "grid"]
 """How a `LimitSet` judges a motion between its samples (see the module docstring)."""
 
-_JudgementKey = tuple[str, bool, bytes]
-"""A cold judgement's key in `Problem.judgements`: resolution, every_peak, the knots' bytes."""
+_JudgementKey = tuple[str, str, bytes]
+"""A cold judgement's key in `Problem.judgements`: resolution, search, the knots' bytes."""
 
 _GRID_ONLY: ContextVar[bool] = ContextVar("jerkplan_sample_grid_only", default=False)
 
@@ -144,13 +145,15 @@ class LimitSet:
     Args:
         problem: the problem.
         resolution: how motions are judged between samples (module docstring).
-        every_peak: at ``exact`` resolution, locate every side's own maximum too, far from
-            its limit (`Limit.peak` exact for every side, as the report and peak objectives
-            want); False locates only what can come near a limit (feasibility, the polish),
-            and an affine limit no segment can reach is met by rigorous sample bounds
-            without solving for its extremes (`SampledMotion.near_only`), and the attitude
-            carries its integration error estimate (as at ``screen`` resolution), so that a
-            point this set calls feasible meets the report's error-controlled attitude.
+        search: at ``exact`` resolution, which maxima of the dynamic limits are located
+            (`jerkplan.limits.peaks.PeakSearch`): ``every`` side's own (`Limit.peak` exact
+            for every side, as peak objectives want), each limit's ``worst`` (its margin and
+            worst instant, what the report says), or only what can come ``near`` a limit
+            (feasibility, the polish). With ``near`` an affine limit no segment can reach is
+            met by rigorous sample bounds without solving for its extremes
+            (`SampledMotion.near_only`), and the attitude carries its integration error
+            estimate (as at ``screen`` resolution), so that a point this set calls feasible
+            meets the report's error-controlled attitude.
 
     Attributes:
         problem: the problem.
@@ -162,12 +165,13 @@ class LimitSet:
     """
 
     def __init__(
-        self, problem: Problem, resolution: Resolution = "exact", *, every_peak: bool = True
+        self, problem: Problem, resolution: Resolution = "exact", *, search: PeakSearch = "every"
     ) -> None:
         self.problem = problem
         self.resolution: Resolution = "grid" if _GRID_ONLY.get() else resolution
         resolution = self.resolution
-        self.every_peak = every_peak
+        self.search: PeakSearch = search
+        near = resolution == "exact" and search == "near"
         self.limits = problem_limits(problem.limits)
         self.active = tuple(limit for limit in self.limits if limit.is_set)
         self.dynamic = tuple(limit for limit in self.active if not limit.affine)
@@ -185,7 +189,7 @@ class LimitSet:
             # the verdicts the polish and the GA act on take the grid integration's error
             # into account, so that the report's error-controlled attitude agrees with them;
             # the quantity itself (the report's value, peak objectives) is the grid's
-            attitude_error=resolution == "screen" or (resolution == "exact" and not every_peak),
+            attitude_error=resolution == "screen" or near,
         )
         self._last: tuple[FloatArray, SampledMotion] | None = None
         self._warm: WarmStart | None = None
@@ -208,7 +212,7 @@ class LimitSet:
         motion = shared if isinstance(shared, SampledMotion) else None
         if motion is None:
             motion = self._motion(X)
-            if self.resolution == "exact" and not self.every_peak:
+            if self.resolution == "exact" and self.search == "near":
                 motion = replace(motion, near_only=True)
             if key is not None:
                 self.problem.judgements.put(key, motion)
@@ -228,19 +232,33 @@ class LimitSet:
         """
         if X.shape[0] != 1 or self._around or (self._warm is not None and self._warm.count):
             return None
-        # every_peak changes an exact judgement only (the others read the samples)
-        every_peak = self.every_peak or self.resolution != "exact"
-        return (self.resolution, every_peak, X.tobytes())
+        # the search changes an exact judgement only (the others read the samples)
+        search = self.search if self.resolution == "exact" else "every"
+        return (self.resolution, search, X.tobytes())
 
     def _motion(self, X: FloatArray) -> SampledMotion:
         if self._around:
             return self._frozen(X)
         if self.resolution == "exact" and self.dynamic:
             return self._exact(X)
-        motion = self.sampler(X)
+        motion = self._sampled(X)
         if self.resolution == "screen":
             return replace(motion, peaks=screen_bounds(self.active, motion, self.problem.spline))
         return motion
+
+    def _sampled(self, X: FloatArray) -> SampledMotion:
+        """The sampler's motion of ``X`` (P, D). A single trajectory's `MotionSampler.raw`
+        motion is shared by every set of the problem (`Problem.judgements`): the certificate
+        and the report search one answer's peaks differently, on the same samples and
+        dynamics, and `MotionSampler.adopt` gives each the bits its own sampler would."""
+        if X.shape[0] != 1:
+            return self.sampler(X)
+        key = ("raw", self.sampler.dynamics, self.sampler.attitude, X.tobytes())
+        raw = self.problem.judgements.get(key)
+        if not isinstance(raw, SampledMotion):
+            raw = self.sampler.raw(X)
+            self.problem.judgements.put(key, raw)
+        return self.sampler.adopt(raw)
 
     def _frozen(self, X: FloatArray) -> SampledMotion:
         """Motions of points around ``X[0]`` for finite differences: the peaks located for
@@ -277,14 +295,14 @@ class LimitSet:
             motion, points = self.sampler.with_points(X, warm.query(spline, X.shape[0]))
             warm = replace(warm, points=points)
         else:
-            motion, warm = self.sampler(X), None
+            motion, warm = self._sampled(X), None
 
         def evaluate(
             population: IntArray, segment: IntArray, sample: IntArray, t: FloatArray
         ) -> PointMotion:
             return self.sampler.at_points(motion, population, segment, sample, t)
 
-        peaks = interval_peaks(self.dynamic, motion, spline, evaluate, warm, self.every_peak)
+        peaks = interval_peaks(self.dynamic, motion, spline, evaluate, warm, self.search)
         judged = replace(motion, peaks=peaks)
         self._learn(X, judged)
         return judged
@@ -337,7 +355,7 @@ class LimitSet:
                 return self.sampler.at_points(part, population, segment, sample, t)
 
             part = replace(
-                part, peaks=interval_peaks(self.dynamic, part, spline, evaluate, None, False)
+                part, peaks=interval_peaks(self.dynamic, part, spline, evaluate, None, "near")
             )
         return self.violations(part)
 

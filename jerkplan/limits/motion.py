@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -197,7 +197,25 @@ class MotionSampler:
 
     def __call__(self, X: FloatArray) -> SampledMotion:
         """The motion of decision vectors ``X``, shape (P, D)."""
-        return self.with_points(X, None)[0]
+        return self.adopt(self.raw(X))
+
+    def raw(self, X: FloatArray) -> SampledMotion:
+        """The grid motion of ``X`` (P, D) as every sampler of the problem makes it: samples,
+        dynamics and the attitude as integrated; no exact extremes, no error estimate
+        (`adopt` adds this sampler's)."""
+        return self._sampled(X, None)[0]
+
+    def adopt(
+        self, motion: SampledMotion, *, first_error: bool = False, error: FloatArray | None = None
+    ) -> SampledMotion:
+        """A `raw` motion (of any sampler of this problem) as this sampler makes it: the same
+        bits as `__call__`. It offers this sampler's exact extremes, and its attitude carries
+        the integration's error estimate when this sampler adds one (`with_attitude_error`)."""
+        spline = self.problem.spline if self.extremes else None
+        motion = replace(motion, exact_spline=spline, extreme_orders=self.extremes)
+        if self.attitude_error and motion.base_attitude is not None:
+            return self.with_attitude_error(motion, first_error=first_error, error=error)
+        return motion
 
     def with_points(
         self,
@@ -213,16 +231,22 @@ class MotionSampler:
         With an attitude error estimate (``attitude_error``), every row carries its own, or
         the first row's (``first_error``), or ``error`` (shape (S, Ns), rad: an estimate
         already made, e.g. the first row's in an earlier call)."""
-        X = np.atleast_2d(np.asarray(X, dtype=np.float64))
-        spline = self.problem.spline
-        samples = spline.samples(X)
-        extremes = spline if self.extremes else None
-        orders = self.extremes
-        if not self.dynamics:
-            motion = SampledMotion(
-                x=X, samples=samples, exact_spline=extremes, extreme_orders=orders
-            )
+        raw, everything = self._sampled(X, points)
+        motion = self.adopt(raw, first_error=first_error, error=error)
+        if points is None or everything is None:
             return motion, None
+        P, _, S, Ns, _ = motion.samples.shape
+        return motion, self._point_motion(motion, points, everything, P * S * Ns)
+
+    def _sampled(
+        self, X: FloatArray, points: PointQuery | None
+    ) -> tuple[SampledMotion, BatchDynamics | None]:
+        """The `raw` motion of ``X`` (P, D) and the dynamics of the grid then the points, in
+        one call (None without dynamics)."""
+        X = np.atleast_2d(np.asarray(X, dtype=np.float64))
+        samples = self.problem.spline.samples(X)
+        if not self.dynamics:
+            return SampledMotion(x=X, samples=samples), None
         population = samples.shape[0]
         q, qd, qdd = samples[:, 0], samples[:, 1], samples[:, 2]
         n = q.shape[-1]
@@ -238,24 +262,11 @@ class MotionSampler:
         tau = everything.tau[:N].reshape(*grid_shape, n)
         twist = everything.base_twist[:N].reshape(population, -1, 6)
         accel = everything.base_accel[:N].reshape(population, -1, 6)
-        attitude = rotation = spin = error = None
+        attitude = rotation = spin = None
         if self.attitude:
             # the same fourth-order scheme as the CSV, from the dynamics already computed
             rotations = attitude_rotations(self._times, twist[..., 3:], accel[..., 3:])
             attitude = rotation_angle(rotations).reshape(grid_shape)
-            if self.attitude_error:
-                if error is None:
-                    rows = slice(0, 1) if first_error else slice(None)
-                    error = _integration_error(
-                        self._times, twist[rows, :, 3:], accel[rows, :, 3:], rotations[rows]
-                    )
-                error = np.broadcast_to(
-                    error.reshape(-1, N // population), (population, N // population)
-                )
-                error = error.reshape(grid_shape)
-                attitude = attitude + error
-            else:
-                error = None
             rotation = rotations.reshape(*grid_shape, 3, 3)
             spin = np.stack([twist[..., 3:], accel[..., 3:]], axis=-2).reshape(*grid_shape, 2, 3)
         motion = SampledMotion(
@@ -265,15 +276,29 @@ class MotionSampler:
             base_force=np.linalg.norm(everything.base_force[:N], axis=-1).reshape(grid_shape),
             base_moment=np.linalg.norm(everything.base_moment[:N], axis=-1).reshape(grid_shape),
             base_attitude=attitude,
-            exact_spline=extremes,
-            extreme_orders=orders,
             base_rotation=rotation,
             base_spin=spin,
-            base_attitude_error=error,
         )
-        if points is None:
-            return motion, None
-        return motion, self._point_motion(motion, points, everything, N)
+        return motion, everything
+
+    def with_attitude_error(
+        self, motion: SampledMotion, *, first_error: bool = False, error: FloatArray | None = None
+    ) -> SampledMotion:
+        """``motion`` (its grid attitude as integrated) with the integration's error estimate
+        (`_integration_error`) added to its attitude: every row its own, or the first row's
+        (``first_error``), or ``error`` (shape (S, Ns), rad: an estimate already made)."""
+        attitude, rotation, spin = motion.base_attitude, motion.base_rotation, motion.base_spin
+        assert attitude is not None and rotation is not None and spin is not None
+        population, grid_shape = motion.population, attitude.shape  # (P, S, Ns)
+        N = attitude[0].size
+        if error is None:
+            rows = slice(0, 1) if first_error else slice(None)
+            w = spin[rows].reshape(-1, N, 2, 3)
+            error = _integration_error(
+                self._times, w[:, :, 0], w[:, :, 1], rotation[rows].reshape(-1, N, 3, 3)
+            )
+        error = np.broadcast_to(error.reshape(-1, N), (population, N)).reshape(grid_shape)
+        return replace(motion, base_attitude=attitude + error, base_attitude_error=error)
 
     def _point_states(self, X: FloatArray, points: PointQuery) -> list[FloatArray]:
         """q, qd, qdd at the points, each (B, n)."""

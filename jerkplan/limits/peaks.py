@@ -20,8 +20,10 @@ that across four samples (an unresolved oscillation) can beat it. This bound is 
 screens with (``screen`` resolution), and what decides which intervals are searched.
 
 **Located peaks, on the exact dynamics.** Every interval whose bound comes within
-`REFINE_MARGIN` (normalised) of the limit, or reaches the side's largest sample (where the
-side's own maximum may be), is searched, all of them at once in one or two batched dynamics
+`REFINE_MARGIN` (normalised) of the limit is searched, and, as the caller asks
+(`PeakSearch`), every one whose bound reaches the side's largest sample (where the side's
+own maximum may be) or the largest sample of any side of its limit (where the limit's worst
+may be). They are searched all of them at once in one or two batched dynamics
 calls. Round 1: 7 equally spaced interior points and a cluster of 16 points spaced
 ``d = h / 96`` around the maximum of the cubic through the four nearest samples. When the
 best point has cluster points on both sides (or is an end of the interval) the peak is
@@ -44,9 +46,10 @@ evaluated points (each gap ``g`` with ``M2 g^2 / 8``).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -58,6 +61,21 @@ from jerkplan.trajectory.spline import KnotSpline
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+
+PeakSearch = Literal["near", "worst", "every"]
+"""Which sample intervals `interval_peaks` searches on the exact dynamics:
+
+- ``near``: those whose coverage bound comes near the limit: feasibility needs no more, and
+  elsewhere the bound shows the limit met (the polish, the certificate);
+- ``worst``: also those where the limit's worst instant may be, far from the limit too:
+  the interval whose maximum is the largest of all the limit's sides is among them, so the
+  limit's worst value and margin are located (the report);
+- ``every``: also those where each side's own maximum may be: `Limit.peak` located for every
+  side (peak objectives; a per-joint comparison).
+
+An interval left out has a coverage bound below the value that decides (the limit, the
+limit's largest sample, the side's largest sample), so it cannot hold what is asked for.
+"""
 
 CURVATURE_SAFETY = 2.0
 """Factor on the largest nearby second difference that estimates ``max |f''|`` (above)."""
@@ -275,7 +293,7 @@ def interval_peaks(
     spline: KnotSpline,
     evaluate: PointEvaluator,
     warm: WarmStart | None = None,
-    every_peak: bool = True,
+    search: PeakSearch = "every",
 ) -> dict[str, IntervalPeaks]:
     """The maxima of every side of the dynamic ``limits`` over every sample interval.
 
@@ -286,9 +304,7 @@ def interval_peaks(
         evaluate: the exact dynamics at arbitrary points.
         warm: clusters already evaluated around the peaks of a previous, nearby motion
             (`WarmStart`); an interval chosen again starts from its cluster, saving a call.
-        every_peak: also search where each side's own maximum may be, far from its limit
-            too (so `Limit.peak` is exact); False searches near the limits only (what
-            feasibility and the polish need).
+        search: which intervals are searched besides those near a limit (`PeakSearch`).
 
     Returns:
         per limit kind, its `IntervalPeaks` (intervals segment-major, ``S * (Ns - 1)``).
@@ -309,9 +325,16 @@ def interval_peaks(
     all_ends, all_bound = coverage_bounds(spline, all_excess)
     scale = np.concatenate([limit.scale[limit.sides[0]] for limit, _ in present])
     # near the limit, or where the side's own maximum may be (so `Limit.peak` is exact)
-    top = all_excess.max(axis=2, keepdims=True).max(axis=1, keepdims=True)  # (P, 1, 1, columns)
-    wanted = (all_bound / scale >= -REFINE_MARGIN) | ((all_bound >= top) & every_peak)
     offsets = np.cumsum([0, *(limit.sides[0].size for limit, _ in present)])
+    wanted = all_bound / scale >= -REFINE_MARGIN
+    if search != "near":
+        # the largest sample of each side, or of each limit over its sides: an interval whose
+        # bound is below it holds neither the side's nor the limit's maximum
+        top = all_excess.max(axis=2, keepdims=True).max(axis=1, keepdims=True)  # (P,1,1,C)
+        if search == "worst":
+            for start, stop in itertools.pairwise(offsets):
+                top[..., start:stop] = top[..., start:stop].max(axis=3, keepdims=True)
+        wanted |= all_bound >= top
     jobs: list[tuple[Limit, FloatArray, FloatArray, FloatArray, tuple[IntArray, ...]]] = []
     for (limit, _), start, stop in zip(present, offsets[:-1], offsets[1:], strict=True):
         columns = slice(int(start), int(stop))

@@ -8,12 +8,14 @@ import numpy as np
 
 from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
 from jerkplan.limits.attitude_check import AttitudeMaximum, attitude_maximum
+from jerkplan.limits.motion import SampledMotion
 from jerkplan.limits.worst import WorstInstant, worst_instant
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.robot.report import MotionReport, motion_report
 from jerkplan.trajectory.baseline import baseline_knots
-from jerkplan.trajectory.extremes import Extremes, trajectory_extremes
+from jerkplan.trajectory.extremes import Extremes, segment_extremes
 from jerkplan.trajectory.objectives import objective_values
+from jerkplan.trajectory.spline import KnotSpline
 
 
 @dataclass(frozen=True)
@@ -80,7 +82,7 @@ def build_report(problem: Problem, x: FloatArray) -> TrajectoryReport:
     """Judge decision vector ``x`` (shape (D,)) against every limit of ``problem``."""
     spline = problem.spline
     x = np.asarray(x, dtype=np.float64)
-    limit_set = LimitSet(problem)
+    limit_set = LimitSet(problem, search="worst")
     baseline = baseline_knots(spline)
     motion = limit_set.motion(x[None, :])  # dynamics for x only: the baseline needs its jerk
     objectives = objective_values(spline, np.stack([x, baseline]), problem.objective)
@@ -120,8 +122,23 @@ def build_report(problem: Problem, x: FloatArray) -> TrajectoryReport:
         kinematics=kinematics,
         motion=motion_report(problem.robot, times, kinematics[0], kinematics[1], kinematics[2]),
         limits=limits,
-        extremes=trajectory_extremes(spline, x),
+        extremes=_extremes(spline, motion),
         baseline_x=baseline,
         baseline_objective=float(objectives[1]),
         baseline_jerk=baseline_jerk,
+    )
+
+
+def _extremes(spline: KnotSpline, motion: SampledMotion) -> Extremes:
+    """Exact per-segment extremes of q, qd and qdd of the motion's one trajectory: the orders
+    its judgement solved for already (those of its affine limits) read from it, the others
+    solved here."""
+    judged = motion.extremes
+    have = set(motion.extreme_orders) if judged is not None else set()
+    missing = tuple(order for order in range(3) if order not in have)
+    solved = segment_extremes(spline, motion.x[:1], missing)
+    sources = [solved if order in missing or judged is None else judged for order in range(3)]
+    return Extremes(
+        minimum=np.stack([source.minimum[0, order] for order, source in enumerate(sources)]),
+        maximum=np.stack([source.maximum[0, order] for order, source in enumerate(sources)]),
     )

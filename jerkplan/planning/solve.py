@@ -496,7 +496,7 @@ def infeasibility(problem: Problem, x: FloatArray) -> list[dict[str, Any]]:
 
     ``excess`` is the worst sampled value beyond the limit, in the limit's unit.
     """
-    limit_set = LimitSet(problem)
+    limit_set = LimitSet(problem, search="worst")
     motion = limit_set.motion(np.asarray(x)[None, :])
     violations = limit_set.violations(motion)[0]
     margins = limit_set.margins(motion)[0]

@@ -90,11 +90,12 @@ class Problem:
         objectives: every objective of a multi-objective problem (or one that is not a jerk
             kind), in the file's order; empty when ``objective`` alone is minimised.
         judgements: the last `JUDGEMENTS_KEPT` motions its `LimitSet`s judged from a cold
-            start, shared by all of them (`jerkplan.limits.limit_set`): a run judges its
-            answer several times (the certificate, the polish's start, the infeasibility
-            list, the report) and every one after the first reads it. Not a field of the
-            problem: not compared, not copied by `dataclasses.replace` (the new problem
-            starts empty), pickled empty.
+            start, and their grid motions, shared by all of them
+            (`jerkplan.limits.limit_set`): a run judges its answer several times (the
+            certificate, the polish's start, the infeasibility list, the report) and every
+            one after the first by the same rule reads it, by another rule its samples.
+            Not a field of the problem: not compared, not copied by `dataclasses.replace`
+            (the new problem starts empty), pickled empty.
     """
 
     path: Path
@@ -109,7 +110,10 @@ class Problem:
     overrides: dict[str, Any] = field(default_factory=dict)
     objectives: tuple[str, ...] = ()
     judgements: Memo = field(
-        default_factory=lambda: Memo(JUDGEMENTS_KEPT), init=False, repr=False, compare=False
+        default_factory=lambda: Memo(2 * JUDGEMENTS_KEPT),
+        init=False,
+        repr=False,
+        compare=False,
     )
 
     @property
