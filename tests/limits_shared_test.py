@@ -12,12 +12,14 @@ from __future__ import annotations
 import itertools
 import pickle
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from jerkplan.limits import LimitSet
 from jerkplan.limits.peaks import PeakSearch
+from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.problem.model import JUDGEMENTS_KEPT, FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots
 from tests.problem_files import paper_problem
@@ -86,6 +88,60 @@ def test_a_judgement_on_samples_another_rule_made_is_the_one_a_fresh_set_compute
         planar.judgements.clear()
         LimitSet(planar, search=first).motion(X)
         assert _judged(LimitSet(planar, search=second), X) == fresh[second], (first, second)
+
+
+@pytest.mark.parametrize("fitness_first", [True, False])
+def test_a_set_with_a_sampler_of_its_own_reads_only_what_that_sampler_made(
+    tmp_path: Path, fitness_first: bool
+) -> None:
+    # a kinematic problem: its sets sample no dynamics, but a fitness of effort swaps in a
+    # sampler that does; neither may read the other's judgement or grid motion
+    kinematic = paper_problem(tmp_path, "  tau: none\n  v: 3.0\n  a: 3.0\n")
+    x = _points(kinematic, 3)[:1]
+    effort = ("segment-peak-sum", "effort")
+    fresh = ObjectivesFitness(kinematic, effort, resolution="exact")(x).objectives
+    kinematic.judgements.clear()
+    if fitness_first:
+        ObjectivesFitness(kinematic, effort, resolution="exact")(x)
+        assert LimitSet(kinematic).motion(x).tau is None
+    else:
+        LimitSet(kinematic).motion(x)
+        np.testing.assert_array_equal(
+            ObjectivesFitness(kinematic, effort, resolution="exact")(x).objectives, fresh
+        )
+
+
+def test_adopt_adds_the_attitude_error_estimate_it_computes_or_is_given(
+    planar: Problem,
+) -> None:
+    X = _points(planar, 5)
+    polish_rule = LimitSet(planar, search="near").sampler  # adds the estimate
+    raw = polish_rule.raw(X)
+    assert raw.base_attitude is not None and raw.base_attitude_error is None
+    own = polish_rule.adopt(raw)
+    error = own.base_attitude_error
+    assert error is not None and own.base_attitude is not None
+    np.testing.assert_array_equal(own.base_attitude, raw.base_attitude + error)
+    # Richardson's estimate as a running maximum along the motion: >= 0, never decreasing
+    flat = error.reshape(error.shape[0], -1)
+    assert (flat >= 0.0).all() and (np.diff(flat, axis=1) >= 0.0).all() and flat[:, -1].max() > 0
+    # each row its own, or the first row's for all, or the one given for all
+    alone = polish_rule.adopt(polish_rule.raw(X[1:])).base_attitude_error
+    assert alone is not None
+    # the same estimate, to the round-off of rotations of order 1 rad (a batch of two does
+    # not give a row the bits it gets alone; the estimate is a difference of rotations)
+    np.testing.assert_allclose(error[1], alone[0], rtol=0.0, atol=1e-15)
+    first = polish_rule.adopt(raw, first_error=True).base_attitude_error
+    assert first is not None
+    np.testing.assert_array_equal(first, np.broadcast_to(error[:1], error.shape))
+    given = np.random.default_rng(0).uniform(0.0, 1e-9, error.shape[1:])
+    told = polish_rule.adopt(raw, error=given).base_attitude_error
+    assert told is not None
+    np.testing.assert_array_equal(told, np.broadcast_to(given, error.shape))
+    # the report's rule adds none, and a motion that has one is not adopted twice
+    assert LimitSet(planar).sampler.adopt(raw).base_attitude_error is None
+    with pytest.raises(AssertionError):
+        polish_rule.adopt(own)
 
 
 def test_a_set_with_a_warm_start_or_another_problem_does_not_read_the_share(

@@ -15,7 +15,7 @@ from typing import Literal
 import numpy as np
 
 from jerkplan.bound.program import ConvexProgram
-from jerkplan.limits import LimitSet
+from jerkplan.limits import LimitSet, problem_limits
 from jerkplan.problem.model import FloatArray, Problem
 
 BoundStatus = Literal["optimal", "infeasible", "unsupported"]
@@ -105,7 +105,6 @@ def certified(problem: Problem, bound: KinematicBound) -> bool:
     """
     if bound.status != "optimal" or bound.x is None:
         return False
-    limit_set = LimitSet(problem, search="near")
-    if not limit_set.dynamic:
-        limit_set = LimitSet(problem, search="worst")
+    dynamic = any(limit.is_set and not limit.affine for limit in problem_limits(problem.limits))
+    limit_set = LimitSet(problem, search="near" if dynamic else "worst")
     return bool(limit_set.feasible(limit_set.motion(np.asarray(bound.x)[None, :]))[0])

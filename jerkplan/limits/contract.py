@@ -173,7 +173,9 @@ class Limit:
 
         The quantity's peak (its maximum for an upper side, minus its minimum for a lower
         one) over time, by the rule of `excess`: exact for an affine limit, located on the
-        exact dynamics for a dynamic one, at the samples for a grid motion. Side order: the
+        exact dynamics for a dynamic one (every side on an ``every`` motion; on a ``worst``
+        one the limit's worst side, on a ``near`` one the sides that come near their bound,
+        the others from their samples), at the samples for a grid motion. Side order: the
         finite upper bounds by channel, then the finite lower bounds (see `sides`).
         """
         _channel, _, rhs, _ = self._sides

@@ -26,7 +26,7 @@ from contextlib import contextmanager
 from contextvars import ContextVar
 from dataclasses import dataclass, replace
 from functools import partial
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 from numpy.typing import NDArray
@@ -78,8 +78,9 @@ _RECENT = 16
 Resolution = Literal["exact", "screen", "grid"]
 """How a `LimitSet` judges a motion between its samples (see the module docstring)."""
 
-_JudgementKey = tuple[str, str, bytes]
-"""A cold judgement's key in `Problem.judgements`: resolution, search, the knots' bytes."""
+_JudgementKey = tuple[str, str, bool, bool, bool, bytes]
+"""A cold judgement's key in `Problem.judgements`: resolution, search, the sampler's
+dynamics, attitude and attitude error flags, the knots' bytes."""
 
 _GRID_ONLY: ContextVar[bool] = ContextVar("jerkplan_sample_grid_only", default=False)
 
@@ -158,6 +159,7 @@ class LimitSet:
     Attributes:
         problem: the problem.
         resolution: ``exact``, ``screen`` or ``grid``.
+        search: ``near``, ``worst`` or ``every`` (``exact`` resolution only).
         limits: one `Limit` per kind of `LIMIT_KINDS`, in that order.
         active: the limits that are set.
         dynamic: the set limits whose quantity is not affine in the knots.
@@ -170,6 +172,8 @@ class LimitSet:
         self.problem = problem
         self.resolution: Resolution = "grid" if _GRID_ONLY.get() else resolution
         resolution = self.resolution
+        if search not in get_args(PeakSearch):
+            raise ValueError(f"search must be one of {get_args(PeakSearch)}, not {search!r}")
         self.search: PeakSearch = search
         near = resolution == "exact" and search == "near"
         self.limits = problem_limits(problem.limits)
@@ -226,7 +230,8 @@ class LimitSet:
         """The key of ``X``'s motion in `Problem.judgements`, when it is a single trajectory
         this set judges from a cold start (no warm peaks, not around a point); else None.
 
-        Such a motion is a function of the problem, the rule and the knots alone (the same
+        Such a motion is a function of the problem, the rule, the sampler's configuration
+        (a fitness may give a set a sampler of its own) and the knots alone (the same
         deterministic computation, the same to the last bit each time), so every `LimitSet`
         of the problem may read it: one judged by another reads as its own.
         """
@@ -234,7 +239,15 @@ class LimitSet:
             return None
         # the search changes an exact judgement only (the others read the samples)
         search = self.search if self.resolution == "exact" else "every"
-        return (self.resolution, search, X.tobytes())
+        sampler = self.sampler
+        return (
+            self.resolution,
+            search,
+            sampler.dynamics,
+            sampler.attitude,
+            sampler.attitude_error,
+            X.tobytes(),
+        )
 
     def _motion(self, X: FloatArray) -> SampledMotion:
         if self._around:

@@ -200,17 +200,21 @@ class MotionSampler:
         return self.adopt(self.raw(X))
 
     def raw(self, X: FloatArray) -> SampledMotion:
-        """The grid motion of ``X`` (P, D) as every sampler of the problem makes it: samples,
-        dynamics and the attitude as integrated; no exact extremes, no error estimate
-        (`adopt` adds this sampler's)."""
+        """The grid motion of ``X`` (P, D) as every sampler of the problem with the same
+        ``dynamics`` and ``attitude`` makes it: samples, dynamics and the attitude as
+        integrated; no exact extremes, no error estimate (`adopt` adds this sampler's)."""
         return self._sampled(X, None)[0]
 
     def adopt(
         self, motion: SampledMotion, *, first_error: bool = False, error: FloatArray | None = None
     ) -> SampledMotion:
-        """A `raw` motion (of any sampler of this problem) as this sampler makes it: the same
-        bits as `__call__`. It offers this sampler's exact extremes, and its attitude carries
-        the integration's error estimate when this sampler adds one (`with_attitude_error`)."""
+        """A `raw` motion (of a sampler of this problem with the same ``dynamics`` and
+        ``attitude``) as this sampler makes it: the same bits as `__call__`. It offers this
+        sampler's exact extremes, and its attitude carries the integration's error estimate
+        when this sampler adds one (`with_attitude_error`)."""
+        assert motion.base_attitude_error is None, "adopt a raw motion, without an estimate"
+        assert (motion.tau is not None) == self.dynamics, "a motion of another sampler"
+        assert (motion.base_attitude is not None) == (self.dynamics and self.attitude)
         spline = self.problem.spline if self.extremes else None
         motion = replace(motion, exact_spline=spline, extreme_orders=self.extremes)
         if self.attitude_error and motion.base_attitude is not None:

@@ -23,8 +23,8 @@ screens with (``screen`` resolution), and what decides which intervals are searc
 `REFINE_MARGIN` (normalised) of the limit is searched, and, as the caller asks
 (`PeakSearch`), every one whose bound reaches the side's largest sample (where the side's
 own maximum may be) or the largest sample of any side of its limit (where the limit's worst
-may be). They are searched all of them at once in one or two batched dynamics
-calls. Round 1: 7 equally spaced interior points and a cluster of 16 points spaced
+may be), all of them at once in one or two batched dynamics calls.
+ Round 1: 7 equally spaced interior points and a cluster of 16 points spaced
 ``d = h / 96`` around the maximum of the cubic through the four nearest samples. When the
 best point has cluster points on both sides (or is an end of the interval) the peak is
 *settled*; otherwise round 2 puts a second cluster around the vertex of the parabola through
@@ -324,7 +324,7 @@ def interval_peaks(
     )  # (P, S, Ns, columns)
     all_ends, all_bound = coverage_bounds(spline, all_excess)
     scale = np.concatenate([limit.scale[limit.sides[0]] for limit, _ in present])
-    # near the limit, or where the side's own maximum may be (so `Limit.peak` is exact)
+    # near the limit, and as ``search`` asks where a side's or a limit's maximum may be
     offsets = np.cumsum([0, *(limit.sides[0].size for limit, _ in present)])
     wanted = all_bound / scale >= -REFINE_MARGIN
     if search != "near":

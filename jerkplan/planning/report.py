@@ -136,9 +136,11 @@ def _extremes(spline: KnotSpline, motion: SampledMotion) -> Extremes:
     judged = motion.extremes
     have = set(motion.extreme_orders) if judged is not None else set()
     missing = tuple(order for order in range(3) if order not in have)
-    solved = segment_extremes(spline, motion.x[:1], missing)
-    sources = [solved if order in missing or judged is None else judged for order in range(3)]
+    solved = segment_extremes(spline, motion.x[:1], missing) if missing else None
+    sources = [solved if order in missing else judged for order in range(3)]
+    chosen = [source for source in sources if source is not None]
+    assert len(chosen) == 3  # an order is missing exactly when the judgement lacks it
     return Extremes(
-        minimum=np.stack([source.minimum[0, order] for order, source in enumerate(sources)]),
-        maximum=np.stack([source.maximum[0, order] for order, source in enumerate(sources)]),
+        minimum=np.stack([source.minimum[0, order] for order, source in enumerate(chosen)]),
+        maximum=np.stack([source.maximum[0, order] for order, source in enumerate(chosen)]),
     )
