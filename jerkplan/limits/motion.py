@@ -203,7 +203,7 @@ class MotionSampler:
         """The grid motion of ``X`` (P, D) as every sampler of the problem with the same
         ``dynamics`` and ``attitude`` makes it: samples, dynamics and the attitude as
         integrated; no exact extremes, no error estimate (`adopt` adds this sampler's)."""
-        return self._sampled(X, None)[0]
+        return self._grid_and_points(X, None)[0]
 
     def adopt(
         self, motion: SampledMotion, *, first_error: bool = False, error: FloatArray | None = None
@@ -235,14 +235,14 @@ class MotionSampler:
         With an attitude error estimate (``attitude_error``), every row carries its own, or
         the first row's (``first_error``), or ``error`` (shape (S, Ns), rad: an estimate
         already made, e.g. the first row's in an earlier call)."""
-        raw, everything = self._sampled(X, points)
+        raw, everything = self._grid_and_points(X, points)
         motion = self.adopt(raw, first_error=first_error, error=error)
         if points is None or everything is None:
             return motion, None
         P, _, S, Ns, _ = motion.samples.shape
         return motion, self._point_motion(motion, points, everything, P * S * Ns)
 
-    def _sampled(
+    def _grid_and_points(
         self, X: FloatArray, points: PointQuery | None
     ) -> tuple[SampledMotion, BatchDynamics | None]:
         """The `raw` motion of ``X`` (P, D) and the dynamics of the grid then the points, in

@@ -23,9 +23,9 @@ screens with (``screen`` resolution), and what decides which intervals are searc
 `REFINE_MARGIN` (normalised) of the limit is searched, and, as the caller asks
 (`PeakSearch`), every one whose bound reaches the side's largest sample (where the side's
 own maximum may be) or the largest sample of any side of its limit (where the limit's worst
-may be), all of them at once in one or two batched dynamics calls.
- Round 1: 7 equally spaced interior points and a cluster of 16 points spaced
-``d = h / 96`` around the maximum of the cubic through the four nearest samples. When the
+may be), all of them at once in one or two batched dynamics calls. Round 1: 7 equally
+spaced interior points and a cluster of 16 points spaced ``d = h / 96`` around the maximum
+of the cubic through the four nearest samples. When the
 best point has cluster points on both sides (or is an end of the interval) the peak is
 *settled*; otherwise round 2 puts a second cluster around the vertex of the parabola through
 the best point and its neighbours. Clusters sit on a fixed lattice of the interval
