@@ -1,15 +1,17 @@
 """Limits between the samples: worst overshoot under dense re-evaluation, and what it costs.
 
-Run: ``python -m bench.bench_continuous [--repeats N] [--tasks NAME ...]``.
+Run: ``python -m bench.bench_continuous [--repeats N] [--tasks NAME ...] [--save FILE.json]``;
+``--load FILE.json`` prints the table of a stored run (`bench.store`).
 
 For every bench task (the kinematic tasks of `bench.quality_tasks`, the configs with torque
 and base limits and the light-spacecraft UR5 task), ``solve_problem`` with the task's own
 settings twice over, in the same process, with the same code and seed:
 
 - **continuous**: as shipped, every limit held at every instant (docs/method.md section 5);
-- **grid**: inside `jerkplan.limits.limit_set.sample_grid_only`, every limit held at the grid
-  samples only (what jerkplan did before #12: the GA, the LP, the restoration, the polish
-  and the judgement all at ``grid`` resolution; a benchmark's switch, not a CLI setting).
+- **grid**: inside `sample_grid_only`, every limit held at the grid samples only (what
+  jerkplan did before #12: the GA, the LP, the restoration, the polish and the judgement all
+  by the `jerkplan.limits.Grid` rule, whatever rule each step asks for; this benchmark's
+  switch, which patches `LimitSet` in this process: jerkplan itself has no such mode).
 
 Each solution is then re-evaluated densely, independently of jerkplan's limit code: q, v,
 a, jerk, torque, base force and moment at `DENSE` points per segment (`KnotSpline.samples`
@@ -43,20 +45,22 @@ for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_variable, "1")
 
 import argparse  # noqa: E402
-import json  # noqa: E402
 import statistics  # noqa: E402
 import sys  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
-from contextlib import nullcontext  # noqa: E402
+from collections.abc import Iterator  # noqa: E402
+from contextlib import contextmanager, nullcontext  # noqa: E402
 from dataclasses import replace  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
+from unittest import mock  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from bench import store  # noqa: E402
 from jerkplan.api import Solution, solve  # noqa: E402
-from jerkplan.limits.limit_set import sample_grid_only  # noqa: E402
+from jerkplan.limits import Grid, LimitSet, Rule  # noqa: E402
 from jerkplan.problem.loader import load_problem  # noqa: E402
 from jerkplan.problem.model import FloatArray, Problem  # noqa: E402
 from jerkplan.robot.attitude import attitude_angles  # noqa: E402
@@ -77,6 +81,8 @@ TASKS: tuple[tuple[str, Path], ...] = (
 )
 KINDS = ("q", "v", "a", "jerk", "tau", "base_force", "base_moment", "base_attitude")
 DENSE = 4000
+BUDGET = 0.20
+"""The issue's budget for the continuous-time rule: at most 20 % of a run's time."""
 """Dense points per segment (spacing 5e-4 s on 2 s segments)."""
 
 
@@ -135,6 +141,18 @@ def dense_overshoot(problem: Problem, x: FloatArray) -> dict[str, float | None]:
 
 
 RULES = ("grid", "continuous")
+
+
+@contextmanager
+def sample_grid_only() -> Iterator[None]:
+    """Every `LimitSet` built inside judges by the `Grid` rule, whatever rule it is given."""
+    build = LimitSet.__init__
+
+    def grid(self: LimitSet, problem: Problem, rule: Rule, **needs: bool) -> None:
+        build(self, problem, Grid(), **needs)
+
+    with mock.patch.object(LimitSet, "__init__", grid):
+        yield
 
 
 PHASES = ("load", "solve", "write")
@@ -202,55 +220,112 @@ def _cell(value: float | None) -> str:
     return f"{value:+.1e}"
 
 
+def _pair(grid: float | None, cont: float | None) -> str:
+    """One overshoot cell: ``grid / cont``; ``margin`` when both are well inside (< -0.5),
+    ``-`` when the task has no such limit; an overshoot above 1e-9 in bold."""
+    if grid is None and cont is None:
+        return "-"
+    if grid is not None and cont is not None and max(grid, cont) < -0.5:
+        return "margin"
+    cells = [f"**{_cell(v)}**" if v is not None and v > 1e-9 else _cell(v) for v in (grid, cont)]
+    return " / ".join(cells)
+
+
 def table(results: dict[str, Any]) -> str:
-    """Per task: objective, every limit's overshoot and the CPU time, grid / continuous."""
-    lines = []
-    header = f"{'task':<15}{'objective grid/cont':>22} " + " ".join(f"{k:>17}" for k in KINDS)
-    header += f" {'evals grid/cont':>16} {'CPU s grid/cont':>16} {'solve':>6}"
-    header += f" {'run CPU s':>16} {'run':>6}"
-    lines.append(header)
+    """Per task: objective, every limit's overshoot and the CPU time, grid / continuous, with
+    the continuous-time rule's cost ``(t_cont - t_grid) / t_cont`` (a markdown table)."""
+    kinds = [
+        kind
+        for kind in KINDS
+        if any(
+            results[name][rule]["overshoot"].get(kind) is not None
+            for name in results
+            for rule in RULES
+        )
+    ]
+    header = "| task | objective grid / cont | " + " | ".join(kinds)
+    header += " | evaluations grid / cont | solve CPU s grid / cont | cost | run CPU s grid / cont"
+    lines = [header + " | cost |", "|---" * (len(kinds) + 7) + "|"]
     for name, _ in TASKS:
         if name not in results:
             continue
         grid, cont = results[name]["grid"], results[name]["continuous"]
-        objective = f"{grid['objective']:.7f}/{cont['objective']:.7f}"
-        cells = [
-            f"{_cell(grid['overshoot'].get(kind))}/{_cell(cont['overshoot'].get(kind))}".rjust(17)
-            for kind in KINDS
-        ]
-        evaluations = f"{grid['evaluations']}/{cont['evaluations']}"
-        cpu = f"{grid['cpu_s']:.3f}/{cont['cpu_s']:.3f}"
+        if f"{grid['objective']:.7f}" == f"{cont['objective']:.7f}":
+            objective = f"{grid['objective']:.7f} (both)"
+        else:
+            objective = f"{grid['objective']:.7f} / {cont['objective']:.7f}"
+        cells = [_pair(grid["overshoot"].get(k), cont["overshoot"].get(k)) for k in kinds]
+        evaluations = f"{grid['evaluations']:,} / {cont['evaluations']:,}"
+        cpu = f"{grid['cpu_s']:.3g} / {cont['cpu_s']:.3g}"
         cost = (cont["cpu_s"] - grid["cpu_s"]) / cont["cpu_s"]
-        run = f"{grid['run_cpu_s']:.3f}/{cont['run_cpu_s']:.3f}"
+        run = f"{grid['run_cpu_s']:.3g} / {cont['run_cpu_s']:.3g}"
         run_cost = (cont["run_cpu_s"] - grid["run_cpu_s"]) / cont["run_cpu_s"]
         lines.append(
-            f"{name:<15}{objective:>22} {' '.join(cells)} {evaluations:>16} {cpu:>16} "
-            f"{cost:>+6.0%} {run:>16} {run_cost:>+6.0%}"
+            f"| {name} | {objective} | {' | '.join(cells)} | {evaluations} | {cpu} | "
+            f"{cost:+.0%} | {run} | **{run_cost:+.0%}** |"
         )
+    over = [
+        name
+        for name in results
+        if any(
+            v is not None and v > 1e-9 for v in results[name]["continuous"]["overshoot"].values()
+        )
+    ]
+    costs = {
+        name: (r["continuous"]["run_cpu_s"] - r["grid"]["run_cpu_s"]) / r["continuous"]["run_cpu_s"]
+        for name, r in results.items()
+    }
+    worst = max(costs, key=lambda name: costs[name])
+    lines.append("")
     lines.append(
-        "  cells: grid/continuous rule; overshoot = largest (value - bound) / scale at "
-        f"{DENSE} points per segment (<= 1e-9 is met, negative = margin, - = no limit); "
-        "evals: trajectories evaluated; CPU s: median CPU time of the solve; run CPU s: of "
-        "the whole run (load the file, solve, write CSV and result.json); "
-        "solve, run: cost = (t_continuous - t_grid) / t_continuous of each"
+        "Under the continuous-time rule, "
+        + (f"a limit is over at a dense point on {', '.join(over)}" if over else "no limit")
+        + (" is over at any dense point" if not over else "")
+        + f"; its largest cost over the whole run is {costs[worst]:+.0%} "
+        f"({worst}), against a budget of {BUDGET:.0%}."
+    )
+    lines.append("")
+    lines.append(
+        f"Overshoot: the largest (value - bound) / scale at {DENSE} points per segment (<= 1e-9 "
+        "is met, negative is margin, margin: below -0.5 under both rules, -: no such limit); "
+        "solve CPU s: median CPU time of the solve; run CPU s: of the whole run (load the "
+        "file, solve, write the CSV and result.json); cost = (t_cont - t_grid) / t_cont."
     )
     return "\n".join(lines)
 
 
+NAME = "bench.bench_continuous"
+"""The module, as stored files name their bench."""
+
+
+def report(data: dict[str, Any]) -> str:
+    """The report of a run stored as ``{"repeats": N, "tasks": measure(...)}``."""
+    return f"CPU-time medians of {data['repeats']} runs per rule, alternated.\n\n" + table(
+        data["tasks"]
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
+    """Run (or ``--load``) and print the table; ``--save`` stores the run."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--tasks", nargs="*", default=None, help="task names (default: all)")
-    parser.add_argument("--json", type=Path, default=None, help="also write the numbers here")
-    args = parser.parse_args(argv)
+    store.add_arguments(parser)
+    given = store.arguments(argv)
+    args = parser.parse_args(given)
+    if args.load is not None:
+        print(report(store.load(args.load, NAME)["data"]))
+        return 0
     names = tuple(args.tasks) if args.tasks else None
     unknown = set(names or ()) - {name for name, _ in TASKS}
     if unknown:
         parser.error(f"unknown task(s) {sorted(unknown)}; known: {[n for n, _ in TASKS]}")
+    metadata = store.run_metadata(NAME, given)
     results = measure(args.repeats, names)
-    if args.json is not None:
-        args.json.write_text(json.dumps(results))
-    print(table(results))
+    data = {"repeats": args.repeats, "tasks": results}
+    if args.save is not None:
+        store.save(args.save, NAME, metadata, data)
+    print(report(data))
     return 0
 
 

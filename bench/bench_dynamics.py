@@ -9,19 +9,24 @@ work arrays every call); "bare" is only ``pin.crba`` + ``pin.nonLinearEffects`` 
 solve, no wrench), a lower bound of any loop. Each is timed 7 times in the same run,
 alternating, on the same samples. CPU time
 (``time.process_time``) is the figure of merit, since the machine is shared and wall time is
-noisy; the wall-time medians are printed for reference.
+noisy; the wall-time ratio is printed for reference. ``--save FILE.json`` stores every
+run's times (`bench.store`), ``--load FILE.json`` prints the table of a stored run.
 """
 
 from __future__ import annotations
 
+import statistics
+import sys
 from collections.abc import Callable
 from functools import partial
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
-from bench.timing import interleaved_medians
+from bench import store
+from bench.timing import interleaved_times
 from jerkplan.robot.batch import DynamicsWorkspace, free_floating_dynamics
 from jerkplan.robot.configuration import pin_configuration
 from jerkplan.robot.examples import example_urdf
@@ -61,7 +66,15 @@ def _bare_loop(robot: Robot, q: np.ndarray, qd: np.ndarray) -> Callable[[], None
     return run
 
 
-def main() -> None:
+NAME = "bench.bench_dynamics"
+"""The module, as stored files name their bench."""
+CONTENDERS = ("batched", "bare", "fresh")
+ROBOTS = ("planar2dof", "ur5")
+"""The robots, in the order of the table."""
+
+
+def measure() -> dict[str, Any]:
+    """Per robot and contender, the CPU and wall seconds of every one of the REPEATS runs."""
     rng = np.random.default_rng(1)
     root = Path(__file__).resolve().parents[1]
     sc = SpacecraftSpec(500.0, np.diag([400.0, 400.0, 300.0]), np.array([0.0, 0.0, -1.0]))
@@ -69,16 +82,11 @@ def main() -> None:
         ("planar2dof", load_urdf(root / "robots" / "planar2dof.urdf")),
         ("ur5", load_urdf(example_urdf("ur5") or Path("?"), spacecraft=sc)),
     ]
-    print(f"{POPULATION} trajectories x {SEGMENTS * PER_SEGMENT} samples, median of {REPEATS}")
-    print(
-        f"{'robot':<12}{'batched cpu ms':>16}{'bare cpu ms':>13}{'ratio':>8}"
-        f"{'batched wall ms':>17}{'bare wall ms':>14}{'ratio':>8}"
-        f"{'fresh cpu ms':>14}{'ratio':>8}"
-    )
+    robots: dict[str, Any] = {}
     for name, robot in cases:
         q, qd, qdd = _states(robot, rng)
         ws = DynamicsWorkspace()
-        (bc, bw), (pc, pw), (fc, _) = interleaved_medians(
+        times = interleaved_times(
             [
                 partial(free_floating_dynamics, robot, q, qd, qdd, workspace=ws),
                 _bare_loop(robot, q, qd),
@@ -86,12 +94,46 @@ def main() -> None:
             ],
             REPEATS,
         )
-        print(
-            f"{name:<12}{bc * 1e3:>16.2f}{pc * 1e3:>13.2f}{bc / pc:>8.3f}"
-            f"{bw * 1e3:>17.2f}{pw * 1e3:>14.2f}{bw / pw:>8.3f}"
-            f"{fc * 1e3:>14.2f}{fc / pc:>8.3f}"
+        robots[name] = {
+            contender: {"cpu_s": cpu, "wall_s": wall}
+            for contender, (cpu, wall) in zip(CONTENDERS, times, strict=True)
+        }
+    return {
+        "population": POPULATION,
+        "samples": SEGMENTS * PER_SEGMENT,
+        "repeats": REPEATS,
+        "robots": robots,
+    }
+
+
+def report(data: dict[str, Any]) -> str:
+    """CPU-time medians (ms) of each contender and their ratios to the bare loop's."""
+
+    def ms(robot: str, contender: str, kind: str = "cpu_s") -> float:
+        return 1e3 * float(statistics.median(data["robots"][robot][contender][kind]))
+
+    lines = [
+        f"{data['population']} trajectories x {data['samples']} samples, CPU-time medians of "
+        f"{data['repeats']} alternated runs (wall-time ratio for reference).",
+        "",
+        "| robot | batched | bare Pinocchio loop | batched / bare | wall batched / bare "
+        "| fresh arrays | fresh / bare |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for robot in [name for name in ROBOTS if name in data["robots"]]:
+        batched, bare, fresh = (ms(robot, c) for c in CONTENDERS)
+        wall = ms(robot, "batched", "wall_s") / ms(robot, "bare", "wall_s")
+        lines.append(
+            f"| {robot} | {batched:.2f} ms | {bare:.2f} ms | **{batched / bare:.3f}** | "
+            f"{wall:.3f} | {fresh:.2f} ms | {fresh / bare:.3f} |"
         )
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run (or ``--load``) and print the table; ``--save`` stores the run."""
+    return store.run_without_options(NAME, __doc__, measure, report, argv)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -7,17 +7,22 @@ existing 1800 x 1650 sheet, the baseline), ``motion.png`` (robot rebuilt from re
 forward kinematics of every sample, drawing, PNG; the robot is loaded once and cached, as in
 one ``jerkplan plot``) and ``motion.gif`` (36 frames, 640 x 400).
 CPU time (``time.process_time``) medians are the figure of merit on a shared machine; wall
-medians are printed for reference, with the GIF's size.
+times are stored too (``--save FILE.json``, `bench.store`; ``--load FILE.json`` prints the
+table of a stored run), with the GIF's size.
 """
 
 from __future__ import annotations
 
+import statistics
+import sys
 import tempfile
 import time
 from functools import partial
 from pathlib import Path
+from typing import Any
 
-from bench.timing import interleaved_medians
+from bench import store
+from bench.timing import interleaved_times
 from jerkplan.output.plots import write_plots
 from jerkplan.output.plots.animation import write_result_gif
 from jerkplan.output.result_reader import read_result
@@ -30,12 +35,14 @@ CONFIGS = ("planar2dof", "ur5-spacecraft")
 REPEATS = 5
 
 
-def main() -> None:
-    """Print one table row per config."""
-    print("bench_motion: CPU (wall) medians of", REPEATS, "interleaved runs")
-    print(
-        f"{'config':<16} {'overview.png':>14} {'motion.png':>20} {'motion.gif':>20} {'gif kB':>7}"
-    )
+NAME = "bench.bench_motion"
+"""The module, as stored files name their bench."""
+FIGURES = ("overview", "motion", "gif")
+
+
+def measure() -> dict[str, Any]:
+    """Per config and figure, the CPU and wall seconds of every run, and the GIF's size."""
+    configs: dict[str, Any] = {}
     with tempfile.TemporaryDirectory(prefix="jerkplan-bench-motion-") as folder:
         for name in CONFIGS:
             out = Path(folder) / name
@@ -48,7 +55,7 @@ def main() -> None:
                 started=time.perf_counter(),
             )
             result = read_result(written.csv_path)
-            (ov, ov_w), (mo, mo_w), (gif, gif_w) = interleaved_medians(
+            times = interleaved_times(
                 [
                     partial(write_plots, result, out, only={"overview"}),
                     partial(write_plots, result, out, only={"motion"}),
@@ -56,13 +63,41 @@ def main() -> None:
                 ],
                 REPEATS,
             )
-            size = (out / "motion.gif").stat().st_size / 1000.0
-            print(
-                f"{name:<16} {ov:6.2f} s ({ov_w:4.2f}) "
-                f"{mo:5.2f} s x{mo / ov:4.2f} ({mo_w:4.2f}) "
-                f"{gif:5.2f} s x{gif / ov:4.2f} ({gif_w:4.2f}) {size:7.0f}"
-            )
+            configs[name] = {
+                figure: {"cpu_s": cpu, "wall_s": wall}
+                for figure, (cpu, wall) in zip(FIGURES, times, strict=True)
+            }
+            gif = out / f"{written.csv_path.stem}-motion.gif"
+            configs[name]["gif_bytes"] = gif.stat().st_size
+    return {"repeats": REPEATS, "configs": configs}
+
+
+def report(data: dict[str, Any]) -> str:
+    """CPU-time medians of each figure and their ratios to the overview sheet's."""
+
+    def cpu(config: str, figure: str) -> float:
+        return float(statistics.median(data["configs"][config][figure]["cpu_s"]))
+
+    lines = [
+        f"CPU-time medians of {data['repeats']} interleaved runs, baseline knots.",
+        "",
+        "| config | overview.png | motion.png | motion.gif (36 frames) | GIF size |",
+        "|---|---|---|---|---|",
+    ]
+    for config in [name for name in CONFIGS if name in data["configs"]]:
+        overview, motion, gif = (cpu(config, figure) for figure in FIGURES)
+        size = data["configs"][config]["gif_bytes"] / 1000.0
+        lines.append(
+            f"| {config} | {overview:.2f} s | {motion:.2f} s (**{motion / overview:.2f}** x "
+            f"overview) | {gif:.2f} s (**{gif / overview:.1f}** x overview) | {size:.0f} kB |"
+        )
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run (or ``--load``) and print the table; ``--save`` stores the run."""
+    return store.run_without_options(NAME, __doc__, measure, report, argv)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -34,13 +34,16 @@ selection before it read the pool's crowding, ``selection: shuffled-tournament``
 crowding recomputed on the survivors and winner k mated with winner P/2 + k;
 ``nsga2-reference``: Deb's reference code's tournament, constrained domination before
 crowding, ``selection: dominance-tournament``; ``nsga2-pymoo-mating``: that at pymoo's
-parameters). With extras (or ``--intervals``) each method's median ratio
-to pymoo's is printed with a 90 % bootstrap interval over the seeds (each method's seeds
-resampled separately, 2,000 resamples, fixed generator).
+parameters; bench/operators.py registers both selections). With extras (or
+``--intervals``) each method's median ratio to pymoo's is printed with a 90 % bootstrap
+interval over the seeds (each method's seeds resampled separately, 2,000 resamples, fixed
+generator).
 
 Every run's front is deterministic per seed, so runs can be kept and re-reported:
-``--save FILE.npz`` stores them (after every run; ``--resume`` keeps the runs already in the
-file, reported or not, and runs only the missing ones); ``--load FILE.npz`` (repeatable,
+``--save FILE.npz`` stores them (after every run, with the run's `bench.store.run_metadata`:
+commit, lock, machine, command; `load_metadata` reads it, `markdown` renders the file for
+docs/benchmarks.md; ``--resume`` keeps the runs already in the file, reported or not, and
+runs only the missing ones); ``--load FILE.npz`` (repeatable,
 later files replacing earlier runs of the same method and seed) reports from stored runs
 instead of running, taking seeds 1 .. ``--seeds`` only (``--first-seed`` F: F .. F + seeds
 - 1, for a run too), so a 30-seed run also gives the exact 10-seed report (the reference
@@ -62,23 +65,29 @@ for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_variable, "1")
 
 import argparse  # noqa: E402
+import json  # noqa: E402
 import multiprocessing  # noqa: E402
 import statistics  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 from dataclasses import dataclass, replace  # noqa: E402
 from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
+from bench import operators, store  # noqa: E402
 from jerkplan.ga import pareto  # noqa: E402
-from jerkplan.ga.moea import feasible_front  # noqa: E402
+from jerkplan.ga.goals import feasible_front  # noqa: E402
+from jerkplan.limits import Peaks  # noqa: E402
 from jerkplan.planning.front import SEED_SHARE, solve_front  # noqa: E402
 from jerkplan.planning.objectives import ObjectivesFitness  # noqa: E402
 from jerkplan.planning.solve import SolveOptions  # noqa: E402
 from jerkplan.problem.loader import load_problem  # noqa: E402
 from jerkplan.problem.model import Problem  # noqa: E402
+
+operators.register()  # shade, shuffled-tournament, dominance-tournament
 
 ROOT = Path(__file__).resolve().parents[1]
 TASKS = {
@@ -226,7 +235,7 @@ def _pymoo(task: Path, method: str, seed: int, evaluations: int) -> Run:
     front = np.zeros((0, len(problem.objectives)))
     if keep.size:
         # judged again exactly, as jerkplan's solve_front judges the front its GA returns
-        exact = ObjectivesFitness(problem, problem.objectives, resolution="exact")
+        exact = ObjectivesFitness(problem, problem.objectives, Peaks())
         judged = exact(pop.get("X")[keep])
         front = judged.objectives[feasible_front(judged.objectives, judged.violation.sum(axis=1))]
     return Run(method, seed, front, fitness.evaluations, seconds)
@@ -243,9 +252,18 @@ def _label(method: str) -> str:
     return MAIN.get(method) or EXTRA[method]
 
 
-def _save(path: Path, runs: list[Run], task: str, evaluations: int) -> None:
-    """Every run's front and counts in one .npz (keys run<i>_front; a table of the rest)."""
+def _save(
+    path: Path,
+    runs: list[Run],
+    task: str,
+    evaluations: int,
+    metadata: dict[str, object] | None = None,
+) -> None:
+    """Every run's front and counts in one .npz (keys run<i>_front; a table of the rest),
+    with the run's `bench.store.run_metadata` as JSON text (key ``metadata``) when given."""
     arrays: dict[str, NDArray[np.generic]] = {f"run{i}_front": r.front for i, r in enumerate(runs)}
+    if metadata is not None:
+        arrays["metadata"] = np.array(json.dumps(metadata, sort_keys=True))
     arrays["methods"] = np.array([r.method for r in runs])
     arrays["seeds"] = np.array([r.seed for r in runs])
     arrays["evaluations"] = np.array([r.evaluations for r in runs])
@@ -284,6 +302,100 @@ def _load(paths: list[Path], task: str, evaluations: int) -> dict[tuple[str, int
         if unknown:
             print(f"{path}: runs of methods this bench no longer has left out: {sorted(unknown)}")
     return runs
+
+
+def load_metadata(path: Path) -> dict[str, Any] | None:
+    """The `bench.store.run_metadata` stored in a ``--save`` file, or None (older files)."""
+    with np.load(path) as data:
+        if "metadata" not in data:
+            return None
+        metadata: dict[str, Any] = json.loads(str(data["metadata"]))
+        return metadata
+
+
+def _reference(runs: list[Run]) -> Floats:
+    """1.1 x the nadir of the fronts of the main methods among ``runs`` (of every method
+    when none of the main ones is there)."""
+    present = {r.method for r in runs}
+    setters = set(MAIN) & present or present  # the methods whose fronts set the reference
+    union = np.vstack([r.front for r in runs if r.front.shape[0] and r.method in setters])
+    return np.asarray(1.1 * union.max(axis=0), dtype=np.float64)
+
+
+def _volumes(runs: list[Run], reference: Floats) -> dict[str, list[float]]:
+    """Each method's hypervolumes against ``reference``, in seed order (0 for no front)."""
+    volumes: dict[str, list[float]] = {}
+    for run in sorted(runs, key=lambda r: r.seed):
+        hv = pareto.hypervolume(run.front, reference) if run.front.size else 0.0
+        volumes.setdefault(run.method, []).append(hv)
+    return volumes
+
+
+def _targets(runs: list[Run], medians: dict[str, float], evaluations: int) -> list[str]:
+    """The issue's two targets, each when its methods have runs of equally many seeds."""
+    counts = {m: sum(r.method == m for r in runs) for m in medians}
+    pymoo = counts.get("pymoo")
+    out = []
+    if {"nsga2", "pymoo"} <= set(medians) and counts["nsga2"] == pymoo:
+        ratio = _ratio(medians["nsga2"], medians["pymoo"])
+        out.append(
+            f"target 1: jerkplan nsga2 median HV >= pymoo's: ratio {ratio:.4f} "
+            f"({'met' if ratio >= 1.0 else 'NOT met'})"
+        )
+    if {"front", "pymoo"} <= set(medians) and counts["front"] == pymoo:
+        front_evals = statistics.median(r.evaluations for r in runs if r.method == "front")
+        ratio2 = _ratio(medians["front"], medians["pymoo"])
+        half = front_evals <= evaluations / 2
+        out.append(
+            f"target 2: jerkplan front with {front_evals:.0f} evaluations (<= "
+            f"{evaluations // 2}: {'yes' if half else 'no'}) reaches pymoo's median HV at "
+            f"{evaluations}: ratio {ratio2:.4f} "
+            f"({'met' if ratio2 >= 1.0 and half else 'NOT met'})"
+        )
+    return out
+
+
+def markdown(path: Path, seeds: int | None = None) -> str:
+    """The report of a ``--save`` file of the main methods as a markdown table (for
+    docs/benchmarks.md): medians over seeds 1 .. ``seeds`` (all when None), the ratio of each
+    median hypervolume to pymoo's with a 90 % bootstrap interval over the seeds."""
+    with np.load(path) as data:
+        task, budget = str(data["task"]), int(data["budget"])
+    stored = _load([path], task, budget)
+    runs = [r for key, r in sorted(stored.items()) if seeds is None or key[1] <= seeds]
+    reference = _reference(runs)
+    volumes = _volumes(runs, reference)
+    methods = [m for m in [*MAIN, *EXTRA] if m in volumes]
+    count = max(len(v) for v in volumes.values())
+    lines = [
+        f"configs/{task}, E = {budget:,} evaluations per run, {count} seeds; hypervolume "
+        f"against 1.1 x the nadir of the three main methods' fronts, "
+        f"({', '.join(f'{value:.5g}' for value in reference)}); ratios to pymoo's median "
+        "with a 90 % bootstrap interval over the seeds.",
+        "",
+        "| method | evaluations (median) | median hypervolume | / pymoo's [90 %] | min .. max "
+        "| front points (median) | s per run (median) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    rng = np.random.default_rng(0)
+    for method in methods:
+        mine = [r for r in runs if r.method == method]
+        hv = volumes[method]
+        if method == "pymoo":
+            ratio = "1"
+        else:
+            low, high = _median_ratio_interval(hv, volumes["pymoo"], rng)
+            value = _ratio(statistics.median(hv), statistics.median(volumes["pymoo"]))
+            ratio = f"**{value:.3f}** [{low:.3f}, {high:.3f}]"
+        lines.append(
+            f"| {_label(method)} | {statistics.median(r.evaluations for r in mine):,.0f} | "
+            f"{statistics.median(hv):.4f} | {ratio} | {min(hv):.4f} .. {max(hv):.4f} | "
+            f"{statistics.median(r.front.shape[0] for r in mine):.0f} | "
+            f"{statistics.median(r.seconds for r in mine):.1f} |"
+        )
+    medians = {method: statistics.median(hv) for method, hv in volumes.items()}
+    lines += ["", *(f"- {text}" for text in _targets(runs, medians, budget))]
+    return "\n".join(lines)
 
 
 def _ratio(a: float, b: float) -> float:
@@ -343,7 +455,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--load", type=Path, action="append", default=[], help="report from stored runs"
     )
-    args = parser.parse_args(argv)
+    given = store.arguments(argv)
+    args = parser.parse_args(given)
+    metadata = {} if args.load else store.run_metadata("bench.bench_pareto", given)
     if args.resume and not args.save:
         parser.error("--resume needs --save")
     task = TASKS[args.task]
@@ -369,7 +483,9 @@ def main(argv: list[str] | None = None) -> int:
             for run in pool.imap(_job, jobs):
                 runs.append(run)
                 if args.save:  # after every run, so that --resume loses nothing
-                    _save(args.save, runs + others, task.name, E)
+                    wall = time.perf_counter() - started
+                    info = {**metadata, "wall_s": round(wall, 1), "workers": args.workers}
+                    _save(args.save, runs + others, task.name, E, info)
         wall = time.perf_counter() - started
         runs.sort(key=lambda r: (r.method, r.seed))  # the order of a report from --load
         if args.save:
@@ -387,10 +503,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     methods = [m for m in [*MAIN, *EXTRA] if m in present]
     counts = {m: sum(r.method == m for r in runs) for m in methods}
-    setters = set(MAIN) & present or present  # the methods whose fronts set the reference
-    fronts = [r.front for r in runs if r.front.shape[0] and r.method in setters]
-    union = np.vstack(fronts)
-    reference = 1.1 * union.max(axis=0)
+    reference = _reference(runs)
     load = os.getloadavg()[0]
     print(f"bench_pareto: {task.relative_to(ROOT)}, E = {E} evaluations, {args.seeds} seeds")
     if args.load or args.first_seed != 1:
@@ -408,11 +521,10 @@ def main(argv: list[str] | None = None) -> int:
         f"{'median evals':>13s} {'median s':>9s} {'median size':>12s}"
     )
     medians: dict[str, float] = {}
-    volumes: dict[str, list[float]] = {}
+    volumes = _volumes(runs, reference)
     for method in methods:
         mine = [r for r in runs if r.method == method]
-        hv = [pareto.hypervolume(r.front, reference) if r.front.size else 0.0 for r in mine]
-        volumes[method] = hv
+        hv = volumes[method]
         medians[method] = statistics.median(hv)
         print(
             f"{_label(method):{width}s} {medians[method]:12.5g} {min(hv):10.5g} {max(hv):10.5g} "
@@ -421,22 +533,8 @@ def main(argv: list[str] | None = None) -> int:
             f"{statistics.median(r.front.shape[0] for r in mine):12.0f}"
         )
     print()
-    level = {"pymoo": counts.get("pymoo")}  # a target compares runs of equally many seeds
-    if {"nsga2", "pymoo"} <= present and counts["nsga2"] == level["pymoo"]:
-        ratio = _ratio(medians["nsga2"], medians["pymoo"])
-        print(
-            f"target 1: jerkplan nsga2 median HV >= pymoo's: ratio {ratio:.4f} "
-            f"({'met' if ratio >= 1.0 else 'NOT met'})"
-        )
-    if {"front", "pymoo"} <= present and counts["front"] == level["pymoo"]:
-        front_evals = statistics.median(r.evaluations for r in runs if r.method == "front")
-        ratio2 = _ratio(medians["front"], medians["pymoo"])
-        half = front_evals <= E / 2
-        print(
-            f"target 2: jerkplan front with {front_evals:.0f} evaluations (<= {E // 2}: "
-            f"{'yes' if half else 'no'}) reaches pymoo's median HV at {E}: ratio {ratio2:.4f} "
-            f"({'met' if ratio2 >= 1.0 and half else 'NOT met'})"
-        )
+    for text in _targets(runs, medians, E):
+        print(text)
     if {"pymoo-deb", "nsga2-duplicates", "nsga2", "pymoo"} <= present:
         print(
             "diagnosis: jerkplan nsga2 / pymoo as Deb: "

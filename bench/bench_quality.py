@@ -17,7 +17,8 @@
 3. Wall time (median of 3) and evaluations of ``jerkplan solve configs/planar2dof.yaml``.
 
 Seeds run on a pool of worker processes (``--workers``, default 2; one BLAS thread each).
-``--quick``: fewer seeds.
+``--quick``: fewer seeds. ``--save FILE.json`` stores every run's record (`bench.store`);
+``--load FILE.json`` prints the report of a stored run.
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ from typing import Any  # noqa: E402
 import numpy as np  # noqa: E402
 from numpy.typing import NDArray  # noqa: E402
 
+from bench import store  # noqa: E402
 from bench.bench_speed import cma_engine_settings  # noqa: E402
 from bench.quality_lp import own_kinematic_lp  # noqa: E402
 from bench.quality_tasks import (  # noqa: E402
@@ -52,7 +54,7 @@ from bench.quality_tasks import (  # noqa: E402
 )
 from jerkplan.bound.lp import kinematic_bound  # noqa: E402
 from jerkplan.ga import GASettings, run_ga  # noqa: E402
-from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet  # noqa: E402
+from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet, Peaks  # noqa: E402
 from jerkplan.planning.fitness import ProblemFitness  # noqa: E402
 from jerkplan.planning.solve import SolveOptions, solve_problem  # noqa: E402
 from jerkplan.problem.loader import load_problem  # noqa: E402
@@ -105,7 +107,7 @@ def _strict(problem: Problem, x: FloatArray) -> bool:
 
 def _exact_violation(problem: Problem, x: FloatArray) -> FloatArray:
     """Normalised violation (L,) of ``x`` (D,) at every instant (`LimitSet`'s exact rule)."""
-    checker = LimitSet(problem)
+    checker = LimitSet(problem, Peaks())
     return np.asarray(checker.violations(checker.motion(x[None, :]))[0])
 
 
@@ -116,7 +118,7 @@ def _objective(problem: Problem, x: FloatArray) -> float:
 
 def _within_limits(problem: Problem, X: FloatArray) -> NDArray[np.bool_]:
     """Each row of X (P, D) meets every limit with no allowance at all (margins >= 0)."""
-    checker = LimitSet(problem)
+    checker = LimitSet(problem, Peaks())
     return np.asarray((checker.margins(checker.motion(X)) >= 0.0).all(axis=1))
 
 
@@ -305,18 +307,16 @@ def _time_cli(runs: int) -> tuple[list[float], dict[str, Any]]:
     return times, info
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m bench.bench_quality", description=__doc__)
-    parser.add_argument("--seeds", type=int, default=None, help="kinematic seeds (default 20)")
-    parser.add_argument("--quick", action="store_true", help="few seeds, one CLI run")
-    parser.add_argument("--workers", type=int, default=2)
-    args = parser.parse_args(argv)
-    kin_seeds = args.seeds or (3 if args.quick else 20)
-    paper_seeds = min(kin_seeds, 2 if args.quick else 10)
-    full_seeds = min(kin_seeds, 1 if args.quick else 10)
-    cli_runs = 1 if args.quick else 3
-    wall = time.perf_counter()
+NAME = "bench.bench_quality"
+"""The module, as stored files name their bench."""
 
+
+def measure(
+    kin_seeds: int, paper_seeds: int, full_seeds: int, cli_runs: int, workers: int
+) -> dict[str, Any]:
+    """Every run on a pool of ``workers`` (its record), each task's certified optimum and the
+    CLI's wall times: everything `report` prints."""
+    wall = time.perf_counter()
     full = _problem("full")
     full_settings = GASettings.model_validate(full.ga.resolved())
     budget = full_settings.population + (full_settings.generations - 1) * full_settings.offspring
@@ -330,175 +330,214 @@ def main(argv: list[str] | None = None) -> int:
         jobs += [("engine-cma", task.name, seed, 0) for seed in range(1, kin_seeds + 1)]
     results: dict[tuple[str, str, int, int], Record] = {}
     context = multiprocessing.get_context("fork")
-    with context.Pool(args.workers) as pool:
+    with context.Pool(workers) as pool:
         for done, (job, record) in enumerate(pool.imap_unordered(run_job, jobs), start=1):
             results[job] = record
             print(f"\r  {done}/{len(jobs)} runs", end="", file=sys.stderr, flush=True)
     print(file=sys.stderr)
     pool_seconds = time.perf_counter() - wall
     cli_times, cli_info = _time_cli(cli_runs)
-
-    out: list[str] = []
-    line = out.append
-    line("jerkplan solution quality (bench/bench_quality.py)")
-    line(
-        f"seeds: kinematic 1..{kin_seeds} (default preset), paper preset 1..{paper_seeds}, "
-        f"full task 1..{full_seeds}; 'within 1%' counts feasible seeds only"
-    )
-    line("")
-    line("1. Kinematic-only tasks (no torque/base limits): optimum = kinematic LP (certified)")
-    header = (
-        f"{'task':<16}{'D':>3} {'LP optimum':>11} {'own LP':>9} {'v/a use':>11} | "
-        f"{'GA <=1%':>7} {'med gap':>8} {'worst':>8} | {'pol <=1%':>8} {'med gap':>8} "
-        f"{'worst':>8} | {'cert':>5} | {'cma <=1%':>8} {'med gap':>8} | {'paper med':>9}"
-    )
-    line(header)
-    line("-" * len(header))
-    shortfalls: list[str] = []
-    strict_missed = 0
+    tasks: dict[str, dict[str, Any]] = {}
     for task in KINEMATIC_TASKS:
         problem = _problem(task.name)
         bound = kinematic_bound(problem)
-        own = own_kinematic_lp(problem)
-        if bound.status != "optimal" or bound.value is None or bound.x is None:
-            line(f"{task.name:<16} LP {bound.status}: {bound.message}")
+        info: dict[str, Any] = {
+            "dimension": problem.spline.dimension,
+            "status": bound.status,
+            "message": bound.message,
+            "note": task.note,
+            "optimum": bound.value,
+        }
+        if bound.status == "optimal" and bound.value is not None and bound.x is not None:
+            own = own_kinematic_lp(problem)
+            info["own"] = own.value
+            info["v_use"], info["a_use"] = limit_use(problem, bound.x)
+        tasks[task.name] = info
+    full_bound = kinematic_bound(full)
+    return {
+        "seeds": {"kinematic": kin_seeds, "paper": paper_seeds, "full": full_seeds},
+        "workers": workers,
+        "runs": [
+            {"kind": k, "name": n, "seed": s, "budget": b, "record": results[(k, n, s, b)]}
+            for (k, n, s, b) in jobs
+        ],
+        "tasks": tasks,
+        "full": {
+            "path": str(FULL_TASK.relative_to(ROOT)),
+            "bound": full_bound.value,
+            "status": full_bound.status,
+            "budget": budget,
+            "preset": full_settings.preset,
+            "population": full_settings.population,
+            "generations": full_settings.generations,
+        },
+        "cli": {"runs": cli_runs, "seconds": cli_times, "info": cli_info},
+        "pool_s": pool_seconds,
+        "wall_s": time.perf_counter() - wall,
+    }
+
+
+def _value(value: float | None) -> float:
+    """A stored objective: None (stored for infinity, infeasible) as infinity."""
+    return float("inf") if value is None else float(value)
+
+
+def report(data: dict[str, Any]) -> str:
+    """The report of `measure`'s numbers, as markdown."""
+    kin_seeds = int(data["seeds"]["kinematic"])
+    paper_seeds = int(data["seeds"]["paper"])
+    full_seeds = int(data["seeds"]["full"])
+    results = {(r["kind"], r["name"], int(r["seed"])): r["record"] for r in data["runs"]}
+    out: list[str] = []
+    line = out.append
+    line(
+        f"Seeds: kinematic tasks 1..{kin_seeds} (`default` preset and the `cma` engine), "
+        f'`paper` preset 1..{paper_seeds}, full task 1..{full_seeds}; "within 1 %" counts '
+        f"feasible seeds only; {data['workers']} worker processes, {data['wall_s']:.0f} s in all."
+    )
+    line("")
+    line(
+        "| kinematic-only task | D | certified optimum | own LP | `default` GA alone within 1 % "
+        "(median, worst gap) | after polish | LP certified | `cma` engine within 1 % (median "
+        "gap) | `paper` preset median gap (feasible) |"
+    )
+    line("|---|---|---|---|---|---|---|---|---|")
+    shortfalls: list[str] = []
+    strict_missed = 0
+    for name in [t.name for t in KINEMATIC_TASKS if t.name in data["tasks"]]:
+        info = data["tasks"][name]
+        if info["status"] != "optimal" or info["optimum"] is None:
+            line(f"| {name} | LP {info['status']}: {info['message']} |")
             continue
-        optimum = bound.value
-        own_text = "n/a" if own.value is None else f"{_gap(own.value, optimum):+.0e}"
-        v_use, a_use = limit_use(problem, bound.x)
-        use = f"{v_use:4.2f}/{a_use:4.2f}".replace("nan", " -- ")
-        records = [results[("solve", task.name, s, 0)] for s in range(1, kin_seeds + 1)]
-        ga_gaps = [_gap(r["ga"], optimum) for r in records]
-        pol_gaps = [_gap(r["polish"], optimum) for r in records]
+        optimum = float(info["optimum"])
+        own = "n/a" if info.get("own") is None else f"{_gap(float(info['own']), optimum):+.0e}"
+        records = [results[("solve", name, s)] for s in range(1, kin_seeds + 1)]
+        ga_gaps = [_gap(_value(r["ga"]), optimum) for r in records]
+        pol_gaps = [_gap(_value(r["polish"]), optimum) for r in records]
         certified = sum(bool(r["certified"]) for r in records)
-        engine_cma = [results[("engine-cma", task.name, s, 0)] for s in range(1, kin_seeds + 1)]
-        cma_gaps = [_gap(r["ga"], optimum) for r in engine_cma]
-        cma_ok = sum(g <= WITHIN for g in cma_gaps)
-        paper = [results[("paper", task.name, s, 0)] for s in range(1, paper_seeds + 1)]
-        paper_gaps = [_gap(r["ga"], optimum) for r in paper]
-        strict_missed += sum(np.isfinite(r["ga"]) and not r["ga_strict"] for r in records)
+        cma_gaps = [
+            _gap(_value(results[("engine-cma", name, s)]["ga"]), optimum)
+            for s in range(1, kin_seeds + 1)
+        ]
+        paper_gaps = [
+            _gap(_value(results[("paper", name, s)]["ga"]), optimum)
+            for s in range(1, paper_seeds + 1)
+        ]
+        strict_missed += sum(
+            bool(np.isfinite(_value(r["ga"]))) and not r["ga_strict"] for r in records
+        )
         ga_ok = sum(g <= WITHIN for g in ga_gaps)
         pol_ok = sum(g <= WITHIN for g in pol_gaps)
+        cma_ok = sum(g <= WITHIN for g in cma_gaps)
+        feasible_paper = sum(bool(np.isfinite(g)) for g in paper_gaps)
+        note = str(info["note"]).replace("|", "\\|")  # a cell's | would end it
         line(
-            f"{task.name:<16}{problem.spline.dimension:>3} {optimum:11.6g} {own_text:>9} "
-            f"{use:>11} | {ga_ok:>3}/{kin_seeds:<3} {_pct(_median(ga_gaps)):>8} "
-            f"{_pct(max(ga_gaps)):>8} | {pol_ok:>4}/{kin_seeds:<3} {_pct(_median(pol_gaps)):>8} "
-            f"{_pct(max(pol_gaps)):>8} | {certified:>2}/{kin_seeds:<2} | "
-            f"{cma_ok:>4}/{kin_seeds:<3} {_pct(_median(cma_gaps)):>8} | "
-            f"{_pct(_median(paper_gaps)):>9} "
-            f"({sum(np.isfinite(g) for g in paper_gaps)}/{paper_seeds} feas.)"
+            f"| {name} ({note}) | {info['dimension']} | {optimum:.6g} | {own} | "
+            f"**{ga_ok}/{kin_seeds}** ({_pct(_median(ga_gaps)).strip()}, "
+            f"{_pct(max(ga_gaps)).strip()}) | {pol_ok}/{kin_seeds} | {certified}/{kin_seeds} | "
+            f"**{cma_ok}/{kin_seeds}** ({_pct(_median(cma_gaps)).strip()}) | "
+            f"{_pct(_median(paper_gaps)).strip()} ({feasible_paper}/{paper_seeds}) |"
         )
         if kin_seeds - ga_ok > kin_seeds / 20:
             shortfalls.append(
-                f"{task.name}: GA alone within 1% on {ga_ok}/{kin_seeds} seeds "
-                f"(target >= 19/20); after polish {pol_ok}/{kin_seeds}; the engine with the "
-                f"cma preset {cma_ok}/{kin_seeds}"
+                f"{name}: GA alone within 1 % on {ga_ok}/{kin_seeds} seeds (target >= 19/20); "
+                f"after polish {pol_ok}/{kin_seeds}; the engine with the cma preset "
+                f"{cma_ok}/{kin_seeds}"
             )
-    line(
-        "  own LP: relative difference of the bench's independent LP; v/a use: max |v|/limit "
-        "and max |a|/limit at the LP optimum (1.00 = binding);"
-    )
-    line(
-        "  pol: the polish step's own result; cert: runs where solve_problem then certified "
-        "the LP optimum (feasible) and returned it."
-    )
-    line(
-        "  cma: the GA engine alone with the cma preset (CMA-ES inside the engine, lambda = 2 D, "
-        "the task's budget; bench_speed's ga-cma), from the baseline, no polish."
-    )
-    line(
-        f"  feasible = every normalised violation <= {BENCH_TOLERANCE:g}; {strict_missed} "
-        f"feasible GA results exceed FEASIBILITY_TOLERANCE {FEASIBILITY_TOLERANCE:g} by round-off"
-    )
-    line("  tasks: " + "; ".join(f"{t.name} = {t.note}" for t in KINEMATIC_TASKS))
     line("")
-
-    line(f"2. Full task {FULL_TASK.relative_to(ROOT)} (torque and base limits binding)")
-    full_bound = kinematic_bound(full)
-    full_records = [results[("solve", "full", s, 0)] for s in range(1, full_seeds + 1)]
-    cma_records = [results[("cma", "full", s, budget)] for s in range(1, full_seeds + 1)]
     line(
-        f"  kinematic LP lower bound {full_bound.value:.6g} ({full_bound.status}); "
-        f"budget {budget} evaluations ({full_settings.preset} preset, population "
-        f"{full_settings.population}, {full_settings.generations} generations)"
+        "own LP: relative difference of the bench's independent LP; after polish: the polish "
+        "step's own result; LP certified: runs where solve_problem then certified the LP "
+        "optimum (feasible) and returned it; `cma` engine: the GA engine alone with the cma "
+        "preset (lambda = 2 D, the task's budget; bench_speed's ga-cma), from the baseline, "
+        f"no polish. Feasible = every normalised violation <= {BENCH_TOLERANCE:g}; "
+        f"{strict_missed} feasible GA results exceed {FEASIBILITY_TOLERANCE:g} by round-off."
     )
+    line("")
+    full = data["full"]
+    full_records = [results[("solve", "full", s)] for s in range(1, full_seeds + 1)]
+    cma_records = [results[("cma", "full", s)] for s in range(1, full_seeds + 1)]
+    bound = full["bound"]
     line(
-        f"  {'seed':>4} {'GA':>10} {'GA+polish':>10} {'solve x':>10} {'CMA-ES':>10} "
-        f"{'CMA evals':>9}"
+        f"Full task `{full['path']}` (torque and base limits binding), seeds 1..{full_seeds}, "
+        f"{full['budget']:,} evaluations each ({full['preset']} preset, population "
+        f"{full['population']}, {full['generations']} generations); kinematic LP lower bound "
+        f"{_value(bound):.6g} ({full['status']}):"
     )
-    for s, r, c in zip(range(1, full_seeds + 1), full_records, cma_records, strict=True):
+    line("")
+    line("| | median objective | feasible | gap to the bound | / CMA-ES's median - 1 |")
+    line("|---|---|---|---|---|")
+    cma_med = _median([_value(c["best"]) for c in cma_records])
+    rows = (
+        ("`default` GA alone (no polish)", [_value(r["ga"]) for r in full_records]),
+        ("GA + polish", [_value(r["polish"]) for r in full_records]),
+        ("`solve` (GA + polish, certificate)", [_value(r["final"]) for r in full_records]),
+        ("CMA-ES (pycma, restarts, penalty)", [_value(c["best"]) for c in cma_records]),
+    )
+    for label, values in rows:
+        median = _median(values)
+        feasible = sum(bool(np.isfinite(v)) for v in values)
+        gap = _pct(_gap(median, float(bound))).strip() if bound is not None else "-"
         line(
-            f"  {s:>4} {r['ga']:10.8g} {r['polish']:10.8g} {r['final']:10.8g} "
-            f"{c['best']:10.8g} {c['evaluations']:>9}"
+            f"| {label} | {median:.8g} | {feasible}/{full_seeds} | {gap} | "
+            f"{(median - cma_med) / cma_med:+.2e} |"
         )
-    ga_med = _median([r["ga"] for r in full_records])
-    pol_med = _median([r["polish"] for r in full_records])
-    cma_med = _median([c["best"] for c in cma_records])
-    feasible_ga = sum(np.isfinite(r["ga"]) for r in full_records)
-    feasible_cma = sum(np.isfinite(c["best"]) for c in cma_records)
-    line(
-        f"  median best-feasible: GA {ga_med:.6g} ({feasible_ga}/{full_seeds} feasible), "
-        f"GA+polish {pol_med:.6g}, CMA-ES {cma_med:.6g} ({feasible_cma}/{full_seeds} feasible)"
-    )
-    if full_bound.value is not None:
-        line(
-            f"  median gap to the LP lower bound: GA {_pct(_gap(ga_med, full_bound.value))}, "
-            f"GA+polish {_pct(_gap(pol_med, full_bound.value))}, "
-            f"CMA-ES {_pct(_gap(cma_med, full_bound.value))}"
-        )
-    line(f"  GA vs CMA-ES median, relative: {(ga_med - cma_med) / cma_med:+.2e}")
-    verdict = "yes" if feasible_ga == full_seeds and ga_med <= cma_med else "NO"
-    line(f"  default GA (no polish) feasible on every seed and median <= CMA-ES: {verdict}")
-    if verdict == "NO":
-        shortfalls.append("full task: default GA alone is not at least as good as CMA-ES")
-    final_med = _median([r["final"] for r in full_records])
-    feasible_final = sum(np.isfinite(r["final"]) for r in full_records)
-    line(
-        f"  solve (GA + polish) vs CMA-ES median, relative: {(final_med - cma_med) / cma_med:+.2e}"
-    )
-    verdict = "yes" if feasible_final == full_seeds and final_med <= cma_med else "NO"
-    line(
-        f"  jerkplan solve (default, polish on) feasible on every seed, median <= CMA-ES: {verdict}"
-    )
-    if verdict == "NO":
-        shortfalls.append("full task: jerkplan solve is not at least as good as CMA-ES")
-    cma_exact = _median([c["best_exact"] for c in cma_records])
-    solve_exact = sum(r["final_exact"] for r in full_records)
-    line(
-        f"  with no allowance (every margin >= 0): solve within limits on {solve_exact}/"
-        f"{full_seeds} seeds; CMA-ES median best {cma_exact:.10g}, solve median {final_med:.10g}"
-        f" ({(final_med - cma_exact) / cma_exact:+.2e})"
-    )
-    line(
-        f"  CMA-ES: pycma, popsize {cma_records[0]['popsize']}, sigma0 0.3 of the box, "
-        f"x0 = baseline knots, penalty weight {PENALTY_WEIGHT:g}, restarts from uniform x0 "
-        f"while budget remains (mean {np.mean([c['restarts'] for c in cma_records]):.1f})"
-    )
-    solve_seconds = np.median([r["seconds"] for r in full_records])
-    cma_seconds = np.median([c["seconds"] for c in cma_records])
-    line(
-        f"  median seconds per run (inside the {args.workers}-worker pool): "
-        f"solve {solve_seconds:.1f}, CMA-ES {cma_seconds:.1f}"
-    )
+        if label.startswith(("`default`", "`solve`")) and not (
+            feasible == full_seeds and median <= cma_med
+        ):
+            shortfalls.append(f"full task: {label} is not at least as good as CMA-ES")
     line("")
-    line(f"3. jerkplan solve {FULL_TASK.relative_to(ROOT)} --quiet -o /tmp/x.csv ({cli_runs} runs)")
+    cma_exact = _median([_value(c["best_exact"]) for c in cma_records])
+    final_med = _median([_value(r["final"]) for r in full_records])
+    solve_exact = sum(bool(r["final_exact"]) for r in full_records)
+    restarts = np.mean([c["restarts"] for c in cma_records])
     line(
-        f"  wall time median {statistics.median(cli_times):.2f} s "
-        f"(runs: {', '.join(f'{t:.2f}' for t in cli_times)})"
+        f"With no allowance (every margin >= 0): `solve` within limits on {solve_exact}/"
+        f"{full_seeds} seeds; CMA-ES median {cma_exact:.10g}, `solve` median {final_med:.10g} "
+        f"({(final_med - cma_exact) / cma_exact:+.2e}). CMA-ES: pycma, popsize "
+        f"{cma_records[0]['popsize']}, sigma0 0.3 of the box, from the baseline knots, penalty "
+        f"weight {PENALTY_WEIGHT:g}, restarts from uniform starts while budget remains (mean "
+        f"{restarts:.1f}). Median seconds per run in the pool: `solve` "
+        f"{_median([float(r['seconds']) for r in full_records]):.1f}, CMA-ES "
+        f"{_median([float(c['seconds']) for c in cma_records]):.1f}."
     )
-    line(
-        "  from the JSON: "
-        + ", ".join(f"{key} = {value}" for key, value in cli_info.items() if key != "json")
+    cli = data["cli"]
+    info = ", ".join(
+        f"{k} = {v['value'] if isinstance(v, dict) and 'value' in v else v}"
+        for k, v in sorted(cli["info"].items())
+        if k != "json"
     )
     line("")
     line(
-        f"total wall time {time.perf_counter() - wall:.0f} s (pool {pool_seconds:.0f} s, "
-        f"{args.workers} workers)"
+        f"`jerkplan solve {full['path']} --quiet -o /tmp/x.csv`: "
+        f"{statistics.median(cli['seconds']):.2f} s wall, median of {cli['runs']} ({info})."
     )
     if shortfalls:
-        line("shortfalls:")
-        out.extend(f"  - {text}" for text in shortfalls)
-    print("\n".join(out))
+        line("")
+        line("Shortfalls: " + "; ".join(shortfalls) + ".")
+    return "\n".join(out)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run (or ``--load``) and print the report; ``--save`` stores the run."""
+    parser = argparse.ArgumentParser(prog="python -m bench.bench_quality", description=__doc__)
+    parser.add_argument("--seeds", type=int, default=None, help="kinematic seeds (default 20)")
+    parser.add_argument("--quick", action="store_true", help="few seeds, one CLI run")
+    parser.add_argument("--workers", type=int, default=2)
+    store.add_arguments(parser)
+    given = store.arguments(argv)
+    args = parser.parse_args(given)
+    if args.load is not None:
+        print(report(store.load(args.load, NAME)["data"]))
+        return 0
+    metadata = store.run_metadata(NAME, given)
+    kin_seeds = args.seeds or (3 if args.quick else 20)
+    paper_seeds = min(kin_seeds, 2 if args.quick else 10)
+    full_seeds = min(kin_seeds, 1 if args.quick else 10)
+    data = measure(kin_seeds, paper_seeds, full_seeds, 1 if args.quick else 3, args.workers)
+    if args.save is not None:
+        store.save(args.save, NAME, metadata, data)
+    print(report(data))
     return 0
 
 

@@ -18,7 +18,8 @@ Methods, all on the same `ProblemFitness` and the same evaluation budget (the ta
 - ``ga-de``: the same with the ``default`` preset's recombination before L-SHADE's
   (DE/current-to-pbest/1/bin, F uniform in [0.4, 1.0], CR 0.95, on tournament-chosen targets).
 - ``ga-shade``: the same with SHADE's recombination (``crossover: shade``, Tanabe and
-  Fukunaga 2013) on permutation selection and parent replacement, as published.
+  Fukunaga 2013, registered by bench/operators.py) on permutation selection and parent
+  replacement, as published.
 - ``ga-cma``: the GA engine alone with the ``cma`` preset (``crossover: cma``, CMA-ES as
   in Hansen's 2016 tutorial, Table 1's parameters, inside the engine: offspring ranked by
   Deb's feasibility rules, ``replacement: plus`` with elitism 1 keeping the incumbent), its
@@ -38,8 +39,8 @@ light spacecraft (bench/tasks/ur5-light.yaml, D = 24) and a Panda on a light spa
 (bench/tasks/panda-light.yaml, D = 28); on both, the LP optimum breaks the base-moment and
 attitude limits (checked and printed).
 
-Then ``jerkplan solve`` against ``jerkplan bound`` (subprocess wall time, median of 3,
-alternated) on the two example configs whose LP optimum meets every limit.
+The commands' wall times (``jerkplan solve`` against ``jerkplan bound`` on the demo and on
+the example configs whose LP optimum meets every limit) are `bench.bench_cli`'s.
 
 Runs go through a pool of 2 worker processes (one BLAS thread each); times are in-process
 wall times, so a loaded machine slows every method alike (``uptime`` is printed).
@@ -58,7 +59,6 @@ for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 import argparse  # noqa: E402
 import multiprocessing  # noqa: E402
 import statistics  # noqa: E402
-import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 from dataclasses import dataclass  # noqa: E402
@@ -68,10 +68,11 @@ from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from bench import operators, store  # noqa: E402
 from jerkplan.bound.lp import kinematic_bound  # noqa: E402
 from jerkplan.ga import Evaluation, GASettings, run_ga  # noqa: E402
 from jerkplan.ga.presets import PRESETS  # noqa: E402
-from jerkplan.limits import LIMIT_KINDS, LimitSet  # noqa: E402
+from jerkplan.limits import LIMIT_KINDS, LimitSet, Peaks  # noqa: E402
 from jerkplan.planning.fitness import ProblemFitness  # noqa: E402
 from jerkplan.planning.solve import SolveOptions, solve_problem  # noqa: E402
 from jerkplan.problem.loader import load_problem  # noqa: E402
@@ -79,16 +80,14 @@ from jerkplan.problem.model import FloatArray, Problem  # noqa: E402
 from jerkplan.problem.overrides import parse_overrides  # noqa: E402
 from jerkplan.trajectory.baseline import baseline_knots  # noqa: E402
 
+operators.register()  # shade, shuffled-tournament, dominance-tournament
+
 ROOT = Path(__file__).resolve().parent.parent
 TASKS: dict[str, Path] = {
     "paper": ROOT / "configs" / "planar2dof.yaml",
     "ur5-light": ROOT / "bench" / "tasks" / "ur5-light.yaml",
     "panda-light": ROOT / "bench" / "tasks" / "panda-light.yaml",
 }
-CERTIFIED_CONFIGS = (
-    ROOT / "configs" / "ur5-spacecraft.yaml",
-    ROOT / "configs" / "panda-spacecraft.yaml",
-)
 METHODS = ("solve", "ga", "ga-de", "ga-shade", "ga-cma", "cma", "de")
 PREVIOUS_DEFAULT: dict[str, Any] = {
     "selection": {"name": "tournament", "size": 2},
@@ -321,7 +320,12 @@ def _median(values: list[float]) -> float:
 
 
 def _fmt(value: float, digits: int = 3) -> str:
-    return "-" if not np.isfinite(value) else f"{value:.{digits}g}"
+    """``value`` to ``digits`` significant digits (thousands separated); "-" if not finite."""
+    if not np.isfinite(value):
+        return "-"
+    if abs(value) >= 1000:
+        return f"{value:,.0f}"
+    return f"{value:.{digits}g}"
 
 
 def _ratio(value: float, cma: float) -> str:
@@ -340,45 +344,144 @@ def _lp_breaks(task: str) -> str:
     problem = _problem(task)
     bound = kinematic_bound(problem)
     assert bound.x is not None and bound.value is not None
-    limit_set = LimitSet(problem)
+    limit_set = LimitSet(problem, Peaks())
     violation = limit_set.violations(limit_set.motion(bound.x[None, :]))[0]
     broken = [f"{k} +{100 * v:.0f}%" for k, v in zip(LIMIT_KINDS, violation, strict=True) if v > 0]
     return f"LP bound {bound.value:.6g}, its optimum breaks " + (", ".join(broken) or "nothing")
 
 
-def _cli_seconds(arguments: list[str]) -> float:
-    started = time.perf_counter()
-    subprocess.run(
-        [sys.executable, "-m", "jerkplan", *arguments],
-        check=False,
-        capture_output=True,
-        cwd=ROOT,
+NAME = "bench.bench_speed"
+"""The module, as stored files name their bench."""
+
+
+def measure(
+    tasks: list[str],
+    methods: list[str],
+    seeds: int,
+    workers: int,
+    known: dict[str, float],
+) -> dict[str, Any]:
+    """Every (task, method, seed) run on a pool of ``workers``: its incumbent trace, its
+    evaluations, seconds and stop reason, with each task's size and LP optimum's breaks."""
+    wall = time.perf_counter()
+    load = os.getloadavg()
+    jobs: list[Job] = [
+        (task, method, seed) for task in tasks for seed in range(1, seeds + 1) for method in methods
+    ]
+    results: dict[Job, dict[str, Any]] = {}
+    context = multiprocessing.get_context("fork")
+    with context.Pool(workers) as pool:
+        for done, (job, record) in enumerate(pool.imap_unordered(run_job, jobs), start=1):
+            results[job] = record
+            print(f"\r  {done}/{len(jobs)} runs", end="", file=sys.stderr, flush=True)
+    print(file=sys.stderr)
+    return {
+        "seeds": seeds,
+        "workers": workers,
+        "tasks": tasks,
+        "methods": methods,
+        "known": known,
+        "generations": GENERATIONS,
+        "load_average": list(load),
+        "task_info": {
+            task: {
+                "dimension": _problem(task).spline.dimension,
+                "budget": _problem(task).ga.budget,
+                "lp": _lp_breaks(task),
+            }
+            for task in tasks
+        },
+        "runs": [
+            {"task": task, "method": method, "seed": seed, **results[(task, method, seed)]}
+            for (task, method, seed) in jobs
+        ],
+        "wall_s": time.perf_counter() - wall,
+    }
+
+
+def report(data: dict[str, Any]) -> str:
+    """Per task, the table of every method (medians over the seeds, a seed that never reaches
+    a target counting as infinite; ratios to CMA-ES's medians of the same run)."""
+    seeds, methods = int(data["seeds"]), list(data["methods"])
+    runs: dict[Job, dict[str, Any]] = {
+        (r["task"], r["method"], int(r["seed"])): r for r in data["runs"]
+    }
+    known = {task: float(value) for task, value in data["known"].items()}
+    load = data["load_average"]
+    out: list[str] = []
+    line = out.append
+    line(
+        f"{seeds} seeds per task and method on {data['workers']} worker processes; load average "
+        f"{load[0]:.1f} {load[1]:.1f} {load[2]:.1f} before the runs; {data['wall_s']:.0f} s in all."
     )
-    return time.perf_counter() - started
-
-
-def _certified_section(runs: int, out: list[str]) -> None:
-    out.append("")
-    out.append("LP optimum meets every limit: `jerkplan solve` vs `jerkplan bound`, wall s, median")
-    out.append(f"of {runs}, alternated:")
-    out.append("")
-    out.append("| config | bound | solve | solve / bound |")
-    out.append("|---|---|---|---|")
-    scratch = Path("/tmp") / f"jerkplan-bench-speed-{os.getpid()}"
-    for config in CERTIFIED_CONFIGS:
-        bound_times, solve_times = [], []
-        for _ in range(runs):
-            bound_times.append(_cli_seconds(["bound", str(config)]))
-            csv = scratch / f"{config.stem}.csv"
-            solve_times.append(_cli_seconds(["solve", str(config), "-o", str(csv), "--quiet"]))
-        b, s = _median(bound_times), _median(solve_times)
-        out.append(f"| {config.name} | {b:.2f} | {s:.2f} | {s / b:.2f} |")
+    for task in data["tasks"]:
+        info = data["task_info"][task]
+        traces = {
+            (m, s): [(float(a), int(b), float(c)) for a, b, c in runs[(task, m, s)]["trace"]]
+            for m in methods
+            for s in range(1, seeds + 1)
+        }
+        finals = {key: min((p[2] for p in trace), default=np.inf) for key, trace in traces.items()}
+        best = min(finals.values())
+        given = known.get(task, np.inf) < best
+        best = min(best, known.get(task, np.inf))
+        line("")
+        line(
+            f"**{task}** (D = {info['dimension']}, budget {info['budget']:,} evaluations): best "
+            f"known {best:.10g}"
+            + (" (given by --best-known)" if given else "")
+            + f"; {info['lp']}."
+        )
+        line("")
+        header = "| method | final: median (worst) | feasible |"
+        rule = "|---|---|---|"
+        for target in TARGETS:
+            pct = f"{100 * target:g} %"
+            header += f" within {pct} | evals to {pct} | x CMA-ES | s to {pct} | x CMA-ES |"
+            rule += "---|---|---|---|---|"
+        line(header + " s in all | stop |")
+        line(rule + "---|---|")
+        reaches = {
+            (m, s, t): _reach(traces[(m, s)], best * (1 + t))
+            for m in methods
+            for s in range(1, seeds + 1)
+            for t in TARGETS
+        }
+        medians: dict[tuple[str, float], tuple[float, float]] = {}
+        for method in methods:
+            for target in TARGETS:
+                hits = [reaches[(method, s, target)] for s in range(1, seeds + 1)]
+                evals = [float(r.evaluations) if r else np.inf for r in hits]
+                secs = [r.seconds if r else np.inf for r in hits]
+                medians[(method, target)] = (_median(evals), _median(secs))
+        for method in methods:
+            values = [finals[(method, s)] for s in range(1, seeds + 1)]
+            feasible = sum(bool(np.isfinite(v)) for v in values)
+            final = f"{_fmt(_median(values), 8)} ({_fmt(max(values), 8)})"
+            row = f"| `{method}` | {final} | {feasible}/{seeds} |"
+            for target in TARGETS:
+                reached = sum(reaches[(method, s, target)] is not None for s in range(1, seeds + 1))
+                median_evals, median_secs = medians[(method, target)]
+                ratios = ["no CMA-ES run", "no CMA-ES run"]  # not "never": not among --methods
+                if ("cma", target) in medians:
+                    cma_evals, cma_secs = medians[("cma", target)]
+                    ratios = [_ratio(median_evals, cma_evals), _ratio(median_secs, cma_secs)]
+                row += (
+                    f" {reached}/{seeds} | {_fmt(median_evals, 4)} | {ratios[0]} |"
+                    f" {_fmt(median_secs)} | {ratios[1]} |"
+                )
+            record = [runs[(task, method, s)] for s in range(1, seeds + 1)]
+            total = _median([float(r["seconds"]) for r in record])
+            stops = sorted({str(r["stop"]) for r in record})
+            line(row + f" {total:.3g} | {', '.join(stops)[:40]} |")
+    return "\n".join(out)
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run (or ``--load``) and print the report; ``--save`` stores the run."""
     parser = argparse.ArgumentParser(prog="python -m bench.bench_speed", description=__doc__)
     parser.add_argument("--seeds", type=int, default=None, help="seeds per task (default 20)")
-    parser.add_argument("--quick", action="store_true", help="3 seeds, one CLI timing")
+    parser.add_argument("--quick", action="store_true", help="3 seeds")
     parser.add_argument("--tasks", nargs="+", choices=list(TASKS), default=list(TASKS))
     parser.add_argument("--methods", nargs="+", choices=METHODS, default=list(METHODS))
     parser.add_argument("--workers", type=int, default=2)
@@ -400,7 +503,12 @@ def main(argv: list[str] | None = None) -> int:
             "judged against solve's optimum without running solve"
         ),
     )
-    args = parser.parse_args(argv)
+    store.add_arguments(parser)
+    given = store.arguments(argv)
+    args = parser.parse_args(given)
+    if args.load is not None:
+        print(report(store.load(args.load, NAME)["data"]))
+        return 0
     global GENERATIONS
     GENERATIONS = args.generations
     known: dict[str, float] = {}
@@ -411,97 +519,12 @@ def main(argv: list[str] | None = None) -> int:
                 f"--best-known: expected TASK=VALUE with TASK in {list(TASKS)}, found {item!r}"
             )
         known[task] = float(value)
+    metadata = store.run_metadata(NAME, given)
     seeds = args.seeds or (3 if args.quick else 20)
-    wall = time.perf_counter()
-    load = os.getloadavg()
-    jobs: list[Job] = [
-        (task, method, seed)
-        for task in args.tasks
-        for seed in range(1, seeds + 1)
-        for method in args.methods
-    ]
-    results: dict[Job, dict[str, Any]] = {}
-    context = multiprocessing.get_context("fork")
-    with context.Pool(args.workers) as pool:
-        for done, (job, record) in enumerate(pool.imap_unordered(run_job, jobs), start=1):
-            results[job] = record
-            print(f"\r  {done}/{len(jobs)} runs", end="", file=sys.stderr, flush=True)
-    print(file=sys.stderr)
-
-    out: list[str] = []
-    line = out.append
-    line(f"bench_speed: {seeds} seeds per task and method, {args.workers} workers")
-    line(f"load average before the runs: {load[0]:.1f} {load[1]:.1f} {load[2]:.1f} (2 cores)")
-    for task in args.tasks:
-        problem = _problem(task)
-        finals = {
-            (method, seed): min(
-                (p[2] for p in results[(task, method, seed)]["trace"]), default=np.inf
-            )
-            for method in args.methods
-            for seed in range(1, seeds + 1)
-        }
-        best = min(finals.values())
-        given = known.get(task, np.inf) < best
-        best = min(best, known.get(task, np.inf))
-        line("")
-        line(
-            f"## {task}: D = {problem.spline.dimension}, budget {problem.ga.budget} evaluations, "
-            f"best known {best:.10g}" + (" (given by --best-known)" if given else "")
-        )
-        line(_lp_breaks(task))
-        line("")
-        header = "| method | final: median, worst | feasible |"
-        rule = "|---|---|---|"
-        for target in TARGETS:
-            pct = f"{100 * target:g}%"
-            header += f" reached {pct} | evals to {pct} | s to {pct} | x CMA-ES s {pct} |"
-            rule += "---|---|---|---|"
-        line(header + " s in all | stop |")
-        line(rule + "---|---|")
-        medians: dict[tuple[str, float], tuple[float, float]] = {}
-        for method in args.methods:
-            for target in TARGETS:
-                reaches = [
-                    _reach(results[(task, method, s)]["trace"], best * (1 + target))
-                    for s in range(1, seeds + 1)
-                ]
-                secs = [r.seconds if r else np.inf for r in reaches]
-                evals = [float(r.evaluations) if r else np.inf for r in reaches]
-                medians[(method, target)] = (_median(evals), _median(secs))
-        for method in args.methods:
-            values = [finals[(method, s)] for s in range(1, seeds + 1)]
-            feasible = sum(np.isfinite(v) for v in values)
-            final = f"{_fmt(_median(values), 8)}, {_fmt(max(values), 8)}"
-            row = f"| {method} | {final} | {feasible}/{seeds} |"
-            for target in TARGETS:
-                reached = sum(
-                    _reach(results[(task, method, s)]["trace"], best * (1 + target)) is not None
-                    for s in range(1, seeds + 1)
-                )
-                median_evals, median_secs = medians[(method, target)]
-                if ("cma", target) in medians:
-                    ratio = _ratio(median_secs, medians[("cma", target)][1])
-                else:
-                    ratio = "no CMA-ES run"  # not "never": CMA-ES was not among --methods
-                evals_text, secs_text = _fmt(median_evals, 4), _fmt(median_secs)
-                row += f" {reached}/{seeds} | {evals_text} | {secs_text} | {ratio} |"
-            total = _median([results[(task, method, s)]["seconds"] for s in range(1, seeds + 1)])
-            stops = sorted({str(results[(task, method, s)]["stop"]) for s in range(1, seeds + 1)})
-            line(row + f" {total:.3g} | {', '.join(stops)[:40]} |")
-        line("")
-        if "cma" in args.methods:
-            ratios = [
-                f"{m} {_ratio(medians[(m, t)][0], medians[('cma', t)][0])} at {100 * t:g}%"
-                for m in args.methods
-                if m != "cma"
-                for t in TARGETS
-            ]
-            line("evaluations to target, median, as a multiple of CMA-ES's: " + ", ".join(ratios))
-    _certified_section(1 if args.quick else 3, out)
-    line("")
-    line(f"total {time.perf_counter() - wall:.0f} s")
-    print("\n".join(out))
+    data = measure(list(args.tasks), list(args.methods), seeds, args.workers, known)
+    if args.save is not None:
+        store.save(args.save, NAME, metadata, data)
+    print(report(data))
     return 0
 
 

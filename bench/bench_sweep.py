@@ -15,6 +15,9 @@ alternating, in the same process; medians are printed.
 - overhead per run = (sweep wall time x slots - sum of the runs' own wall times) / runs:
   the time a run's slot spent on anything but solving it (sending the problem, returning
   and writing the files, the manifest, the scheduler), as a fraction of the median run.
+
+``--save FILE.json`` stores every repeat's times (`bench.store`); ``--load FILE.json`` prints
+the table of a stored run.
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from bench import store
 from jerkplan.batch.spec import read_sweep
 from jerkplan.batch.sweep import SweepOptions, SweepOutcome, run_sweep
 
@@ -81,13 +85,24 @@ def _overhead(wall: float, slots: int, outcome: SweepOutcome) -> tuple[float, fl
     return (wall * slots - sum(own)) / len(own), statistics.median(own)
 
 
-def main() -> int:
-    print(f"bench_sweep: {RUNS} runs, median of {REPEATS}; load average {os.getloadavg()}")
+NAME = "bench.bench_sweep"
+"""The module, as stored files name their bench."""
+EXECUTORS = (
+    ("1 worker", "`--workers 1` (this process)"),
+    ("pool of 2", "`--workers 2` (pool; spawn start-up included)"),
+    ("dask 2", "Dask `LocalCluster`, 2 workers (started and warmed before the clock)"),
+)
+
+
+def measure() -> dict[str, Any]:
+    """Per executor, every repeat's sweep wall time, overhead per run and median run time."""
+    load = os.getloadavg()
+    print(f"bench_sweep: {RUNS} runs, median of {REPEATS}; load average {load}", file=sys.stderr)
     with tempfile.TemporaryDirectory(prefix="bench-sweep-") as scratch:
         base = Path(scratch)
         spec_path = base / "sweep.yaml"
         spec_path.write_text(SWEEP)
-        times: dict[str, list[float]] = {"1 worker": [], "pool of 2": [], "dask 2": []}
+        times: dict[str, list[float]] = {name: [] for name, _ in EXECUTORS}
         overheads: dict[str, list[tuple[float, float]]] = {name: [] for name in times}
         with _cluster(2) as address:
             for repeat in range(REPEATS):
@@ -100,18 +115,42 @@ def main() -> int:
                     assert len(outcome.rows) == RUNS and outcome.exit_code in (0, 3)
                     times[name].append(wall)
                     overheads[name].append(_overhead(wall, slots, outcome))
-                    print(f"  repeat {repeat + 1} {name:10s} {wall:7.2f} s", flush=True)
-    serial = statistics.median(times["1 worker"])
-    header = f"{'executor':12s} {'median s':>9s} {'speed-up':>9s} {'overhead/run':>13s}"
-    print(f"{header} {'of a run':>9s}")
-    for name, walls in times.items():
-        median = statistics.median(walls)
-        per_run = statistics.median(o for o, _ in overheads[name])
-        run = statistics.median(r for _, r in overheads[name])
-        share = per_run / run
-        print(f"{name:12s} {median:9.2f} {serial / median:8.2f}x {per_run:12.3f}s {share:8.1%}")
-    print(f"load average after: {os.getloadavg()}")
-    return 0
+                    print(f"  repeat {repeat + 1} {name:10s} {wall:7.2f} s", file=sys.stderr)
+    return {
+        "runs": RUNS,
+        "repeats": REPEATS,
+        "wall_s": times,
+        "overhead_s": {name: [o for o, _ in pairs] for name, pairs in overheads.items()},
+        "run_s": {name: [r for _, r in pairs] for name, pairs in overheads.items()},
+        "load_after": list(os.getloadavg()),
+    }
+
+
+def report(data: dict[str, Any]) -> str:
+    """Median wall time, speed-up against ``--workers 1`` and overhead per run per executor."""
+    serial = statistics.median(data["wall_s"]["1 worker"])
+    after = " ".join(f"{value:.1f}" for value in data["load_after"])
+    lines = [
+        f"A {data['runs']}-run sweep, median of {data['repeats']} alternated repeats "
+        f"(load average {after} after them).",
+        "",
+        "| executor | median wall [s] | speed-up | overhead per run |",
+        "|---|---|---|---|",
+    ]
+    for name, label in EXECUTORS:
+        median = statistics.median(data["wall_s"][name])
+        per_run = statistics.median(data["overhead_s"][name])
+        share = per_run / statistics.median(data["run_s"][name])
+        lines.append(
+            f"| {label} | {median:.2f} | **{serial / median:.2f}x** | "
+            f"{per_run:.3f} s ({share:.1%} of a run) |"
+        )
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run (or ``--load``) and print the table; ``--save`` stores the run."""
+    return store.run_without_options(NAME, __doc__, measure, report, argv)
 
 
 if __name__ == "__main__":

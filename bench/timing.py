@@ -11,8 +11,10 @@ import time
 from collections.abc import Callable
 
 
-def interleaved_medians(fns: list[Callable[[], object]], repeats: int) -> list[tuple[float, float]]:
-    """(CPU, wall) medians in s of each of ``fns``, run ``repeats`` times in turn."""
+def interleaved_times(
+    fns: list[Callable[[], object]], repeats: int
+) -> list[tuple[list[float], list[float]]]:
+    """(CPU, wall) seconds of every run of each of ``fns``, run ``repeats`` times in turn."""
     cpu: list[list[float]] = [[] for _ in fns]
     wall: list[list[float]] = [[] for _ in fns]
     for fn in fns:
@@ -23,4 +25,11 @@ def interleaved_medians(fns: list[Callable[[], object]], repeats: int) -> list[t
             fn()
             cpu[i].append(time.process_time() - c0)
             wall[i].append(time.perf_counter() - w0)
-    return [(statistics.median(c), statistics.median(w)) for c, w in zip(cpu, wall, strict=True)]
+    return list(zip(cpu, wall, strict=True))
+
+
+def interleaved_medians(fns: list[Callable[[], object]], repeats: int) -> list[tuple[float, float]]:
+    """(CPU, wall) medians in s of each of ``fns``, run ``repeats`` times in turn."""
+    return [
+        (statistics.median(c), statistics.median(w)) for c, w in interleaved_times(fns, repeats)
+    ]

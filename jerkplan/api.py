@@ -12,40 +12,106 @@ Example::
     paper = evaluate(problem, "configs/paper-knots.yaml")
     print(paper.status, paper.report.limits)
 
-The command line is built on these functions, so both give the same results, byte for byte.
+    tradeoff = solve(load_problem("configs/planar2dof-tradeoff.yaml"))
+    print(tradeoff.front.objectives[tradeoff.knee])  # a Pareto front; the solution is its knee
+    other = evaluate(tradeoff.problem, front=tradeoff, pick=0)  # as `evaluate --front --pick`
+
+The command line is built on these functions (`jerkplan.cli` imports nothing below this
+module and the sweep's `jerkplan.batch`), so both give the same results, byte for byte.
 """
 
 from __future__ import annotations
 
 import time
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from jerkplan.bound.lp import KinematicBound, kinematic_bound
 from jerkplan.bound.lp import certified as meets_every_limit
-from jerkplan.ga.moea import FrontGenerationStats
-from jerkplan.ga.types import GenerationStats
+from jerkplan.bound.shortest import ShortestDuration
+from jerkplan.bound.shortest import shortest_duration as _shortest_duration
+from jerkplan.errors import InputError
+from jerkplan.ga.settings import GASettings
+from jerkplan.ga.termination import most_generations
+from jerkplan.ga.types import GenerationRecord
+from jerkplan.limits import JudgementCache
+from jerkplan.output.export import FORMATS as EXPORT_FORMATS
+from jerkplan.output.export import Exported
+from jerkplan.output.export import export_result as _export_result
+from jerkplan.output.paths import check_output_paths
+from jerkplan.output.result_data import ResultData
+from jerkplan.output.result_parts import ga_block, solve_parts
 from jerkplan.output.writer import WrittenResult, write_trajectory
 from jerkplan.planning.front import FrontOutcome
 from jerkplan.planning.front import solve_front as _solve_front
+from jerkplan.planning.objectives import UNITS
 from jerkplan.planning.report import TrajectoryReport, build_report
 from jerkplan.planning.solve import (
     SolveOptions,
     SolveOutcome,
-    ga_summary,
-    solve_extra,
+    effective_settings,
     solve_problem,
 )
+from jerkplan.problem.budget import budget_from
+from jerkplan.problem.budget import check_memory as _check_memory
 from jerkplan.problem.knots_file import load_knots
 from jerkplan.problem.loader import load_problem as _load_problem
-from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.problem.model import FloatArray, JointBounds, Problem
 from jerkplan.problem.overrides import parse_overrides
+from jerkplan.robot.catalog import RobotEntry, list_robots
+from jerkplan.robot.describe import RobotDescription
+from jerkplan.robot.describe import describe_robot as _describe_robot
 
-__all__ = ["Solution", "evaluate", "load_problem", "lower_bound", "solve", "solve_front"]
+if TYPE_CHECKING:
+    from jerkplan.output.json_schemas import SchemaName
+    from jerkplan.output.plots import PlotReport
+
+__all__ = [
+    "EXPORT_FORMATS",
+    "UNITS",
+    "Exported",
+    "Figures",
+    "FloatArray",
+    "FrontOutcome",
+    "GASettings",
+    "GenerationRecord",
+    "JointBounds",
+    "KinematicBound",
+    "OnGeneration",
+    "Problem",
+    "ResultData",
+    "RobotDescription",
+    "RobotEntry",
+    "ShortestDuration",
+    "Solution",
+    "TrajectoryReport",
+    "WrittenResult",
+    "bound_solution",
+    "check_memory",
+    "check_output_paths",
+    "evaluate",
+    "export_result",
+    "generations_at_most",
+    "list_robots",
+    "load_problem",
+    "lower_bound",
+    "plot",
+    "read_result",
+    "schema_text",
+    "solve",
+    "solve_front",
+    "solve_settings",
+]
+
+OnGeneration = Callable[[GenerationRecord], None]
+"""A progress callback, called with the `GenerationRecord` of every generation (a front's
+has its size and hypervolume)."""
 
 
 def load_problem(path: str | Path, overrides: Sequence[str] = ()) -> Problem:
@@ -58,16 +124,30 @@ def load_problem(path: str | Path, overrides: Sequence[str] = ()) -> Problem:
 
 
 @dataclass(frozen=True)
+class Figures:
+    """The figures a `plot` call drew: PNG (and GIF) files written, in order, and
+    (figure name, reason) for each one the result could not feed."""
+
+    written: tuple[Path, ...] = ()
+    skipped: tuple[tuple[str, str], ...] = ()
+
+
+@dataclass(frozen=True)
 class Solution:
-    """A judged trajectory of one problem, from `solve` or `evaluate`.
+    """A judged trajectory of one problem, from `solve` or `evaluate`; for a problem with
+    several objectives, also the Pareto front it was picked from (its knee).
 
     Attributes:
         problem: the problem.
-        x: the knots, shape (D,).
-        command: ``solve`` or ``evaluate``.
-        outcome: what the solve did (bound, GA, polish), or None for ``evaluate``.
+        x: the knots, shape (D,) (for a front: its knee's, ``front.x[knee]``).
+        command: ``solve``, ``evaluate`` or ``bound``.
+        outcome: what a one-objective solve did (bound, GA, polish); None otherwise.
         bound: the kinematic lower bound, when computed.
         started: ``time.perf_counter()`` when the work began (for ``wall_time_s``).
+        front: the front of a several-objective solve (points (F, D), objectives (F, M),
+            knee, ends, hypervolume), or None.
+        judgements: the run's cold judgements, which its report, certificate and
+            infeasibility list read (a fresh cache if None).
     """
 
     problem: Problem
@@ -76,22 +156,38 @@ class Solution:
     outcome: SolveOutcome | None = None
     bound: KinematicBound | None = None
     started: float = field(default_factory=time.perf_counter)
+    front: FrontOutcome | None = None
+    judgements: JudgementCache | None = field(default=None, compare=False, repr=False)
+
+    @cached_property
+    def _cache(self) -> JudgementCache:
+        return JudgementCache(self.problem) if self.judgements is None else self.judgements
 
     @cached_property
     def report(self) -> TrajectoryReport:
         """Samples, dynamics, margins and exact extremes of ``x``."""
-        return build_report(self.problem, self.x)
+        return build_report(self.problem, self.x, self._cache)
+
+    @property
+    def knee(self) -> int | None:
+        """Row of ``x`` in ``front.x`` (the knee), or None without a front."""
+        return None if self.front is None else self.front.knee
 
     @property
     def interrupted(self) -> bool:
+        if self.front is not None:
+            return self.front.interrupted
         return self.outcome is not None and self.outcome.interrupted
 
     @property
     def certified(self) -> bool:
-        """``x`` is the LP optimum and meets every limit: the global optimum."""
+        """``x`` is the LP optimum and meets every limit: the global optimum (never for a
+        front's knee)."""
+        if self.front is not None:
+            return False
         if self.outcome is not None:
             return self.outcome.certified
-        return self.bound is not None and meets_every_limit(self.problem, self.bound)
+        return self.bound is not None and meets_every_limit(self.problem, self.bound, self._cache)
 
     @property
     def status(self) -> str:
@@ -102,11 +198,37 @@ class Solution:
 
     @property
     def objective(self) -> float:
-        """The exact objective of ``x``, in the objective's unit."""
+        """The exact objective of ``x`` (`Problem.minimised`), in the objective's unit."""
         return self.report.objective
 
+    @cached_property
+    def objective_values(self) -> dict[str, float]:
+        """Every objective of the problem at ``x``, by kind, in their units: for a problem with
+        several, each as the front CSV has it (judged as the front's points are); else the
+        one objective."""
+        if not self.problem.has_front:
+            return {self.problem.minimised: self.objective}
+        from jerkplan.limits.rules import Peaks
+        from jerkplan.planning.objectives import ObjectivesFitness
+
+        kinds = tuple(self.problem.objectives)
+        values = ObjectivesFitness(self.problem, kinds, Peaks())(self.x[None, :]).objectives[0]
+        return {kind: float(v) for kind, v in zip(kinds, values, strict=True)}
+
+    @property
+    def kinematically_infeasible(self) -> bool:
+        """No knots meet the kinematic limits (the LP proved it; nothing was searched)."""
+        return self.outcome is not None and self.outcome.kinematically_infeasible
+
     def write(self, csv_path: str | Path) -> WrittenResult:
-        """Write the trajectory CSV at ``csv_path`` and result.json beside it, atomically."""
+        """Write the trajectory CSV at ``csv_path`` and result.json beside it, atomically;
+        for a front, ``<stem>-front.csv`` too (`WrittenResult.front_csv`)."""
+        if self.front is not None:
+            from jerkplan.output.front import write_front
+
+            return write_front(
+                self.problem, self.front, Path(csv_path), started=self.started, pick=self.knee
+            )
         outcome = self.outcome
         lower_bound = self.bound.value if self.bound is not None else None
         return write_trajectory(
@@ -116,12 +238,136 @@ class Solution:
             command=self.command,
             started=self.started,
             interrupted=self.interrupted,
-            ga=ga_summary(outcome) if outcome is not None else None,
+            ga=ga_block(outcome) if outcome is not None else None,
             lower_bound=lower_bound,
             certified=self.certified,
-            extra=solve_extra(outcome, self.problem) if outcome is not None else None,
+            parts=solve_parts(outcome, self.problem, self._cache) if outcome is not None else None,
             report=self.report,
         )
+
+    def plot(
+        self,
+        written: WrittenResult,
+        folder: str | Path | None = None,
+        *,
+        figures: bool = True,
+        animate: bool = False,
+        frames: int | None = None,
+        speed: float = 1.0,
+    ) -> Figures:
+        """Draw the figures of ``written`` (this solution's `write`) into ``folder`` (default:
+        its CSV's): for a front, ``<stem>-front.png`` and ``<stem>-front-motion.png`` first,
+        then the trajectory's (`plot`)."""
+        from jerkplan.output.figures import front_source, write_figures
+
+        source = written.result if self.front is None else front_source(written, self.front)
+        target = None if folder is None else Path(folder)
+        return _figures(
+            write_figures(
+                source, target, figures=figures, animate=animate, frames=frames, speed=speed
+            )
+        )
+
+
+def _figures(report: PlotReport) -> Figures:
+    return Figures(tuple(report.written), tuple(report.skipped))
+
+
+def read_result(csv_path: str | Path) -> ResultData:
+    """A result CSV written by jerkplan (and its result.json beside it, when present)."""
+    from jerkplan.output.result_reader import read_result as _read_result
+
+    return _read_result(Path(csv_path))
+
+
+def plot(
+    result: ResultData | str | Path,
+    folder: str | Path | None = None,
+    *,
+    figures: bool = True,
+    animate: bool = False,
+    frames: int | None = None,
+    speed: float = 1.0,
+) -> Figures:
+    """Draw a result's figures (and with ``animate`` its ``<stem>-motion.gif`` of ``frames``
+    frames, playing ``speed`` times real time) into
+    ``folder`` (default: its CSV's), as ``jerkplan plot``; ``result`` in memory
+    (`WrittenResult.result`) or a CSV path (a front's ``<stem>-front.csv`` draws the front's
+    figures too). A result that cannot feed the GIF raises
+    InputError before any file is written."""
+    from jerkplan.output.figures import read_source, write_figures
+
+    target = None if folder is None else Path(folder)
+    source = read_source(Path(result)) if isinstance(result, str | Path) else result
+    return _figures(
+        write_figures(source, target, figures=figures, animate=animate, frames=frames, speed=speed)
+    )
+
+
+def _options(
+    problem: Problem,
+    seed: int | None,
+    generations: int | None,
+    population: int | None,
+    polish: bool,
+    force_search: bool,
+    time_limit: float | None,
+    max_evaluations: int | None,
+    knots: str | Path | None,
+) -> SolveOptions:
+    """`solve`'s keywords as `SolveOptions`, the knots file read."""
+    return SolveOptions(
+        seed=seed,
+        generations=generations,
+        population=population,
+        polish=polish,
+        force_search=force_search,
+        time_limit=time_limit,
+        max_evaluations=max_evaluations,
+        knots=None if knots is None else load_knots(Path(knots), problem),
+    )
+
+
+def solve_settings(
+    problem: Problem,
+    *,
+    seed: int | None = None,
+    generations: int | None = None,
+    population: int | None = None,
+) -> GASettings:
+    """The GA settings a `solve` with these overrides uses; a bad value is an InputError
+    naming the option (``--population``)."""
+    from pydantic import ValidationError
+
+    options = SolveOptions(seed=seed, generations=generations, population=population)
+    try:
+        return effective_settings(problem, options)
+    except ValidationError as exc:
+        error = exc.errors(include_url=False)[0]
+        name = str(error["loc"][0]) if error["loc"] else "option"
+        message = str(error["msg"]).replace("Input should be", "expected")
+        raise InputError(f"{message}, found {error.get('input')!r}", field=f"--{name}") from None
+
+
+def generations_at_most(settings: GASettings, max_evaluations: int | None = None) -> int:
+    """The most generations a search of ``settings`` can run (a progress bar's end)."""
+    return most_generations(settings, max_evaluations)
+
+
+def check_memory(
+    problem: Problem,
+    max_memory: str | None = None,
+    *,
+    population: int,
+    polish: bool,
+    bound: bool = True,
+) -> None:
+    """Refuse (InputError) a run whose estimated memory peak is over ``max_memory``
+    (``"512MB"``, ``"8GB"``; default ``$JERKPLAN_MAX_MEMORY``, else 4 GB or half the
+    machine's memory): a GA of ``population``, with or without the polish and the bound."""
+    _check_memory(
+        problem, budget_from(max_memory), population=population, polish=polish, bound=bound
+    )
 
 
 def solve(
@@ -135,28 +381,29 @@ def solve(
     time_limit: float | None = None,
     max_evaluations: int | None = None,
     knots: str | Path | None = None,
-    on_generation: Callable[[GenerationStats], None] | None = None,
+    on_generation: OnGeneration | None = None,
 ) -> Solution:
     """Bound, search, polish and certify, as ``jerkplan solve``; None keeps the file's value.
 
-    ``time_limit`` (seconds) and ``max_evaluations`` stop the solve early (see
-    `SolveOptions`); ``knots``, a knots file (as for `evaluate`, or a result.json),
-    warm-starts it (`SolveOptions.knots` takes an array).
+    A problem with several objectives gives its Pareto front (`Solution.front`), the
+    solution being its knee, as ``jerkplan solve`` writes it. ``time_limit`` (seconds) and
+    ``max_evaluations`` stop the solve early (see `SolveOptions`); ``force_search`` runs the
+    search even when the LP optimum is certified (and leaves it out of a front's seeds);
+    ``knots``, a knots file (as for `evaluate`, or a result.json), warm-starts it.
+    ``on_generation`` is called after every generation (`OnGeneration`).
     """
     started = time.perf_counter()
-    warm = None if knots is None else load_knots(Path(knots), problem)
-    options = SolveOptions(
-        seed=seed,
-        generations=generations,
-        population=population,
-        polish=polish,
-        force_search=force_search,
-        time_limit=time_limit,
-        max_evaluations=max_evaluations,
-        knots=warm,
-    )
-    outcome = solve_problem(problem, options, on_generation)
-    return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started)
+    options = _options(
+        problem, seed, generations, population, polish, force_search, time_limit,
+        max_evaluations, knots,
+    )  # fmt: skip
+    if problem.has_front:
+        front = _solve_front(problem, options, on_generation)
+        x = front.x[front.knee]
+        return Solution(problem, x, "solve", bound=front.bound, started=started, front=front)
+    cache = JudgementCache(problem)
+    outcome = solve_problem(problem, options, on_generation, cache)
+    return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache)
 
 
 def solve_front(
@@ -166,20 +413,44 @@ def solve_front(
     generations: int | None = None,
     population: int | None = None,
     polish: bool = True,
-    on_generation: Callable[[FrontGenerationStats], None] | None = None,
+    force_search: bool = False,
+    time_limit: float | None = None,
+    max_evaluations: int | None = None,
+    knots: str | Path | None = None,
+    on_generation: Callable[[GenerationRecord], None] | None = None,
 ) -> FrontOutcome:
-    """The Pareto front of a problem with several objectives, as ``jerkplan solve`` finds it.
-
-    Write it with `jerkplan.output.front.write_front` (the front CSV and the knee's result).
-    """
-    options = SolveOptions(seed=seed, generations=generations, population=population, polish=polish)
+    """Deprecated since 0.3: ``solve(problem, ...).front``; kept for the 0.2 API."""
+    warnings.warn(
+        "jerkplan.api.solve_front is deprecated: solve(problem) returns a problem's front "
+        "as Solution.front (and its knee as the solution)",
+        DeprecationWarning,
+        stacklevel=2,
+    )
+    if not problem.objectives:
+        raise ValueError("solve_front needs a problem with an objective list")
+    options = _options(
+        problem, seed, generations, population, polish, force_search, time_limit,
+        max_evaluations, knots,
+    )  # fmt: skip
     return _solve_front(problem, options, on_generation)
 
 
-def evaluate(problem: Problem, knots: FloatArray | str | Path) -> Solution:
-    """Judge a knot set, as ``jerkplan evaluate``: an array of shape (D,) or a knots file."""
+def evaluate(
+    problem: Problem,
+    knots: FloatArray | str | Path | None = None,
+    *,
+    front: Solution | str | Path | None = None,
+    pick: int | None = None,
+) -> Solution:
+    """Judge a knot set, as ``jerkplan evaluate``: an array of shape (D,) or a knots file;
+    or point ``pick`` of a front (``evaluate --front FILE --pick K``): a solution with a
+    front, or a front CSV written by `Solution.write` (``<stem>-front.csv``)."""
     started = time.perf_counter()
-    if isinstance(knots, str | Path):
+    if (knots is None) == (front is None) or (front is None) != (pick is None):
+        raise ValueError("give knots, or front and pick")
+    if front is not None and pick is not None:
+        x = _front_point(problem, front, pick)
+    elif isinstance(knots, str | Path):
         x = load_knots(Path(knots), problem)
     else:
         x = np.asarray(knots, dtype=np.float64)
@@ -188,6 +459,58 @@ def evaluate(problem: Problem, knots: FloatArray | str | Path) -> Solution:
     return Solution(problem, x, "evaluate", started=started)
 
 
+def _front_point(problem: Problem, front: Solution | str | Path, pick: int) -> FloatArray:
+    """The knots of point ``pick`` of ``front``, shape (D,); InputError naming ``--pick``
+    when there is no such point."""
+    if isinstance(front, Solution):
+        if front.front is None:
+            raise ValueError("the solution has no front")
+        points = front.front.x
+        if not 0 <= pick < points.shape[0]:
+            raise InputError(
+                f"expected a point 0..{points.shape[0] - 1} of the front, found {pick}",
+                field="--pick",
+            )
+        return np.asarray(points[pick])
+    from jerkplan.output.front import pick_knots
+
+    return pick_knots(Path(front), problem, pick)
+
+
 def lower_bound(problem: Problem) -> KinematicBound:
     """The certified kinematic lower bound, as ``jerkplan bound``."""
     return kinematic_bound(problem)
+
+
+def describe_robot(name: str) -> RobotDescription:
+    """A robot of `list_robots` (or a URDF path) as ``jerkplan robots NAME`` shows it: joints
+    with the URDF's limits, links, the default end effector, mass."""
+    return _describe_robot(name)
+
+
+def shortest_duration(problem: Problem) -> ShortestDuration:
+    """The shortest total duration at which the kinematic limits can be met, the split of
+    the durations kept, bracketed by bisection (``jerkplan bound --shortest``)."""
+    return _shortest_duration(problem)
+
+
+def bound_solution(problem: Problem, bound: KinematicBound, started: float) -> Solution:
+    """The bound's knots as a solution to write (``bound -o``); ``bound.x`` must be set."""
+    assert bound.x is not None
+    return Solution(problem, bound.x, "bound", bound=bound, started=started)
+
+
+def schema_text(name: SchemaName) -> str:
+    """The JSON Schema of ``problem`` (the problem file) or ``result`` (result.json), as text."""
+    from jerkplan.output.json_schemas import schema_text as _schema_text
+
+    return _schema_text(name)
+
+
+def export_result(
+    result: str | Path, format: str, output: str | Path | None = None, rate: float = 100.0
+) -> Exported:
+    """Export a written result, as ``jerkplan export``: ``ros2``, ``ros2-goal``, ``moveit``
+    (points every 1 / ``rate`` s), ``coefficients`` or ``mat``. ``result`` is the trajectory
+    CSV (its result.json beside it); the file goes to ``output`` or beside the CSV."""
+    return _export_result(Path(result), format, None if output is None else Path(output), rate)

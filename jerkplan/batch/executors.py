@@ -2,7 +2,8 @@
 
 - one worker (``--workers 1``): in this process, one run after the other;
 - a local process pool (``--workers N``, default: the number of cores), each worker a fresh
-  (spawned) process with one BLAS thread;
+  (spawned) process with one BLAS thread (`jerkplan.batch.pool`: a worker that dies fails
+  the run it held, and only that one);
 - Dask's distributed scheduler (``--scheduler tcp://HOST:PORT`` for a running cluster,
   ``--scheduler local`` for a `LocalCluster` on 127.0.0.1), from the ``jerkplan[dask]`` extra.
 
@@ -14,21 +15,23 @@ from __future__ import annotations
 
 import contextlib
 import logging
-import multiprocessing
 import os
 import re
 from collections.abc import Callable, Iterator
-from concurrent.futures import Executor, Future, ProcessPoolExecutor
+from concurrent.futures import Executor, Future
 from dataclasses import dataclass
-from typing import Any, ParamSpec, TypeVar
+from typing import ParamSpec, TypeVar
 
-from jerkplan.batch.worker import BLAS_THREAD_VARIABLES, init_worker
+from jerkplan.batch.pool import WorkerPool
+from jerkplan.batch.worker import BLAS_THREAD_VARIABLES
 from jerkplan.errors import InputError
 
 P = ParamSpec("P")
 T = TypeVar("T")
 
-_ADDRESS = re.compile(r"(tcp|tls|inproc|ws|wss|ucx)://\S+")
+_ADDRESS = re.compile(r"tcp://[A-Za-z0-9.\-\[\]:]{1,255}:[0-9]{1,5}", re.ASCII)
+"""The scheduler addresses supported: plain TCP. TLS (``tls://``) needs Dask's security
+settings, which jerkplan does not take; ``ucx://``, ``ws://`` and ``inproc://`` are refused."""
 
 
 class SerialExecutor(Executor):
@@ -68,22 +71,9 @@ def default_workers() -> int:
 
 @contextlib.contextmanager
 def _process_pool(workers: int) -> Iterator[OpenExecutor]:
-    pool = ProcessPoolExecutor(
-        max_workers=workers,
-        mp_context=multiprocessing.get_context("spawn"),
-        initializer=init_worker,
-        initargs=(1,),
-    )
-
-    def stop() -> None:
-        processes: dict[int, Any] = getattr(pool, "_processes", None) or {}
-        for process in list(processes.values()):
-            with contextlib.suppress(Exception):
-                process.kill()
-        pool.shutdown(wait=False, cancel_futures=True)
-
+    pool = WorkerPool(workers, blas_threads=1)
     try:
-        yield OpenExecutor(pool, workers, f"process pool, {workers} workers", stop)
+        yield OpenExecutor(pool, workers, f"process pool, {workers} workers", pool.kill)
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
@@ -116,19 +106,15 @@ def _dask(scheduler: str, workers: int) -> Iterator[OpenExecutor]:
 
             client.register_plugin(IgnoreInterrupts())
         else:
-            if not _ADDRESS.fullmatch(scheduler):
-                raise InputError(
-                    f"expected 'local' or a scheduler address such as tcp://HOST:8786, "
-                    f"found {scheduler!r}",
-                    field="--scheduler",
-                )
             try:
                 client = stack.enter_context(
                     Client(scheduler, timeout="10s")  # type: ignore[no-untyped-call]
                 )
-            except (OSError, TimeoutError) as exc:
+            except (OSError, TimeoutError, ValueError, TypeError) as exc:
+                reason = str(exc).splitlines()[0][:200] if str(exc) else type(exc).__name__
                 raise InputError(
-                    f"cannot reach the Dask scheduler at {scheduler}: {exc}", field="--scheduler"
+                    f"cannot reach the Dask scheduler at {scheduler}: {reason}",
+                    field="--scheduler",
                 ) from None
             where = scheduler
         threads = client.nthreads()
@@ -144,6 +130,29 @@ def _dask(scheduler: str, workers: int) -> Iterator[OpenExecutor]:
         yield OpenExecutor(executor, capacity, description, stop)
 
 
+def check_scheduler(scheduler: str | None) -> None:
+    """Refuse a ``--scheduler`` other than ``local`` and ``tcp://HOST:PORT``.
+
+    Raises:
+        InputError: naming the addresses supported.
+    """
+    if scheduler is None or scheduler == "local" or _ADDRESS.fullmatch(scheduler):
+        return
+    found = scheduler if len(scheduler) <= 60 else f"{scheduler[:55]} ..."
+    scheme = scheduler.partition("://")[0] if "://" in scheduler else ""
+    why = (
+        f"{scheme}:// is not supported (it needs security or transport settings jerkplan "
+        "does not take); "
+        if scheme in ("tls", "ucx", "inproc", "ws", "wss")
+        else ""
+    )
+    raise InputError(
+        f"{why}expected 'local' or a scheduler address tcp://HOST:PORT such as "
+        f"tcp://10.0.0.5:8786, found {found!r}",
+        field="--scheduler",
+    )
+
+
 @contextlib.contextmanager
 def open_executor(
     workers: int | None, scheduler: str | None, n_runs: int
@@ -156,6 +165,7 @@ def open_executor(
     """
     if workers is not None and workers < 1:
         raise InputError(f"expected at least 1 worker, found {workers}", field="--workers")
+    check_scheduler(scheduler)
     count = max(1, min(workers or default_workers(), n_runs))
     if scheduler is not None:
         with _dask(scheduler, workers or default_workers()) as opened:

@@ -17,8 +17,17 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from jerkplan.batch.artifacts import (
+    MAX_RUN_JSON_BYTES,
+    MAX_RUNS,
+    MAX_RUNS_CSV_BYTES,
+    MAX_SWEEP_JSON_BYTES,
+    optional_json_object,
+    read_json_object,
+)
 from jerkplan.errors import InputError
 from jerkplan.output.atomic import write_files_atomically
+from jerkplan.problem.yaml_source import read_input_text
 
 RUNS_CSV = "runs.csv"
 SWEEP_JSON = "sweep.json"
@@ -66,6 +75,9 @@ TIMING_AND_HOST_FIELDS = {
 }
 """What differs between two sweeps of the same file whichever executor ran them."""
 
+MAX_COLUMNS = len(HEAD_COLUMNS) + 64 + len(TAIL_COLUMNS) + len(FRONT_COLUMNS)
+"""Most columns of a runs.csv: the fixed ones and up to 64 axes."""
+
 STATUSES = ("feasible", "infeasible", "failed", "interrupted", "pending")
 """A run's status in the manifest: ``pending`` has not started, ``interrupted`` was running
 when the sweep was stopped, ``failed`` ended with an unexpected error."""
@@ -94,11 +106,40 @@ class RunRecord:
     @classmethod
     def read(cls, path: Path) -> RunRecord | None:
         """The record at ``path``; None if it is missing or not one jerkplan wrote."""
-        try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-            return cls(**data)
-        except (OSError, ValueError, TypeError):
+        data = optional_json_object(path, "run.json", MAX_RUN_JSON_BYTES)
+        return None if data is None else record_of(data)
+
+
+_RECORD_TYPES: dict[str, type | tuple[type, ...]] = {
+    "run": str,
+    "index": int,
+    "status": str,
+    "exit_code": int,
+    "problem_hash": str,
+    "overrides": dict,
+    "seed": int,
+    "host": str,
+    "wall_time_s": (int, float),
+    "error": (str, type(None)),
+    "schema_version": int,
+    "front": (dict, type(None)),
+}
+
+
+def record_of(data: Mapping[str, Any]) -> RunRecord | None:
+    """A run.json's data as a record; None unless it has exactly the fields, of their types,
+    and a known status."""
+    required = set(_RECORD_TYPES) - {"error", "schema_version", "front"}
+    if not required <= set(data) or not set(data) <= set(_RECORD_TYPES):
+        return None
+    for name, value in data.items():
+        if isinstance(value, bool) or not isinstance(value, _RECORD_TYPES[name]):
             return None
+    if data["status"] not in STATUSES or data.get("schema_version", MANIFEST_VERSION) != (
+        MANIFEST_VERSION
+    ):
+        return None
+    return RunRecord(**data)
 
 
 def front_summary(result: Mapping[str, Any] | None) -> dict[str, Any] | None:
@@ -244,35 +285,72 @@ def is_manifest(path: Path) -> bool:
 
 
 def read_manifest(path: Path) -> Manifest:
-    """Read a runs.csv.
+    """Read a runs.csv: at most `MAX_RUNS_CSV_BYTES`, `MAX_RUNS` rows and `MAX_COLUMNS`
+    columns, one cell per column, a whole ``index``, a run name jerkplan writes and a known
+    ``status`` in every row.
 
     Raises:
-        InputError: missing, unreadable, or without the columns jerkplan writes.
+        InputError: missing, unreadable, too large, or not as jerkplan writes it; with the
+            line and column.
     """
+    text = read_input_text(path, "manifest", MAX_RUNS_CSV_BYTES)
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("manifest not found", file=path) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read the manifest: {exc}", file=path) from None
-    reader = csv.DictReader(io.StringIO(text))
-    header = tuple(reader.fieldnames or ())
+        return _parse_manifest(path, text)
+    except csv.Error as exc:
+        raise InputError(f"not a jerkplan runs.csv: {exc}", file=path) from None
+
+
+def _parse_manifest(path: Path, text: str) -> Manifest:
+    reader = csv.reader(io.StringIO(text))
+    first = next(reader, [])
+    if len(first) > MAX_COLUMNS:
+        raise InputError(f"more than {MAX_COLUMNS} columns", file=path, line=1)
+    header = tuple(first)
+    columns = header
     if header[len(header) - len(FRONT_COLUMNS) :] == FRONT_COLUMNS:
         header = header[: len(header) - len(FRONT_COLUMNS)]  # and older runs.csv without them
     head, tail = len(HEAD_COLUMNS), len(TAIL_COLUMNS)
-    if header[:head] != HEAD_COLUMNS or header[len(header) - tail :] != TAIL_COLUMNS:
+    if (
+        header[:head] != HEAD_COLUMNS
+        or header[len(header) - tail :] != TAIL_COLUMNS
+        or len(header) < head + tail
+        or len(set(columns)) != len(columns)
+    ):
         raise InputError(
             f"not a jerkplan runs.csv: expected the columns {', '.join(HEAD_COLUMNS)}, the "
             f"axes, then {', '.join(TAIL_COLUMNS)}",
             file=path,
             line=1,
         )
-    rows = []
-    for number, row in enumerate(reader, start=2):
-        if None in row or any(value is None for value in row.values()):
-            raise InputError("expected one cell per column", file=path, line=number)
-        rows.append(dict(row))
+    rows: list[dict[str, str]] = []
+    for number, cells in enumerate(reader, start=2):
+        if len(rows) >= MAX_RUNS:
+            raise InputError(f"more than {MAX_RUNS} runs", file=path, line=number)
+        if len(cells) != len(columns):
+            raise InputError(
+                f"expected {len(columns)} cells, found {len(cells)}", file=path, line=number
+            )
+        row = dict(zip(columns, cells, strict=True))
+        _check_row(path, number, row)
+        rows.append(row)
     return Manifest(path=path, axis_keys=header[head : len(header) - tail], rows=tuple(rows))
+
+
+def _check_row(path: Path, number: int, row: Mapping[str, str]) -> None:
+    from jerkplan.batch.naming import is_run_name
+
+    def bad(column: str, expected: str) -> InputError:
+        value = row[column] if len(row[column]) <= 40 else f"{row[column][:35]} ..."
+        return InputError(
+            f"expected {expected}, found {value!r}", file=path, line=number, field=column
+        )
+
+    if not (row["index"].isascii() and row["index"].isdigit() and len(row["index"]) <= 9):
+        raise bad("index", "a run index (0, 1, 2, ...)")
+    if not is_run_name(row["run"]):
+        raise bad("run", "a run folder name as jerkplan writes it")
+    if row["status"] not in STATUSES:
+        raise bad("status", f"one of {', '.join(STATUSES)}")
 
 
 def json_bytes(document: Mapping[str, Any]) -> bytes:
@@ -293,19 +371,16 @@ def write_manifest(
 
 
 def read_sweep_json(folder: Path) -> dict[str, Any]:
-    """A sweep folder's sweep.json.
+    """A sweep folder's sweep.json (at most `MAX_SWEEP_JSON_BYTES`), of this version.
 
     Raises:
-        InputError: missing or not a sweep.json jerkplan wrote.
+        InputError: missing, too large, or not a sweep.json jerkplan wrote.
     """
     path = folder / SWEEP_JSON
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise InputError("not a sweep folder: no sweep.json", file=folder) from None
-    except (OSError, ValueError) as exc:
-        raise InputError(f"cannot read sweep.json: {exc}", file=path) from None
-    if not isinstance(data, dict) or data.get("schema_version") != MANIFEST_VERSION:
+    if not path.exists() and not path.is_symlink():
+        raise InputError("not a sweep folder: no sweep.json", file=folder)
+    data = read_json_object(path, "sweep.json", MAX_SWEEP_JSON_BYTES)
+    if data.get("schema_version") != MANIFEST_VERSION:
         raise InputError(
             f"expected a sweep.json of version {MANIFEST_VERSION} written by jerkplan", file=path
         )

@@ -14,6 +14,7 @@ systems). A sweep without axes has one run, named ``base``.
 from __future__ import annotations
 
 import hashlib
+import re
 import string
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -28,6 +29,14 @@ SINGLE_RUN = "base"
 """The name of the one run of a sweep without axes."""
 
 _SAFE = frozenset(string.ascii_letters + string.digits + ".,+-")
+_NAME = re.compile(r"[A-Za-z0-9_%][A-Za-z0-9.,+%=_~-]*", re.ASCII)
+
+
+def is_run_name(name: str) -> bool:
+    """Whether ``name`` could be a run folder's name: what `run_names` writes (a safe
+    character set, no ``/``, not ``.`` or ``..``, at most `MAX_NAME` characters). A name
+    read back from a manifest must pass before it is joined to a folder."""
+    return len(name) <= MAX_NAME and _NAME.fullmatch(name) is not None
 
 
 def _encode(text: str) -> str:

@@ -91,11 +91,13 @@ def plan_sweep(spec: SweepSpec) -> list[PlannedRun]:
 
     budget = budget_from(None)  # JERKPLAN_MAX_MEMORY, else the default: per run, as solve
     polish = bool(spec.solve.get("polish", True))
+    knots_checked: set[tuple[int, int]] = set()
     planned = []
     for run in spec.runs():
         try:
             problem = load_problem(spec.problem, run.overrides)
             check_memory(problem, budget, population=problem.ga.population, polish=polish)
+            _check_knots(spec.solve.get("knots"), problem, knots_checked)
         except InputError as exc:
             raise InputError(f"run {run.name}: {exc}", file=spec.path, field=None) from None
         options = dict(spec.solve)
@@ -109,6 +111,21 @@ def plan_sweep(spec: SweepSpec) -> list[PlannedRun]:
             )
         )
     return planned
+
+
+def _check_knots(knots: Any, problem: Problem, checked: set[tuple[int, int]]) -> None:
+    """A ``solve: {knots: FILE}`` that a run cannot read is refused before any run (each
+    shape of problem checked once): a missing or malformed file is bad input, not a run
+    that fails."""
+    if knots is None:
+        return
+    shape = (problem.spline.n_knots, problem.spline.n_joints)
+    if shape in checked:
+        return
+    from jerkplan.problem.knots_file import load_knots
+
+    load_knots(Path(knots), problem)
+    checked.add(shape)
 
 
 def front_options(solve: dict[str, Any], run: str, file: Path) -> dict[str, Any]:

@@ -30,6 +30,7 @@ from typing import Any
 
 from pydantic import ConfigDict, ValidationError, create_model
 
+from jerkplan.batch.artifacts import MAX_RUNS
 from jerkplan.batch.naming import run_names
 from jerkplan.errors import InputError
 from jerkplan.problem.expressions import ExpressionError, parse_number
@@ -37,17 +38,20 @@ from jerkplan.problem.overrides import Override, override_from_value
 from jerkplan.problem.schema_errors import format_field
 from jerkplan.problem.yaml_source import FieldPath, YamlDocument, read_yaml_mapping
 
-MAX_RUNS = 100_000
-"""Most runs a sweep may expand to."""
-
 MAX_AXIS_VALUES = 10_000
 """Most values one axis may take."""
+
+MAX_AXES = 32
+"""Most axes a sweep may have (grid axes and zipped axes together)."""
+
+MAX_RANGE_DIGITS = 15
+"""Most digits of an end of an integer range ``A..B``."""
 
 _KEYS = ("problem", "set", "grid", "zip", "solve")
 _NOT_SOLVE_OPTIONS = ("problem", "on_generation", "seed", "generations", "population")
 """api.solve parameters a sweep's ``solve:`` block does not take: the problem is the run's,
 and ``ga.seed``, ``ga.generations``, ``ga.population`` are overrides like any other."""
-_RANGE = re.compile(r"\s*(-?\d+)\s*\.\.\s*(-?\d+)\s*")
+_RANGE = re.compile(r"\s*(-?[0-9]+)\s*\.\.\s*(-?[0-9]+)\s*")
 
 
 @dataclass(frozen=True)
@@ -153,7 +157,7 @@ class _Reader:
 
     def mapping(self, location: FieldPath, value: Any) -> dict[str, Any]:
         if not isinstance(value, dict):
-            raise self.error(location, f"expected a mapping of PATH: VALUES, found {value!r}")
+            raise self.error(location, f"expected a mapping of PATH: VALUES, found {shown(value)}")
         return value
 
     def override(self, location: FieldPath, path_text: str, value: Any) -> Override:
@@ -163,46 +167,84 @@ class _Reader:
         except InputError as exc:
             raise self.error(location, exc.message, field=f"{where}[{path_text!r}]") from None
 
-    def axis_values(self, location: FieldPath, path_text: str, raw: Any) -> list[Any]:
-        field = f"{format_field(location[:-1])}[{path_text!r}]"
-        expected = (
-            "expected a list of values, an integer range such as 1..10, or "
-            "{linspace: [start, stop, count]}"
-        )
+    def axis_size(self, location: FieldPath, path_text: str, raw: Any) -> int:
+        """How many values the axis ``raw`` takes, read from its spec without expanding it.
+
+        Raises:
+            InputError: not a list, a range or a linspace; an empty list or range; a range
+                end of more than `MAX_RANGE_DIGITS` digits; more than `MAX_AXIS_VALUES`.
+        """
+        field = _axis_field(location, path_text)
         if isinstance(raw, list):
             if not raw:
                 raise self.error(location, "an axis needs at least one value", field)
-            values = raw
+            size = len(raw)
         elif isinstance(raw, str) and (match := _RANGE.fullmatch(raw)):
-            first, last = int(match.group(1)), int(match.group(2))
+            ends = match.group(1), match.group(2)
+            if any(len(end.lstrip("-")) > MAX_RANGE_DIGITS for end in ends):
+                raise self.error(
+                    location, f"a range end has more than {MAX_RANGE_DIGITS} digits", field
+                )
+            first, last = int(ends[0]), int(ends[1])
             if first > last:
                 raise self.error(location, f"empty range {raw!r}: {first} > {last}", field)
-            values = list(range(first, last + 1))
+            size = last - first + 1
         elif isinstance(raw, dict) and list(raw) == ["linspace"]:
-            values = self.linspace(location, field, raw["linspace"])
+            size = self.linspace_count(location, field, raw["linspace"])
         else:
-            raise self.error(location, f"{expected}, found {raw!r}", field)
-        if len(values) > MAX_AXIS_VALUES:
-            raise self.error(location, f"more than {MAX_AXIS_VALUES} values", field)
+            raise self.error(
+                location,
+                "expected a list of values, an integer range such as 1..10, or "
+                f"{{linspace: [start, stop, count]}}, found {shown(raw)}",
+                field,
+            )
+        if size > MAX_AXIS_VALUES:
+            raise self.error(location, f"{size} values: more than {MAX_AXIS_VALUES}", field)
+        return size
+
+    def axis_values(self, location: FieldPath, path_text: str, raw: Any) -> list[Any]:
+        """The values of an axis whose size `axis_size` has checked."""
+        self.axis_size(location, path_text, raw)
+        if isinstance(raw, list):
+            values = raw
+        elif isinstance(raw, str):
+            match = _RANGE.fullmatch(raw)
+            assert match is not None
+            values = list(range(int(match.group(1)), int(match.group(2)) + 1))
+        else:
+            values = self.linspace(location, _axis_field(location, path_text), raw["linspace"])
         for value in values:
             self.override(location, path_text, value)  # the values must be plain
         return values
 
-    def linspace(self, location: FieldPath, field: str, spec: Any) -> list[float]:
+    def linspace_count(self, location: FieldPath, field: str, spec: Any) -> int:
         usage = "linspace takes [start, stop, count]: count >= 2 evenly spaced numbers"
         if not isinstance(spec, list) or len(spec) != 3:
-            raise self.error(location, f"{usage}, found {spec!r}", field)
+            raise self.error(location, f"{usage}, found {shown(spec)}", field)
         count = spec[2]
         if isinstance(count, bool) or not isinstance(count, int) or count < 2:
             raise self.error(location, f"{usage}; count must be an integer >= 2", field)
-        if count > MAX_AXIS_VALUES:
-            raise self.error(location, f"more than {MAX_AXIS_VALUES} values", field)
+        return count
+
+    def linspace(self, location: FieldPath, field: str, spec: Any) -> list[float]:
+        usage = "linspace takes [start, stop, count]: count >= 2 evenly spaced numbers"
+        count = self.linspace_count(location, field, spec)
         try:
             start, stop = parse_number(spec[0]), parse_number(spec[1])
         except ExpressionError as exc:
             raise self.error(location, f"{usage}: {exc}", field) from None
         # rounded to 12 significant digits: 0.1 steps stay 0.3, not 0.30000000000000004
         return [float(f"{start + (stop - start) * k / (count - 1):.12g}") for k in range(count)]
+
+
+def _axis_field(location: FieldPath, path_text: str) -> str:
+    return f"{format_field(location[:-1])}[{path_text!r}]"
+
+
+def shown(value: Any, limit: int = 60) -> str:
+    """``repr(value)``, cut to ``limit`` characters: an error line stays one short line."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[: limit - 5]} ...{text[-1]}"
 
 
 def _solve_options(reader: _Reader, raw: Any) -> dict[str, Any]:
@@ -245,6 +287,53 @@ def _check_distinct(reader: _Reader, named: Sequence[tuple[FieldPath, Override]]
                 )
 
 
+def _zip_groups(reader: _Reader, zipped: Any) -> list[tuple[FieldPath, Any]]:
+    """The zip groups with their locations: one mapping, or a list of mappings."""
+    if isinstance(zipped, dict):
+        return [(("zip",), zipped)]
+    if isinstance(zipped, list):
+        return [(("zip", i), group) for i, group in enumerate(zipped)]
+    raise reader.error(("zip",), f"expected a mapping or a list of mappings, found {shown(zipped)}")
+
+
+def _count_runs(reader: _Reader, grid: Any, groups: list[tuple[FieldPath, Any]]) -> int:
+    """The number of runs, from the axes' specs before any is expanded.
+
+    Raises:
+        InputError: more than `MAX_AXES` axes, zipped axes of different sizes, or more than
+            `MAX_RUNS` runs (refused as soon as the product passes it).
+    """
+    count, axes = 1, 0
+    sections = [(("grid",), grid, False), *((loc, group, True) for loc, group in groups)]
+    for location, block, zipped in sections:
+        sizes: list[tuple[str, int]] = []
+        for path_text, raw in reader.mapping(location, block).items():
+            axes += 1
+            here: FieldPath = (*location, path_text)
+            if axes > MAX_AXES:
+                raise reader.error(
+                    here, f"more than {MAX_AXES} axes", _axis_field(here, str(path_text))
+                )
+            size = reader.axis_size(here, str(path_text), raw)
+            if zipped and sizes and size != sizes[0][1]:
+                raise reader.error(
+                    here,
+                    f"zipped axes move together and need as many values each: "
+                    f"{size} here, {sizes[0][1]} for {sizes[0][0]}",
+                    _axis_field(here, str(path_text)),
+                )
+            sizes.append((str(path_text), size))
+            if not zipped or len(sizes) == 1:
+                count *= size
+            if count > MAX_RUNS:
+                raise reader.error(
+                    here,
+                    f"more than {MAX_RUNS} runs; split the sweep",
+                    _axis_field(here, str(path_text)),
+                )
+    return count
+
+
 def read_sweep(path: Path) -> SweepSpec:
     """Read and check a sweep file (the runs' problems are checked by `plan_sweep`).
 
@@ -274,6 +363,8 @@ def read_sweep(path: Path) -> SweepSpec:
         fixed.append(override)
         named.append((("set", path_text), override))
 
+    groups = _zip_groups(reader, data.get("zip", []))
+    _count_runs(reader, data.get("grid", {}), groups)
     dimensions: list[Dimension] = []
     for path_text, raw in reader.mapping(("grid",), data.get("grid", {})).items():
         location: FieldPath = ("grid", path_text)
@@ -282,16 +373,6 @@ def read_sweep(path: Path) -> SweepSpec:
         named.append((location, override))
         dimensions.append(Dimension("grid", (override.path,), tuple((v,) for v in values)))
 
-    zipped = data.get("zip", [])
-    groups: list[tuple[FieldPath, Any]] = (
-        [(("zip",), zipped)]
-        if isinstance(zipped, dict)
-        else [(("zip", i), group) for i, group in enumerate(zipped)]
-        if isinstance(zipped, list)
-        else []
-    )
-    if not isinstance(zipped, dict | list):
-        raise reader.error(("zip",), f"expected a mapping or a list of mappings, found {zipped!r}")
     for group_location, group in groups:
         columns: list[list[Any]] = []
         paths: list[FieldPath] = []
@@ -313,12 +394,6 @@ def read_sweep(path: Path) -> SweepSpec:
             steps = tuple(zip(*columns, strict=True))
             dimensions.append(Dimension("zip", tuple(paths), steps))
     _check_distinct(reader, named)
-
-    count = 1
-    for dimension in dimensions:
-        count *= len(dimension.values)
-    if count > MAX_RUNS:
-        raise InputError(f"{count} runs: more than {MAX_RUNS}; split the sweep", file=path)
     return SweepSpec(
         path=path,
         problem=problem,

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import contextlib
 import datetime
+import re
 import signal
 import threading
 import time
@@ -21,7 +22,9 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from jerkplan.batch.executors import open_executor
+from jerkplan.batch.artifacts import MAX_RESULT_JSON_BYTES, optional_json_object
+from jerkplan.batch.executors import check_scheduler, open_executor
+from jerkplan.batch.folder import claimed_folder
 from jerkplan.batch.manifest import (
     MANIFEST_VERSION,
     RESULT_CSV,
@@ -37,10 +40,14 @@ from jerkplan.batch.manifest import (
 from jerkplan.batch.plan import PlannedRun, plan_sweep, shard_of, sweep_hash
 from jerkplan.batch.spec import SweepSpec
 from jerkplan.batch.worker import COMPLETE, RunOutput, host_label, run_task
-from jerkplan.errors import ExitCode, InputError
+from jerkplan.errors import ExitCode, InputError, JerkplanError
 from jerkplan.output.atomic import write_files_atomically
 from jerkplan.problem.overrides import recorded
 from jerkplan.version import __version__
+
+MAX_SHARDS = 100_000
+"""Most shards a sweep may be split into (one run each, at most)."""
+_SHARD = re.compile(r"\s*([0-9]{1,6})\s*/\s*([0-9]{1,6})\s*", re.ASCII)
 
 
 @dataclass(frozen=True)
@@ -85,21 +92,24 @@ def parse_shard(text: str) -> tuple[int, int]:
     Raises:
         InputError: not ``I/N`` with 1 <= I <= N.
     """
-    first, slash, second = text.partition("/")
-    if slash and first.strip().isdigit() and second.strip().isdigit():
-        i, n = int(first), int(second)
-        if 1 <= i <= n:
+    match = _SHARD.fullmatch(text)
+    if match is not None:
+        i, n = int(match.group(1)), int(match.group(2))
+        if 1 <= i <= n <= MAX_SHARDS:
             return i, n
-    raise InputError(f"expected I/N with 1 <= I <= N, such as 1/4, found {text!r}", field="--shard")
+    found = text if len(text) <= 40 else f"{text[:35]} ..."
+    raise InputError(
+        f"expected I/N with 1 <= I <= N <= {MAX_SHARDS}, such as 1/4, found {found!r}",
+        field="--shard",
+    )
 
 
 def exit_code_of(rows: list[dict[str, str]], interrupted: bool) -> int:
-    """130 if interrupted; else 1 if a run failed unexpectedly; else 3 if a run is not
-    feasible; else 0."""
+    """130 if interrupted; else 1 if any run failed (whatever its error: a bug, a full disk,
+    a worker killed); else 3 if any run is infeasible (or not finished); else 0."""
     if interrupted:
         return int(ExitCode.INTERRUPTED)
-    codes = {row["exit_code"] for row in rows}
-    if str(int(ExitCode.BUG)) in codes:
+    if any(row["status"] == "failed" for row in rows):
         return int(ExitCode.BUG)
     if any(row["status"] != "feasible" for row in rows):
         return int(ExitCode.INFEASIBLE)
@@ -203,17 +213,20 @@ def _completed_row(planned: PlannedRun, folder: Path) -> dict[str, str] | None:
         or record.problem_hash != planned.problem_hash
     ):
         return None
-    import json
-
-    try:
-        result = json.loads((run_folder / RESULT_JSON).read_text(encoding="utf-8"))
-        if not (run_folder / RESULT_CSV).is_file() or result.get("status") != record.status:
-            return None
-        if "front" in result and not (run_folder / RESULT_FRONT_CSV).is_file():
-            return None
-    except (OSError, ValueError):
+    result = optional_json_object(run_folder / RESULT_JSON, "result.json", MAX_RESULT_JSON_BYTES)
+    if result is None or result.get("status") != record.status:
         return None
-    return _row(planned, record.status, record, result)
+    needed = [RESULT_CSV, *([RESULT_FRONT_CSV] if "front" in result else [])]
+    if not all(_regular_file(run_folder / name) for name in needed):
+        return None
+    try:
+        return _row(planned, record.status, record, result)
+    except (KeyError, TypeError, ValueError, AttributeError):  # a result.json edited by hand
+        return None
+
+
+def _regular_file(path: Path) -> bool:
+    return path.is_file() and not path.is_symlink()
 
 
 def _row(
@@ -234,12 +247,8 @@ def _row(
     )
 
 
-def _store(planned: PlannedRun, output: RunOutput, folder: Path) -> dict[str, str]:
-    """Write what a worker returned into the run's folder; its manifest row."""
-    import json
-
-    run_folder = folder / planned.spec.name
-    record = RunRecord(
+def _record_of(planned: PlannedRun, output: RunOutput) -> RunRecord:
+    return RunRecord(
         run=planned.spec.name,
         index=planned.spec.index,
         status=output.status,
@@ -251,6 +260,18 @@ def _store(planned: PlannedRun, output: RunOutput, folder: Path) -> dict[str, st
         wall_time_s=output.wall_time_s,
         error=output.error,
     )
+
+
+def _store(planned: PlannedRun, output: RunOutput, folder: Path) -> dict[str, str]:
+    """Write what a worker returned into the run's folder; its manifest row.
+
+    Raises:
+        InputError: a file could not be written (a full disk, a permission).
+    """
+    import json
+
+    run_folder = folder / planned.spec.name
+    record = _record_of(planned, output)
     if output.csv is not None and output.json is not None:
         result = json.loads(output.json)
         record = replace(record, front=front_summary(result))
@@ -268,6 +289,42 @@ def _store(planned: PlannedRun, output: RunOutput, folder: Path) -> dict[str, st
             (run_folder / stale).unlink()
     write_files_atomically([(run_folder / RUN_JSON, record.to_bytes())])
     return _row(planned, output.status, record)
+
+
+def _store_or_fail(planned: PlannedRun, output: RunOutput, folder: Path) -> dict[str, str]:
+    """`_store`; a result that cannot be written (a full disk) fails its run instead of the
+    sweep: the run is ``failed`` with the reason, and its run.json is written if it can be."""
+    try:
+        return _store(planned, output, folder)
+    except InputError as exc:
+        failed = replace(
+            output,
+            status="failed",
+            exit_code=int(ExitCode.BUG),
+            csv=None,
+            json=None,
+            files=(),
+            error=f"cannot store the result: {exc}",
+        )
+        try:
+            return _store(planned, failed, folder)
+        except InputError:
+            return _row(planned, "failed", _record_of(planned, failed))
+
+
+class ManifestWriteError(JerkplanError):
+    """runs.csv or sweep.json could not be written (a full disk): exit 1, the runs stored so
+    far are kept and ``--resume`` continues."""
+
+    exit_code = ExitCode.BUG
+    label = "failed"
+
+
+def _write_manifest(folder: Path, *args: Any) -> None:
+    try:
+        write_manifest(folder, *args)
+    except InputError as exc:
+        raise ManifestWriteError(f"{exc}; the runs stored so far are kept: --resume") from None
 
 
 def _failure(planned: PlannedRun, error: BaseException) -> RunOutput:
@@ -295,17 +352,6 @@ def _submit(executor: Executor, run: PlannedRun) -> Future[RunOutput]:
         return future
 
 
-def _check_folder(folder: Path, resume: bool) -> None:
-    if folder.exists() and not folder.is_dir():
-        raise InputError("the sweep's output is not a folder", file=folder)
-    if not resume and folder.is_dir() and any(folder.iterdir()):
-        raise InputError(
-            "the output folder exists and is not empty; give --resume to continue the sweep "
-            "in it, or another -o",
-            file=folder,
-        )
-
-
 def run_sweep(
     spec: SweepSpec,
     options: SweepOptions,
@@ -323,10 +369,23 @@ def run_sweep(
         InputError: a bad sweep (any run's problem), a folder that exists without
             ``--resume``, or a bad executor option; nothing is written then.
     """
+    check_scheduler(options.scheduler)  # before any work: a bad option is refused at once
     planned = plan_sweep(spec)
     mine = shard_of(planned, options.shard)
+    with claimed_folder(options.output, resume=options.resume):
+        return _run_claimed(spec, planned, mine, options, on_run, on_start)
+
+
+def _run_claimed(
+    spec: SweepSpec,
+    planned: list[PlannedRun],
+    mine: list[PlannedRun],
+    options: SweepOptions,
+    on_run: ProgressCallback | None,
+    on_start: Callable[[int, int, str], None] | None,
+) -> SweepOutcome:
+    """`run_sweep` in its folder, which this process holds."""
     folder = options.output
-    _check_folder(folder, options.resume)
     rows: dict[int, dict[str, str]] = {}
     todo: deque[PlannedRun] = deque()
     for run in mine:
@@ -348,8 +407,7 @@ def run_sweep(
             "resumed": options.resume,
             "skipped": skipped,
         }
-        folder.mkdir(parents=True, exist_ok=True)
-        write_manifest(
+        _write_manifest(
             folder,
             spec.axis_keys,
             list(rows.values()),
@@ -371,10 +429,10 @@ def run_sweep(
             if output.status == "interrupted":
                 rows[run.spec.index] = _row(run, "interrupted")
                 return False
-            rows[run.spec.index] = _store(run, output, folder)
+            rows[run.spec.index] = _store_or_fail(run, output, folder)
             handled.add(future)
             finished += 1
-            write_manifest(folder, spec.axis_keys, list(rows.values()))
+            _write_manifest(folder, spec.axis_keys, list(rows.values()))
             if on_run is not None:
                 on_run(rows[run.spec.index], finished, len(mine))
             return True
@@ -410,7 +468,7 @@ def run_sweep(
         }
     )
     with _uninterruptible():
-        write_manifest(
+        _write_manifest(
             folder,
             spec.axis_keys,
             ordered,

@@ -80,9 +80,8 @@ def run_task(task: RunTask) -> RunOutput:
     """Solve ``task`` and return its files' bytes; an unexpected error becomes ``failed``."""
     from threadpoolctl import threadpool_limits
 
-    from jerkplan.api import solve, solve_front
+    from jerkplan.api import solve
     from jerkplan.errors import ExitCode, JerkplanError
-    from jerkplan.output.front import write_front
 
     started = time.perf_counter()
 
@@ -111,21 +110,14 @@ def run_task(task: RunTask) -> RunOutput:
         # one BLAS thread wherever the run is: a multi-threaded BLAS sums in another order, and
         # the same seed would not give the same bytes on every executor
         with threadpool_limits(limits=1):
-            if task.problem.has_front:
-                front = solve_front(task.problem, **task.solve)
-            else:
-                solution = solve(task.problem, **task.solve)
-        if front.interrupted if task.problem.has_front else solution.interrupted:
+            solution = solve(task.problem, **task.solve)
+        if solution.interrupted:
             return output("interrupted", int(ExitCode.INTERRUPTED))
         files: tuple[tuple[str, bytes], ...] = ()
         with tempfile.TemporaryDirectory(prefix="jerkplan-run-") as folder:
-            target = Path(folder) / "result.csv"
-            if task.problem.has_front:
-                wrote = write_front(task.problem, front, target, started=started)
-                written = wrote.trajectory
-                files = ((wrote.front_csv.name, wrote.front_csv.read_bytes()),)
-            else:
-                written = solution.write(target)
+            written = solution.write(Path(folder) / "result.csv")
+            if written.front_csv is not None:
+                files = ((written.front_csv.name, written.front_csv.read_bytes()),)
             csv, json = written.csv_path.read_bytes(), written.json_path.read_bytes()
             status = written.summary.status
     except JerkplanError as exc:

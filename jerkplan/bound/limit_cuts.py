@@ -108,8 +108,8 @@ class LimitCuts:
             meets every affine limit at every instant.
         """
         none = np.zeros((0, self.dimension)), np.zeros(0)
-        if self.limit_set.resolution == "grid" or not self.limit_set.affine:
-            return none  # grid: held at the samples only (a benchmark's rule)
+        if not self.limit_set.rule.between_samples or not self.limit_set.affine:
+            return none  # held at the samples only (the `Grid` rule, for comparisons)
         table = self._side_table
         spline = self.spline
         X = np.asarray(x, dtype=np.float64)[None, :]
@@ -170,8 +170,9 @@ class LimitCuts:
     def _side_table(self) -> _SideTable:
         """Every side of every affine limit, flattened (`_SideTable`)."""
         parts: dict[str, list[FloatArray]] = {
-            key: [] for key in ("order", "channel", "sign", "bound", "scale", "limit")
+            key: [] for key in ("order", "sign", "bound", "scale", "limit")
         }
+        channels: list[NDArray[np.int64]] = []
         first = []
         count = 0
         for index, limit in enumerate(self.limit_set.affine):
@@ -180,7 +181,7 @@ class LimitCuts:
             first.append(count)
             count += channel.size
             parts["order"].append(np.full(channel.size, limit.order))
-            parts["channel"].append(channel)
+            channels.append(channel)
             parts["sign"].append(sign)
             parts["bound"].append(bound)
             parts["scale"].append(limit.scale[channel])
@@ -191,7 +192,7 @@ class LimitCuts:
         power_exact = durations[:, None] ** -np.arange(4, dtype=np.float64)  # (S, 4)
         return _SideTable(
             order=flat["order"].astype(np.int64),
-            channel=flat["channel"].astype(np.int64),
+            channel=np.concatenate(channels).astype(np.int64),
             sign=flat["sign"],
             bound=flat["bound"],
             scale=flat["scale"],

@@ -10,15 +10,13 @@ the dynamic limits it is the global optimum of the whole problem (`certified`).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
 
 import numpy as np
 
 from jerkplan.bound.program import ConvexProgram
-from jerkplan.limits import LimitSet, problem_limits
+from jerkplan.bound.solution import BoundStatus
+from jerkplan.limits import Certify, JudgementCache, LimitSet
 from jerkplan.problem.model import FloatArray, Problem
-
-BoundStatus = Literal["optimal", "infeasible", "unsupported"]
 
 
 @dataclass(frozen=True)
@@ -89,22 +87,18 @@ def kinematic_bound(problem: Problem) -> KinematicBound:
     return KinematicBound("optimal", solution.value, solution.x, solution.message)
 
 
-def certified(problem: Problem, bound: KinematicBound) -> bool:
+def certified(problem: Problem, bound: KinematicBound, cache: JudgementCache | None = None) -> bool:
     """Whether the bound's knots meet every limit of ``problem``, dynamic ones included.
 
     If they do, the bound is attained by a feasible trajectory: it is the global optimum of
-    the whole problem. Judged by the polish's rule (`LimitSet` with ``search="near"``):
-    every limit at every instant, the dynamic ones searched where they can come near their
-    bound and the attitude with its integration error estimate added (so a certified
-    optimum meets the report's error-controlled attitude); the limits' worst instants far
-    from their bounds, which only the report needs, are not searched. With no dynamic limit
-    set, the report's rule instead (``search="worst"``: every exact extreme): its verdict is
-    the same (the polish's rule reads rigorous sample bounds only where they show a limit
-    met), and the report then reads this judgement instead of solving for the same
-    extremes again.
+    the whole problem. Judged by the `Certify` rule, the polish's: every limit at every
+    instant, the dynamic ones searched where they can come near their bound and the attitude
+    with its integration error estimate added (so a certified optimum meets the report's
+    error-controlled attitude). ``cache``: the run's cold judgements (`JudgementCache`),
+    where the polish's start finds this judgement.
     """
     if bound.status != "optimal" or bound.x is None:
         return False
-    dynamic = any(limit.is_set and not limit.affine for limit in problem_limits(problem.limits))
-    limit_set = LimitSet(problem, search="near" if dynamic else "worst")
-    return bool(limit_set.feasible(limit_set.motion(np.asarray(bound.x)[None, :]))[0])
+    limit_set = LimitSet(problem, Certify())
+    motion = limit_set.motion(np.asarray(bound.x)[None, :], limit_set.create_data(cache))
+    return bool(limit_set.feasible(motion)[0])

@@ -27,7 +27,7 @@ from jerkplan.bound.limit_cuts import LimitCuts
 from jerkplan.bound.qp import quadratic, solve_qp
 from jerkplan.bound.rows import LINPROG_OPTIONS, limit_rows, scaled
 from jerkplan.bound.solution import ProgramSolution
-from jerkplan.limits import LimitSet
+from jerkplan.limits import Certify, LimitSet
 from jerkplan.problem.model import FloatArray, Problem
 
 
@@ -66,7 +66,7 @@ class ConvexProgram:
         self.jerk_matrix = self.jerk.matrix
         self.jerk_offset = self.jerk.offset
         # the polish judges feasibility: only peaks that can come near a limit matter
-        self.limit_set = LimitSet(problem, search="near")
+        self.limit_set = LimitSet(problem, Certify())
         rows = limit_rows(self.limit_set, spline)
         self.families = rows.families
         self.limit_A, self.limit_b = rows.A, rows.b

@@ -7,7 +7,8 @@ from typing import Literal
 
 from jerkplan.problem.model import FloatArray
 
-SolveStatus = Literal["optimal", "infeasible", "unsupported"]
+BoundStatus = Literal["optimal", "infeasible", "unsupported"]
+"""How a solve of the kinematic programme, and so the bound (`jerkplan.bound.lp`), ended."""
 
 
 @dataclass(frozen=True)
@@ -22,7 +23,7 @@ class ProgramSolution:
         message: what happened, for a person.
     """
 
-    status: SolveStatus
+    status: BoundStatus
     x: FloatArray | None
     value: float | None
     objective: float | None

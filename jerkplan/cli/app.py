@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import contextlib
-import functools
 import json
+import math
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -24,7 +24,9 @@ from jerkplan.cli.console import (
     print_error,
     stdout,
 )
-from jerkplan.cli.describe import knots_table, problem_tables, result_table
+from jerkplan.cli.describe import front_table, knots_table, problem_tables, result_table
+from jerkplan.cli.export import ExportOpt, RateOpt, say_exported
+from jerkplan.cli.export import export as _export_command
 from jerkplan.cli.signals import Interrupts, handle_interrupts, ignore_from_now_on
 from jerkplan.cli.sweep import sweep as _sweep_command
 from jerkplan.errors import (
@@ -34,18 +36,19 @@ from jerkplan.errors import (
     RunInterruptedError,
     SolverError,
 )
-from jerkplan.output.paths import check_output_paths
 from jerkplan.version import __version__
 
 if TYPE_CHECKING:
-    from jerkplan.api import Solution
-    from jerkplan.ga.settings import GASettings
-    from jerkplan.ga.types import GenerationStats
-    from jerkplan.output.result_data import ResultData
-    from jerkplan.planning.report import TrajectoryReport
-    from jerkplan.planning.solve import SolveOptions
-    from jerkplan.problem.model import FloatArray, Problem
-    from jerkplan.robot.catalog import RobotEntry
+    from jerkplan.api import (
+        Figures,
+        GenerationRecord,
+        OnGeneration,
+        RobotDescription,
+        RobotEntry,
+        ShortestDuration,
+        Solution,
+        TrajectoryReport,
+    )
 
 app = typer.Typer(
     name="jerkplan",
@@ -67,12 +70,48 @@ JsonOpt = Annotated[
 ]
 AnimateOpt = Annotated[
     bool,
-    typer.Option("--animate", help="Also write motion.gif: the arm and spacecraft, animated."),
+    typer.Option(
+        "--animate",
+        is_eager=True,  # parsed first, wherever it is given, for --frames' check
+        help="Also write motion.gif: the arm and spacecraft, animated.",
+    ),
 ]
+
+
+def _frames_need_animate(ctx: typer.Context, frames: int | None) -> int | None:
+    """--frames sets motion.gif's frames: without --animate it would be dropped unsaid.
+    (--animate is eager, so click has parsed it by now.)"""
+    if frames is not None and not ctx.params.get("animate", False):
+        raise typer.BadParameter("sets the frames of motion.gif: give --animate too")
+    return frames
+
+
+def _speed_needs_animate(ctx: typer.Context, speed: float) -> float:
+    """--speed sets how fast motion.gif plays: without --animate it would be dropped."""
+    if speed != 1.0 and not ctx.params.get("animate", False):
+        raise typer.BadParameter("sets how fast motion.gif plays: give --animate too")
+    return speed
+
+
 FramesOpt = Annotated[
     int | None,
     typer.Option(
-        "--frames", min=2, max=400, show_default=False, help="Frames of motion.gif (default 36)."
+        "--frames",
+        min=2,
+        max=400,
+        show_default=False,
+        callback=_frames_need_animate,
+        help="Frames of motion.gif (default 36; with --animate).",
+    ),
+]
+SpeedOpt = Annotated[
+    float,
+    typer.Option(
+        "--speed",
+        min=0.01,
+        max=100.0,
+        callback=_speed_needs_animate,
+        help="motion.gif plays this many times real time (default 1: as long as the motion).",
     ),
 ]
 SetOpt = Annotated[
@@ -102,33 +141,12 @@ def _main(
     """Plan minimum-jerk joint trajectories of an arm on a free-floating spacecraft."""
 
 
-def _plots(
-    result: ResultData,
-    out_dir: Path | None = None,
-    *,
-    figures: bool = True,
-    animate: bool = False,
-    frames: int | None = None,
-) -> None:
-    """Draw ``result``'s figures (and with ``animate`` its motion.gif) into ``out_dir``
-    (default: its CSV's folder) and say so. A result that cannot feed the GIF raises
-    InputError before any file is written."""
-    from jerkplan.output.plots import write_plots
-    from jerkplan.output.plots.motion_data import missing_motion
-
-    folder = out_dir if out_dir is not None else result.csv_path.parent
-    if animate and (reason := missing_motion(result)) is not None:
-        raise InputError(f"--animate: cannot draw the motion: {reason}", file=result.csv_path)
-    if figures:
-        report = write_plots(result, folder)
-        for path in report.written:
-            stdout.print(Text(f"wrote {path}"))
-        for name, reason in report.skipped:
-            stdout.print(Text(f"skipped {name}: {reason}"))
-    if animate:
-        from jerkplan.output.plots.animation import write_result_gif
-
-        stdout.print(Text(f"wrote {write_result_gif(result, folder, frames=frames)}"))
+def _print_figures(drawn: Figures) -> None:
+    """Say which figures were written and which were skipped, and why."""
+    for path in drawn.written:
+        stdout.print(Text(f"wrote {path}"))
+    for name, reason in drawn.skipped:
+        stdout.print(Text(f"skipped {name}: {reason}"))
 
 
 @app.command()
@@ -155,14 +173,21 @@ def validate(
 
 
 def _progress_callback(
-    quiet: bool, total: int
-) -> tuple[Callable[[GenerationStats], None] | None, Callable[[], None]]:
-    """The GA's progress bar: its best objective and whether that is feasible."""
+    quiet: bool, total: int, front: bool
+) -> tuple[OnGeneration | None, Callable[[], None]]:
+    """The search's progress bar: its best objective and whether that is feasible, or for a
+    front its size and hypervolume."""
 
-    def show(stats: GenerationStats) -> dict[str, str]:
+    def show(stats: GenerationRecord) -> dict[str, str]:
         feasible = "feasible" if stats.best_violation <= 0.0 else "infeasible"
         return {"best": f"{stats.best_objective:.6g}", "feasible": feasible}
 
+    def show_front(stats: GenerationRecord) -> dict[str, str]:
+        return {"size": str(stats.front_size), "hv": f"{stats.hypervolume:.4g}"}
+
+    if front:
+        fields = "front {task.fields[size]} points, hypervolume {task.fields[hv]}"
+        return generation_bar(quiet, total, fields, show_front)
     return generation_bar(quiet, total, "best {task.fields[best]} {task.fields[feasible]}", show)
 
 
@@ -197,59 +222,95 @@ def _kept_message(
     """What a stop signal left on disk, in one line."""
     files = f"{csv_path} and {json_path}"
     by = f"stopped by {interrupts.first or 'SIGINT'}"
+    if solution.front is not None:
+        return f"{by}: the front so far and its knee are written, marked interrupted"
     if solution.interrupted:
         return f"{by}: the best trajectory so far is kept in {files}, marked interrupted"
     return f"{by} after the work was done: the complete result is kept in {files}"
 
 
+@dataclass(frozen=True)
+class Extras:
+    """What ``solve`` and ``evaluate`` write besides the result: figures (``--plots``), the GIF
+    (``--animate``, ``--frames``, ``--speed``) and exports (``--export``, ``--rate``)."""
+
+    plots: bool = False
+    animate: bool = False
+    frames: int | None = None
+    speed: float = 1.0
+    exports: tuple[str, ...] = ()
+    rate: float = 100.0
+
+
 def _finish(
     solution: Solution,
     output: Path,
+    extras: Extras,
     *,
     quiet: bool,
-    plots: bool,
     interrupts: Interrupts | None = None,
-    animate: bool = False,
-    frames: int | None = None,
     as_json: bool = False,
 ) -> None:
-    """Write ``solution``, print its table, draw its figures; raise the error its status names.
+    """Write ``solution``, print its table, draw its figures and export it (``extras``); raise
+    the error its status names.
 
     Called outside `Interrupts.raising`: a stop signal cannot cut the write short.
     """
     interrupts = interrupts if interrupts is not None else Interrupts()
     written = solution.write(output)
-    problem, outcome = solution.problem, solution.outcome
+    problem, outcome, front = solution.problem, solution.outcome, solution.front
     lower_bound = solution.bound.value if solution.bound is not None else None
+    status = written.summary.status
     if not quiet and not as_json:
+        if front is not None:
+            stdout.print(front_table(problem, front))
         stdout.print(
             result_table(
                 problem,
                 written.report,
-                written.summary.status,
+                status if front is None else f"{status} (the knee, point {front.knee})",
                 lower_bound=lower_bound,
                 certified=solution.certified,
+                objectives=solution.objective_values if problem.has_front else None,
             )
         )
         if outcome is not None:
             stdout.print(knots_table(problem, solution.x, "inter-knots"))
             stdout.print(f"stopped: {_STOP_TEXT.get(outcome.stop_reason, outcome.stop_reason)}")
     if not as_json:
-        stdout.print(f"wrote {escape(str(written.csv_path))} and {escape(str(written.json_path))}")
+        files = [written.csv_path, written.json_path]
+        if written.front_csv is not None:
+            files.insert(0, written.front_csv)
+        names = [escape(str(path)) for path in files]
+        stdout.print(f"wrote {', '.join(names[:-1])} and {names[-1]}")
     stopped = solution.interrupted or interrupts.interrupted
     figures: list[str] = []
-    if (plots or animate) and not stopped:
-        with stdout.capture() if as_json else contextlib.nullcontext() as captured:
-            _plots(written.result, figures=plots, animate=animate, frames=frames)
-        if captured is not None:
-            lines = captured.get().splitlines()
-            figures = [line.removeprefix("wrote ") for line in lines if line.startswith("wrote ")]
+    if (extras.plots or extras.animate) and not stopped:
+        drawn = solution.plot(
+            written,
+            figures=extras.plots,
+            animate=extras.animate,
+            frames=extras.frames,
+            speed=extras.speed,
+        )
+        figures = [str(path) for path in drawn.written]
+        if not as_json:
+            _print_figures(drawn)
+    if not stopped and extras.exports:
+        from jerkplan.api import export_result
+
+        for format in extras.exports:
+            exported = export_result(written.csv_path, format, rate=extras.rate)
+            if not as_json:
+                say_exported(exported, extras.rate)
+    infeasible = (
+        not front.feasible
+        if front is not None
+        else status != "feasible" or solution.kinematically_infeasible
+    )
     if as_json:
         from jerkplan.cli.json_output import emit, result_document
 
-        infeasible = written.summary.status != "feasible" or (
-            outcome is not None and outcome.kinematically_infeasible
-        )
         code = (
             ExitCode.INTERRUPTED
             if stopped
@@ -261,27 +322,25 @@ def _finish(
             _kept_message(solution, interrupts, written.csv_path, written.json_path)
         )
     if outcome is not None and outcome.kinematically_infeasible:
+        from jerkplan.api import shortest_duration
+
+        duration = shortest_duration(problem)
+        hint = (
+            ""
+            if duration.upper is None
+            else f"; the kinematic limits can be met from a total of {duration.upper:.6g} s "
+            "(jerkplan bound --shortest)"
+        )
         raise InfeasibleProblemError(
             f"{outcome.bound.message} (the GA was not run; the baseline trajectory is written, "
-            "marked infeasible)"
+            f"marked infeasible){hint}"
         )
-    if written.summary.status != "feasible":
+    if front is not None and infeasible:
+        raise InfeasibleProblemError(
+            "no trajectory met every limit; the least-violating one is written as the front"
+        )
+    if status != "feasible":
         raise InfeasibleProblemError(_infeasible_message(written.report))
-
-
-def _checked_settings(problem: Problem, options: SolveOptions) -> GASettings:
-    """The GA settings with the command-line options applied; a bad option is an InputError."""
-    from pydantic import ValidationError
-
-    from jerkplan.planning.solve import effective_settings
-
-    try:
-        return effective_settings(problem, options)
-    except ValidationError as exc:
-        error = exc.errors(include_url=False)[0]
-        name = str(error["loc"][0]) if error["loc"] else "option"
-        message = str(error["msg"]).replace("Input should be", "expected")
-        raise InputError(f"{message}, found {error.get('input')!r}", field=f"--{name}") from None
 
 
 @app.command()
@@ -301,6 +360,9 @@ def solve(
     plots: PlotsOpt = False,
     animate: AnimateOpt = False,
     frames: FramesOpt = None,
+    speed: SpeedOpt = 1.0,
+    export: ExportOpt = None,
+    rate: RateOpt = 100.0,
     polish: Annotated[
         bool, typer.Option("--polish/--no-polish", help="Refine the GA's best by SLP.")
     ] = True,
@@ -344,44 +406,22 @@ def solve(
     """Bound, search the knots with the GA, polish; write the trajectory CSV and JSON summary."""
 
     def body() -> None:
-        from jerkplan.api import load_problem
-        from jerkplan.api import solve as solve_problem
-        from jerkplan.planning.solve import SolveOptions
-        from jerkplan.problem.budget import budget_from, check_memory
+        from jerkplan import api
 
         with handle_interrupts() as interrupts:
-            check_output_paths(output, inputs=(config,) if knots is None else (config, knots))
+            inputs = (config,) if knots is None else (config, knots)
+            api.check_output_paths(output, inputs=inputs)
             with interrupts.raising():
-                problem = load_problem(config, overrides or ())
-            options = SolveOptions(seed=seed, generations=generations, population=population)
-            settings = _checked_settings(problem, options)
-            check_memory(
-                problem, budget_from(max_memory), population=settings.population, polish=polish
+                problem = api.load_problem(config, overrides or ())
+            settings = api.solve_settings(
+                problem, seed=seed, generations=generations, population=population
             )
-            if problem.has_front:  # several objectives: a Pareto front (jerkplan/cli/front.py)
-                from jerkplan.cli.front import solve_front_command
-
-                solve_front_command(
-                    problem,
-                    output,
-                    seed=seed,
-                    generations=generations,
-                    population=population,
-                    polish=polish,
-                    quiet=quiet,
-                    # --animate alone also draws the front's figure (front.py draws on plots)
-                    plots=plots or animate,
-                    draw_plots=functools.partial(
-                        _plots, figures=plots, animate=animate, frames=frames
-                    ),
-                    interrupts=interrupts,
-                    as_json=as_json,
-                )
-                return
+            api.check_memory(problem, max_memory, population=settings.population, polish=polish)
             with interrupts.raising():
-                on_generation, stop = _progress_callback(quiet or as_json, settings.generations)
+                total = api.generations_at_most(settings, max_evaluations)
+                on_generation, stop = _progress_callback(quiet or as_json, total, problem.has_front)
                 try:
-                    solution = solve_problem(
+                    solution = api.solve(
                         problem,
                         seed=seed,
                         generations=generations,
@@ -395,16 +435,8 @@ def solve(
                     )
                 finally:
                     stop()
-            _finish(
-                solution,
-                output,
-                quiet=quiet,
-                plots=plots,
-                interrupts=interrupts,
-                animate=animate,
-                frames=frames,
-                as_json=as_json,
-            )
+            extras = Extras(plots, animate, frames, speed, tuple(export or ()), rate)
+            _finish(solution, output, extras, quiet=quiet, interrupts=interrupts, as_json=as_json)
 
     guarded(body)
 
@@ -435,6 +467,9 @@ def evaluate(
     plots: PlotsOpt = False,
     animate: AnimateOpt = False,
     frames: FramesOpt = None,
+    speed: SpeedOpt = 1.0,
+    export: ExportOpt = None,
+    rate: RateOpt = 100.0,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No table.")] = False,
     overrides: SetOpt = None,
     front: Annotated[
@@ -449,34 +484,41 @@ def evaluate(
     """Judge a given knot set against every limit and write its CSV and JSON; no search."""
 
     def body() -> None:
-        from jerkplan.api import evaluate as evaluate_knots
-        from jerkplan.api import load_problem
-        from jerkplan.problem.budget import budget_from, check_memory
+        from jerkplan import api
 
         source = _knots_source(knots, front, pick)
         with handle_interrupts() as interrupts:
-            check_output_paths(output, inputs=(config, source))
+            api.check_output_paths(output, inputs=(config, source))
             with interrupts.raising():
-                problem = load_problem(config, overrides or ())
-                chosen: Path | FloatArray = source
-                if front is not None and pick is not None:
-                    from jerkplan.output.front import pick_knots
-
-                    chosen = pick_knots(front, problem, pick)
-                check_memory(problem, budget_from(None), population=1, polish=False, bound=False)
-                solution = evaluate_knots(problem, chosen)
-            _finish(
-                solution,
-                output,
-                quiet=quiet,
-                plots=plots,
-                interrupts=interrupts,
-                animate=animate,
-                frames=frames,
-                as_json=as_json,
-            )
+                problem = api.load_problem(config, overrides or ())
+                api.check_memory(problem, population=1, polish=False, bound=False)
+                solution = api.evaluate(problem, knots, front=front, pick=pick)
+            extras = Extras(plots, animate, frames, speed, tuple(export or ()), rate)
+            _finish(solution, output, extras, quiet=quiet, interrupts=interrupts, as_json=as_json)
 
     guarded(body)
+
+
+def _shortest_text(duration: ShortestDuration) -> str:
+    """One line of `jerkplan bound --shortest`."""
+    split = ", ".join(f"{f:.4g}" for f in duration.fractions)
+    if duration.upper is None:
+        return (
+            f"shortest duration: the kinematic limits are not met even at {duration.lower:.6g} s "
+            f"(split {split})"
+        )
+    below = (
+        f"{duration.lower:.6g} s infeasible (LP)" if duration.lower > 0 else "feasible down to that"
+    )
+    proof = (
+        "every longer total is feasible too"
+        if duration.certified
+        else "not monotone: the start or goal moves, or a limit excludes zero"
+    )
+    return (
+        f"shortest duration with the kinematic limits (split {split}): "
+        f"{duration.upper:.6g} s feasible at every instant, {below}; {proof}"
+    )
 
 
 @app.command()
@@ -490,25 +532,39 @@ def bound(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No knots table.")] = False,
     as_json: JsonOpt = False,
     plots: PlotsOpt = False,
+    shortest: Annotated[
+        bool,
+        typer.Option(
+            "--shortest",
+            help="Also bracket the shortest total duration at which the kinematic limits can "
+            "be met, the split of the durations kept.",
+        ),
+    ] = False,
 ) -> None:
     """Solve the kinematic relaxation exactly: a certified lower bound on any solve result."""
 
     def body() -> None:
-        from jerkplan.api import Solution, load_problem, lower_bound
-        from jerkplan.problem.budget import budget_from, check_memory
-        from jerkplan.trajectory.objectives import OBJECTIVE_UNITS
+        from jerkplan import api
 
         started = time.perf_counter()
         if output is not None:
-            check_output_paths(output, inputs=(config,))
-        problem = load_problem(config, overrides or ())
-        check_memory(problem, budget_from(None), population=0, polish=False)
-        result = lower_bound(problem)
+            api.check_output_paths(output, inputs=(config,))
+        problem = api.load_problem(config, overrides or ())
+        api.check_memory(problem, population=0, polish=False)
+        duration = api.shortest_duration(problem) if shortest else None
+        if duration is not None and not as_json:
+            stdout.print(_shortest_text(duration))
+        result = api.lower_bound(problem)
         if result.status == "infeasible":
-            raise InfeasibleProblemError(result.message)
+            hint = (
+                ""
+                if duration is None or duration.upper is None
+                else (f"; the kinematic limits can be met from a total of {duration.upper:.6g} s")
+            )
+            raise InfeasibleProblemError(result.message + hint)
         if result.status != "optimal" or result.x is None or result.value is None:
             raise SolverError(f"the bound could not be certified: {result.message}")
-        unit = OBJECTIVE_UNITS[problem.objective]
+        unit = api.UNITS[problem.objective]
         if not as_json:
             stdout.print(f"lower bound {result.value:.10g} {unit} ({problem.objective})")
         if not (quiet or as_json):
@@ -518,11 +574,12 @@ def bound(
 
             emit(bound_document(problem, result, unit, certified=None, files=None))
         if output is not None:
-            solution = Solution(problem, result.x, "bound", bound=result, started=started)
+            solution = api.bound_solution(problem, result, started)
             written = solution.write(output)
             if plots:
-                with stdout.capture() if as_json else contextlib.nullcontext():
-                    _plots(written.result)
+                drawn = api.plot(written.result)
+                if not as_json:
+                    _print_figures(drawn)
             if as_json:
                 from jerkplan.cli.json_output import bound_document, emit
 
@@ -547,7 +604,11 @@ def bound(
 @app.command()
 def plot(
     result: Annotated[
-        Path, typer.Argument(help="A trajectory CSV written by jerkplan, or a sweep's runs.csv.")
+        Path,
+        typer.Argument(
+            help="A trajectory CSV written by jerkplan, a front's <stem>-front.csv, or a "
+            "sweep's runs.csv."
+        ),
     ],
     output: Annotated[
         Path | None,
@@ -555,17 +616,16 @@ def plot(
     ] = None,
     animate: AnimateOpt = False,
     frames: FramesOpt = None,
+    speed: SpeedOpt = 1.0,
 ) -> None:
     """Draw a result's figures as PNGs (reads the JSON beside the CSV when present); for a
-    sweep's runs.csv, its summary figure sweep.png."""
+    front's <stem>-front.csv, the front's figures and its picked point's (from <stem>.csv and
+    <stem>.json); for a sweep's runs.csv, its summary figure sweep.png."""
 
     def body() -> None:
-        from jerkplan.batch.manifest import is_manifest, read_manifest
-        from jerkplan.output.result_reader import read_result
+        from jerkplan import api, batch
 
-        if is_manifest(result):  # a sweep's runs.csv: its summary figure
-            from jerkplan.output.plots.sweep import write_sweep_figure
-
+        if batch.is_manifest(result):  # a sweep's runs.csv: its summary figure
             if animate:
                 raise InputError(
                     "animates one trajectory: give a run's CSV, not a sweep's runs.csv",
@@ -573,14 +633,15 @@ def plot(
                     field="--animate",
                 )
 
-            manifest = read_manifest(result)
-            folder = output if output is not None else result.parent
-            written = write_sweep_figure(manifest.axis_keys, list(manifest.rows), folder)
+            written = batch.plot_sweep(result, output)
             stdout.print(f"wrote {escape(str(written))}")
             return
-        _plots(read_result(result), output, animate=animate, frames=frames)
+        _print_figures(api.plot(result, output, animate=animate, frames=frames, speed=speed))
 
     guarded(body)
+
+
+app.command("export")(_export_command)
 
 
 class SchemaChoice(StrEnum):
@@ -600,7 +661,7 @@ def schema(
     """Print the JSON Schema of a problem file or of result.json, for editors and scripts."""
 
     def body() -> None:
-        from jerkplan.output.json_schemas import schema_text
+        from jerkplan.api import schema_text
 
         typer.echo(schema_text(which.value), nl=False)
 
@@ -614,14 +675,27 @@ def _robot_reference(entry: RobotEntry) -> str:
 
 
 @app.command()
-def robots(as_json: JsonOpt = False) -> None:
-    """List the bundled URDFs and the example-robot-data robots a problem file can name."""
+def robots(
+    name: Annotated[
+        str | None,
+        typer.Argument(
+            help="A robot to describe: its joints, limits and links (a name listed, or a URDF).",
+            show_default=False,
+        ),
+    ] = None,
+    as_json: JsonOpt = False,
+) -> None:
+    """List the bundled URDFs and the example-robot-data robots a problem file can name; with
+    NAME, describe one: joints and the URDF's limits, links, the default end effector."""
 
     def body() -> None:
         from rich.table import Table
 
-        from jerkplan.robot.catalog import list_robots
+        from jerkplan.api import describe_robot, list_robots
 
+        if name is not None:
+            _describe(describe_robot(name), as_json)
+            return
         if as_json:
             from jerkplan.cli.json_output import emit, robots_document
 
@@ -637,6 +711,54 @@ def robots(as_json: JsonOpt = False) -> None:
         stdout.print(table)
 
     guarded(body)
+
+
+def _describe(robot: RobotDescription, as_json: bool) -> None:
+    """Print ``robots NAME``: a head, the joints table, the links."""
+    from dataclasses import asdict
+
+    from rich.table import Table
+
+    if as_json:
+        from jerkplan.cli.json_output import emit
+
+        document = asdict(robot)
+        document["path"] = str(robot.path)
+        for joint in document["joints"]:
+            for key in ("lower", "upper", "velocity", "effort"):
+                if not math.isfinite(joint[key]):
+                    joint[key] = None
+        document["end_effector_like"] = list(robot.end_effector_like)
+        emit(document)
+        return
+    stdout.print(Text(f"{robot.name}: {robot.robot_name} ({robot.path})"))
+    stdout.print(Text(f"problem file: robot: {{{robot.entry}}}"))
+    stdout.print(f"mass {robot.mass:.4g} kg in {len(robot.links)} links")
+    joints = Table(title="joints (URDF limits; a problem file's unset limits take them)",
+                   title_justify="left")  # fmt: skip
+    for column in ("joint", "kind", "position [rad or m]", "|velocity|", "|effort|"):
+        joints.add_column(column)
+
+    def g(value: float) -> str:
+        return "-" if not math.isfinite(value) else f"{value:.4g}"
+
+    for joint in robot.joints:
+        position = (
+            "-" if not math.isfinite(joint.lower) else f"{g(joint.lower)} .. {g(joint.upper)}"
+        )
+        joints.add_row(Text(joint.name), joint.kind, position, g(joint.velocity), g(joint.effort))
+    stdout.print(joints)
+    for joint, value in robot.locked.items():
+        stdout.print(Text(f"locked (not planned): {joint} at {value:g}"))
+    stdout.print(Text("links: " + ", ".join(robot.links)))
+    like = [link for link in robot.end_effector_like if link != robot.end_effector]
+    hint = f"; links named like one: {', '.join(like)}" if like else ""
+    stdout.print(
+        Text(
+            f"default end effector: {robot.end_effector} (the last link; set "
+            f"robot.end_effector to choose another{hint})"
+        )
+    )
 
 
 app.command()(_sweep_command)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any, Protocol, TypeVar
@@ -121,18 +122,25 @@ def guarded(function: Callable[[], None]) -> None:
         function()
 
 
+LOG_EVERY_S = 10.0
+"""Off a terminal (a pipe, a CI log), a progress line at least this often, in seconds."""
+
+
 def generation_bar(
     quiet: bool, total: int, fields: str, show: Callable[[Stats], dict[str, str]]
 ) -> tuple[Callable[[Stats], None] | None, Callable[[], None]]:
-    """A transient rich progress bar over generations, on a terminal only.
+    """A run's progress over generations: a transient rich bar on a terminal, elsewhere a
+    line on stderr every `LOG_EVERY_S` seconds (a long run in a log is not silent).
 
+    total: the most generations the run's stop rules allow (the bar's end).
     fields: a rich template of the per-generation text (``{task.fields[NAME]}``); show maps a
     generation's statistics (with a ``generation`` number) to those NAMEs. Returns the
-    per-generation callback (None when quiet or not a terminal) and the function that stops
-    the bar.
+    per-generation callback (None when quiet) and the function that stops the bar.
     """
-    if quiet or not stdout.is_terminal:
+    if quiet:
         return None, lambda: None
+    if not stdout.is_terminal:
+        return _log_lines(total, fields, show), lambda: None
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     progress = Progress(
@@ -154,3 +162,27 @@ def generation_bar(
         progress.update(task, completed=stats.generation, **values)
 
     return update, progress.stop
+
+
+def _log_lines(
+    total: int, fields: str, show: Callable[[Stats], dict[str, str]]
+) -> Callable[[Stats], None]:
+    """The per-generation callback off a terminal: ``generation G/T <fields> (S s)`` on
+    stderr when `LOG_EVERY_S` seconds have passed since the start or the last line."""
+    started = time.perf_counter()
+    last = [started]
+
+    def update(stats: Stats) -> None:
+        now = time.perf_counter()
+        if now - last[0] < LOG_EVERY_S:
+            return
+        last[0] = now
+        text = fields
+        for name, value in show(stats).items():
+            text = text.replace(f"{{task.fields[{name}]}}", value)
+        stderr.print(
+            f"generation {stats.generation}/{total} {text} ({now - started:.0f} s)",
+            markup=False,
+        )
+
+    return update

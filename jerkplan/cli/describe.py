@@ -14,11 +14,8 @@ from rich.markup import escape
 from rich.table import Table
 from rich.text import Text
 
-from jerkplan.trajectory.objectives import OBJECTIVE_UNITS
-
 if TYPE_CHECKING:
-    from jerkplan.planning.report import TrajectoryReport
-    from jerkplan.problem.model import FloatArray, JointBounds, Problem
+    from jerkplan.api import FloatArray, FrontOutcome, JointBounds, Problem, TrajectoryReport
 
 
 def _g(value: float) -> str:
@@ -52,8 +49,10 @@ def problem_tables(problem: Problem) -> Group:
     head.add_row("base force limit", f"{_g(limits.base_force)} N")
     head.add_row("base moment limit", f"{_g(limits.base_moment)} N m")
     head.add_row("base attitude limit", f"{_g(limits.base_attitude)} rad")
-    unit = OBJECTIVE_UNITS[problem.objective]
-    head.add_row("objective", escape(f"{problem.objective} [{unit}]"))
+    from jerkplan.api import UNITS
+
+    unit = UNITS[problem.minimised]
+    head.add_row("objective", escape(f"{problem.minimised} [{unit}]"))
     if problem.has_front:
         head.add_row("objectives (front)", escape(", ".join(problem.objectives)))
     head.add_row("decision vector", f"{problem.spline.dimension} knot parameters")
@@ -117,15 +116,22 @@ def result_table(
     *,
     lower_bound: float | None = None,
     certified: bool = False,
+    objectives: dict[str, float] | None = None,
 ) -> Table:
-    """The short table ``solve`` and ``evaluate`` print at the end."""
-    unit = OBJECTIVE_UNITS[problem.objective]
+    """The short table ``solve`` and ``evaluate`` print at the end; ``objectives``: every
+    objective's value by kind (a problem with several), one row each."""
+    from jerkplan.api import UNITS
+
+    unit = UNITS[problem.minimised]
     table = Table(title="result", show_header=False, title_justify="left")
     table.add_column("key", style="bold")
     table.add_column("value")
     table.add_row("status", status)
-    table.add_row("objective", f"{report.objective:.6g} {unit} ({problem.objective})")
+    table.add_row("objective", f"{report.objective:.6g} {unit} ({problem.minimised})")
     table.add_row("baseline", f"{report.baseline_objective:.6g} {unit}")
+    for kind, value in (objectives or {}).items():
+        if kind != problem.minimised:
+            table.add_row(escape(kind), f"{value:.6g} {UNITS[kind]}")
     if lower_bound is not None:
         gap = (report.objective - lower_bound) / lower_bound if lower_bound > 0 else float("nan")
         table.add_row("lower bound", f"{lower_bound:.6g} {unit}")
@@ -157,4 +163,44 @@ def knots_table(problem: Problem, x: FloatArray, title: str) -> Table:
                 f"{knots[1, k, j]:.6g}",
                 end_section=j == spline.n_joints - 1,
             )
+    return table
+
+
+def front_table(problem: Problem, outcome: FrontOutcome) -> Table:
+    """A front's summary: objectives, size, ends, knee, hypervolume, search."""
+    from jerkplan.api import UNITS
+
+    table = Table(title="front", show_header=False, title_justify="left")
+    table.add_column("key", style="bold")
+    table.add_column("value")
+    kinds = outcome.kinds
+    table.add_row("objectives", escape(", ".join(f"{k} [{UNITS[k]}]" for k in kinds)))
+    table.add_row(
+        "points",
+        f"{outcome.x.shape[0]} "
+        + ("feasible" if outcome.feasible else "(none feasible: the least-violating point)"),
+    )
+
+    def values(row: int) -> str:
+        return ", ".join(_g(float(v)) for v in outcome.objectives[row])
+
+    for kind, row in outcome.ends().items():
+        table.add_row(f"end {kind}", f"point {row}: ({values(row)})")
+    table.add_row("knee", f"point {outcome.knee}: ({values(outcome.knee)})")
+    reference = ", ".join(_g(float(v)) for v in outcome.reference)
+    table.add_row("hypervolume", f"{outcome.hypervolume:.6g} (reference {reference})")
+    if outcome.bound.value is not None:
+        table.add_row(f"{problem.objective} lower bound", _g(outcome.bound.value))
+    if outcome.jerk_optimum is not None:
+        table.add_row(f"{problem.objective} optimum", f"{_g(outcome.jerk_optimum)} (LP-certified)")
+    ga = outcome.ga
+    reasons = {"generations": "generation limit", "stall": "hypervolume stalled"}
+    stop = (
+        "interrupted"
+        if ga is None
+        else f"{ga.generations_run} generations ({reasons.get(ga.stop_reason, ga.stop_reason)})"
+    )
+    table.add_row("search", f"{outcome.settings.preset}, {stop}, {outcome.evaluations} evaluations")
+    if outcome.seeded:
+        table.add_row("seeded with", escape(", ".join(outcome.seeded)))
     return table

@@ -13,10 +13,7 @@ from typing import TYPE_CHECKING, Any
 import typer
 
 if TYPE_CHECKING:
-    from jerkplan.bound.lp import KinematicBound
-    from jerkplan.output.writer import WrittenResult
-    from jerkplan.problem.model import FloatArray, Problem
-    from jerkplan.robot.catalog import RobotEntry
+    from jerkplan.api import FloatArray, KinematicBound, Problem, RobotEntry, WrittenResult
 
 
 def emit(document: Any) -> None:
@@ -25,10 +22,12 @@ def emit(document: Any) -> None:
 
 
 def result_document(written: WrittenResult, exit_code: int, figures: list[str]) -> dict[str, Any]:
-    """What ``solve`` and ``evaluate`` print with ``--json``: result.json's headline keys."""
+    """What ``solve`` and ``evaluate`` print with ``--json``: result.json's headline keys;
+    for a front, also ``front`` (result.json's front block without its history) and
+    ``files.front``."""
     summary = written.summary
     ga = summary.ga
-    return {
+    document: dict[str, Any] = {
         "command": summary.command,
         "status": summary.status,
         "exit_code": exit_code,
@@ -50,6 +49,12 @@ def result_document(written: WrittenResult, exit_code: int, figures: list[str]) 
         "files": {"csv": str(written.csv_path), "json": str(written.json_path)},
         "figures": figures,
     }
+    if written.front_csv is not None:
+        front = dict(summary.front or {})
+        front.pop("history", None)
+        document["front"] = front
+        document["files"]["front"] = str(written.front_csv)
+    return document
 
 
 def _knots(problem: Problem, x: FloatArray) -> dict[str, Any]:

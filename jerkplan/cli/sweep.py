@@ -16,11 +16,11 @@ from jerkplan.errors import ExitCode, InputError, JerkplanError, RunInterruptedE
 if TYPE_CHECKING:
     from rich.progress import Progress, TaskID
 
-    from jerkplan.batch.sweep import SweepOutcome
+    from jerkplan.batch import SweepOutcome
 
 
 class RunFailedError(JerkplanError):
-    """A run of a sweep failed unexpectedly (exit 1); the others ran, the manifest names it."""
+    """A run of a sweep failed (exit 1); the others ran, the manifest names it and its error."""
 
     exit_code = ExitCode.BUG
     label = "failed"
@@ -115,10 +115,10 @@ def _finish(rows: list[dict[str, str]], code: int, folder: Path) -> None:
             f"finished runs are kept; {manifest} marks the rest; rerun with --resume"
         )
     if code == ExitCode.BUG:
-        failed = [row for row in rows if row["exit_code"] == str(int(ExitCode.BUG))]
+        failed = [row for row in rows if row["status"] == "failed"]
         first = failed[0]
         raise RunFailedError(
-            f"{len(failed)} run(s) failed unexpectedly, first {first['run']}: {first['error']} "
+            f"{len(failed)} run(s) failed, first {first['run']}: {first['error'][:300]} "
             f"(see {manifest})"
         )
     if code == ExitCode.INFEASIBLE:
@@ -179,9 +179,7 @@ def sweep(
     """Solve a problem over axes of overrides: one folder per run, runs.csv and sweep.json."""
 
     def body() -> None:
-        from jerkplan.batch.merge import merge_shards
-        from jerkplan.batch.spec import read_sweep
-        from jerkplan.batch.sweep import SweepOptions, parse_shard, run_sweep
+        from jerkplan.batch import SweepOptions, merge_shards, parse_shard, read_sweep, run_sweep
 
         if merge:
             if output is None:
@@ -226,11 +224,9 @@ def sweep(
             }
         figure = None
         if plots:
-            from jerkplan.batch.manifest import read_manifest
-            from jerkplan.output.plots.sweep import write_sweep_figure
+            from jerkplan.batch import plot_sweep
 
-            manifest = read_manifest(folder / "runs.csv")
-            figure = write_sweep_figure(manifest.axis_keys, list(manifest.rows), folder)
+            figure = plot_sweep(folder / "runs.csv")
         if as_json:
             document = {
                 "folder": str(folder),

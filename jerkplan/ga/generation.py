@@ -1,10 +1,10 @@
-"""What a generation does in both GA engines: evaluate a batch, breed offspring, tell operators.
+"""The steps of a generation: evaluate a batch, breed offspring, survive, tell operators.
 
-The single-objective engine (:mod:`jerkplan.ga.engine`) and the front engine
-(:mod:`jerkplan.ga.moea`) differ only in how they order a population and what survives; the
+The search loop (:mod:`jerkplan.ga.search`) strings these together for one objective or a
+front; what differs between the two is the run's `~jerkplan.ga.goals.Goal`. Here are the
 population record, the evaluation of a batch (decode, one fitness call, shape checks, NaN ->
-inf, counting), the step from ranks to offspring genomes and the outcome told to every
-operator are here, once, so the engines cannot drift apart.
+inf, counting), the step from ranks to offspring genomes, the survival call and the outcome
+told to every operator.
 """
 
 from __future__ import annotations
@@ -29,8 +29,8 @@ Floats = NDArray[np.float64]
 class Members:
     """Individuals with their fitness.
 
-    genomes: (P, L); objectives: (P, M), every one minimised, NaN -> inf (M = 1 in the
-    single-objective engine); violation: (P, K), >= 0, NaN -> inf; total: (P,), the sum of
+    genomes: (P, L); objectives: (P, M), every one minimised, NaN -> inf (M = 1 for one
+    objective); violation: (P, K), >= 0, NaN -> inf; total: (P,), the sum of
     ``violation`` over its kinds.
     """
 

@@ -12,6 +12,10 @@ Example, in a plug-in's pyproject.toml (a complete one: plugins/jerkplan-example
 
     [project.entry-points."jerkplan.operators"]
     arith = "my_plugin.ops:ARITHMETIC"   # a CrossoverOperator(name="arith", ...)
+
+Built in are the operators some preset uses, and only those. The ones that used to be built in
+and that no preset uses are in :data:`RETIRED`: a name there that no plug-in provides is
+refused with where the operator went (the example plug-in, bench/, or nowhere).
 """
 
 from __future__ import annotations
@@ -28,7 +32,6 @@ from jerkplan.ga.operators import (
     mutation,
     nsga2,
     selection,
-    shade,
     survival,
 )
 from jerkplan.ga.operators.base import (
@@ -43,6 +46,32 @@ from jerkplan.ga.operators.base import (
 )
 
 ENTRY_POINT_GROUP = "jerkplan.operators"
+PLUGIN_PACKAGE = "jerkplan-example-operators"
+
+_IN_PLUGIN = (
+    f"it now lives in the plug-in package {PLUGIN_PACKAGE}, which is not installed; install "
+    f"it from jerkplan's source tree with `pip install plugins/{PLUGIN_PACKAGE}` "
+    "(`make install` does)"
+)
+_IN_BENCH = (
+    "only a benchmark compared with it, so it now lives in bench/ (bench/operators.py "
+    "registers it for the benchmarks' own runs); "
+)
+RETIRED: dict[tuple[OperatorKind, str], str] = {
+    ("selection", "ranking"): _IN_PLUGIN,
+    ("crossover", "one-point"): _IN_PLUGIN,
+    ("crossover", "two-point"): _IN_PLUGIN,
+    ("crossover", "blend"): _IN_PLUGIN,
+    ("mutation", "gaussian"): _IN_PLUGIN,
+    ("crossover", "shade"): _IN_BENCH + "use 'lshade', the default preset's L-SHADE",
+    ("selection", "shuffled-tournament"): _IN_BENCH
+    + "use 'crowded-tournament', the nsga2 preset's",
+    ("selection", "dominance-tournament"): _IN_BENCH
+    + "use 'crowded-tournament', the nsga2 preset's",
+    ("selection", "random"): "it was removed, as nothing used it; 'permutation' selects "
+    "without pressure (every individual once per generation)",
+}
+"""Operators built in up to jerkplan 0.2.0 that no preset uses: where each went."""
 
 _BUILTIN: dict[tuple[OperatorKind, str], Operator[Any]] = {}
 _PLUGINS: dict[tuple[OperatorKind, str], Operator[Any]] = {}
@@ -101,9 +130,11 @@ def get(kind: OperatorKind, name: str) -> Operator[Any]:
         return _BUILTIN[key]
     if key not in _PLUGINS:
         _load_entry_points(name)
-    if key not in _PLUGINS:
-        raise KeyError(f"unknown {kind} operator '{name}'; known: {', '.join(names(kind))}")
-    return _PLUGINS[key]
+    if key in _PLUGINS:
+        return _PLUGINS[key]
+    if key in RETIRED:
+        raise KeyError(f"{kind} operator '{name}' is no longer built in: {RETIRED[key]}")
+    raise KeyError(f"unknown {kind} operator '{name}'; known: {', '.join(names(kind))}")
 
 
 def selection_op(name: str) -> SelectionOperator[Any]:
@@ -170,6 +201,6 @@ def _reset_plugins() -> None:
     _LOADED_ENTRY_POINTS.clear()
 
 
-for _module in (selection, crossover, shade, lshade, cma, mutation, inversion, survival, nsga2):
+for _module in (selection, crossover, lshade, cma, mutation, inversion, survival, nsga2):
     for _op in _module.OPERATORS:
         _BUILTIN[(_op.kind, _op.name)] = _op

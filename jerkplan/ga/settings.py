@@ -262,7 +262,8 @@ class GASettings(BaseModel):
         try:
             operator = registry.get(kind, name)
         except KeyError as err:
-            raise PydanticCustomError("jerkplan_unknown_operator", err.args[0]) from None
+            # a ValueError: reported as its message alone, without the (merged) input
+            raise ValueError(err.args[0]) from None
         return OperatorChoice(kind, name, operator.settings(mapping))
 
     @model_validator(mode="after")
@@ -331,15 +332,6 @@ class GASettings(BaseModel):
     def _serialize_survival(self, choice: OperatorChoice) -> str | dict[str, Any]:
         return choice.as_value()
 
-    def stall_reached(self, generations: int, evaluations: int) -> bool:
-        """Whether the stall rule ends a run whose best has not improved by
-        ``stall_tolerance`` for ``generations`` generations and ``evaluations`` evaluations:
-        ``stall_generations`` or ``stall_evaluations``, whichever is set and reached first."""
-        by_generations, by_evaluations = self.stall_generations, self.stall_evaluations
-        return (by_generations is not None and generations >= by_generations) or (
-            by_evaluations is not None and evaluations >= by_evaluations
-        )
-
     @property
     def offspring(self) -> int:
         """Offspring evaluated per generation after the first."""
@@ -380,6 +372,9 @@ def parse_ga_settings(data: Any, *, prefix: str = "ga", file: str | None = None)
     except ValidationError as err:
         first = err.errors()[0]
         path = ".".join([prefix, *(str(p) for p in first["loc"])])
+        cause = (first.get("ctx") or {}).get("error")
+        if first["type"] == "value_error" and cause is not None:
+            raise InputError(str(cause), file=file, field=path) from None
         found = first.get("input")
         custom = str(first["type"]).startswith("jerkplan_") or isinstance(found, dict)
         shown = "" if custom else f", found {found!r}"

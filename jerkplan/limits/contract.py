@@ -7,8 +7,9 @@ one for a norm), with a lower and an upper bound per channel (``+-inf`` where no
 needs from those sides, and nothing restates them:
 
 - `excess`: ``sign * value - rhs`` per side over time (its unit; ``<= 0`` is met): exact
-  per segment for q, v, a and jerk, per sample interval with located peaks for the dynamics,
-  or at the grid samples (`grid_excess`), depending on what the motion carries;
+  per segment for q, v, a and jerk (`extreme_excess`, `covered_excess`), per sample interval
+  with located peaks for the dynamics (`interval_excess`), or at the grid samples
+  (`grid_excess`), as the rule that judged the motion chose (`jerkplan.limits.rules`);
 - `peak`: the continuous-time maximum of each side's quantity, by the same rule;
 - `normalised`: the excess divided by the side's scale (the GA's, the polish's ``g <= 0``);
 - `margin` and `violation`: the worst of those over the motion;
@@ -93,9 +94,9 @@ class Limit:
     # -- the sides: the one definition every consumer derives from ---------------------------
 
     @cached_property
-    def _sides(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    def _sides(self) -> tuple[NDArray[np.int64], FloatArray, FloatArray, FloatArray]:
         """Per finite bound: channel index, sign, right-hand side and scale, each (K,)."""
-        channels = np.arange(self.upper.shape[0])
+        channels = np.arange(self.upper.shape[0], dtype=np.int64)
         up, lo = np.isfinite(self.upper), np.isfinite(self.lower)
         channel = np.concatenate([channels[up], channels[lo]])
         sign = np.concatenate([np.ones(int(up.sum())), -np.ones(int(lo.sum()))])
@@ -111,10 +112,6 @@ class Limit:
     def affine(self) -> bool:
         """Whether the quantity is affine in the knots, so that the LP can hold it exactly."""
         return self.order is not None
-
-    @property
-    def needs_dynamics(self) -> bool:
-        return self.is_set and not self.affine
 
     def grid_excess(self, motion: SampledMotion) -> FloatArray:
         """``sign * value - rhs`` at every grid sample, shape (P, N * K), in `unit`.
@@ -132,50 +129,64 @@ class Limit:
     def excess(self, motion: SampledMotion) -> FloatArray:
         """``sign * value - rhs`` of P motions over time, in `unit`; <= 0 is met.
 
-        What "over time" means depends on what the motion carries (`SampledMotion`):
-
-        - an affine limit on a motion with `SampledMotion.extremes`: the exact maximum over
-          each closed segment, shape (P, S * K), segment-major (on a ``near_only`` motion
-          whose every segment is below the bound by `SampledMotion.sampled_bounds`, those
-          rigorous bounds instead: the same verdict, no roots);
-        - a limit on a motion with `SampledMotion.peaks` for its kind: the dynamic limits'
-          maximum over each closed sample interval, located on the exact dynamics where it
-          can come near the bound, shape (P, I * K), interval-major; or the GA's screening
-          bound per segment, shape (P, S * K) (`jerkplan.limits.peaks`);
-        - otherwise the grid samples (`grid_excess`), shape (P, N * K).
-
-        Sides are always the innermost axis. (P, 0) when the limit is not set.
+        "Over time" is read as the rule that judged the motion chose for this limit
+        (`SampledMotion.readers`, `jerkplan.limits.rules`): `extreme_excess`,
+        `covered_excess` or `interval_excess`; at the grid samples (`grid_excess`) for a limit
+        it chose nothing for. Sides are always the innermost axis. (P, 0) when the limit is
+        not set.
         """
         if not self.is_set:
             return np.zeros((motion.population, 0))
+        read = motion.readers.get(self.kind)
+        return self.grid_excess(motion) if read is None else read(motion)
+
+    def interval_excess(self, motion: SampledMotion) -> FloatArray:
+        """The excess over each closed sample interval (`SampledMotion.peaks`): the dynamic
+        limits' maxima, located on the exact dynamics where they can come near the bound,
+        shape (P, I * K), interval-major; or the GA's screening bound per segment, shape
+        (P, S * K) (`jerkplan.limits.peaks`). The grid's without peaks of this kind."""
+        found = None if motion.peaks is None else motion.peaks.get(self.kind)
+        if found is None:
+            return self.grid_excess(motion)
+        return np.asarray(found.excess.reshape(motion.population, -1))
+
+    def extreme_excess(self, motion: SampledMotion) -> FloatArray:
+        """The exact maximum over each closed segment of an affine limit, shape (P, S * K),
+        segment-major, from `SampledMotion.extremes` (never below the segment's samples);
+        the grid's without extremes."""
+        if self.order is None or motion.extremes is None:
+            return self.grid_excess(motion)
         channel, sign, rhs, _ = self._sides
-        if motion.peaks is not None and self.kind in motion.peaks:
-            return np.asarray(motion.peaks[self.kind].excess.reshape(motion.population, -1))
-        if self.order is not None and motion.near_only:
-            bounds = motion.sampled_bounds(self.order)
-            if bounds is not None:
-                low, high = bounds
-                covered = np.where(sign > 0, high[..., channel], -low[..., channel]) - rhs
-                if (covered <= 0.0).all():  # every segment is met: no root needs finding
-                    return np.asarray(covered.reshape(motion.population, -1))
-        if self.order is not None and motion.extremes is not None:
-            extremes = motion.extremes
-            high = extremes.maximum[:, self.order][..., channel]  # (P, S, K)
-            low = extremes.minimum[:, self.order][..., channel]
-            exact = np.where(sign > 0, high, -low) - rhs
-            # never below the grid's own samples of the same segment (round-off only)
-            grid = self.grid_excess(motion).reshape(motion.population, exact.shape[1], -1, rhs.size)
-            return np.asarray(np.maximum(exact, grid.max(axis=2)).reshape(motion.population, -1))
-        return self.grid_excess(motion)
+        extremes = motion.extremes
+        high = extremes.maximum[:, self.order][..., channel]  # (P, S, K)
+        low = extremes.minimum[:, self.order][..., channel]
+        exact = np.where(sign > 0, high, -low) - rhs
+        # never below the grid's own samples of the same segment (round-off only)
+        grid = self.grid_excess(motion).reshape(motion.population, exact.shape[1], -1, rhs.size)
+        return np.asarray(np.maximum(exact, grid.max(axis=2)).reshape(motion.population, -1))
+
+    def covered_excess(self, motion: SampledMotion) -> FloatArray:
+        """For feasibility: when every segment of an affine limit is below its bound by
+        `SampledMotion.sampled_bounds` (rigorous, from the samples), those bounds, shape
+        (P, S * K); otherwise `extreme_excess`. The same verdict, no roots solved when the
+        limit is met with room."""
+        bounds = None if self.order is None else motion.sampled_bounds(self.order)
+        if bounds is not None:
+            channel, sign, rhs, _ = self._sides
+            low, high = bounds
+            covered = np.where(sign > 0, high[..., channel], -low[..., channel]) - rhs
+            if (covered <= 0.0).all():  # every segment is met: no root needs finding
+                return np.asarray(covered.reshape(motion.population, -1))
+        return self.extreme_excess(motion)
 
     def peak(self, motion: SampledMotion) -> FloatArray:
         """Largest ``sign * value`` of each side over the motion, shape (P, K), in `unit`.
 
         The quantity's peak (its maximum for an upper side, minus its minimum for a lower
         one) over time, by the rule of `excess`: exact for an affine limit, located on the
-        exact dynamics for a dynamic one (every side on an ``every`` motion; on a ``worst``
-        one the limit's worst side, on a ``near`` one the sides that come near their bound,
-        the others from their samples), at the samples for a grid motion. Side order: the
+        exact dynamics for a dynamic one (every side on a `Peaks` motion; on a `Report` one
+        the limit's worst side, on a `Certify` one the sides that come near their bound, the
+        others from their samples), at the samples for a `Grid` motion. Side order: the
         finite upper bounds by channel, then the finite lower bounds (see `sides`).
         """
         _channel, _, rhs, _ = self._sides
@@ -185,7 +196,7 @@ class Limit:
         return np.asarray(excess.reshape(motion.population, -1, rhs.size).max(axis=1) + rhs)
 
     @property
-    def sides(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+    def sides(self) -> tuple[NDArray[np.int64], FloatArray, FloatArray]:
         """Per finite bound: channel index, sign (+1 upper, -1 lower) and right-hand side (K,)."""
         channel, sign, rhs, _ = self._sides
         return channel, sign, rhs

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 
 import numpy as np
@@ -33,7 +33,7 @@ class SampledMotion:
             None (a motion judged at the grid samples only).
         extreme_orders: the derivative orders `extremes` computes (the others are NaN).
         peaks: per dynamic limit kind, its continuous-time maxima per sample interval, or
-            None (set by `jerkplan.limits.LimitSet.motion`).
+            None (set by the rule that judged the motion, `jerkplan.limits.rules`).
         base_rotation: shape (P, S, Ns, 3, 3), the base rotation from its start at every
             sample, or None (no attitude limit); the start of each interval's dense attitude.
         base_spin: shape (P, S, Ns, 2, 3), the base's angular velocity (rad/s, base frame)
@@ -41,9 +41,9 @@ class SampledMotion:
         base_attitude_error: shape (P, S, Ns), rad, an estimate of the grid integration's
             error in the attitude, already added to ``base_attitude`` and to the attitude at
             points between samples (`MotionSampler`), or None.
-        near_only: the motion is judged for feasibility only: an affine limit whose every
-            segment is below its bound by `sampled_bounds` (rigorous, from the samples) reads
-            those bounds instead of solving for the exact extremes (`jerkplan.limits.Limit`).
+        readers: per limit kind, how its excess over time is read from this motion
+            (a `jerkplan.limits.Limit` method bound to the limit, chosen by the rule that
+            judged the motion); a limit with none is read at the grid samples.
     """
 
     x: FloatArray
@@ -57,8 +57,8 @@ class SampledMotion:
     peaks: Mapping[str, IntervalPeaks] | None = None
     base_rotation: FloatArray | None = None
     base_spin: FloatArray | None = None
-    near_only: bool = False
     base_attitude_error: FloatArray | None = None
+    readers: Mapping[str, Reader] = field(default_factory=dict)
 
     @cached_property
     def extremes(self) -> SegmentExtremes | None:
@@ -80,8 +80,8 @@ class SampledMotion:
         return int(self.samples.shape[0])
 
     def rows(self, index: NDArray[np.int64]) -> SampledMotion:
-        """The motion of some of the trajectories, ``index`` (R,) into P; without extremes
-        or peaks (the caller judges them at its own resolution)."""
+        """The motion of some of the trajectories, ``index`` (R,) into P; without extremes,
+        peaks or readers (the caller judges them by its own rule)."""
 
         def take(values: FloatArray | None) -> FloatArray | None:
             return None if values is None else values[index]
@@ -102,6 +102,10 @@ class SampledMotion:
         """Derivative ``order`` (0 = q .. 3 = jerk) at every sample, shape (P, S * Ns, n)."""
         values = self.samples[:, order]
         return values.reshape(values.shape[0], -1, values.shape[-1])
+
+
+Reader = Callable[[SampledMotion], FloatArray]
+"""Reads one limit's excess over time from a motion (`SampledMotion.readers`)."""
 
 
 @dataclass(frozen=True)
@@ -174,8 +178,8 @@ class MotionSampler:
         attitude_error: add the integration's error estimate (`_integration_error`) to the
             attitude, so that it is an upper estimate (False: the grid's own values only).
 
-    The sampler owns the work arrays of the batched dynamics (one `DynamicsWorkspace`), so
-    one sampler serves one thread.
+    The sampler holds no state: the work arrays of the batched dynamics are a
+    `DynamicsWorkspace` the caller passes (one per thread; None allocates fresh ones).
     """
 
     def __init__(
@@ -193,17 +197,16 @@ class MotionSampler:
         self.attitude_error = attitude_error
         self.extremes = extremes
         self._times = problem.spline.sample_times.ravel()  # (S*Ns,)
-        self._workspace = DynamicsWorkspace()
 
-    def __call__(self, X: FloatArray) -> SampledMotion:
+    def __call__(self, X: FloatArray, workspace: DynamicsWorkspace | None = None) -> SampledMotion:
         """The motion of decision vectors ``X``, shape (P, D)."""
-        return self.adopt(self.raw(X))
+        return self.adopt(self.raw(X, workspace))
 
-    def raw(self, X: FloatArray) -> SampledMotion:
+    def raw(self, X: FloatArray, workspace: DynamicsWorkspace | None = None) -> SampledMotion:
         """The grid motion of ``X`` (P, D) as every sampler of the problem with the same
         ``dynamics`` and ``attitude`` makes it: samples, dynamics and the attitude as
         integrated; no exact extremes, no error estimate (`adopt` adds this sampler's)."""
-        return self._grid_and_points(X, None)[0]
+        return self._grid_and_points(X, None, workspace)[0]
 
     def adopt(
         self, motion: SampledMotion, *, first_error: bool = False, error: FloatArray | None = None
@@ -228,6 +231,7 @@ class MotionSampler:
         *,
         first_error: bool = False,
         error: FloatArray | None = None,
+        workspace: DynamicsWorkspace | None = None,
     ) -> tuple[SampledMotion, PointMotion | None]:
         """The grid motion of ``X`` (P, D) and the dynamics at extra points of it, in ONE
         batched dynamics call (see `at_points` for the points).
@@ -235,7 +239,7 @@ class MotionSampler:
         With an attitude error estimate (``attitude_error``), every row carries its own, or
         the first row's (``first_error``), or ``error`` (shape (S, Ns), rad: an estimate
         already made, e.g. the first row's in an earlier call)."""
-        raw, everything = self._grid_and_points(X, points)
+        raw, everything = self._grid_and_points(X, points, workspace)
         motion = self.adopt(raw, first_error=first_error, error=error)
         if points is None or everything is None:
             return motion, None
@@ -243,7 +247,7 @@ class MotionSampler:
         return motion, self._point_motion(motion, points, everything, P * S * Ns)
 
     def _grid_and_points(
-        self, X: FloatArray, points: PointQuery | None
+        self, X: FloatArray, points: PointQuery | None, workspace: DynamicsWorkspace | None
     ) -> tuple[SampledMotion, BatchDynamics | None]:
         """The `raw` motion of ``X`` (P, D) and the dynamics of the grid then the points, in
         one call (None without dynamics)."""
@@ -260,7 +264,7 @@ class MotionSampler:
             states = [
                 np.concatenate([grid, more]) for grid, more in zip(states, extra, strict=True)
             ]
-        everything = free_floating_dynamics(self.problem.robot, *states, workspace=self._workspace)
+        everything = free_floating_dynamics(self.problem.robot, *states, workspace=workspace)
         N = q.shape[0] * q.shape[1] * q.shape[2]
         grid_shape = q.shape[:-1]
         tau = everything.tau[:N].reshape(*grid_shape, n)
@@ -345,6 +349,7 @@ class MotionSampler:
         segment: NDArray[np.int64],
         sample: NDArray[np.int64],
         t: FloatArray,
+        workspace: DynamicsWorkspace | None = None,
     ) -> PointMotion:
         """The dynamic quantities of trajectories of ``motion`` at arbitrary instants.
 
@@ -361,7 +366,7 @@ class MotionSampler:
         """
         points = (population, segment, sample, t)
         states = self._point_states(motion.x, points)
-        dynamics = free_floating_dynamics(self.problem.robot, *states, workspace=self._workspace)
+        dynamics = free_floating_dynamics(self.problem.robot, *states, workspace=workspace)
         return self._point_motion(motion, points, dynamics, 0)
 
 

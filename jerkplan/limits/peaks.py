@@ -17,7 +17,7 @@ second difference equals ``f''`` at some point of its stencil, so the estimate h
 resolves the motion; a segment with fewer than 3 samples has no estimate, and its bound is
 ``+inf``). It is an estimate, not a proof: a motion whose curvature changes by more than
 that across four samples (an unresolved oscillation) can beat it. This bound is what the GA
-screens with (``screen`` resolution), and what decides which intervals are searched.
+screens with (the `Screen` rule), and what decides which intervals are searched.
 
 **Located peaks, on the exact dynamics.** Every interval whose bound comes within
 `REFINE_MARGIN` (normalised) of the limit is searched, and, as the caller asks
@@ -66,12 +66,12 @@ PeakSearch = Literal["near", "worst", "every"]
 """Which sample intervals `interval_peaks` searches on the exact dynamics:
 
 - ``near``: those whose coverage bound comes near the limit: feasibility needs no more, and
-  elsewhere the bound shows the limit met (the polish, the certificate);
+  elsewhere the bound shows the limit met (the `Certify` rule: the polish, the certificate);
 - ``worst``: also those where the limit's worst instant may be, far from the limit too:
   the interval whose maximum is the largest of all the limit's sides is among them, so the
-  limit's worst value and margin are located (the report);
+  limit's worst value and margin are located (the `Report` rule);
 - ``every``: also those where each side's own maximum may be: `Limit.peak` located for every
-  side (peak objectives; a per-joint comparison).
+  side (the `Peaks` rule: peak objectives; a per-joint comparison).
 
 An interval left out has a coverage bound below the value that decides (the limit, the
 limit's largest sample, the side's largest sample), so it cannot hold what is asked for.

@@ -7,7 +7,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import NDArray
 
-from jerkplan.limits import Limit, LimitSet, Linearisation
+from jerkplan.limits import JudgementCache, Limit, LimitSet, Linearisation
 from jerkplan.local.budget import UNLIMITED, Budget
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.objectives import objective_values
@@ -24,9 +24,13 @@ class Judge:
     computed nothing, when they would exceed it (or its deadline has passed); a call with
     ``force`` (the judgement of a starting point) is counted but never refused.
 
+    Args:
+        cache: the run's cold judgements (`JudgementCache`), shared with its other steps.
+
     Attributes:
         evaluations: candidates judged so far, linearisations included.
         budget: what the judge may spend in all.
+        data: the limit set's work state, kept from one judgement to the next (warm starts).
         on_improvement: told ``(objective, evaluations)`` each time the local step using this
             judge accepts a better feasible point (`improved`), or None.
     """
@@ -37,9 +41,11 @@ class Judge:
         limit_set: LimitSet,
         budget: Budget = UNLIMITED,
         on_improvement: Callable[[float, int], None] | None = None,
+        cache: JudgementCache | None = None,
     ) -> None:
         self.problem = problem
         self.limit_set = limit_set
+        self.data = limit_set.create_data(cache)
         self.budget = budget
         self.on_improvement = on_improvement
         self.evaluations = 0
@@ -59,20 +65,21 @@ class Judge:
         X = np.atleast_2d(X)
         self._charge(X.shape[0], force)
         objective = objective_values(self.problem.spline, X, self.problem.objective)
-        return objective, self.limit_set.feasible(self.limit_set.motion(X))
+        return objective, self.limit_set.feasible(self.limit_set.motion(X, self.data))
 
     def constraints(self, X: FloatArray) -> FloatArray:
         """Dynamic constraints ``g <= 0`` of ``X`` (P, D), shape (P, C) (`LimitSet.constraints`)."""
         X = np.atleast_2d(X)
         self._charge(X.shape[0])
-        return self.limit_set.constraints(self.limit_set.motion(X))
+        return self.limit_set.constraints(self.limit_set.motion(X, self.data))
 
     def repeated(self, x: FloatArray) -> NDArray[np.bool_]:
         """Which dynamic constraints of ``x`` (D,) restate another (`LimitSet.repeated`), (C,).
 
         Reads the motion `constraints` just computed for ``x`` (no evaluation is charged).
         """
-        return np.asarray(self.limit_set.repeated(self.limit_set.motion(x[None, :]))[0], dtype=bool)
+        motion = self.limit_set.motion(x[None, :], self.data)
+        return np.asarray(self.limit_set.repeated(motion)[0], dtype=bool)
 
     def merit(self, X: FloatArray, force: bool = False) -> FloatArray:
         """Largest normalised constraint over every set limit, shape (P,); <= 0 is met.
@@ -82,7 +89,7 @@ class Judge:
         """
         X = np.atleast_2d(X)
         self._charge(X.shape[0], force)
-        g = self.limit_set.constraints(self.limit_set.motion(X), self.limit_set.active)
+        g = self.limit_set.constraints(self.limit_set.motion(X, self.data), self.limit_set.active)
         if g.shape[1] == 0:
             return np.full(X.shape[0], -np.inf)
         return np.asarray(g.max(axis=1))
@@ -95,4 +102,4 @@ class Judge:
         `LimitSet.linearise`: ``2 D + 1`` trajectories, all counted.
         """
         self._charge(2 * x.size + 1)
-        return self.limit_set.linearise(x, step, limits)
+        return self.limit_set.linearise(x, step, limits, self.data)

@@ -46,7 +46,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from jerkplan.bound.program import ConvexProgram
-from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
+from jerkplan.limits import FEASIBILITY_TOLERANCE, JudgementCache, LimitSet
 from jerkplan.local.budget import UNLIMITED, Budget
 from jerkplan.local.judge import BudgetSpentError, Judge
 from jerkplan.problem.model import FloatArray, Problem
@@ -134,6 +134,7 @@ def restore_feasibility(
     judge: Judge | None = None,
     program: ConvexProgram | None = None,
     budget: Budget = UNLIMITED,
+    cache: JudgementCache | None = None,
 ) -> RestoreResult:
     """Move ``x0`` (shape (D,)) to a nearby point that meets every limit of ``problem``.
 
@@ -145,6 +146,7 @@ def restore_feasibility(
         program: the problem's kinematic programme, if already built.
         budget: time and evaluations it may spend, for a judge it makes; a given ``judge``
             carries its own budget.
+        cache: the run's cold judgements (`JudgementCache`), for a judge it makes.
 
     Returns:
         the least-violating point found (``x0`` itself when nothing reduced the violation);
@@ -153,7 +155,7 @@ def restore_feasibility(
     if program is None:
         program = ConvexProgram(problem)
     if judge is None:
-        judge = Judge(problem, program.limit_set, budget)
+        judge = Judge(problem, program.limit_set, budget, cache=cache)
     start = judge.evaluations
     lower, upper = program.lower, program.upper
     width = np.maximum(upper - lower, 1e-12)

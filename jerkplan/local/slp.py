@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from jerkplan.bound.program import ConvexProgram
+from jerkplan.limits import JudgementCache
 from jerkplan.local.budget import UNLIMITED, Budget
 from jerkplan.local.judge import BudgetSpentError, Judge
 from jerkplan.local.outcome import PolishResult, PolishSettings, PolishStop
@@ -55,6 +56,7 @@ def polish(
     settings: PolishSettings = DEFAULT_SETTINGS,
     budget: Budget = UNLIMITED,
     on_improvement: Callable[[float, int], None] | None = None,
+    cache: JudgementCache | None = None,
 ) -> PolishResult:
     """Improve ``x0`` (shape (D,)) locally, never making it worse or infeasible.
 
@@ -67,12 +69,14 @@ def polish(
             feasible point so far.
         on_improvement: told ``(objective, evaluations so far)`` at the feasible start and at
             every improvement (for a caller that follows the incumbent as it goes).
+        cache: the run's cold judgements (`JudgementCache`): the judgement of ``x0`` may be
+            there already (the certificate's).
 
     Returns:
         the polished result; see the module docstring for the method.
     """
     program = ConvexProgram(problem)
-    judge = Judge(problem, program.limit_set, budget, on_improvement)
+    judge = Judge(problem, program.limit_set, budget, on_improvement, cache)
     x = np.asarray(x0, dtype=np.float64).copy()
     restoration: RestoreResult | None = None
 

@@ -1,6 +1,6 @@
 """The polish's final local phase: SLSQP on the epigraph form, then vertex hops or restarts.
 
-When the dynamic limits hold at grid samples only (``grid`` resolution), an optimum
+When the dynamic limits hold at grid samples only (the `Grid` rule), an optimum
 typically pins a continuous limit between two adjacent samples, and the vertex with the pin
 one sample along is another strict local optimum that can be better (planar2dof: the joint-1
 torque pinned at samples 79-80 gives 2.5083895, at 78-79 2.5083415): the phase hops between
@@ -16,6 +16,7 @@ judged exactly by the `Judge` and kept only when it improves.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from scipy.optimize import minimize
@@ -61,7 +62,7 @@ def local_phase(
     active), then restores the row and re-solves from there; the result is kept only when
     the exact evaluation improves and meets every limit.
 
-    At every instant (``exact`` resolution) the hops are replaced by restarts (module
+    At every instant (every rule but `Grid`) the hops are replaced by restarts (module
     docstring): SLSQP again from its result while the last solve moved ``x`` by the whole
     reach (``hop_reach``, in some variable) and improved it, at most ``max_hops`` times.
 
@@ -81,7 +82,7 @@ def local_phase(
 
     sqp_improved = False
     hops = restarts = 0
-    at_every_instant = judge.limit_set.resolution != "grid"
+    at_every_instant = judge.limit_set.rule.between_samples
     # per dropped row, the relaxed point its last hop re-solved from (see `_seen`)
     tried: dict[int, FloatArray] = {}
     width = np.maximum(program.upper - program.lower, 1e-12)
@@ -172,6 +173,7 @@ class _StallWatch:
         self.previous: float | None = None
         self.violation = np.inf
         self.flat = 0
+        self.stopped_at: FloatArray | None = None
 
     def trial(self, rows: FloatArray) -> None:
         """SLSQP evaluated its nonlinear rows ``rows >= 0`` (C,) at a trial point."""
@@ -179,13 +181,44 @@ class _StallWatch:
 
     def iterated(self, z: FloatArray) -> None:
         """SLSQP's callback after each iteration, at its iterate ``z`` (the last trial point);
-        raises StopIteration to stop it."""
+        raises StopIteration to stop it, keeping ``z`` in `stopped_at`."""
         f = self.objective(z)
         flat = self.previous is not None and abs(f - self.previous) <= self.ftol * max(1.0, abs(f))
         self.previous = f
         self.flat = self.flat + 1 if flat and self.violation <= FEASIBILITY_TOLERANCE else 0
         if self.flat >= _FLAT:
+            self.stopped_at = np.array(z, dtype=np.float64)
             raise StopIteration
+
+
+def watched_slsqp(
+    fun: Callable[[FloatArray], tuple[float, FloatArray]],
+    z0: FloatArray,
+    bounds: list[tuple[float | None, float | None]],
+    constraints: list[dict[str, Any]],
+    watch: _StallWatch,
+    options: dict[str, Any],
+) -> FloatArray:
+    """SLSQP from ``z0`` (objective with its gradient): its last iterate, (D,).
+
+    ``watch.iterated`` is its callback; where the watch stops it, the iterate it stopped at
+    (scipy 1.17 returns it; 1.16 and older let the callback's StopIteration through).
+    """
+    try:
+        result = minimize(
+            fun,
+            z0,
+            jac=True,
+            method="SLSQP",
+            bounds=bounds,
+            constraints=constraints,
+            callback=watch.iterated,
+            options=options,
+        )
+    except StopIteration:
+        assert watch.stopped_at is not None
+        return watch.stopped_at
+    return np.asarray(result.x, dtype=np.float64)
 
 
 def _sqp_phase(
@@ -309,7 +342,7 @@ def _sqp_phase(
 
     ftol = 1e-12
     watch = _StallWatch(lambda z: fun(z)[0], ftol)
-    bounds: list[tuple[float, float | None]] = [
+    bounds: list[tuple[float | None, float | None]] = [
         (float(lo), float(hi)) for lo, hi in zip(lower, upper, strict=True)
     ]
     bounds += [(0.0, None)] * n_s
@@ -321,19 +354,11 @@ def _sqp_phase(
         # SLSQP's least-squares steps call BLAS: with many rows a multi-threaded BLAS changes
         # the last digits, and the same seed must give the same bytes on any machine
         with threadpool_limits(limits=1):
-            result = minimize(
-                fun,
-                z0,
-                jac=True,
-                method="SLSQP",
-                bounds=bounds,
-                constraints=constraints,
-                callback=watch.iterated,
-                options={"maxiter": max_iterations, "ftol": ftol},
+            z = watched_slsqp(
+                fun, z0, bounds, constraints, watch, {"maxiter": max_iterations, "ftol": ftol}
             )
     except (ValueError, np.linalg.LinAlgError):  # pragma: no cover - solver failure
         return None
-    z = np.asarray(result.x, dtype=np.float64)
     if not np.all(np.isfinite(z)):
         return None
     return np.clip(z[:D], program.lower, program.upper)

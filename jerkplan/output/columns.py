@@ -12,6 +12,9 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+import numpy as np
+from numpy.typing import NDArray
+
 JOINT = "<j>"
 """Placeholder for a joint name in a column pattern (``q_<j>``)."""
 
@@ -143,3 +146,14 @@ def joint_names_of(header: Sequence[str]) -> tuple[str, ...]:
     """The joint names of a header, from its ``q_<j>`` columns, in column order."""
     prefix = JOINT_POSITION_PREFIX
     return tuple(name[len(prefix) :] for name in header if name.startswith(prefix))
+
+
+NUMBER_FORMAT = "{:.15g}"
+"""A CSV cell: 15 significant digits, which round-trip every value to 1e-15 relative."""
+
+
+def as_written(values: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``values`` (any shape) as the CSV holds them: rounded to `NUMBER_FORMAT` and read back,
+    bit for bit what a reader of the file gets."""
+    text = np.char.mod("%.15g", np.asarray(values, dtype=np.float64))
+    return np.asarray(text.astype(np.float64))

@@ -23,18 +23,17 @@ import csv
 import io
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from jerkplan.errors import InputError
 from jerkplan.output.atomic import write_files_atomically
+from jerkplan.output.result_parts import front_ga_block, front_parts
 from jerkplan.output.result_reader import MAX_CSV_BYTES
 from jerkplan.output.writer import WrittenResult, write_trajectory
 from jerkplan.planning.front import FrontOutcome
-from jerkplan.planning.objectives import UNITS
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.problem.yaml_source import read_input_text
 
@@ -86,69 +85,6 @@ def front_csv_bytes(problem: Problem, outcome: FrontOutcome) -> bytes:
     return buffer.getvalue().encode()
 
 
-def _finite(value: float | None) -> float | None:
-    return None if value is None or not math.isfinite(value) else float(value)
-
-
-def front_block(problem: Problem, outcome: FrontOutcome, pick: int, file: Path) -> dict[str, Any]:
-    """The ``front`` block of the picked point's result.json."""
-    history = outcome.ga.history if outcome.ga is not None else ()
-    return {
-        "objectives": list(outcome.kinds),
-        "units": [UNITS[k] for k in outcome.kinds],
-        "file": file.name,
-        "size": int(outcome.x.shape[0]),
-        "feasible": outcome.feasible,
-        "pick": int(pick),
-        "knee": int(outcome.knee),
-        "values": [float(v) for v in outcome.objectives[pick]],
-        "ends": {
-            kind: {"point": row, "values": [float(v) for v in outcome.objectives[row]]}
-            for kind, row in outcome.ends().items()
-        },
-        "hypervolume": float(outcome.hypervolume),
-        "reference": [float(v) for v in outcome.reference],
-        "jerk_objective": problem.objective,
-        "jerk_lower_bound": _finite(outcome.bound.value),
-        "jerk_optimum": _finite(outcome.jerk_optimum),
-        "seeded": list(outcome.seeded),
-        "polished_jerk_end": outcome.polished,
-        "history": {
-            "hypervolume": [float(h.hypervolume) for h in history],
-            "front_size": [int(h.front_size) for h in history],
-            "evaluations": [int(h.evaluations) for h in history],
-        },
-    }
-
-
-def front_ga_summary(outcome: FrontOutcome) -> dict[str, Any]:
-    """The ``ga`` block of a front result (histories of a front live in the ``front`` block)."""
-    settings = outcome.settings
-    result = outcome.ga
-    return {
-        "seed": settings.seed,
-        "preset": settings.preset,
-        "population": settings.population,
-        "generations": settings.generations,
-        "generations_run": 0 if result is None else result.generations_run,
-        "evaluations": outcome.evaluations,
-        "stop_reason": "interrupted" if result is None else result.stop_reason,
-        "best_objective": None,
-        "feasible": outcome.feasible,
-        "settings": settings.resolved(),
-        "history": {"best": [], "mean": [], "best_violation": [], "feasible_fraction": []},
-    }
-
-
-@dataclass(frozen=True)
-class WrittenFront:
-    """The files of a front: the picked point's result, the front CSV and (maybe) figure."""
-
-    trajectory: WrittenResult
-    front_csv: Path
-    front_png: Path | None
-
-
 def write_front(
     problem: Problem,
     outcome: FrontOutcome,
@@ -156,8 +92,9 @@ def write_front(
     *,
     started: float,
     pick: int | None = None,
-) -> WrittenFront:
-    """Write the front CSV and the picked point (default: the knee) as ``csv_path`` + JSON."""
+) -> WrittenResult:
+    """Write the front CSV and the picked point (default: the knee) as ``csv_path`` + JSON;
+    the result's ``front_csv`` names the front CSV."""
     csv_path = Path(csv_path)
     row = outcome.knee if pick is None else pick
     front_file = front_csv_path(csv_path)
@@ -170,16 +107,12 @@ def write_front(
         command="solve",
         started=started,
         interrupted=outcome.interrupted,
-        ga=front_ga_summary(outcome),
+        ga=front_ga_block(outcome),
         lower_bound=lower,
         certified=False,
-        extra={
-            "front": front_block(problem, outcome, row, front_file),
-            "source": "front",
-            "evaluations": outcome.evaluations,
-        },
+        parts=front_parts(problem, outcome, row, front_file),
     )
-    return WrittenFront(written, front_file, None)
+    return replace(written, front_csv=front_file)
 
 
 @dataclass(frozen=True)
@@ -224,6 +157,9 @@ def read_front(path: Path, problem: Problem) -> FrontTable:
             knots.append([float(row[i]) for i in knot_index])
         except ValueError:
             raise InputError("expected numbers", file=path, line=line) from None
+        if not all(math.isfinite(v) for v in knots[-1]):
+            column = needed[next(k for k, v in enumerate(knots[-1]) if not math.isfinite(v))]
+            raise InputError("expected a finite knot value", file=path, line=line, field=column)
         labels.append(row[header.index("role")])
     if not body:
         raise InputError("expected at least one point, found none", file=path)

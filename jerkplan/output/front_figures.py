@@ -4,98 +4,198 @@
 the motions of the front's two ends (best in the first objective, best in the second) side
 by side at the same instants and scale (:func:`jerkplan.output.plots.motion.motion_side_by_side`),
 so the trade-off is seen.
+
+Both are drawn from a :class:`~jerkplan.output.front_data.FrontData` alone (the front CSV's
+arrays and the picked point's result.json), whether a solve holds it in memory or
+:func:`jerkplan.output.front_reader.read_front_result` has read it from the files, so the
+PNGs are the same bytes either way. An end's motion is its knots on the sample grid of the
+task in ``config`` (robot rebuilt from ``config.robot``), its numbers rounded as its CSV
+would hold them.
 """
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
+import numpy as np
+from matplotlib.figure import Figure
+
+from jerkplan.errors import InputError
+from jerkplan.output.columns import as_written
+from jerkplan.output.front_data import FrontData
+from jerkplan.output.plots import PlotReport
 from jerkplan.output.plots._common import save_png
 from jerkplan.output.plots.front import FrontPicture, draw_front
 from jerkplan.output.plots.motion import motion_side_by_side
-from jerkplan.output.plots.motion_data import motion_from_result
-from jerkplan.output.result_data import ResultData, result_from_report
-from jerkplan.output.results import summary_path
-from jerkplan.output.summary import RunInfo, Status, build_summary
-from jerkplan.planning.front import FrontOutcome
-from jerkplan.planning.objectives import UNITS
-from jerkplan.planning.report import build_report
-from jerkplan.problem.model import Problem
+from jerkplan.output.plots.motion_data import missing_motion, motion_from_result, result_robot
+from jerkplan.output.result_data import ResultData, result_from_columns
+from jerkplan.robot.report import motion_report
+from jerkplan.trajectory.spline import BoundaryState, KnotSpline
+
+__all__ = [
+    "end_result",
+    "front_motion_path",
+    "front_picture",
+    "front_png_path",
+    "write_front_figures",
+]
 
 
-def _finite(value: float | None) -> float | None:
-    return None if value is None or not math.isfinite(value) else float(value)
+def front_png_path(front: FrontData, out_dir: Path) -> Path:
+    """``<stem>-front.png`` in ``out_dir``: the front CSV's stem."""
+    return Path(out_dir) / f"{front.csv_path.stem}.png"
 
 
-def front_png_path(csv_path: Path) -> Path:
-    """``<stem>-front.png`` beside the trajectory CSV."""
-    csv_path = Path(csv_path)
-    return csv_path.with_name(f"{csv_path.stem}-front.png")
+def front_motion_path(front: FrontData, out_dir: Path) -> Path:
+    """``<stem>-front-motion.png`` in ``out_dir``."""
+    return Path(out_dir) / f"{front.csv_path.stem}-motion.png"
 
 
-def front_picture(problem: Problem, outcome: FrontOutcome) -> FrontPicture:
-    """What the front figure shows, from a front solve."""
-    optimum, label = outcome.jerk_optimum, "single-objective optimum (LP-certified)"
-    if optimum is None and outcome.polished and problem.objective in outcome.kinds:
-        column = outcome.kinds.index(problem.objective)
-        optimum = float(outcome.objectives[:, column].min())
+def _title(front: FrontData) -> str:
+    assert front.pick.document is not None
+    return f"{front.pick.document.robot.name} · {front.problem_name}"
+
+
+def missing_front(front: FrontData) -> str | None:
+    """Why the front figure cannot be drawn, or None."""
+    if len(front.kinds) < 2:
+        return "one objective: a front needs two or three"
+    if not front.block.feasible:
+        return "no point met every limit (the file holds the least-violating one)"
+    return None
+
+
+def front_picture(front: FrontData) -> FrontPicture:
+    """What the front figure shows: the points, knee and ends, the jerk bound and optimum."""
+    block = front.block
+    optimum, label = block.jerk_optimum, "single-objective optimum (LP-certified)"
+    if optimum is None and block.polished_jerk_end and block.jerk_objective in front.kinds:
+        column = front.kinds.index(block.jerk_objective)
+        optimum = float(front.objectives[:, column].min())
         label = "single-objective jerk optimum (polished end)"
-    ends = outcome.ends()
     return FrontPicture(
-        kinds=outcome.kinds,
-        units=tuple(UNITS[k] for k in outcome.kinds),
-        objectives=outcome.objectives,
-        knee=outcome.knee,
-        ends=tuple(ends[k] for k in outcome.kinds),
-        jerk_kind=problem.objective,
-        jerk_lower_bound=_finite(outcome.bound.value),
+        kinds=front.kinds,
+        units=tuple(block.units),
+        objectives=front.objectives,
+        knee=block.knee,
+        ends=tuple(front.end(kind) for kind in front.kinds),
+        jerk_kind=block.jerk_objective,
+        jerk_lower_bound=block.jerk_lower_bound,
         jerk_optimum=optimum,
         optimum_label=label,
-        title=f"{problem.robot.name} · {problem.path.name}",
+        title=_title(front),
     )
 
 
-def draw_front_figure(problem: Problem, outcome: FrontOutcome, csv_path: Path) -> Path | None:
-    """Write ``<stem>-front.png``; None (nothing drawn) for a single objective or no front."""
-    if len(outcome.kinds) < 2 or not outcome.feasible:
-        return None
-    return draw_front(front_picture(problem, outcome), front_png_path(csv_path))
+def missing_front_motion(front: FrontData) -> str | None:
+    """Why the motions of the two ends cannot be drawn, or None."""
+    reason = missing_front(front)
+    if reason is None and front.size < 2:
+        reason = "a front of one point has no two ends"
+    if reason is None and (why := missing_motion(front.pick)) is not None:
+        reason = why
+    return reason
 
 
-def front_motion_path(csv_path: Path) -> Path:
-    """``<stem>-front-motion.png`` beside the trajectory CSV."""
-    csv_path = Path(csv_path)
-    return csv_path.with_name(f"{csv_path.stem}-front-motion.png")
+def _spline(front: FrontData) -> KnotSpline:
+    """The task's spline, from ``config.task`` and ``config.sampling``."""
+    assert front.pick.document is not None
+    config = front.pick.document.config
+    task = config.task
 
-
-def _point_result(problem: Problem, outcome: FrontOutcome, row: int, csv_path: Path) -> ResultData:
-    """Point ``row`` of the front as an in-memory result (nothing written), for figures."""
-    report = build_report(problem, outcome.x[row])
-    status: Status = "feasible" if report.feasible else "infeasible"
-    run = RunInfo(command="solve", status=status, wall_time_s=0.0)
-    summary = build_summary(problem, report, run)
-    return result_from_report(report, summary, csv_path, summary_path(csv_path))
-
-
-def draw_front_motion(problem: Problem, outcome: FrontOutcome, csv_path: Path) -> Path | None:
-    """Write ``<stem>-front-motion.png``: the front's two ends (first two objectives) side by
-    side, same instants, same scale; None for a front of one point."""
-    if not outcome.feasible or outcome.x.shape[0] < 2 or len(outcome.kinds) < 2:
-        return None
-    ends = outcome.ends()
-    rows = [ends[outcome.kinds[0]], ends[outcome.kinds[1]]]
-    motions, titles = [], []
-    for row, kind in zip(rows, outcome.kinds[:2], strict=True):
-        values = ", ".join(
-            f"{k} {v:.4g} {UNITS[k]}"
-            for k, v in zip(outcome.kinds, outcome.objectives[row], strict=True)
+    def state(block: object) -> BoundaryState:
+        return BoundaryState(
+            *(np.array(getattr(block, k), dtype=np.float64) for k in ("q", "v", "a"))
         )
-        motions.append(motion_from_result(_point_result(problem, outcome, row, csv_path)))
-        titles.append(f"best {kind} (point {row})\n{values}")
-    figure = motion_side_by_side(
-        motions, titles, title=f"Two ends of the front — {problem.robot.name} · {problem.path.name}"
+
+    return KnotSpline(
+        start=state(task.start),
+        goal=state(task.goal),
+        durations=np.array(task.durations, dtype=np.float64),
+        samples_per_segment=config.sampling.per_segment,
     )
-    path = front_motion_path(csv_path)
-    save_png(figure, path)
-    return path
+
+
+def end_result(front: FrontData, row: int) -> ResultData:
+    """Point ``row`` of the front as the columns its trajectory CSV would hold (kinematics
+    and base pose, 15 digits), with the picked point's result.json (robot, task, limits).
+
+    Raises:
+        InputError: the knots do not fit the task (``config.task``) or the robot of the JSON
+            does not load.
+    """
+    pick = front.pick
+    spline = _spline(front)
+    x = front.knots[row]
+    if x.shape != (spline.dimension,):
+        raise InputError(
+            f"expected {spline.dimension} knot values a point, found {x.size}",
+            file=front.csv_path,
+            field="q1_<j>",
+        )
+    kinematics = spline.samples(x[None, :])[0].reshape(4, -1, spline.n_joints)
+    times = spline.sample_times.ravel()
+    segments = np.repeat(np.arange(spline.n_segments), spline.samples_per_segment)
+    robot = result_robot(pick)
+    pose = motion_report(robot, times, *kinematics[:3]).base_pose
+    columns = {
+        "time": times,
+        "segment": segments.astype(np.float64),
+        "q": kinematics[0],
+        "qd": kinematics[1],
+        "qdd": kinematics[2],
+        "jerk": kinematics[3],
+        "base_position": pose[:, :3],
+        "base_quaternion": pose[:, 3:7],
+    }
+    written = {key: as_written(values) for key, values in columns.items()}
+    return result_from_columns(
+        pick.csv_path, pick.json_path, pick.joint_names, written, pick.document
+    )
+
+
+def front_motion_figure(front: FrontData) -> Figure:
+    """The two ends (first two objectives) side by side, same instants, same scale."""
+    motions, titles = [], []
+    for kind in front.kinds[:2]:
+        row = front.end(kind)
+        values = ", ".join(
+            f"{k} {v:.4g} {unit}"
+            for k, v, unit in zip(
+                front.kinds, front.objectives[row], front.block.units, strict=True
+            )
+        )
+        motions.append(motion_from_result(end_result(front, row)))
+        titles.append(f"best {kind} (point {row})\n{values}")
+    return motion_side_by_side(motions, titles, title=f"Two ends of the front — {_title(front)}")
+
+
+def write_front_figures(front: FrontData, out_dir: Path) -> PlotReport:
+    """Write ``<stem>-front.png`` and ``<stem>-front-motion.png`` into ``out_dir`` (created if
+    needed), atomically; a figure the front cannot feed is skipped with the reason.
+
+    Raises:
+        InputError: ``out_dir`` cannot be created or written.
+    """
+    out_dir = Path(out_dir)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the plot folder: {exc.strerror}", file=out_dir) from None
+    report = PlotReport()
+    reason = missing_front(front)
+    if reason is None:
+        report.written.append(draw_front(front_picture(front), front_png_path(front, out_dir)))
+    else:
+        report.skipped.append(("front", reason))
+    reason = missing_front_motion(front)
+    if reason is None:
+        path = front_motion_path(front, out_dir)
+        try:
+            save_png(front_motion_figure(front), path)
+        except PermissionError as exc:
+            raise InputError(f"cannot write: {exc.strerror}", file=path) from None
+        report.written.append(path)
+    else:
+        report.skipped.append(("front_motion", reason))
+    return report

@@ -30,14 +30,13 @@ import numpy as np
 
 from jerkplan.errors import InputError
 from jerkplan.output.columns import COLUMN_GROUPS, SEGMENT, TIME, ColumnGroup, joint_names_of
+from jerkplan.output.paths import summary_path
 from jerkplan.output.result_data import (
     JOINT_LIMIT_KINDS,
     FloatArray,
     JointLimits,
     ResultData,
-    ResultSummary,
     result_from_columns,
-    summary_view,
 )
 from jerkplan.output.result_schema import MAX_MAGNITUDE, ResultFile, parse_result_json
 from jerkplan.problem.yaml_source import MAX_JSON_BYTES, read_input_text
@@ -51,7 +50,6 @@ __all__ = [
     "FloatArray",
     "JointLimits",
     "ResultData",
-    "ResultSummary",
     "read_document",
     "read_result",
     "read_summary",
@@ -81,11 +79,11 @@ def read_result(csv_path: Path) -> ResultData:
             "read from there",
             file=csv_path,
         )
-    header, rows, lines = _read_table(csv_path)
+    header, rows, lines = read_table(csv_path)
     columns = _parse_columns(csv_path, header)
     if not rows:
         raise InputError("no sample rows after the header", file=csv_path, line=1)
-    table = _to_numbers(csv_path, header, rows, lines)
+    table = to_numbers(csv_path, header, rows, lines)
     joints = joint_names_of(header)
     groups: dict[str, FloatArray | None] = {}
     for group in COLUMN_GROUPS:
@@ -97,8 +95,9 @@ def read_result(csv_path: Path) -> ResultData:
     time, segment = groups["time"], groups["segment"]
     assert time is not None and segment is not None
     _check_time_and_segment(csv_path, time, segment, lines)
-    summary = read_summary(csv_path.with_suffix(".json"), joints)
-    return result_from_columns(csv_path, joints, groups, summary)
+    json_path = summary_path(csv_path)
+    document = read_summary(json_path, joints)
+    return result_from_columns(csv_path, json_path, joints, groups, document)
 
 
 def read_document(json_path: Path) -> ResultFile:
@@ -112,7 +111,7 @@ def read_document(json_path: Path) -> ResultFile:
     return parse_result_json(text, json_path)
 
 
-def read_summary(json_path: Path, joint_names: Sequence[str]) -> ResultSummary | None:
+def read_summary(json_path: Path, joint_names: Sequence[str]) -> ResultFile | None:
     """Read the JSON summary beside a CSV; None when there is no such file.
 
     Args:
@@ -134,17 +133,20 @@ def read_summary(json_path: Path, joint_names: Sequence[str]) -> ResultSummary |
             file=json_path,
             field="robot.joint_names",
         )
-    return summary_view(document, json_path)
+    return document
 
 
 # --------------------------------------------------------------------------------------- CSV
 
 
-def _read_table(path: Path) -> tuple[list[str], list[list[str]], list[int]]:
-    """Header, data rows and the 1-based file line of each row; blank lines are skipped."""
-    text = read_input_text(path, "result CSV", MAX_CSV_BYTES)
+def read_table(
+    path: Path, what: str = "result CSV"
+) -> tuple[list[str], list[list[str]], list[int]]:
+    """Header, data rows and the 1-based file line of each row; blank lines are skipped.
+    ``what`` names the file in messages ("result CSV", "front CSV")."""
+    text = read_input_text(path, what, MAX_CSV_BYTES)
     if "\x00" in text:
-        raise InputError("not a text file, expected a result CSV", file=path)
+        raise InputError(f"not a text file, expected a {what}", file=path)
     reader = csv.reader(text.splitlines())
     header: list[str] | None = None
     rows: list[list[str]] = []
@@ -221,7 +223,7 @@ def _group_columns(
     )
 
 
-def _to_numbers(
+def to_numbers(
     path: Path, header: list[str], rows: list[list[str]], lines: list[int]
 ) -> FloatArray:
     """Shape (N, columns): every cell as a float; ``nan`` is "not computed", text and

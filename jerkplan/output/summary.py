@@ -3,16 +3,19 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from jerkplan.output.result_schema import SCHEMA_VERSION, ResultFile, Status
+from jerkplan.output.result_schema import SCHEMA_VERSION, GaBlock, ResultFile, Status
 from jerkplan.planning.report import LimitReport, TrajectoryReport
 from jerkplan.problem.model import Problem
 from jerkplan.trajectory.baseline import BASELINE_DESCRIPTION
 from jerkplan.version import __version__
+
+if TYPE_CHECKING:
+    from jerkplan.output.result_parts import SolveParts
 
 __all__ = ["RunInfo", "Status", "build_summary"]
 
@@ -27,17 +30,17 @@ class RunInfo:
         ga: the ``ga`` block (seed, population, ..., history), or None without a search.
         lower_bound: the certified kinematic lower bound, or None when unknown.
         certified: whether the result is proved globally optimal.
-        extra: further top-level keys (e.g. ``polish``).
+        parts: the keys a solve adds (`jerkplan.output.result_parts`), or None.
         wall_time_s: seconds the command took.
     """
 
     command: str
     status: Status
     wall_time_s: float
-    ga: dict[str, Any] | None = None
+    ga: GaBlock | None = None
     lower_bound: float | None = None
     certified: bool = False
-    extra: dict[str, Any] = field(default_factory=dict)
+    parts: SolveParts | None = None
 
 
 def _versions() -> dict[str, str]:
@@ -115,7 +118,7 @@ def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> R
         "schema_version": SCHEMA_VERSION,
         "status": run.status,
         "command": run.command,
-        "objective": {"kind": problem.objective, "value": report.objective},
+        "objective": {"kind": problem.minimised, "value": report.objective},
         "knots": {
             "time": spline.knot_times[1:-1].tolist(),
             "q": knots[0].tolist(),
@@ -130,12 +133,14 @@ def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> R
         "lower_bound": run.lower_bound,
         "gap": gap,
         "certified": run.certified,
-        "ga": run.ga,
         "robot": {"name": problem.robot.name, "joint_names": list(problem.joint_names)},
         "config": problem.config,
         "overrides": problem.overrides,
         "versions": _versions(),
         "wall_time_s": run.wall_time_s,
     }
-    summary.update(run.extra)
-    return ResultFile.model_validate(_plain(summary))
+    typed: dict[str, Any] = {"ga": run.ga}
+    if run.parts is not None:
+        for key, value in run.parts.fields().items():
+            typed[key] = _plain(value) if isinstance(value, dict) else value
+    return ResultFile.model_validate({**_plain(summary), **typed})

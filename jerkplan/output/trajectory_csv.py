@@ -6,13 +6,10 @@ import io
 
 import numpy as np
 
-from jerkplan.output.columns import COLUMN_GROUPS, SEGMENT, csv_columns
+from jerkplan.output.columns import COLUMN_GROUPS, NUMBER_FORMAT, SEGMENT, csv_columns
 from jerkplan.output.result_data import ResultData
 
 __all__ = ["NUMBER_FORMAT", "csv_columns", "trajectory_csv"]
-
-NUMBER_FORMAT = "{:.15g}"
-"""15 significant digits: round-trips every value to 1e-15 relative, stable across runs."""
 
 
 def trajectory_csv(result: ResultData) -> bytes:

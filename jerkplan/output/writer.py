@@ -10,15 +10,18 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from jerkplan.output.paths import check_output_paths
 from jerkplan.output.result_data import ResultData, result_from_report
-from jerkplan.output.result_schema import ResultFile
+from jerkplan.output.result_schema import GaBlock, ResultFile
 from jerkplan.output.results import summary_path, write_result
 from jerkplan.output.summary import RunInfo, Status, build_summary
 from jerkplan.planning.report import TrajectoryReport, build_report
 from jerkplan.problem.model import FloatArray, Problem
+
+if TYPE_CHECKING:
+    from jerkplan.output.result_parts import SolveParts
 
 
 @dataclass(frozen=True)
@@ -30,6 +33,7 @@ class WrittenResult:
         summary: the result.json written, as its model.
         result: the same result as ``read_result(csv_path)`` gives (to 15 digits), for plots.
         csv_path, json_path: the two files written.
+        front_csv: a front's ``<stem>-front.csv`` (`jerkplan.output.front`), or None.
     """
 
     report: TrajectoryReport
@@ -37,6 +41,7 @@ class WrittenResult:
     result: ResultData
     csv_path: Path
     json_path: Path
+    front_csv: Path | None = None
 
 
 def write_trajectory(
@@ -47,10 +52,10 @@ def write_trajectory(
     command: str,
     started: float,
     interrupted: bool = False,
-    ga: dict[str, Any] | None = None,
+    ga: GaBlock | None = None,
     lower_bound: float | None = None,
     certified: bool = False,
-    extra: dict[str, Any] | None = None,
+    parts: SolveParts | None = None,
     report: TrajectoryReport | None = None,
 ) -> WrittenResult:
     """Judge ``x`` (shape (D,)) and write its CSV and JSON atomically.
@@ -77,7 +82,7 @@ def write_trajectory(
         ga=ga,
         lower_bound=lower_bound,
         certified=certified,
-        extra=extra or {},
+        parts=parts,
     )
     summary = build_summary(problem, report, run)
     csv_path = Path(csv_path)

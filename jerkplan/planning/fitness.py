@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from jerkplan.ga.types import Evaluation
-from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
+from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet, Screen
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.objectives import objective_values
 
@@ -13,7 +13,7 @@ from jerkplan.trajectory.objectives import objective_values
 class ProblemFitness:
     """Callable fitness: X (P, D) -> `Evaluation`, counting the individuals it evaluates.
 
-    Every individual is screened (`LimitSet` at ``screen`` resolution: a bound from the
+    Every individual is screened (the `Screen` rule: a bound from the
     samples, never below the continuous-time maximum), so what the GA calls feasible is
     feasible. The screen rejects points on a binding limit, though, such as the polished
     start seeded into the population: an individual it rejects that meets every limit at the
@@ -29,7 +29,8 @@ class ProblemFitness:
 
     def __init__(self, problem: Problem) -> None:
         self.problem = problem
-        self.limits = LimitSet(problem, resolution="screen")
+        self.limits = LimitSet(problem, Screen())
+        self.data = self.limits.create_data()  # the dynamics' work arrays, kept
         self.evaluations = 0
         self.exact_evaluations = 0
         self.best = np.inf
@@ -38,20 +39,20 @@ class ProblemFitness:
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
         self.evaluations += X.shape[0]
         objective = objective_values(self.problem.spline, X, self.problem.objective)
-        motion = self.limits.motion(X)
+        motion = self.limits.motion(X, self.data)
         violation = self.limits.violations(motion)
         # round-off on a limit that an optimum touches is no violation (as in the report)
         violation[violation <= FEASIBILITY_TOLERANCE] = 0.0
         hopeful = np.flatnonzero((violation.max(axis=1) > 0.0) & (objective < self.best))
-        if hopeful.size and self.limits.resolution == "screen":
+        if hopeful.size and isinstance(self.limits.rule, Screen):
             at_samples = self.limits.grid_violations(motion.rows(hopeful)).max(axis=1)
             rows = hopeful[at_samples <= FEASIBILITY_TOLERANCE]
             if rows.size:
                 self.exact_evaluations += rows.size
-                exact = self.limits.exact_violations(motion, rows)
+                exact = self.limits.exact_violations(motion, rows, self.data)
                 exact[exact <= FEASIBILITY_TOLERANCE] = 0.0
                 violation[rows] = exact
         feasible = violation.max(axis=1) == 0.0
         if feasible.any():
             self.best = min(self.best, float(objective[feasible].min()))
-        return Evaluation(objective=objective, violation=violation)
+        return Evaluation(objectives=objective, violation=violation)

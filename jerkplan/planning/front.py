@@ -9,8 +9,8 @@ every limit kept) and merged back. The ``nsga2`` preset gets none of this (Deb e
 as published, for a like-for-like comparison) and starts from a random population.
 
 The GA judges its populations as a single-objective solve's GA does (limits and peak
-objectives at ``screen`` resolution, never below their peaks between the samples); the
-front it returns is judged again exactly (peaks located, `ObjectivesFitness` at ``exact``),
+objectives by the `Screen` rule, never below their peaks between the samples); the front it
+returns is judged again exactly (peaks located, `ObjectivesFitness` by the `Peaks` rule),
 and that is the front reported.
 
 The knee is the point of the front, normalised to [0, 1] per objective, farthest from the
@@ -20,6 +20,7 @@ line through its two ends (for three objectives, the plane through its three end
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -28,11 +29,13 @@ import numpy as np
 from jerkplan.bound.lp import KinematicBound, kinematic_bound
 from jerkplan.bound.lp import certified as meets_every_limit
 from jerkplan.ga import GASettings, pareto, run_ga
-from jerkplan.ga.moea import FrontGenerationStats, FrontResult, feasible_front, run_front_ga
-from jerkplan.ga.types import Evaluation
+from jerkplan.ga.goals import feasible_front
+from jerkplan.ga.types import GenerationRecord, SearchResult
+from jerkplan.limits import Peaks
 from jerkplan.local import PolishSettings, polish
+from jerkplan.local.budget import Budget
 from jerkplan.planning.objectives import ObjectivesFitness
-from jerkplan.planning.solve import SolveOptions, effective_settings
+from jerkplan.planning.solve import ObjectiveColumn, SolveOptions, effective_settings
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.problem.schema import JERK_OBJECTIVES
 from jerkplan.trajectory.baseline import baseline_knots
@@ -74,7 +77,7 @@ class FrontOutcome:
     settings: GASettings
     bound: KinematicBound
     jerk_optimum: float | None
-    ga: FrontResult | None
+    ga: SearchResult | None
     interrupted: bool
     evaluations: int
     seeded: tuple[str, ...]
@@ -85,30 +88,49 @@ class FrontOutcome:
         return {kind: int(np.argmin(self.objectives[:, m])) for m, kind in enumerate(self.kinds)}
 
 
-class _Column:
-    """One objective of an `ObjectivesFitness` as a single-objective GA fitness."""
+_SEED_POPULATION = 40
+"""The population of each seeding run (`_seed_run`)."""
 
-    def __init__(self, fitness: ObjectivesFitness, column: int) -> None:
-        self.fitness = fitness
-        self.column = column
 
-    def __call__(self, X: FloatArray) -> Evaluation:
-        ev = self.fitness(X)
-        return Evaluation(objective=ev.objectives[:, self.column], violation=ev.violation)
+@dataclass(frozen=True)
+class _Limits:
+    """The solve's ``time_limit`` and ``max_evaluations`` for each of its steps."""
+
+    fitness: ObjectivesFitness
+    deadline: float | None
+    max_evaluations: int | None
+
+    def evaluations_left(self, keep: int = 0) -> int | None:
+        """Evaluations the next step may spend, ``keep`` left for the steps after it (every
+        evaluation so far counted), or None."""
+        if self.max_evaluations is None:
+            return None
+        return max(self.max_evaluations - self.fitness.evaluations - keep, 0)
+
+    def budget(self) -> Budget:
+        return Budget(deadline=self.deadline, evaluations=self.evaluations_left())
+
+    def spent(self) -> bool:
+        """Whether no step may start any more (the count reached or the deadline passed)."""
+        return self.budget().spent(0)
 
 
 def _seed_run(
-    fitness: ObjectivesFitness, column: int, settings: GASettings, problem: Problem
+    fitness: ObjectivesFitness,
+    column: int,
+    settings: GASettings,
+    problem: Problem,
+    limits: _Limits,
 ) -> FloatArray:
     """Best knots of a short single-objective DE run on objective ``column``, shape (D,)."""
-    budget = max(int(SEED_SHARE * settings.budget), 40)
-    population = 40
+    budget = max(int(SEED_SHARE * settings.budget), _SEED_POPULATION)
+    population = _SEED_POPULATION
     generations = max(2, 1 + (budget - population) // population)
     seed_settings = GASettings.model_validate(
         {"preset": "default", "population": population, "generations": generations}
     )
     result = run_ga(
-        _Column(fitness, column),
+        ObjectiveColumn(fitness, column),
         problem.search_lower,
         problem.search_upper,
         seed_settings,
@@ -116,6 +138,8 @@ def _seed_run(
         initial=np.clip(baseline_knots(problem.spline), problem.search_lower, problem.search_upper)[
             None, :
         ],
+        deadline=limits.deadline,
+        max_evaluations=limits.evaluations_left(keep=settings.population),
     )
     if result.stop_reason == "interrupted":  # run_ga keeps its best; the user asked to stop
         raise KeyboardInterrupt
@@ -134,12 +158,26 @@ def summary_reference(objectives: FloatArray) -> FloatArray:
 def solve_front(
     problem: Problem,
     options: SolveOptions,
-    on_generation: Callable[[FrontGenerationStats], None] | None = None,
+    on_generation: Callable[[GenerationRecord], None] | None = None,
 ) -> FrontOutcome:
-    """Approximate the problem's Pareto front; see the module docstring for the method."""
+    """Approximate the problem's Pareto front; see the module docstring for the method.
+
+    ``options`` act as for one objective: ``time_limit`` and ``max_evaluations`` bound the
+    seeding runs, the front run and the polish together (a seeding run is left out when it
+    would not leave the front run its first population; that population is always judged,
+    so a cap below it is exceeded by it); ``force_search`` leaves the LP optimum out of the
+    seeds; ``knots`` joins the seeds. (A front's problem file has no ``ga.target`` nor
+    ``ga.target_gap``: `jerkplan.problem.loader` refuses them.)
+    """
+    started = time.perf_counter()
     settings = effective_settings(problem, options)
     kinds = problem.objectives
     fitness = ObjectivesFitness(problem, kinds)
+    limits = _Limits(
+        fitness,
+        None if options.time_limit is None else started + options.time_limit,
+        options.max_evaluations,
+    )
     lower, upper = problem.search_lower, problem.search_upper
     helped = settings.preset in HELPED_PRESETS
     has_jerk = any(k in JERK_OBJECTIVES for k in kinds)
@@ -160,26 +198,35 @@ def solve_front(
     )
     seeds: list[FloatArray] = [np.clip(baseline_knots(problem.spline), lower, upper)]
     seeded: list[str] = []
-    result: FrontResult | None = None
+    result: SearchResult | None = None
     try:
         if helped and not interrupted:
             seeded.append("baseline")
-            if has_jerk and bound.x is not None:
+            if has_jerk and bound.x is not None and not options.force_search:
                 seeds.append(np.clip(bound.x, lower, upper))
                 seeded.append(f"{problem.objective} (LP optimum)")
             for m, kind in enumerate(kinds):
-                if kind not in JERK_OBJECTIVES:
-                    seeds.append(_seed_run(fitness, m, settings, problem))
+                left = limits.evaluations_left(keep=settings.population)
+                if kind not in JERK_OBJECTIVES and (left is None or left >= _SEED_POPULATION):
+                    seeds.append(_seed_run(fitness, m, settings, problem, limits))
                     seeded.append(kind)
+        if options.knots is not None:
+            if not helped:  # the warm start alone, not the baseline
+                seeds, seeded = [], []
+            seeds.append(np.clip(options.knots, lower, upper))
+            seeded.append("knots")
         if not interrupted:
-            result = run_front_ga(
+            result = run_ga(
                 fitness,
                 lower,
                 upper,
                 settings,
                 seed=settings.seed,
-                initial=np.array(seeds) if helped else None,
+                objectives=len(kinds),
+                initial=np.array(seeds) if seeded else None,
                 on_generation=on_generation,
+                deadline=limits.deadline,
+                max_evaluations=limits.evaluations_left(),
             )
     except KeyboardInterrupt:
         interrupted = True
@@ -192,11 +239,18 @@ def solve_front(
         X, F, total = result.x, result.objectives, result.violation.sum(axis=1)
     polished = False
     polish_evaluations = 0
-    if helped and has_jerk and options.polish and not interrupted and result is not None:
+    if (
+        helped
+        and has_jerk
+        and options.polish
+        and not interrupted
+        and result is not None
+        and not limits.spent()
+    ):
         jerk_column = kinds.index(problem.objective)
         start = X[int(np.argmin(np.where(total == 0.0, F[:, jerk_column], np.inf)))]
         try:
-            refined = polish(problem, start, END_POLISH)
+            refined = polish(problem, start, END_POLISH, limits.budget())
         except KeyboardInterrupt:
             interrupted = True
         else:
@@ -208,9 +262,9 @@ def solve_front(
                 total = np.r_[total, ev.violation.sum(axis=1)]
                 polished = True
     # the front as reported: every point judged exactly (peaks located between the samples,
-    # `ObjectivesFitness` at resolution exact), then its non-dominated feasible points again;
+    # `ObjectivesFitness` by the `Peaks` rule), then its non-dominated feasible points again;
     # judging is not searching, so these evaluations are not counted
-    judged = ObjectivesFitness(problem, kinds, resolution="exact")(X)
+    judged = ObjectivesFitness(problem, kinds, Peaks())(X)
     F, total = judged.objectives, judged.violation.sum(axis=1)
     keep = feasible_front(F, total)
     feasible = keep.size > 0

@@ -12,12 +12,12 @@ free-floating motion, so they need the dynamics:
   N^2 m^2 s, by composite Simpson quadrature on each segment's samples: error O(h^4),
   within 1e-4 relative at the default 50 samples per segment (measured 3.6e-5 on the
   paper's task), over 10 times smaller per doubling of ``sampling.per_segment``
-  (tests/planning_objectives_test.py).
+  (tests/planning/test_objectives.py).
 
-Peaks are taken between the samples as the limits are, at the fitness's resolution
-(`jerkplan.limits.LimitSet`): ``screen`` in the GA (per segment the largest sample plus the
-curvature term, never below the true peak, as the GA's limits), ``exact`` for the front that
-is reported (the located maximum), ``grid`` at the samples only. A peak objective whose
+Peaks are taken between the samples as the limits are, by the fitness's rule
+(`jerkplan.limits.rules`): `Screen` in the GA (per segment the largest sample plus the
+curvature term, never below the true peak, as the GA's limits), `Peaks` for the front that
+is reported (the located maximum), `Grid` at the samples only. A peak objective whose
 quantity has no limit in the problem gets a nominal one (bound 1, never counted as a
 violation) so that the limits' machinery finds its peak.
 """
@@ -30,10 +30,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.integrate import simpson
 
-from jerkplan.ga.moea import FrontEvaluation
-from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
-from jerkplan.limits.limit_set import LIMIT_KINDS, Resolution
-from jerkplan.limits.motion import MotionSampler, SampledMotion
+from jerkplan.ga.types import Evaluation
+from jerkplan.limits import FEASIBILITY_TOLERANCE, LIMIT_KINDS, LimitSet, Rule, Screen
+from jerkplan.limits.motion import SampledMotion
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.problem.schema import DYNAMIC_OBJECTIVES, JERK_OBJECTIVES
 from jerkplan.trajectory.objectives import OBJECTIVE_UNITS, objective_values
@@ -145,43 +144,39 @@ def peak_problem(problem: Problem, kinds: tuple[str, ...]) -> tuple[Problem, tup
 class ObjectivesFitness:
     """Fitness of a multi-objective run: X (P, D) -> objectives (P, M) and violations (P, K).
 
-    One `LimitSet` at ``resolution`` judges the motion for the objectives and the limits
-    (``screen``: the GA's; ``exact``: the reported front's). A nominal limit added for a
+    One `LimitSet` judges the motion for the objectives and the limits by ``rule``
+    (`Screen`: the GA's; `jerkplan.limits.Peaks`: the reported front's). A nominal limit added for a
     peak objective (`peak_problem`) is never a violation. Counts the individuals it
     evaluates.
     """
 
-    def __init__(
-        self, problem: Problem, kinds: tuple[str, ...], resolution: Resolution = "screen"
-    ) -> None:
+    def __init__(self, problem: Problem, kinds: tuple[str, ...], rule: Rule | None = None) -> None:
         self.problem = problem
         self.objectives = ObjectiveSet(problem, kinds)
         judged, nominal = peak_problem(problem, kinds)
-        self.limits = LimitSet(judged, resolution)
+        # effort or the final attitude may read what no limit samples
+        self.limits = LimitSet(
+            judged,
+            Screen() if rule is None else rule,
+            dynamics=self.objectives.needs_dynamics,
+            attitude=self.objectives.needs_attitude,
+        )
+        self.data = self.limits.create_data()  # warm starts and work arrays, kept
         self._nominal = [LIMIT_KINDS.index(kind) for kind in nominal]
-        sampler = self.limits.sampler
-        attitude = sampler.attitude or self.objectives.needs_attitude
-        if self.objectives.needs_dynamics and not (
-            sampler.dynamics and attitude == sampler.attitude
-        ):
-            # effort or the final attitude with no limit that samples what they read
-            self.limits.sampler = MotionSampler(
-                judged, dynamics=True, attitude=attitude, extremes=sampler.extremes
-            )
         self.evaluations = 0
 
     def motion(self, X: FloatArray) -> SampledMotion:
-        """The motion of ``X`` (P, D), judged at the fitness's resolution."""
-        return self.limits.motion(np.atleast_2d(np.asarray(X, dtype=np.float64)))
+        """The motion of ``X`` (P, D), judged by the fitness's rule."""
+        return self.limits.motion(np.atleast_2d(np.asarray(X, dtype=np.float64)), self.data)
 
-    def __call__(self, X: FloatArray) -> FrontEvaluation:
+    def __call__(self, X: FloatArray) -> Evaluation:
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
         self.evaluations += X.shape[0]
-        motion = self.limits.motion(X)
+        motion = self.limits.motion(X, self.data)
         violation = self.limits.violations(motion)
         violation[:, self._nominal] = 0.0
         violation[violation <= FEASIBILITY_TOLERANCE] = 0.0
-        return FrontEvaluation(
+        return Evaluation(
             objectives=self.objectives.values(motion, self.limits), violation=violation
         )
 

@@ -6,11 +6,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from jerkplan.limits import FEASIBILITY_TOLERANCE, LimitSet
+from jerkplan.limits import FEASIBILITY_TOLERANCE, JudgementCache, LimitSet, Peaks, Report
 from jerkplan.limits.attitude_check import AttitudeMaximum, attitude_maximum
 from jerkplan.limits.motion import SampledMotion
 from jerkplan.limits.worst import WorstInstant, worst_instant
+from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.problem.schema import JERK_OBJECTIVES
 from jerkplan.robot.report import MotionReport, motion_report
 from jerkplan.trajectory.baseline import baseline_knots
 from jerkplan.trajectory.extremes import Extremes, segment_extremes
@@ -25,7 +27,7 @@ class LimitReport:
     Attributes:
         kind: one of `jerkplan.limits.LIMIT_KINDS`.
         worst_margin: limit minus the worst value over time (the continuous-time rule of
-            `jerkplan.limits.LimitSet`, ``exact``), in ``unit``; negative = violated.
+            `jerkplan.limits.Report` rule), in ``unit``; negative = violated.
         violation: normalised violation (0 = met).
         unit: the unit.
         worst: where and how the limit comes closest (`jerkplan.limits.worst`), or None.
@@ -50,7 +52,7 @@ class TrajectoryReport:
 
     Attributes:
         x: decision vector, shape (D,).
-        objective: its exact objective.
+        objective: its exact objective (`Problem.minimised`), in that objective's unit.
         times: shape (N,), N = (m+1) * Ns sample times, knots twice.
         segments: shape (N,), segment index of each sample.
         kinematics: shape (4, N, n): q, qd, qdd, jerk.
@@ -58,7 +60,7 @@ class TrajectoryReport:
         limits: the limit kinds that are set, in `jerkplan.limits.LIMIT_KINDS` order.
         extremes: exact per-segment extremes of q, qd, qdd.
         baseline_x, baseline_objective, baseline_jerk: the non-optimised reference,
-            its objective and its jerk samples, shape (N, n).
+            its objective (the same kind) and its jerk samples, shape (N, n).
     """
 
     x: FloatArray
@@ -78,14 +80,31 @@ class TrajectoryReport:
         return not any(limit.violated for limit in self.limits)
 
 
-def build_report(problem: Problem, x: FloatArray) -> TrajectoryReport:
-    """Judge decision vector ``x`` (shape (D,)) against every limit of ``problem``."""
+def minimised_values(problem: Problem, X: FloatArray) -> FloatArray:
+    """The exact value of `Problem.minimised` for each of the P rows of ``X`` (P, D), shape
+    (P,), in its unit: the jerk objectives from the polynomials, the others from the motion
+    with every peak located (`ObjectivesFitness` by the `Peaks` rule; not counted as a
+    search's)."""
+    kind = problem.minimised
+    if kind in JERK_OBJECTIVES:
+        return objective_values(problem.spline, X, problem.objective)
+    return np.asarray(ObjectivesFitness(problem, (kind,), Peaks())(X).objectives[:, 0])
+
+
+def build_report(
+    problem: Problem, x: FloatArray, cache: JudgementCache | None = None
+) -> TrajectoryReport:
+    """Judge decision vector ``x`` (shape (D,)) against every limit of ``problem``.
+
+    ``cache``: the run's cold judgements (`JudgementCache`), which may hold ``x``'s already.
+    """
     spline = problem.spline
     x = np.asarray(x, dtype=np.float64)
-    limit_set = LimitSet(problem, search="worst")
+    limit_set = LimitSet(problem, Report())
     baseline = baseline_knots(spline)
-    motion = limit_set.motion(x[None, :])  # dynamics for x only: the baseline needs its jerk
-    objectives = objective_values(spline, np.stack([x, baseline]), problem.objective)
+    # dynamics for x only: the baseline needs its jerk
+    motion = limit_set.motion(x[None, :], limit_set.create_data(cache))
+    objectives = minimised_values(problem, np.stack([x, baseline]))
     n = spline.n_joints
     kinematics = motion.samples[0].reshape(4, -1, n)
     baseline_jerk = spline.samples(baseline[None, :])[0, 3].reshape(-1, n)

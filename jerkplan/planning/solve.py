@@ -30,11 +30,21 @@ import numpy as np
 
 from jerkplan.bound.lp import KinematicBound, kinematic_bound
 from jerkplan.bound.lp import certified as meets_every_limit
-from jerkplan.ga import GAResult, GASettings, GenerationStats, run_ga
-from jerkplan.limits import FEASIBILITY_TOLERANCE, LIMIT_KINDS, LimitSet
+from jerkplan.ga import GASettings, GenerationRecord, SearchResult, run_ga
+from jerkplan.ga.types import Evaluation
+from jerkplan.limits import (
+    FEASIBILITY_TOLERANCE,
+    LIMIT_KINDS,
+    JudgementCache,
+    LimitSet,
+    Peaks,
+    Report,
+)
 from jerkplan.local import Budget, PolishResult, RestoreResult, polish, restore_feasibility
 from jerkplan.planning.fitness import ProblemFitness
+from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.problem.schema import JERK_OBJECTIVES
 from jerkplan.trajectory.baseline import baseline_knots
 from jerkplan.trajectory.objectives import objective_values
 
@@ -95,7 +105,8 @@ class SolveOutcome:
         source: which step produced ``x`` (``lower-bound``, ``restored``, ``knots``,
             ``polish``, ``ga``, ``baseline``).
         evaluations: trajectories evaluated in all (GA, restoration, polish, certification).
-        stop_reason: why the solve stopped (`ga_summary` lists the values).
+        stop_reason: why the solve stopped (`jerkplan.output.result_parts.ga_block` lists
+            the values).
         restoration: the feasibility restoration of the start, when it broke a limit.
         start: the polish of the start (the LP optimum or the warm-start knots), or None.
         trace: every improvement of the incumbent, in order.
@@ -103,7 +114,7 @@ class SolveOutcome:
 
     x: FloatArray
     settings: GASettings
-    ga: GAResult | None
+    ga: SearchResult | None
     bound: KinematicBound
     polished: PolishResult | None
     certified: bool
@@ -136,16 +147,49 @@ def effective_settings(problem: Problem, options: SolveOptions) -> GASettings:
     return GASettings.model_validate({**problem.ga.resolved(), **overrides})
 
 
+class ObjectiveColumn:
+    """One objective of an `ObjectivesFitness` as a single-objective GA fitness:
+    X (P, D) -> `Evaluation` (objective (P,), violations (P, K)), counting what it evaluates."""
+
+    def __init__(self, fitness: ObjectivesFitness, column: int = 0) -> None:
+        self.fitness = fitness
+        self.column = column
+
+    @property
+    def evaluations(self) -> int:
+        return self.fitness.evaluations
+
+    def __call__(self, X: FloatArray) -> Evaluation:
+        ev = self.fitness(X)
+        return Evaluation(objectives=ev.objectives[:, self.column], violation=ev.violation)
+
+
+def _fitness(problem: Problem) -> ProblemFitness | ObjectiveColumn:
+    """The GA's fitness of `Problem.minimised`: `ProblemFitness` for a jerk objective, else
+    that objective's column of an `ObjectivesFitness` (limits and peaks at ``screen``)."""
+    if problem.minimised in JERK_OBJECTIVES:
+        return ProblemFitness(problem)
+    return ObjectiveColumn(ObjectivesFitness(problem, (problem.minimised,)))
+
+
 class _Tracker:
     """Counts evaluations, keeps the best point seen (feasible first) and its history."""
 
-    def __init__(self, problem: Problem, fitness: ProblemFitness, started: float) -> None:
+    def __init__(
+        self, problem: Problem, fitness: ProblemFitness | ObjectiveColumn, started: float
+    ) -> None:
         self.problem = problem
         self.fitness = fitness
         self.started = started
         self.local_evaluations = 1  # the certification check of the LP optimum
         self.best: tuple[FloatArray, float, float, str] | None = None
         self.trace: list[Incumbent] = []
+        # an objective that is not a jerk kind is judged with its peaks located
+        self.exact = (
+            None
+            if isinstance(fitness, ProblemFitness)
+            else ObjectivesFitness(problem, (problem.minimised,), Peaks())
+        )
 
     @property
     def evaluations(self) -> int:
@@ -153,13 +197,22 @@ class _Tracker:
 
     def offer(self, x: FloatArray, source: str, violation: float | None = None) -> None:
         """Judge ``x`` (shape (D,)) exactly and keep it if it beats the best so far."""
-        objective = float(
-            objective_values(self.problem.spline, x[None, :], self.problem.objective)[0]
-        )
-        if violation is None:
-            limits = self.fitness.limits
-            self.local_evaluations += 1
-            violation = float(limits.violations(limits.motion(x[None, :])).max(initial=0.0))
+        if self.exact is not None:
+            judged = self.exact(x[None, :])
+            objective = float(judged.objectives[0, 0])
+            if violation is None:
+                self.local_evaluations += 1
+                violation = float(judged.violation.max(initial=0.0))
+        else:
+            assert isinstance(self.fitness, ProblemFitness)
+            objective = float(
+                objective_values(self.problem.spline, x[None, :], self.problem.objective)[0]
+            )
+            if violation is None:
+                limits = self.fitness.limits
+                self.local_evaluations += 1
+                motion = limits.motion(x[None, :], self.fitness.data)
+                violation = float(limits.violations(motion).max(initial=0.0))
         violation = 0.0 if violation <= FEASIBILITY_TOLERANCE else violation
         if self.best is not None:
             _, best_objective, best_violation, _ = self.best
@@ -192,11 +245,11 @@ class _Tracker:
         return step
 
     def watch(
-        self, on_generation: Callable[[GenerationStats], None] | None
-    ) -> Callable[[GenerationStats], None]:
+        self, on_generation: Callable[[GenerationRecord], None] | None
+    ) -> Callable[[GenerationRecord], None]:
         """An ``on_generation`` that also traces the GA's progress, then calls the caller's."""
 
-        def progress(stats: GenerationStats) -> None:
+        def progress(stats: GenerationRecord) -> None:
             violation = stats.best_violation if stats.best_violation > 0.0 else 0.0
             self.note(stats.best_objective, violation, "ga")
             if on_generation is not None:
@@ -232,20 +285,29 @@ _POLISH_GAIN = 1e-9
 def solve_problem(
     problem: Problem,
     options: SolveOptions,
-    on_generation: Callable[[GenerationStats], None] | None = None,
+    on_generation: Callable[[GenerationRecord], None] | None = None,
+    cache: JudgementCache | None = None,
 ) -> SolveOutcome:
-    """Bound; unless the LP optimum meets every limit, restore, search and polish (module doc)."""
+    """Bound; unless the LP optimum meets every limit, restore, search and polish (module doc).
+
+    ``cache``: the run's cold judgements, shared by its certificate, restoration and polish
+    (a fresh one if None; a caller that judges the answer afterwards passes its own).
+    """
     started = time.perf_counter()
+    cache = JudgementCache(problem) if cache is None else cache
     settings = effective_settings(problem, options)
-    fitness = ProblemFitness(problem)
+    fitness = _fitness(problem)
     tracker = _Tracker(problem, fitness, started)
+    # the LP bounds, and the polish minimises, the jerk objectives only
+    jerk = problem.minimised in JERK_OBJECTIVES
+    polishing = options.polish and jerk
     baseline = np.clip(baseline_knots(problem.spline), problem.search_lower, problem.search_upper)
 
     def outcome(
         bound: KinematicBound,
         stop_reason: str,
         *,
-        ga: GAResult | None = None,
+        ga: SearchResult | None = None,
         polished: PolishResult | None = None,
         start: PolishResult | None = None,
         restoration: RestoreResult | None = None,
@@ -275,7 +337,16 @@ def solve_problem(
         )
 
     try:
-        bound = kinematic_bound(problem)
+        bound = (
+            kinematic_bound(problem)
+            if jerk
+            else KinematicBound(
+                "unsupported",
+                None,
+                None,
+                f"no lower bound of {problem.minimised}: the LP bounds the jerk objectives",
+            )
+        )
     except KeyboardInterrupt:
         unsolved = KinematicBound("unsupported", None, None, "interrupted before it was solved")
         tracker.local_evaluations = 0
@@ -283,9 +354,11 @@ def solve_problem(
     if bound.status == "infeasible":
         tracker.local_evaluations = 0
         return outcome(bound, "kinematically-infeasible")
+    if not jerk:
+        tracker.local_evaluations = 0  # no LP optimum to check
     # The LP optimum is below every feasible trajectory; if it is feasible itself, it is the
     # global optimum and nothing can beat it: no search needed.
-    certified = meets_every_limit(problem, bound)
+    certified = meets_every_limit(problem, bound, cache)
     if certified and bound.x is not None and not options.force_search:
         tracker.offer(bound.x, "lower-bound", violation=0.0)
         return outcome(bound, "certified", certified=True)
@@ -314,12 +387,13 @@ def solve_problem(
                 np.asarray(x_start, dtype=np.float64), problem.search_lower, problem.search_upper
             )
             tracker.offer(x_start, origin)
-            if options.polish:
+            if polishing:
                 start = polish(
                     problem,
                     x_start,
                     budget=tracker.remaining(options),
                     on_improvement=tracker.polish_progress(),
+                    cache=cache,
                 )
                 tracker.local_evaluations += start.evaluations
                 restoration = start.restoration
@@ -331,7 +405,7 @@ def solve_problem(
                     seeds.insert(0, start.x)
             else:
                 restoration = restore_feasibility(
-                    problem, x_start, budget=tracker.remaining(options)
+                    problem, x_start, budget=tracker.remaining(options), cache=cache
                 )
                 tracker.local_evaluations += restoration.evaluations
                 tracker.offer(restoration.x, "restored", restoration.violation_after)
@@ -396,13 +470,14 @@ def solve_problem(
         or not start.feasible
         or start.objective_after - tracker.best[1] > _POLISH_GAIN * abs(start.objective_after)
     )
-    if options.polish and not interrupted and ga_improved and tracker.spent(options) is None:
+    if polishing and not interrupted and ga_improved and tracker.spent(options) is None:
         try:
             final = polish(
                 problem,
                 result.best_x,
                 budget=tracker.remaining(options),
                 on_improvement=tracker.polish_progress(),
+                cache=cache,
             )
         except KeyboardInterrupt:
             interrupted = True
@@ -424,80 +499,16 @@ def solve_problem(
     )
 
 
-def _finite_list(values: FloatArray) -> list[float | None]:
-    return [float(v) if np.isfinite(v) else None for v in values]
-
-
-def ga_summary(outcome: SolveOutcome) -> dict[str, Any]:
-    """The ``ga`` block of result.json; with the seed and settings also when the GA did not run.
-
-    A GA that was not needed has ``generations_run`` 0, empty histories and ``stop_reason``
-    ``certified`` (the LP optimum meets every limit), ``kinematically-infeasible``,
-    ``target-gap`` (the polished start was within ``ga.target_gap`` of the bound),
-    ``time-limit`` or ``max-evaluations`` (spent before the GA), or ``interrupted`` (before
-    its first population was judged). A GA that ran stops on ``generations``, ``stall``,
-    ``target``, ``target-gap``, ``time-limit``, ``max-evaluations`` or ``interrupted``.
-    """
-    result = outcome.ga
-    settings = outcome.settings
-    if result is None:
-        return {
-            "seed": settings.seed,
-            "preset": settings.preset,
-            "population": settings.population,
-            "generations": settings.generations,
-            "generations_run": 0,
-            "evaluations": 0,
-            "stop_reason": outcome.stop_reason,
-            "best_objective": None,
-            "feasible": None,
-            "settings": settings.resolved(),
-            "history": {"best": [], "mean": [], "best_violation": [], "feasible_fraction": []},
-        }
-    history = result.history
-    return {
-        "seed": result.seed,
-        "preset": settings.preset,
-        "population": settings.population,
-        "generations": settings.generations,
-        "generations_run": result.generations_run,
-        "evaluations": result.evaluations,
-        "stop_reason": outcome.stop_reason,
-        "best_objective": result.best_objective,
-        "feasible": result.feasible,
-        "settings": settings.resolved(),
-        "history": {
-            "best": _finite_list(history.best_objective),
-            "mean": _finite_list(history.mean_objective),
-            "best_violation": _finite_list(history.best_violation),
-            "feasible_fraction": _finite_list(history.feasible_fraction),
-        },
-    }
-
-
-def _polish_block(polished: PolishResult | None) -> dict[str, Any] | None:
-    if polished is None:
-        return None
-    return {
-        "objective_before": polished.objective_before,
-        "objective_after": polished.objective_after,
-        "iterations": polished.iterations,
-        "accepted": polished.accepted,
-        "stop": polished.stop,
-        "hops": polished.hops,
-        "restarts": polished.restarts,
-        "evaluations": polished.evaluations,
-        "message": polished.message,
-    }
-
-
-def infeasibility(problem: Problem, x: FloatArray) -> list[dict[str, Any]]:
+def infeasibility(
+    problem: Problem, x: FloatArray, cache: JudgementCache | None = None
+) -> list[dict[str, Any]]:
     """The limits ``x`` (shape (D,)) breaks, worst first: kind, normalised violation, excess.
 
-    ``excess`` is the worst sampled value beyond the limit, in the limit's unit.
+    ``excess`` is the worst sampled value beyond the limit, in the limit's unit. ``cache``:
+    the run's cold judgements (the report's judgement of ``x`` is the same).
     """
-    limit_set = LimitSet(problem, search="worst")
-    motion = limit_set.motion(np.asarray(x)[None, :])
+    limit_set = LimitSet(problem, Report())
+    motion = limit_set.motion(np.asarray(x)[None, :], limit_set.create_data(cache))
     violations = limit_set.violations(motion)[0]
     margins = limit_set.margins(motion)[0]
     broken = [
@@ -514,37 +525,3 @@ def infeasibility(problem: Problem, x: FloatArray) -> list[dict[str, Any]]:
         if violation > FEASIBILITY_TOLERANCE
     ]
     return sorted(broken, key=lambda entry: -float(entry["violation"]))
-
-
-def solve_extra(outcome: SolveOutcome, problem: Problem | None = None) -> dict[str, Any]:
-    """Further result.json keys: the bound, the restoration, the polish, where ``x`` came from,
-    why the solve stopped and, for an infeasible result (given ``problem``), what it breaks."""
-    bound = outcome.bound
-    restoration = outcome.restoration
-    extra: dict[str, Any] = {
-        "bound": {
-            "status": bound.status,
-            "value": bound.value,
-            "message": bound.message,
-            "binding_family": bound.binding_family,
-        },
-        "polish": _polish_block(outcome.polished),
-        "restoration": None
-        if restoration is None
-        else {
-            "feasible": restoration.feasible,
-            "violation_before": restoration.violation_before,
-            "violation_after": restoration.violation_after,
-            "iterations": restoration.iterations,
-            "evaluations": restoration.evaluations,
-            "message": restoration.message,
-        },
-        "source": outcome.source,
-        "evaluations": outcome.evaluations,
-        "stop_reason": outcome.stop_reason,
-    }
-    if problem is not None:
-        broken = infeasibility(problem, outcome.x)
-        if broken:
-            extra["infeasible_limits"] = broken
-    return extra

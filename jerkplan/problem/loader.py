@@ -264,7 +264,7 @@ def _config(
             "base_force": _finite_or_none(limits.base_force),
             "base_moment": _finite_or_none(limits.base_moment),
             "base_attitude": _finite_or_none(limits.base_attitude),
-            "jerk": None if limits.jerk is None else _bounds_config(limits.jerk),
+            "jerk": _bounds_config(limits.jerk),
         },
         "objective": raw.objective,
         "search": {"q": _bounds_config(q_box), "v": _bounds_config(v_box)},
@@ -311,6 +311,17 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         raise InputError(
             exc.message, file=path, line=document.line_of(where), field=exc.field
         ) from None
+    listed = not (isinstance(raw.objective, str) and raw.objective in JERK_OBJECTIVES)
+    front = len(raw.objective_kinds) > 1
+    for name in ("target", "target_gap"):
+        if front and getattr(raw.ga, name) is not None:
+            raise InputError(
+                f"a front has no single objective to stop at; leave ga.{name} out (or give "
+                "one jerk objective)",
+                file=path,
+                line=document.line_of(("ga", name)),
+                field=f"ga.{name}",
+            )
     resolver = _Resolver(document, robot)
     start = resolver.state(raw.task.start, ("task", "start"))
     goal = resolver.state(raw.task.goal, ("task", "goal"))
@@ -337,9 +348,7 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         ga=raw.ga,
         config=_config(raw, robot, spline, limits, q_box, v_box, ga_config),
         overrides=recorded(overrides),
-        objectives=()
-        if isinstance(raw.objective, str) and raw.objective in JERK_OBJECTIVES
-        else raw.objective_kinds,
+        objectives=raw.objective_kinds if listed else (),
     )
 
 

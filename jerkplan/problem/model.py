@@ -10,16 +10,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jerkplan.ga.settings import GASettings
-from jerkplan.problem.memo import Memo
 from jerkplan.robot.model import Robot
 from jerkplan.trajectory.objectives import ObjectiveKind
 from jerkplan.trajectory.spline import KnotSpline
 
 FloatArray = NDArray[np.float64]
-
-JUDGEMENTS_KEPT = 4
-"""Motions of this many single trajectories, judged from a cold start, a `Problem` keeps for
-every `LimitSet` of it (`Problem.judgements`)."""
 
 
 @dataclass(frozen=True)
@@ -37,25 +32,26 @@ class JointBounds:
 
 @dataclass(frozen=True)
 class Limits:
-    """Every limit of a problem, in SI units; ``inf`` where a limit is not set.
+    """Every limit of a problem, in SI units; ``inf`` (``-inf`` for a lower bound) where a
+    limit is not set, the one marker of "no limit" in memory (the problem file writes
+    ``none`` or leaves the key out, result.json writes ``null``).
 
     Attributes:
-        q, v, a, tau: joint position (rad), velocity (rad/s), acceleration (rad/s^2) and
-            torque (N m) bounds.
+        q, v, a, tau, jerk: joint position (rad), velocity (rad/s), acceleration (rad/s^2),
+            torque (N m) and jerk (rad/s^3) bounds.
         base_force: N, norm of the force the arm applies to the base.
         base_moment: N m, norm of its moment about the base's centre of mass.
         base_attitude: rad, angle of the base rotation from its start.
-        jerk: joint jerk bounds (rad/s^3), or None when the problem file sets none.
     """
 
     q: JointBounds
     v: JointBounds
     a: JointBounds
     tau: JointBounds
+    jerk: JointBounds
     base_force: float = float("inf")
     base_moment: float = float("inf")
     base_attitude: float = float("inf")
-    jerk: JointBounds | None = None
 
     @property
     def needs_dynamics(self) -> bool:
@@ -87,15 +83,9 @@ class Problem:
         config: the problem with every default filled in, JSON-ready.
         overrides: the ``--set`` overrides applied to the file's data, canonical PATH ->
             parsed VALUE, in the order given (empty when none).
-        objectives: every objective of a multi-objective problem (or one that is not a jerk
-            kind), in the file's order; empty when ``objective`` alone is minimised.
-        judgements: the last `JUDGEMENTS_KEPT` motions its `LimitSet`s judged from a cold
-            start, and their grid motions, shared by all of them
-            (`jerkplan.limits.limit_set`): a run judges its answer several times (the
-            certificate, the polish's start, the infeasibility list, the report) and every
-            one after the first by the same rule reads it, by another rule its samples.
-            Not a field of the problem: not compared, not copied by `dataclasses.replace`
-            (the new problem starts empty), pickled empty.
+        objectives: every objective of a multi-objective problem (or of a list of one, or
+            the one that is not a jerk kind), in the file's order; empty when ``objective``
+            alone is minimised (`minimised` names the one a one-objective solve minimises).
     """
 
     path: Path
@@ -109,17 +99,17 @@ class Problem:
     config: dict[str, Any] = field(default_factory=dict)
     overrides: dict[str, Any] = field(default_factory=dict)
     objectives: tuple[str, ...] = ()
-    judgements: Memo = field(
-        default_factory=lambda: Memo(2 * JUDGEMENTS_KEPT),
-        init=False,
-        repr=False,
-        compare=False,
-    )
 
     @property
     def has_front(self) -> bool:
-        """Whether solving this problem gives a Pareto front (not one jerk objective)."""
-        return bool(self.objectives)
+        """Whether solving this problem gives a Pareto front: it lists several objectives."""
+        return len(self.objectives) > 1
+
+    @property
+    def minimised(self) -> str:
+        """The objective a one-objective solve minimises and result.json's ``objective.kind``:
+        the one objective the file names (any kind), else ``objective`` (a front's jerk one)."""
+        return self.objectives[0] if len(self.objectives) == 1 else self.objective
 
     @property
     def joint_names(self) -> tuple[str, ...]:

@@ -26,7 +26,7 @@ import yaml
 
 from jerkplan.errors import InputError
 from jerkplan.problem.schema_errors import format_field, model_at
-from jerkplan.problem.yaml_source import FieldPath, YamlDocument
+from jerkplan.problem.yaml_source import FieldPath, YamlDocument, parse_yaml_value
 
 MAX_VALUE_LENGTH = 10_000
 """Longest VALUE text accepted, in characters."""
@@ -104,7 +104,7 @@ def parse_override(text: str) -> Override:
         InputError: no ``=``, a PATH that is not a dotted field path, or a VALUE that is not
             one YAML value (named as ``--set TEXT``).
     """
-    where = f"--set {text}"
+    where = f"--set {text if len(text) <= 80 else text[:75] + ' ...'}"
     path_text, equals, value_text = text.partition("=")
     if not equals:
         raise InputError(
@@ -122,10 +122,9 @@ def parse_override(text: str) -> Override:
     if len(value_text) > MAX_VALUE_LENGTH:
         raise InputError(f"value longer than {MAX_VALUE_LENGTH} characters", field=where)
     try:
-        value = yaml.safe_load(value_text)
-    except yaml.YAMLError as exc:
-        problem = getattr(exc, "problem", None) or "not valid YAML"
-        raise InputError(f"the value is not valid YAML: {problem}", field=where) from None
+        value = parse_yaml_value(value_text)  # bounded: depth, values, aliases, digits
+    except ValueError as exc:
+        raise InputError(f"the value is {exc}", field=where) from None
     _check_plain(value, where)
     return Override(text=text, path=path, value=value)
 

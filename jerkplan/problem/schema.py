@@ -6,7 +6,7 @@ resolves it against the robot (joint counts, defaults from the URDF) into a `Pro
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
@@ -22,10 +22,10 @@ from jerkplan.problem.values import (
     PerJoint,
     Vector3,
 )
+from jerkplan.trajectory.objectives import ObjectiveKind
 
-ObjectiveKind = Literal["segment-peak-sum", "peak", "squared-integral"]
 DynamicObjectiveKind = Literal["base-attitude", "base-attitude-final", "base-moment", "effort"]
-JERK_OBJECTIVES: tuple[str, ...] = ("segment-peak-sum", "peak", "squared-integral")
+JERK_OBJECTIVES: tuple[str, ...] = get_args(ObjectiveKind)
 DYNAMIC_OBJECTIVES: tuple[str, ...] = (
     "base-attitude",
     "base-attitude-final",
@@ -112,8 +112,11 @@ class ProblemFile(_Strict):
     @model_validator(mode="before")
     @classmethod
     def _front_preset(cls, data: Any) -> Any:
-        """A problem with any objective but one jerk kind defaults to the ``front`` preset."""
-        if not isinstance(data, dict) or data.get("objective") in (None, *JERK_OBJECTIVES):
+        """A problem with several objectives defaults to the ``front`` preset."""
+        if not isinstance(data, dict):
+            return data
+        objective = data.get("objective")
+        if not isinstance(objective, list) or len(objective) < 2:
             return data
         ga = data.get("ga")
         if ga is None:

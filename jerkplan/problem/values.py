@@ -7,9 +7,9 @@ Each raises `SubfieldError` so that an error inside a list or mapping keeps its 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Annotated, Any
+from typing import Annotated, Any, TypeVar
 
 import numpy as np
 from pydantic import BeforeValidator, PlainSerializer
@@ -18,6 +18,7 @@ from jerkplan.problem.expressions import MAX_MAGNITUDE as EXPRESSION_MAX_MAGNITU
 from jerkplan.problem.expressions import ExpressionError, parse_number
 
 Path = tuple[str | int, ...]
+T = TypeVar("T")
 
 
 class SubfieldError(ValueError):
@@ -206,10 +207,25 @@ def _serialise(value: Any) -> Any:
     return value
 
 
-PerJoint = Annotated[PerJointValue, BeforeValidator(_per_joint)]
+def _whole_field(parse: Callable[[object, Path], T]) -> Callable[[object], T]:
+    """``parse`` at the field's own place, as a validator of one argument.
+
+    pydantic before 2.7 passes its ``ValidationInfo`` to any validator with a second
+    positional parameter, which would arrive here as the path.
+    """
+
+    def validate(value: object) -> T:
+        return parse(value, ())
+
+    return validate
+
+
+PerJoint = Annotated[PerJointValue, BeforeValidator(_whole_field(_per_joint))]
 Bound = Annotated[Interval, BeforeValidator(_bound), PlainSerializer(_serialise)]
-IntervalField = Annotated[Interval, BeforeValidator(_interval), PlainSerializer(_serialise)]
+IntervalField = Annotated[
+    Interval, BeforeValidator(_whole_field(_interval)), PlainSerializer(_serialise)
+]
 Durations = Annotated[PerJointValue, BeforeValidator(_durations)]
 Vector3 = Annotated[tuple[float, float, float], BeforeValidator(_vector3)]
 Inertia = Annotated[tuple[tuple[float, float, float], ...], BeforeValidator(_inertia)]
-Number = Annotated[float, BeforeValidator(_number)]
+Number = Annotated[float, BeforeValidator(_whole_field(_number))]

@@ -317,6 +317,26 @@ def _parse_yaml(text: str) -> tuple[Any, dict[FieldPath, int]]:
         loader.dispose()
 
 
+def parse_yaml_value(text: str) -> Any:
+    """One YAML value from ``text`` (a ``--set`` VALUE), within this module's limits of
+    depth, values and integer digits.
+
+    Raises:
+        ValueError: not valid YAML or over a limit; the message says which, in one line.
+    """
+    try:
+        data, _ = _parse_yaml(text)
+    except _RefusedError as exc:
+        raise ValueError(f"not accepted: {exc.message}") from None
+    except yaml.MarkedYAMLError as exc:
+        raise ValueError(f"not valid YAML: {exc.problem or 'invalid YAML'}") from None
+    except yaml.YAMLError:
+        raise ValueError("not valid YAML") from None
+    except (TypeError, OverflowError) as exc:  # a scalar the constructor rejects
+        raise ValueError(f"not valid YAML: {exc}") from None
+    return data
+
+
 def _refuse_constant(name: str) -> float:
     raise _RefusedError(f"{name} is not a number jerkplan accepts")
 
@@ -423,6 +443,7 @@ __all__ = [
     "MAX_NODES",
     "FieldPath",
     "YamlDocument",
+    "parse_yaml_value",
     "read_input_text",
     "read_yaml_mapping",
 ]

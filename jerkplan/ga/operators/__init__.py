@@ -1,1 +1,1 @@
-"""GA operators, one module per kind, plus ``shade``; contracts in ``operators.base``."""
+"""GA operators: one module per kind, plus ``lshade`` and ``cma``; contracts in ``base``."""

@@ -29,12 +29,6 @@ class UniformSettings(OperatorSettings):
     swap: float = Field(0.5, ge=0.0, le=1.0, description="per-gene swap probability")
 
 
-class PointSettings(OperatorSettings):
-    """probability: chance a mating is crossed."""
-
-    probability: float = Field(0.9, ge=0.0, le=1.0, description="crossover probability per mating")
-
-
 def _coin(rng: np.random.Generator, n: int, p: float) -> NDArray[np.bool_]:
     """Shape (n,): True with probability p."""
     out: NDArray[np.bool_] = rng.random(int(n)) < p
@@ -54,29 +48,6 @@ def uniform(
     _, n, L = parents.shape
     crossed = _coin(rng, n, settings.probability)
     mask = (rng.random((n, L)) < settings.swap) & crossed[:, None]
-    return _apply_mask(parents, mask)
-
-
-def one_point(
-    rng: np.random.Generator, parents: Genome, context: Context, settings: PointSettings
-) -> Genome:
-    """Swap the tails after one cut in 1..L-1. (2, n, L)."""
-    _, n, L = parents.shape
-    crossed = _coin(rng, n, settings.probability)
-    cut = rng.integers(1, max(L, 2), size=n)
-    mask = (np.arange(L)[None, :] >= cut[:, None]) & crossed[:, None]
-    return _apply_mask(parents, mask)
-
-
-def two_point(
-    rng: np.random.Generator, parents: Genome, context: Context, settings: PointSettings
-) -> Genome:
-    """Swap the genes between two cuts i < j in 0..L. (2, n, L)."""
-    _, n, L = parents.shape
-    crossed = _coin(rng, n, settings.probability)
-    cuts = np.sort(rng.integers(0, L + 1, size=(n, 2)), axis=1)
-    pos = np.arange(L)[None, :]
-    mask = (pos >= cuts[:, :1]) & (pos < cuts[:, 1:]) & crossed[:, None]
     return _apply_mask(parents, mask)
 
 
@@ -125,26 +96,6 @@ def sbx(
     flip = rng.random((n, L)) < 0.5
     c1, c2 = np.where(flip, c2, c1), np.where(flip, c1, c2)
     return np.stack([np.where(active, c1, a), np.where(active, c2, b)])
-
-
-class BLXSettings(OperatorSettings):
-    """Blend crossover BLX-alpha: each gene uniform on the parents' interval widened by alpha."""
-
-    probability: float = Field(0.9, ge=0.0, le=1.0, description="crossover probability per mating")
-    alpha: float = Field(0.5, ge=0.0, le=2.0, description="widening of the parents' interval")
-
-
-def blend(
-    rng: np.random.Generator, parents: Genome, context: Context, settings: BLXSettings
-) -> Genome:
-    """BLX-alpha on [0, 1] genomes, children clipped to the box. (2, n, L)."""
-    a, b = parents[0], parents[1]
-    _, n, L = parents.shape
-    lo, d = np.minimum(a, b), np.abs(a - b)
-    crossed = _coin(rng, n, settings.probability)[:, None]
-    u = rng.random((2, n, L))
-    kids = np.clip(lo - settings.alpha * d + u * (1.0 + 2.0 * settings.alpha) * d, 0.0, 1.0)
-    return np.where(crossed, kids, parents)
 
 
 class DESettings(OperatorSettings):
@@ -196,32 +147,11 @@ OPERATORS = (
         description="uniform crossover with a random template",
     ),
     CrossoverOperator(
-        name="one-point",
-        settings_model=PointSettings,
-        encodings=ALL_ENCODINGS,
-        function=one_point,
-        description="one-point crossover",
-    ),
-    CrossoverOperator(
-        name="two-point",
-        settings_model=PointSettings,
-        encodings=ALL_ENCODINGS,
-        function=two_point,
-        description="two-point crossover",
-    ),
-    CrossoverOperator(
         name="sbx",
         settings_model=SBXSettings,
         encodings=REAL_ENCODING,
         function=sbx,
         description="simulated binary crossover",
-    ),
-    CrossoverOperator(
-        name="blend",
-        settings_model=BLXSettings,
-        encodings=REAL_ENCODING,
-        function=blend,
-        description="blend crossover BLX-alpha",
     ),
     CrossoverOperator(
         name="de",

@@ -1,14 +1,13 @@
 """Mutation operators. Genomes (n, L) in, genomes (n, L) out, dtype kept.
 
 Rates left at ``None`` default to 1/L, one changed gene per genome on average.
-Real-coded mutations work in the unit box and keep genes in [0, 1]; their step size may be
-annealed linearly over the run (``*_final`` settings, reached at the last generation).
+The real-coded mutation works in the unit box and keeps genes in [0, 1]; its distribution
+index may be annealed linearly over the run (``eta_final``, reached at the last generation).
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import NDArray
 from pydantic import Field
 
 from jerkplan.ga.operators.base import (
@@ -79,33 +78,6 @@ def polynomial(
     return np.where(hit, np.clip(y + dq, 0.0, 1.0), y)
 
 
-class GaussianSettings(OperatorSettings):
-    """sigma: standard deviation as a fraction of each parameter's range."""
-
-    probability: float | None = Field(
-        None, ge=0.0, le=1.0, description="per-gene probability (None = 1/L)"
-    )
-    sigma: float = Field(0.1, gt=0.0, le=1.0, description="step at the start (fraction of range)")
-    sigma_final: float | None = Field(None, gt=0.0, le=1.0, description="step at the end")
-
-
-def _reflect(y: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Fold values into [0, 1] by reflection at the bounds."""
-    m = np.mod(y, 2.0)
-    return np.where(m > 1.0, 2.0 - m, m)
-
-
-def gaussian(
-    rng: np.random.Generator, genomes: Genome, context: Context, settings: GaussianSettings
-) -> Genome:
-    """Add N(0, sigma^2) to selected genes, reflected into [0, 1]. (n, L) float64."""
-    y = np.asarray(genomes, dtype=np.float64)
-    sigma = _annealed(settings.sigma, settings.sigma_final, context.progress)
-    hit = rng.random(y.shape) < _rate(settings.probability, y.shape[1])
-    step = sigma * rng.standard_normal(y.shape)
-    return np.where(hit, _reflect(y + step), y)
-
-
 OPERATORS = (
     MutationOperator(
         name="bit-flip",
@@ -120,13 +92,6 @@ OPERATORS = (
         encodings=REAL_ENCODING,
         function=polynomial,
         description="bounded polynomial mutation",
-    ),
-    MutationOperator(
-        name="gaussian",
-        settings_model=GaussianSettings,
-        encodings=REAL_ENCODING,
-        function=gaussian,
-        description="Gaussian mutation, reflected at the bounds",
     ),
     MutationOperator(
         name="none",

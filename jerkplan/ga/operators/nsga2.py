@@ -1,27 +1,15 @@
 """NSGA-II (Deb, Pratap, Agarwal and Meyarivan 2002): its survival and its mating selection.
 
-Selection ``shuffled-tournament``: binary tournaments whose contestants are consecutive
-pairs of random permutations of the population (as Deb's reference code does: every
-individual enters exactly two tournaments per generation of P parents), the smaller rank
-winning; in a front run the rank is the crowded-comparison order, so this is NSGA-II's
-crowded tournament selection.
-
-Selection ``dominance-tournament``: the same pairs, judged as in Deb's reference
-implementation of NSGA-II (the KanGAL ``nsga2`` C code, ``tselect.c``, whose ``tournament``
-calls ``check_dominance``, i.e. constrained domination, then compares ``crowd_dist``): the
-contestant that constrained-dominates the other wins (feasible over infeasible, the smaller
-violation among infeasible ones, Pareto domination among feasible ones); when neither
-dominates, the larger crowding distance wins, whichever fronts they are in; equal crowding
-is a fair coin. The winners of consecutive tournaments are mated, as in that code's
-``selection``. pymoo's NSGA-II mates the same way (``comp_by_dom_and_crowding``).
-
-Selection ``crowded-tournament``: the same pairs and pairing, judged by the paper's crowded
-comparison (the lower front, then the larger crowding distance; then the lower index).
-
-Both read the engine's ``FrontRecord`` (``needs_front``): in a front run, each survivor's
-crowding within its front of the parents-and-offspring pool, before survival cut that front
-(Deb et al. 2002's main loop; ``shuffled-tournament``'s ranks recompute it on the
-survivors), and they judge by constrained domination whatever ``constraint_handling``.
+Selection ``crowded-tournament``: binary tournaments whose contestants are consecutive pairs
+of random permutations of the population (as Deb's reference code does: every individual
+enters exactly two tournaments per generation of P parents), judged by the paper's crowded
+comparison (the lower front, then the larger crowding distance; then the lower index). The
+winners of consecutive tournaments are mated, as in that code's ``selection``. It reads the
+engine's ``FrontRecord`` (``needs_front``): in a front run, each survivor's crowding within
+its front of the parents-and-offspring pool, before survival cut that front (Deb et al.
+2002's main loop), and it judges by constrained domination whatever ``constraint_handling``.
+(bench/operators.py holds the two matings bench_pareto compares it with: the preset's
+earlier one and the reference code's tournament by domination.)
 
 Survival ``nsga2``:
 The next population is the best P of parents and offspring together under Deb's
@@ -64,44 +52,12 @@ def nsga2(rng: np.random.Generator, pool: Pool, settings: NoSettings) -> Indices
     return pareto.nsga2_select(F, cv, pool.size)
 
 
-def _contestants(rng: np.random.Generator, P: int, n: int) -> tuple[Indices, Indices]:
+def contestants(rng: np.random.Generator, P: int, n: int) -> tuple[Indices, Indices]:
     """The n pairs (a, b), each (n,): consecutive entries of random permutations of 0..P-1."""
     needed = 2 * n
     perms = -(-needed // P)
     order = np.concatenate([rng.permutation(P) for _ in range(perms)])[:needed]
     return order[0::2], order[1::2]
-
-
-def shuffled_tournament(
-    rng: np.random.Generator, ranks: Indices, n: int, settings: NoSettings
-) -> Indices:
-    """n winners of binary tournaments between consecutive entries of random permutations."""
-    P = ranks.shape[0]
-    if P == 1:
-        return np.zeros(n, dtype=np.intp)
-    a, b = _contestants(rng, P, n)
-    return np.where(ranks[a] <= ranks[b], a, b).astype(np.intp)
-
-
-def dominance_tournament(
-    rng: np.random.Generator, ranks: Indices, n: int, front: FrontRecord, settings: NoSettings
-) -> Indices:
-    """n winners of Deb's reference-code tournaments over two-permutation pairs, shape (n,).
-
-    a beats b when a constrained-dominates b (and b beats a the other way round); otherwise
-    the larger crowding distance wins; equal crowding is decided by a coin, drawn for every
-    tournament (one ``rng.random(n)``) so the stream does not depend on the outcomes. The
-    winners of tournaments 2k and 2k + 1 are mated (:func:`consecutive_pairs`).
-    """
-    P = ranks.shape[0]
-    if P == 1:
-        return np.zeros(n, dtype=np.intp)
-    a, b = _contestants(rng, P, n)
-    coin = rng.random(n) <= 0.5
-    dom = pareto.domination_matrix(front.objectives, front.violation)
-    crowd = front.crowding
-    a_wins = dom[a, b] | (~dom[b, a] & ((crowd[a] > crowd[b]) | ((crowd[a] == crowd[b]) & coin)))
-    return consecutive_pairs(np.where(a_wins, a, b).astype(np.intp))
 
 
 def crowded_tournament(
@@ -117,7 +73,7 @@ def crowded_tournament(
     P = ranks.shape[0]
     if P == 1:
         return np.zeros(n, dtype=np.intp)
-    a, b = _contestants(rng, P, n)
+    a, b = contestants(rng, P, n)
     fronts = pareto.front_ranks(front.objectives, front.violation)
     order = np.lexsort((np.arange(P), -front.crowding, fronts))
     place = np.empty(P, dtype=np.intp)
@@ -139,22 +95,6 @@ def consecutive_pairs(winners: Indices) -> Indices:
 
 
 OPERATORS: tuple[SelectionOperator[NoSettings] | SurvivalOperator[NoSettings], ...] = (
-    SelectionOperator(
-        name="shuffled-tournament",
-        settings_model=NoSettings,
-        encodings=ALL_ENCODINGS,
-        function=shuffled_tournament,
-        description="binary tournaments over two random permutations (NSGA-II's mating)",
-    ),
-    SelectionOperator(
-        name="dominance-tournament",
-        settings_model=NoSettings,
-        encodings=ALL_ENCODINGS,
-        function=dominance_tournament,
-        needs_front=True,
-        description="two-permutation binary tournaments by constrained domination, then "
-        "crowding, then a coin, Deb's code's pairs (Deb's NSGA-II reference code)",
-    ),
     SelectionOperator(
         name="crowded-tournament",
         settings_model=NoSettings,

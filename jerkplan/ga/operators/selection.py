@@ -36,56 +36,6 @@ def tournament(
     return out
 
 
-class RankingSettings(OperatorSettings):
-    """pressure: expected copies of the best individual under linear ranking, in [1, 2]."""
-
-    pressure: float = Field(1.5, ge=1.0, le=2.0, description="selection pressure s")
-
-
-def linear_ranking(
-    rng: np.random.Generator, ranks: NDArray[np.intp], n: int, settings: RankingSettings
-) -> NDArray[np.intp]:
-    """Baker's linear ranking: P(rank r) = (s - 2 (s - 1) r / (P - 1)) / P. Shape (n,)."""
-    P = ranks.shape[0]
-    s = settings.pressure
-    if P == 1:
-        return np.zeros(n, dtype=np.intp)
-    p = (s - 2.0 * (s - 1.0) * ranks.astype(np.float64) / (P - 1)) / P
-    return rng.choice(P, size=n, p=p / p.sum()).astype(np.intp)
-
-
-def uniform_random(
-    rng: np.random.Generator, ranks: NDArray[np.intp], n: int, settings: NoSettings
-) -> NDArray[np.intp]:
-    """Uniform random parents with replacement (pressure left to replacement). Shape (n,)."""
-    return rng.integers(0, ranks.shape[0], size=n).astype(np.intp)
-
-
-_BASIC: tuple[SelectionOperator[Any], ...] = (
-    SelectionOperator(
-        name="tournament",
-        settings_model=TournamentSettings,
-        encodings=ALL_ENCODINGS,
-        function=tournament,
-        description="k-way tournament on rank (Deb's rules by default)",
-    ),
-    SelectionOperator(
-        name="ranking",
-        settings_model=RankingSettings,
-        encodings=ALL_ENCODINGS,
-        function=linear_ranking,
-        description="linear ranking (roulette wheel over ranks)",
-    ),
-    SelectionOperator(
-        name="random",
-        settings_model=NoSettings,
-        encodings=ALL_ENCODINGS,
-        function=uniform_random,
-        description="uniform random parents",
-    ),
-)
-
-
 def permutation(
     rng: np.random.Generator, ranks: NDArray[np.intp], n: int, settings: NoSettings
 ) -> NDArray[np.intp]:
@@ -96,7 +46,13 @@ def permutation(
 
 
 OPERATORS: tuple[SelectionOperator[Any], ...] = (
-    *_BASIC,
+    SelectionOperator(
+        name="tournament",
+        settings_model=TournamentSettings,
+        encodings=ALL_ENCODINGS,
+        function=tournament,
+        description="k-way tournament on rank (Deb's rules by default)",
+    ),
     SelectionOperator(
         name="permutation",
         settings_model=NoSettings,

@@ -1,6 +1,7 @@
 """PNG figures of a jerkplan result: :func:`write_plots` draws every figure the result allows.
 
-Figures (file ``<name>.png`` in the output folder; pixel size at 150 dpi):
+Figures (file ``<stem>-<name>.png`` in the output folder, after the result's CSV stem, so
+that two results never mix their figures in one folder; pixel size at 150 dpi):
 
 ======================  ============  ====================================================
 name                    pixels        needs
@@ -38,7 +39,7 @@ from jerkplan.output.plots import base, joints, motion, motion_data, overview, s
 from jerkplan.output.plots._common import DPI, SIZE_DOUBLE, SIZE_OVERVIEW, SIZE_SINGLE, save_png
 from jerkplan.output.result_data import ResultData
 
-__all__ = ["FIGURES", "FigureSpec", "PlotReport", "pixel_size", "write_plots"]
+__all__ = ["FIGURES", "FigureSpec", "PlotReport", "figure_path", "pixel_size", "write_plots"]
 
 
 @dataclass(frozen=True)
@@ -46,7 +47,7 @@ class FigureSpec:
     """One figure: its file stem, its size [in], why a result cannot feed it, how to draw it.
 
     Attributes:
-        name: file stem, stable (``joint_velocity`` -> ``joint_velocity.png``).
+        name: the figure's name, stable (``joint_velocity`` -> ``<stem>-joint_velocity.png``).
         size: figure size in inches; pixels = size * DPI.
         missing: the reason the result cannot feed the figure, or None when it can.
         draw: builds the figure (only called when ``missing`` returned None).
@@ -89,6 +90,11 @@ FIGURES: tuple[FigureSpec, ...] = (
     FigureSpec("overview", SIZE_OVERVIEW, _always, overview.overview_figure),
     FigureSpec("motion", motion.SIZE_MOTION, motion_data.missing_motion, motion.motion_figure),
 )
+
+
+def figure_path(result: ResultData, out_dir: Path, name: str, suffix: str = ".png") -> Path:
+    """``out_dir / <stem>-<name><suffix>``, the stem the result's CSV's."""
+    return Path(out_dir) / f"{result.csv_path.stem}-{name}{suffix}"
 
 
 def pixel_size(spec: FigureSpec) -> tuple[int, int]:
@@ -151,7 +157,7 @@ def write_plots(
             report.skipped.append((spec.name, reason))
             continue
         fig = spec.draw(result)
-        path = out_dir / f"{spec.name}.png"
+        path = figure_path(result, out_dir, spec.name)
         try:
             save_png(fig, path)
         except PermissionError as exc:

@@ -69,19 +69,15 @@ def _short(text: str, width: int = 48) -> str:
 
 def describe(result: ResultData) -> tuple[str, str]:
     """(who, what): the robot name (else the CSV name), then CSV name, objective and status."""
-    s = result.summary
+    document = result.document
     who = _short(result.csv_path.name)
     details: list[str] = []
-    if s is not None and s.robot_name:
+    if document is not None:
         details.append(who)
-        who = _short(s.robot_name)
-    if s is not None:
-        if s.objective_value is not None:
-            details.append(f"{_short(s.objective_kind or 'objective', 24)} {s.objective_value:.4g}")
-        elif s.objective_kind:
-            details.append(f"objective {_short(s.objective_kind, 24)}")
-        if s.status:
-            details.append(_short(s.status, 16))
+        who = _short(document.robot.name)
+        objective = document.objective
+        details.append(f"{_short(objective.kind, 24)} {objective.value:.4g}")
+        details.append(_short(document.status, 16))
     return who, " · ".join(details)
 
 
@@ -93,7 +89,7 @@ def set_title(fig: Figure, quantity: str, result: ResultData, extra: str = "") -
     who, what = describe(result)
     lines = [f"{quantity} — {who}", *(x for x in (what, extra) if x)]
     text = fig.suptitle("\n".join(lines), fontsize=11)
-    status = result.summary.status if result.summary is not None else None
+    status = result.document.status if result.document is not None else None
     if status in ("infeasible", "interrupted"):
         text.set_color("#b00000")
 
@@ -216,10 +212,9 @@ BINDS_COLOR = "crimson"
 def binding_instant(result: ResultData, kind: str | None) -> tuple[int | None, float, float] | None:
     """Where limit ``kind`` binds: (joint index or None for a norm, time [s], value), from
     the ``peak`` of result.json's limit entry; None when it does not bind (or no record)."""
-    summary = result.summary
-    if kind is None or summary is None or summary.document is None:
+    if kind is None or result.document is None:
         return None
-    entry = summary.document.limits.get(kind)
+    entry = result.document.limits.get(kind)
     if entry is None or entry.peak is None or entry.worst_margin is None:
         return None
     peak = entry.peak

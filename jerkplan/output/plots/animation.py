@@ -9,6 +9,7 @@ rendered into memory and the GIF written atomically (:mod:`jerkplan.output.atomi
 
 from __future__ import annotations
 
+import math
 import tempfile
 from pathlib import Path
 
@@ -40,14 +41,16 @@ __all__ = [
     "GIF_FRAMES",
     "GIF_SIZE",
     "animation_frames",
+    "frame_delay_cs",
     "motion_gif_bytes",
     "write_motion_gif",
     "write_result_gif",
 ]
 
-#: Frames of the GIF by default, and its frame rate [1/s]: 3 s of animation.
+#: Frames of the GIF by default.
 GIF_FRAMES = 36
-GIF_FPS = 12
+#: Shortest frame delay [1/100 s]: browsers show a GIF frame shorter than 2 cs for 10 cs.
+MIN_DELAY_CS = 2
 #: Size [in] and resolution of the GIF: 640 x 400 px per frame.
 GIF_SIZE = (8.0, 5.0)
 GIF_DPI = 80
@@ -62,12 +65,39 @@ def animation_frames(motion: RobotMotion, frames: int) -> np.ndarray[tuple[int],
     return motion.sample_at(times)
 
 
+def frame_delay_cs(motion: RobotMotion, frames: int, speed: float = 1.0) -> int:
+    """The delay of each frame, in 1/100 s (GIF's unit), so that the GIF plays the motion
+    ``speed`` times as fast as it is (1 = real time): the motion's duration / speed over
+    ``frames - 1`` intervals, rounded to the centisecond, at least `MIN_DELAY_CS`."""
+    duration = float(motion.times[-1] - motion.times[0])
+    return max(MIN_DELAY_CS, round(100.0 * duration / (speed * (frames - 1))))
+
+
+class _Delayed(PillowWriter):
+    """PillowWriter with the frame delay in whole centiseconds (it rounds 1000 / fps down)."""
+
+    def __init__(self, delay_cs: int) -> None:
+        super().__init__(fps=max(1, round(100 / delay_cs)))  # finish() uses delay_cs
+        self.delay_cs = delay_cs
+
+    def finish(self) -> None:
+        frames = self._frames  # type: ignore[attr-defined]
+        frames[0].save(
+            self.outfile, save_all=True, append_images=frames[1:],
+            duration=10 * self.delay_cs, loop=0,
+        )  # fmt: skip
+
+
 def motion_gif_bytes(
-    motion: RobotMotion, *, frames: int = GIF_FRAMES, fps: int = GIF_FPS, title: str = ""
+    motion: RobotMotion, *, frames: int = GIF_FRAMES, speed: float = 1.0, title: str = ""
 ) -> bytes:
-    """The animated GIF of ``motion`` with ``frames`` frames, as bytes (see the module)."""
+    """The animated GIF of ``motion`` with ``frames`` frames, as bytes (see the module);
+    it plays ``speed`` times real time (`frame_delay_cs`), which its title says unless 1."""
     if not 2 <= frames <= MAX_FRAMES:
         raise InputError(f"expected 2 to {MAX_FRAMES} frames, found {frames}", field="frames")
+    if not (math.isfinite(speed) and 0.01 <= speed <= 100.0):
+        raise InputError(f"expected a speed in [0.01, 100], found {speed:g}", field="speed")
+    delay = frame_delay_cs(motion, frames, speed)
     views = views_of(motion)
     fig = Figure(figsize=GIF_SIZE, dpi=GIF_DPI, layout="constrained")
     FigureCanvasAgg(fig)  # a canvas whose pixels can be read back
@@ -86,18 +116,18 @@ def motion_gif_bytes(
         ax.set_aspect("equal", adjustable="box")
         poses.append(draw_pose(ax, motion, corners, 0, view, "#1f5f8b", zorder=4.5))
     draw_turn(strip, motion, motion.times[[0]])
-    strip.set_ylabel("base turn [deg]", fontsize=9)
+    strip.set_ylabel("base turn [rad]", fontsize=9)
     (cursor,) = strip.plot([], [], "o", ms=7, color="#1f5f8b", mec=INK, zorder=4)
     turn = motion.base_turn()
     sign = "+" if motion.planar else ""  # a signed yaw, or an angle from the start
-    label = fig.suptitle("t = 0.00 s, base turn +0.00°", fontsize=10)
+    label = fig.suptitle("t = 0.00 s, base turn +0.000 rad", fontsize=10)
     fig.canvas.draw()  # lay out once; every frame keeps that layout
     fig.set_layout_engine("none")
     moving: list[Artist] = [cursor, label, *(a for pair in poses for a in pair if a is not None)]
     _freeze_background(fig, moving)
     with tempfile.TemporaryDirectory(prefix="jerkplan-gif-") as folder:
         path = Path(folder) / "motion.gif"
-        writer = PillowWriter(fps=fps)
+        writer = _Delayed(delay)
         with writer.saving(fig, str(path), dpi=GIF_DPI):
             for sample in samples:
                 s = int(sample)
@@ -107,7 +137,10 @@ def motion_gif_bytes(
                         patch.set_xy(box_xy(motion, corners, s, view))
                 cursor.set_data([motion.times[s]], [turn[s]])
                 head = f"{title} — " if title else ""
-                label.set_text(f"{head}t = {motion.times[s]:.2f} s, base turn {turn[s]:{sign}.2f}°")
+                if speed != 1.0:
+                    head += f"{speed:g}x real time — "
+                angle = f"{turn[s]:{sign}.3f} rad"
+                label.set_text(f"{head}t = {motion.times[s]:.2f} s, base turn {angle}")
                 writer.grab_frame()
         return path.read_bytes()
 
@@ -132,9 +165,11 @@ def _freeze_background(fig: Figure, moving: list[Artist]) -> None:
         artist.set_visible(True)
 
 
-def write_result_gif(result: ResultData, folder: Path, *, frames: int | None = None) -> Path:
-    """``motion.gif`` of a result into ``folder`` (``frames`` default ``GIF_FRAMES``);
-    returns the file written.
+def write_result_gif(
+    result: ResultData, folder: Path, *, frames: int | None = None, speed: float = 1.0
+) -> Path:
+    """``<stem>-motion.gif`` of a result into ``folder`` (``frames`` default ``GIF_FRAMES``),
+    playing ``speed`` times real time; returns the file written.
 
     Raises:
         InputError: the result cannot feed the motion (no result.json, a robot that does not
@@ -142,8 +177,8 @@ def write_result_gif(result: ResultData, folder: Path, *, frames: int | None = N
     """
     motion = motion_from_result(result)
     count = GIF_FRAMES if frames is None else frames
-    return write_motion_gif(motion, Path(folder) / "motion.gif", frames=count,
-                            title=motion.robot_name)  # fmt: skip
+    path = Path(folder) / f"{result.csv_path.stem}-motion.gif"
+    return write_motion_gif(motion, path, frames=count, speed=speed, title=motion.robot_name)
 
 
 def write_motion_gif(
@@ -151,7 +186,7 @@ def write_motion_gif(
     path: Path,
     *,
     frames: int = GIF_FRAMES,
-    fps: int = GIF_FPS,
+    speed: float = 1.0,
     title: str = "",
 ) -> Path:
     """Write ``motion``'s animated GIF to ``path`` atomically; returns ``path``.
@@ -159,7 +194,7 @@ def write_motion_gif(
     Raises:
         InputError: ``frames`` outside 2..400, or ``path`` cannot be written.
     """
-    data = motion_gif_bytes(motion, frames=frames, fps=fps, title=title)
+    data = motion_gif_bytes(motion, frames=frames, speed=speed, title=title)
     path = Path(path)
     try:
         write_files_atomically([(path, data)])

@@ -43,13 +43,13 @@ def missing_reaction(result: ResultData) -> str | None:
 
 def reaction_panels(result: ResultData) -> list[tuple[str, FloatArray, float | None, str]]:
     """(axis label, samples shape (N,), limit, limit kind) of the force and moment norms."""
-    s = result.summary
+    limits = result.document.config.limits if result.document is not None else None
     panels: list[tuple[str, FloatArray, float | None, str]] = []
     if result.base_force is not None:
-        limit = s.base_force_limit if s is not None else None
+        limit = limits.base_force if limits is not None else None
         panels.append(("base force |F| [N]", result.base_force, limit, "base_force"))
     if result.base_moment is not None:
-        limit = s.base_moment_limit if s is not None else None
+        limit = limits.base_moment if limits is not None else None
         panels.append(("base moment |M| [N m]", result.base_moment, limit, "base_moment"))
     return panels
 
@@ -100,7 +100,7 @@ def missing_motion(result: ResultData) -> str | None:
 
 
 def attitude_change(result: ResultData) -> tuple[str, FloatArray] | None:
-    """(axis label, shape (N,) attitude change from the start in deg), or None.
+    """(axis label, shape (N,) attitude change from the start in rad), or None.
 
     A base that turns about z only (a planar motion) shows its signed yaw change, from the
     quaternions; otherwise the ``base_attitude`` column (rad, the rotation angle from the
@@ -111,14 +111,14 @@ def attitude_change(result: ResultData) -> tuple[str, FloatArray] | None:
         rx, ry, rz, rw = relative
         if np.nanmax(np.abs(rx)) < PLANAR_TOL and np.nanmax(np.abs(ry)) < PLANAR_TOL:
             yaw = np.unwrap(2.0 * np.arctan2(rz, rw))
-            return "base yaw change [deg]", np.rad2deg(yaw)
+            return "base yaw change [rad]", yaw
     if result.base_attitude is not None:
-        return "base attitude change [deg]", np.rad2deg(result.base_attitude)
+        return "base attitude change [rad]", result.base_attitude
     if relative is None:
         return None
     rx, ry, rz, rw = relative
     angle = 2.0 * np.arctan2(np.sqrt(rx**2 + ry**2 + rz**2), np.abs(rw))
-    return "base rotation from start [deg]", np.rad2deg(angle)
+    return "base rotation from start [rad]", angle
 
 
 def _relative_rotation(result: ResultData) -> FloatArray | None:
@@ -144,18 +144,16 @@ def motion_figure(result: ResultData) -> Figure:
     attitude = attitude_change(result)
     n_panels = int(attitude is not None) + int(result.base_position is not None)
     axes = list(fig.subplots(n_panels, 1, sharex=True, squeeze=False)[:, 0])
-    s = result.summary
+    document = result.document
     if attitude is not None:
         ax = axes.pop(0)
-        label, degrees = attitude
-        t, v = broken(result.time, degrees, result.segment)
+        label, angle = attitude
+        t, v = broken(result.time, angle, result.segment)
         ax.plot(t, v, color=INK, lw=LINE_WIDTH)
-        limit = s.base_attitude_limit if s is not None else None
+        limit = document.config.limits.base_attitude if document is not None else None
         signed = label.startswith("base yaw")
-        limited = scalar_limit(
-            ax, None if limit is None else float(np.rad2deg(limit)), symmetric=signed
-        )
-        binds = not signed and mark_binding(ax, result, "base_attitude", scale=180.0 / np.pi)
+        limited = scalar_limit(ax, None if limit is None else float(limit), symmetric=signed)
+        binds = not signed and mark_binding(ax, result, "base_attitude")
         mark_knots(ax, result)
         ax.set_ylabel(label)
         keys = key_handles(

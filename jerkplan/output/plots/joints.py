@@ -27,7 +27,7 @@ from jerkplan.output.plots._common import (
     set_title,
     side_legend,
 )
-from jerkplan.output.result_data import JointLimits, ResultData
+from jerkplan.output.result_data import JointLimits, ResultData, joint_limits
 
 
 @dataclass(frozen=True)
@@ -54,9 +54,9 @@ class JointQuantity:
 
     def limits(self, result: ResultData) -> JointLimits | None:
         """The JSON's limits of this quantity, if any."""
-        if self.limit_kind is None or result.summary is None:
+        if self.limit_kind is None:
             return None
-        return result.summary.joint_limits.get(self.limit_kind)
+        return joint_limits(result.document, self.limit_kind)
 
 
 POSITION = JointQuantity("Joint position", "joint position [rad]", "q_", "q")
@@ -133,8 +133,8 @@ def baseline_figure(result: ResultData) -> Figure:
     peak = float(np.nanmax(np.abs(result.jerk)))
     peak_base = float(np.nanmax(np.abs(result.baseline_jerk)))
     extra = f"peak |jerk| {peak:.3g} rad/s³, baseline {peak_base:.3g} rad/s³"
-    s = result.summary
-    if s is not None and s.baseline_objective is not None:
-        extra += f"; baseline objective {s.baseline_objective:.4g}"
+    document = result.document
+    if document is not None:
+        extra += f"; baseline objective {document.baseline.objective:.4g}"
     set_title(fig, "Joint jerk against baseline", result, extra)
     return fig

@@ -312,7 +312,7 @@ def draw_motion(
 
 def turn_label(motion: RobotMotion) -> str:
     """The strip's axis label."""
-    return "base yaw change [deg]" if motion.planar else "base rotation from start [deg]"
+    return "base yaw change [rad]" if motion.planar else "base rotation from start [rad]"
 
 
 def draw_turn(
@@ -347,8 +347,8 @@ def turn_summary(motion: RobotMotion) -> str:
     turn = motion.base_turn()
     peak = float(np.max(np.abs(turn)))
     if motion.planar:
-        return f"base yaw {float(turn[-1]):+.3g}° at the end, largest |yaw| {peak:.3g}°"
-    return f"base rotated {float(turn[-1]):.3g}° at the end, at most {peak:.3g}°"
+        return f"base yaw {float(turn[-1]):+.3g} rad at the end, largest |yaw| {peak:.3g} rad"
+    return f"base rotated {float(turn[-1]):.3g} rad at the end, at most {peak:.3g} rad"
 
 
 def _grid(fig: Figure, rows: int, columns: int) -> tuple[list[list[Axes]], Axes]:

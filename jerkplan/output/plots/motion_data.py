@@ -165,13 +165,13 @@ class RobotMotion:
         return self.box.corners(self.base_position, self.base_rotation)
 
     def base_turn(self) -> FloatArray:
-        """Shape (N,), deg: the signed yaw change for a planar motion, else the rotation angle
-        from the start attitude (0..180)."""
+        """Shape (N,), rad: the signed yaw change for a planar motion, else the rotation angle
+        from the start attitude (0..pi), in the files' unit."""
         relative = np.einsum("ji,njk->nik", self.base_rotation[0], self.base_rotation)
         if self.planar:
             yaw = np.unwrap(np.arctan2(relative[:, 1, 0], relative[:, 0, 0]))
-            return np.asarray(np.rad2deg(yaw))
-        return np.asarray(np.rad2deg(rotation_angle(relative)))
+            return np.asarray(yaw)
+        return np.asarray(rotation_angle(relative))
 
     def sample_at(self, instants: FloatArray) -> np.ndarray[tuple[int], np.dtype[np.intp]]:
         """Index of the sample nearest to each of ``instants`` (s), shape (K,) (the earlier
@@ -317,13 +317,12 @@ def result_robot(result: ResultData) -> Robot:
         InputError: no JSON, or its robot does not load (a URDF moved away, an unknown
             example), naming the JSON and the ``config.robot`` field.
     """
-    summary = result.summary
-    if summary is None or summary.document is None:
+    if result.document is None:
         raise InputError(
             "no result.json beside the CSV; the motion needs the robot it names",
-            file=result.csv_path.with_suffix(".json"),
+            file=result.json_path,
         )
-    return _load_robot(*_robot_key(result), json_path=summary.path)
+    return _load_robot(*_robot_key(result), json_path=result.json_path)
 
 
 @functools.lru_cache(maxsize=4)
@@ -379,7 +378,7 @@ def motion_from_result(result: ResultData) -> RobotMotion:
     """
     reason = missing_motion(result)
     if reason is not None:
-        file = result.summary.path if result.summary is not None else result.csv_path
+        file = result.json_path if result.document is not None else result.csv_path
         raise InputError(f"cannot draw the motion: {reason}", file=file)
     robot = result_robot(result)
     pose = None

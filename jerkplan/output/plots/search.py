@@ -17,7 +17,7 @@ from jerkplan.output.plots._common import (
     set_title,
     side_legend,
 )
-from jerkplan.output.result_data import ResultData
+from jerkplan.output.result_data import ResultData, ga_history
 
 MEAN_COLOR = "0.55"
 
@@ -43,29 +43,29 @@ def _sparse(decades: float) -> FuncFormatter:
 
 def missing_history(result: ResultData) -> str | None:
     """Why the convergence figure cannot be drawn, or None."""
-    s = result.summary
-    if s is None:
-        return f"no JSON summary beside the CSV ({result.csv_path.with_suffix('.json').name})"
-    if s.history_best is None and s.history_mean is None:
-        return f"no GA history in {s.path.name} (the GA did not run for this result)"
+    if result.document is None:
+        return f"no JSON summary beside the CSV ({result.json_path.name})"
+    if all(series is None for series in ga_history(result.document)):
+        return f"no GA history in {result.json_path.name} (the GA did not run for this result)"
     return None
 
 
 def convergence_panel(ax: Axes, result: ResultData) -> None:
     """Best and mean objective per generation (log y when all positive), baseline and bound."""
-    s = result.summary
-    assert s is not None
+    document = result.document
+    assert document is not None
+    best, mean = ga_history(document)
     values: list[np.ndarray[tuple[int], np.dtype[np.float64]]] = []
     for series, label, color, lw in (
-        (s.history_mean, "population mean", MEAN_COLOR, 1.2),
-        (s.history_best, "best", INK, LINE_WIDTH),
+        (mean, "population mean", MEAN_COLOR, 1.2),
+        (best, "best", INK, LINE_WIDTH),
     ):
         if series is not None:
             ax.plot(np.arange(series.size), series, color=color, lw=lw, label=label)
             values.append(series)
     for value, label, style in (
-        (s.baseline_objective, "baseline", (0, (6.0, 2.0, 1.0, 2.0))),
-        (s.lower_bound, "lower bound", (0, (1.0, 2.0))),
+        (document.baseline.objective, "baseline", (0, (6.0, 2.0, 1.0, 2.0))),
+        (document.lower_bound, "lower bound", (0, (1.0, 2.0))),
     ):
         if value is not None:
             ax.axhline(value, color="0.3", lw=1.1, ls=style, label=label)
@@ -77,18 +77,19 @@ def convergence_panel(ax: Axes, result: ResultData) -> None:
         decades = math.log10(float(finite.max()) / float(finite.min()))
         ax.yaxis.set_major_formatter(FuncFormatter(_plain))
         ax.yaxis.set_minor_formatter(_sparse(decades))
-    generations = max(v.size for v in (s.history_best, s.history_mean) if v is not None)
+    generations = max(v.size for v in (best, mean) if v is not None)
     ax.set_xlim(0, max(generations - 1, 1))
     ax.set_xlabel("generation")
-    ax.set_ylabel(f"objective{f' ({s.objective_kind})' if s.objective_kind else ''}")
+    kind = document.objective.kind
+    ax.set_ylabel(f"objective{f' ({kind})' if kind else ''}")
     ax.grid(True, which="major", color="0.9", lw=0.6)
     ax.set_axisbelow(True)
 
 
 def convergence_figure(result: ResultData) -> Figure:
     """GA convergence over generations, log y (1200 x 675 px)."""
-    s = result.summary
-    assert s is not None
+    ga = result.document.ga if result.document is not None else None
+    assert ga is not None
     fig = new_figure(SIZE_SINGLE)
     ax = fig.add_subplot()
     convergence_panel(ax, result)
@@ -96,12 +97,11 @@ def convergence_figure(result: ResultData) -> Figure:
     settings = [
         text.format(value)
         for text, value in (
-            ("seed {}", s.ga_seed),
-            ("population {}", s.ga_population),
-            ("{} generations", s.ga_generations),
-            ("{} evaluations", s.ga_evaluations),
+            ("seed {}", ga.seed),
+            ("population {}", ga.population),
+            ("{} generations", ga.generations),
+            ("{} evaluations", ga.evaluations),
         )
-        if value is not None
     ]
     set_title(fig, "GA convergence", result, ", ".join(settings))
     return fig

@@ -1,0 +1,257 @@
+"""The parts of result.json that a solve adds, built from its typed outcome.
+
+`ga_block` and `front_ga_block` give the ``ga`` block, `solve_parts` and `front_parts` the
+top-level keys a solve adds besides it (``bound``, ``polish``, ``restoration``, ``source``,
+``evaluations``, ``stop_reason``, ``infeasible_limits``; a front's ``front``, ``source`` and
+``evaluations``), each as the `ResultFile` model of that key, so that nothing between the
+solver and the file is an untyped mapping. ``evaluate`` and ``bound`` add none of them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from jerkplan.bound.lp import KinematicBound
+from jerkplan.ga.settings import GASettings
+from jerkplan.limits import JudgementCache
+from jerkplan.local import PolishResult
+from jerkplan.output.result_schema import (
+    BoundInfo,
+    BrokenLimit,
+    GaBlock,
+    History,
+    PolishInfo,
+    RestorationInfo,
+)
+from jerkplan.planning.front import FrontOutcome
+from jerkplan.planning.objectives import UNITS
+from jerkplan.planning.solve import SolveOutcome, infeasibility
+from jerkplan.problem.model import FloatArray, Problem
+
+__all__ = [
+    "SolveParts",
+    "front_block",
+    "front_ga_block",
+    "front_parts",
+    "ga_block",
+    "solve_parts",
+]
+
+_NO_HISTORY = History(best=[], mean=[], best_violation=[], feasible_fraction=[])
+
+
+def _finite_list(values: FloatArray) -> list[float | None]:
+    return [float(v) if np.isfinite(v) else None for v in values]
+
+
+def _ga_block(
+    settings: GASettings,
+    *,
+    seed: int,
+    generations_run: int,
+    evaluations: int,
+    stop_reason: str,
+    best_objective: float | None,
+    feasible: bool | None,
+    history: History,
+) -> GaBlock:
+    """The ``ga`` block: the settings' preset, size and resolved values, and the run's."""
+    return GaBlock(
+        seed=seed,
+        preset=settings.preset,
+        population=settings.population,
+        generations=settings.generations,
+        generations_run=generations_run,
+        evaluations=evaluations,
+        stop_reason=stop_reason,
+        best_objective=best_objective,
+        feasible=feasible,
+        settings=settings.resolved(),
+        history=history,
+    )
+
+
+def ga_block(outcome: SolveOutcome) -> GaBlock:
+    """The ``ga`` block; with the seed and settings also when the GA did not run.
+
+    A GA that was not needed has ``generations_run`` 0, empty histories and ``stop_reason``
+    ``certified`` (the LP optimum meets every limit), ``kinematically-infeasible``,
+    ``target-gap`` (the polished start was within ``ga.target_gap`` of the bound),
+    ``time-limit`` or ``max-evaluations`` (spent before the GA), or ``interrupted`` (before
+    its first population was judged). A GA that ran stops on ``generations``, ``stall``,
+    ``target``, ``target-gap``, ``time-limit``, ``max-evaluations`` or ``interrupted``.
+    """
+    result, settings = outcome.ga, outcome.settings
+    if result is None:
+        return _ga_block(
+            settings, seed=settings.seed, generations_run=0, evaluations=0,
+            stop_reason=outcome.stop_reason, best_objective=None, feasible=None,
+            history=_NO_HISTORY,
+        )  # fmt: skip
+    history = result.history
+    return _ga_block(
+        settings,
+        seed=result.seed,
+        generations_run=result.generations_run,
+        evaluations=result.evaluations,
+        stop_reason=outcome.stop_reason,
+        best_objective=result.best_objective,
+        feasible=result.feasible,
+        history=History(
+            best=_finite_list(history.best_objective),
+            mean=_finite_list(history.mean_objective),
+            best_violation=_finite_list(history.best_violation),
+            feasible_fraction=_finite_list(history.feasible_fraction),
+        ),
+    )
+
+
+def front_ga_block(outcome: FrontOutcome) -> GaBlock:
+    """The ``ga`` block of a front result (a front's histories are in its ``front`` block)."""
+    settings, result = outcome.settings, outcome.ga
+    return _ga_block(
+        settings,
+        seed=settings.seed,
+        generations_run=0 if result is None else result.generations_run,
+        evaluations=outcome.evaluations,
+        stop_reason="interrupted" if result is None else result.stop_reason,
+        best_objective=None,
+        feasible=outcome.feasible,
+        history=_NO_HISTORY,
+    )
+
+
+@dataclass(frozen=True)
+class SolveParts:
+    """The top-level keys of result.json a solve adds besides ``ga``; a None attribute is a
+    key that this kind of solve does not write (``fields`` leaves it out)."""
+
+    source: str
+    evaluations: int
+    bound: BoundInfo | None = None
+    polish: PolishInfo | None = None
+    restoration: RestorationInfo | None = None
+    stop_reason: str | None = None
+    infeasible_limits: tuple[BrokenLimit, ...] = ()
+    front: dict[str, Any] | None = None
+    one_objective: bool = True
+
+    def fields(self) -> dict[str, Any]:
+        """The keys to set on `ResultFile`, as its models."""
+        if not self.one_objective:
+            return {"front": self.front, "source": self.source, "evaluations": self.evaluations}
+        fields: dict[str, Any] = {
+            "bound": self.bound,
+            "polish": self.polish,
+            "restoration": self.restoration,
+            "source": self.source,
+            "evaluations": self.evaluations,
+            "stop_reason": self.stop_reason,
+        }
+        if self.infeasible_limits:
+            fields["infeasible_limits"] = list(self.infeasible_limits)
+        return fields
+
+
+def _bound_info(bound: KinematicBound) -> BoundInfo:
+    return BoundInfo(
+        status=bound.status,
+        value=bound.value,
+        message=bound.message,
+        binding_family=bound.binding_family,
+    )
+
+
+def _polish_info(polished: PolishResult | None) -> PolishInfo | None:
+    if polished is None:
+        return None
+    return PolishInfo(
+        objective_before=polished.objective_before,
+        objective_after=polished.objective_after,
+        iterations=polished.iterations,
+        accepted=polished.accepted,
+        stop=polished.stop,
+        hops=polished.hops,
+        restarts=polished.restarts,
+        evaluations=polished.evaluations,
+        message=polished.message,
+    )
+
+
+def solve_parts(
+    outcome: SolveOutcome, problem: Problem | None = None, cache: JudgementCache | None = None
+) -> SolveParts:
+    """The bound, the restoration, the polish, where ``x`` came from, why the solve stopped
+    and, for an infeasible result (given ``problem``), what it breaks (judged with the run's
+    ``cache``, if given)."""
+    restoration = outcome.restoration
+    broken = () if problem is None else tuple(infeasibility(problem, outcome.x, cache))
+    return SolveParts(
+        source=outcome.source,
+        evaluations=outcome.evaluations,
+        bound=_bound_info(outcome.bound),
+        polish=_polish_info(outcome.polished),
+        restoration=None
+        if restoration is None
+        else RestorationInfo(
+            feasible=restoration.feasible,
+            violation_before=restoration.violation_before,
+            violation_after=restoration.violation_after,
+            iterations=restoration.iterations,
+            evaluations=restoration.evaluations,
+            message=restoration.message,
+        ),
+        stop_reason=outcome.stop_reason,
+        infeasible_limits=tuple(BrokenLimit(**entry) for entry in broken),
+    )
+
+
+def front_parts(problem: Problem, outcome: FrontOutcome, pick: int, front_file: Path) -> SolveParts:
+    """A front result's ``front`` block (of point ``pick``), ``source`` and ``evaluations``."""
+    return SolveParts(
+        source="front",
+        evaluations=outcome.evaluations,
+        front=front_block(problem, outcome, pick, front_file),
+        one_objective=False,
+    )
+
+
+def _finite(value: float | None) -> float | None:
+    return None if value is None or not math.isfinite(value) else float(value)
+
+
+def front_block(problem: Problem, outcome: FrontOutcome, pick: int, file: Path) -> dict[str, Any]:
+    """The ``front`` block of the picked point's result.json."""
+    history = outcome.ga.history if outcome.ga is not None else ()
+    return {
+        "objectives": list(outcome.kinds),
+        "units": [UNITS[k] for k in outcome.kinds],
+        "file": file.name,
+        "size": int(outcome.x.shape[0]),
+        "feasible": outcome.feasible,
+        "pick": int(pick),
+        "knee": int(outcome.knee),
+        "values": [float(v) for v in outcome.objectives[pick]],
+        "ends": {
+            kind: {"point": row, "values": [float(v) for v in outcome.objectives[row]]}
+            for kind, row in outcome.ends().items()
+        },
+        "hypervolume": float(outcome.hypervolume),
+        "reference": [float(v) for v in outcome.reference],
+        "jerk_objective": problem.objective,
+        "jerk_lower_bound": _finite(outcome.bound.value),
+        "jerk_optimum": _finite(outcome.jerk_optimum),
+        "seeded": list(outcome.seeded),
+        "polished_jerk_end": outcome.polished,
+        "problem": problem.path.name,
+        "history": {
+            "hypervolume": [float(h.hypervolume) for h in history],
+            "front_size": [int(h.front_size) for h in history],
+            "evaluations": [int(h.evaluations) for h in history],
+        },
+    }
