@@ -46,7 +46,9 @@ class _Console(Console):
         self._width, self._height = width, height
 
 
-stdout = _Console(highlight=False)
+stdout = _Console(highlight=False, soft_wrap=True)
+"""Plain lines (``wrote PATH``) are never wrapped, so scripts read a path in one line; tables
+and panels still fit the width."""
 
 
 class _Generation(Protocol):
