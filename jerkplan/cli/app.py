@@ -208,6 +208,8 @@ _STOP_TEXT = {
     "target": "reached ga.target",
     "stall": "no improvement for ga.stall_generations generations or ga.stall_evaluations "
     "evaluations",
+    "hypervolume-stall": "the front's hypervolume grew by at most ga.stall_tolerance for "
+    "ga.stall_generations generations or ga.stall_evaluations evaluations",
     "generations": "ran ga.generations generations",
     "time-limit": "the --time-limit ran out",
     "max-evaluations": "the --max-evaluations budget ran out",

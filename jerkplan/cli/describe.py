@@ -194,7 +194,7 @@ def front_table(problem: Problem, outcome: FrontOutcome) -> Table:
     if outcome.jerk_optimum is not None:
         table.add_row(f"{problem.objective} optimum", f"{_g(outcome.jerk_optimum)} (LP-certified)")
     ga = outcome.ga
-    reasons = {"generations": "generation limit", "stall": "hypervolume stalled"}
+    reasons = {"generations": "generation limit", "hypervolume-stall": "hypervolume stalled"}
     stop = (
         "interrupted"
         if ga is None

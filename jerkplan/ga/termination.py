@@ -79,6 +79,14 @@ class Stall:
 
 
 @dataclass(frozen=True)
+class HypervolumeStall(Stall):
+    """A front's `Stall`: its hypervolume (against the run's fixed reference point) has not
+    grown significantly for ``generations`` generations or ``evaluations`` evaluations."""
+
+    reason: StopReason = "hypervolume-stall"
+
+
+@dataclass(frozen=True)
 class Generations:
     """``limit`` generations run, the initial population included."""
 
@@ -136,7 +144,8 @@ class Termination:
         max_evaluations: int | None = None,
     ) -> Termination:
         """The criteria of a run of ``settings`` with ``objectives`` objectives, in the order
-        they are asked: target, stall, generations, evaluations, deadline.
+        they are asked: target, stall (one objective's best, or a front's hypervolume),
+        generations, evaluations, deadline.
 
         Raises:
             ValueError: a criterion that has no meaning for this run (``target`` with
@@ -149,7 +158,8 @@ class Termination:
                     "ga.target: a front has no single objective to reach; leave it out"
                 )
             criteria.append(Target(settings.target))
-        criteria.append(Stall(settings.stall_generations, settings.stall_evaluations))
+        stall = Stall if objectives == 1 else HypervolumeStall
+        criteria.append(stall(settings.stall_generations, settings.stall_evaluations))
         criteria.append(Generations(settings.generations))
         if max_evaluations is not None:
             criteria.append(Evaluations(max_evaluations))

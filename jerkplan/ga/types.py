@@ -15,10 +15,17 @@ import numpy as np
 from numpy.typing import NDArray
 
 StopReason = Literal[
-    "generations", "stall", "target", "time-limit", "max-evaluations", "interrupted"
+    "generations",
+    "stall",
+    "hypervolume-stall",
+    "target",
+    "time-limit",
+    "max-evaluations",
+    "interrupted",
 ]
 """Why a run stopped: its generations were run; ``stall_generations`` without a significant
-improvement of the best (a front: of its hypervolume); a feasible objective reached
+improvement of the best (one objective) or of the front's hypervolume (several); a feasible
+objective reached
 ``target``; the wall-clock deadline passed; the next generation would exceed the evaluation
 budget; the user pressed Ctrl-C."""
 

@@ -59,7 +59,8 @@ def _force_search(result: dict[str, Any], folder: Path, out: Any) -> None:
 
 def _max_evaluations(result: dict[str, Any], folder: Path, out: Any) -> None:
     assert result["evaluations"] <= 300
-    assert result["ga"]["stop_reason"] in ("max-evaluations", "generations", "stall")
+    stops = ("max-evaluations", "generations", "stall", "hypervolume-stall")
+    assert result["ga"]["stop_reason"] in stops
 
 
 def _time_limit(result: dict[str, Any], folder: Path, out: Any) -> None:

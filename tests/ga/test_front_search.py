@@ -64,7 +64,7 @@ def test_hypervolume_stall_stops_a_converged_run() -> None:
         {"preset": "front", "population": 30, "generations": 2000, "stall_generations": 10}
     )
     result = run_ga(_schaffer, np.array([-5.0]), np.array([5.0]), settings, objectives=2, seed=1)
-    assert result.stop_reason == "stall" and result.generations_run < 2000
+    assert result.stop_reason == "hypervolume-stall" and result.generations_run < 2000
     hv = [h.hypervolume for h in result.history]
     assert hv[-1] > 0.0
 
@@ -79,7 +79,7 @@ def test_hypervolume_stall_in_evaluations() -> None:
         {"preset": "front", "population": 30, "generations": 2000, "stall_evaluations": 75}
     )
     result = run_ga(flat, np.array([-5.0]), np.array([5.0]), settings, objectives=2, seed=1)
-    assert result.stop_reason == "stall" and result.evaluations == 30 + 3 * 30
+    assert result.stop_reason == "hypervolume-stall" and result.evaluations == 30 + 3 * 30
 
 
 @pytest.mark.parametrize("rule", [{"stall_generations": 3}, {"stall_evaluations": 75}])

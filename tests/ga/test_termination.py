@@ -69,6 +69,18 @@ def test_a_front_refuses_a_target_and_one_objective_takes_it() -> None:
         run_ga(_front, LOWER, UPPER, settings, objectives=2, seed=1)
 
 
+def test_a_front_stalls_on_its_hypervolume_and_one_objective_on_its_best() -> None:
+    settings = GASettings.model_validate({"preset": "default", "stall_generations": 4})
+    one = Termination.of(settings, objectives=1)
+    front = Termination.of(settings, objectives=2)
+    assert [c.reason for c in one.criteria] == ["stall", "generations"]
+    assert [c.reason for c in front.criteria] == ["hypervolume-stall", "generations"]
+    # the same record of stalled generations ends both, each under its own name
+    stalled = _progress(generation=10, stalled_generations=4)
+    assert one.reason(stalled) == "stall" and front.reason(stalled) == "hypervolume-stall"
+    assert front.reason(_progress(generation=10, stalled_generations=3)) is None
+
+
 def _single(X: np.ndarray) -> Evaluation:
     return Evaluation(np.sum((X - 0.3) ** 2, axis=1), np.zeros((X.shape[0], 0)))
 

@@ -125,9 +125,7 @@ def test_planar_base_yaw_from_quaternions_matches_the_attitude_column(
     attitude = base.attitude_change(full_result)
 
     assert attitude is not None and attitude[0] == "base yaw change [rad]"
-    np.testing.assert_allclose(
-        np.abs(attitude[1]), full_result.base_attitude, atol=1e-9
-    )
+    np.testing.assert_allclose(np.abs(attitude[1]), full_result.base_attitude, atol=1e-9)
     qz, qw = full_result.base_quaternion[-1, 2:]
     assert np.sign(attitude[1][-1]) == np.sign(qz * qw)  # the sign of the turn is kept
 
