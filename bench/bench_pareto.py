@@ -160,7 +160,12 @@ def _jerkplan(task: Path, method: str, seed: int, evaluations: int) -> Run:
         problem, SolveOptions(seed=seed, generations=generations, population=POPULATION)
     )
     seconds = time.perf_counter() - started
-    front = outcome.objectives if outcome.feasible else np.zeros((0, len(problem.objectives)))
+    assert outcome.front is not None
+    front = (
+        outcome.front.objectives
+        if outcome.front.feasible
+        else np.zeros((0, len(problem.objectives)))
+    )
     return Run(method, seed, front, outcome.evaluations, seconds)
 
 

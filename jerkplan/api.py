@@ -48,16 +48,11 @@ from jerkplan.output.paths import check_output_paths
 from jerkplan.output.result_data import ResultData
 from jerkplan.output.result_parts import ga_block, solve_parts
 from jerkplan.output.writer import WrittenResult, write_trajectory
-from jerkplan.planning.front import FrontOutcome
-from jerkplan.planning.front import solve_front as _solve_front
 from jerkplan.planning.objectives import UNITS
+from jerkplan.planning.outcome import Front, SolveOutcome
 from jerkplan.planning.report import TrajectoryReport, build_report
-from jerkplan.planning.solve import (
-    SolveOptions,
-    SolveOutcome,
-    effective_settings,
-    solve_problem,
-)
+from jerkplan.planning.run import solve as _solve
+from jerkplan.planning.solve import SolveOptions, effective_settings
 from jerkplan.problem.budget import budget_from
 from jerkplan.problem.budget import check_memory as _check_memory
 from jerkplan.problem.knots_file import load_knots
@@ -78,6 +73,7 @@ __all__ = [
     "Exported",
     "Figures",
     "FloatArray",
+    "Front",
     "FrontOutcome",
     "GASettings",
     "GenerationRecord",
@@ -90,6 +86,7 @@ __all__ = [
     "RobotEntry",
     "ShortestDuration",
     "Solution",
+    "SolveOutcome",
     "TrajectoryReport",
     "WrittenResult",
     "bound_solution",
@@ -108,6 +105,10 @@ __all__ = [
     "solve_front",
     "solve_settings",
 ]
+
+FrontOutcome = Front
+"""Deprecated since 0.3: the front is `Front` (``Solution.front``); its search, bound and
+evaluations are the `SolveOutcome`'s (``Solution.outcome``)."""
 
 OnGeneration = Callable[[GenerationRecord], None]
 """A progress callback, called with the `GenerationRecord` of every generation (a front's
@@ -156,7 +157,6 @@ class Solution:
     outcome: SolveOutcome | None = None
     bound: KinematicBound | None = None
     started: float = field(default_factory=time.perf_counter)
-    front: FrontOutcome | None = None
     judgements: JudgementCache | None = field(default=None, compare=False, repr=False)
 
     @cached_property
@@ -169,14 +169,17 @@ class Solution:
         return build_report(self.problem, self.x, self._cache)
 
     @property
+    def front(self) -> Front | None:
+        """The Pareto front of a several-objective solve (``outcome.front``), or None."""
+        return None if self.outcome is None else self.outcome.front
+
+    @property
     def knee(self) -> int | None:
         """Row of ``x`` in ``front.x`` (the knee), or None without a front."""
         return None if self.front is None else self.front.knee
 
     @property
     def interrupted(self) -> bool:
-        if self.front is not None:
-            return self.front.interrupted
         return self.outcome is not None and self.outcome.interrupted
 
     @property
@@ -223,13 +226,13 @@ class Solution:
     def write(self, csv_path: str | Path) -> WrittenResult:
         """Write the trajectory CSV at ``csv_path`` and result.json beside it, atomically;
         for a front, ``<stem>-front.csv`` too (`WrittenResult.front_csv`)."""
-        if self.front is not None:
+        outcome = self.outcome
+        if outcome is not None and outcome.front is not None:
             from jerkplan.output.front import write_front
 
             return write_front(
-                self.problem, self.front, Path(csv_path), started=self.started, pick=self.knee
+                self.problem, outcome, Path(csv_path), started=self.started, pick=self.knee
             )
-        outcome = self.outcome
         lower_bound = self.bound.value if self.bound is not None else None
         return write_trajectory(
             self.problem,
@@ -397,12 +400,8 @@ def solve(
         problem, seed, generations, population, polish, force_search, time_limit,
         max_evaluations, knots,
     )  # fmt: skip
-    if problem.has_front:
-        front = _solve_front(problem, options, on_generation)
-        x = front.x[front.knee]
-        return Solution(problem, x, "solve", bound=front.bound, started=started, front=front)
     cache = JudgementCache(problem)
-    outcome = solve_problem(problem, options, on_generation, cache)
+    outcome = _solve(problem, options, on_generation, cache)
     return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache)
 
 
@@ -418,7 +417,7 @@ def solve_front(
     max_evaluations: int | None = None,
     knots: str | Path | None = None,
     on_generation: Callable[[GenerationRecord], None] | None = None,
-) -> FrontOutcome:
+) -> Front:
     """Deprecated since 0.3: ``solve(problem, ...).front``; kept for the 0.2 API."""
     warnings.warn(
         "jerkplan.api.solve_front is deprecated: solve(problem) returns a problem's front "
@@ -426,13 +425,15 @@ def solve_front(
         DeprecationWarning,
         stacklevel=2,
     )
-    if not problem.objectives:
-        raise ValueError("solve_front needs a problem with an objective list")
+    if not problem.has_front:
+        raise ValueError("solve_front needs a problem with several objectives")
     options = _options(
         problem, seed, generations, population, polish, force_search, time_limit,
         max_evaluations, knots,
     )  # fmt: skip
-    return _solve_front(problem, options, on_generation)
+    front = _solve(problem, options, on_generation).front
+    assert front is not None  # a problem with several objectives has a front
+    return front
 
 
 def evaluate(

@@ -264,8 +264,8 @@ def _finish(
     lower_bound = solution.bound.value if solution.bound is not None else None
     status = written.summary.status
     if not quiet and not as_json:
-        if front is not None:
-            stdout.print(front_table(problem, front))
+        if outcome is not None and outcome.front is not None:
+            stdout.print(front_table(problem, outcome))
         stdout.print(
             result_table(
                 problem,

@@ -15,7 +15,7 @@ from rich.table import Table
 from rich.text import Text
 
 if TYPE_CHECKING:
-    from jerkplan.api import FloatArray, FrontOutcome, JointBounds, Problem, TrajectoryReport
+    from jerkplan.api import FloatArray, JointBounds, Problem, SolveOutcome, TrajectoryReport
 
 
 def _g(value: float) -> str:
@@ -166,41 +166,42 @@ def knots_table(problem: Problem, x: FloatArray, title: str) -> Table:
     return table
 
 
-def front_table(problem: Problem, outcome: FrontOutcome) -> Table:
-    """A front's summary: objectives, size, ends, knee, hypervolume, search."""
+def front_table(problem: Problem, outcome: SolveOutcome) -> Table:
+    """A front's summary (``outcome.front`` set): objectives, size, ends, knee, hypervolume,
+    search."""
     from jerkplan.api import UNITS
+
+    front = outcome.front
+    assert front is not None, "front_table needs a front"
 
     table = Table(title="front", show_header=False, title_justify="left")
     table.add_column("key", style="bold")
     table.add_column("value")
-    kinds = outcome.kinds
+    kinds = front.kinds
     table.add_row("objectives", escape(", ".join(f"{k} [{UNITS[k]}]" for k in kinds)))
     table.add_row(
         "points",
-        f"{outcome.x.shape[0]} "
-        + ("feasible" if outcome.feasible else "(none feasible: the least-violating point)"),
+        f"{front.x.shape[0]} "
+        + ("feasible" if front.feasible else "(none feasible: the least-violating point)"),
     )
 
     def values(row: int) -> str:
-        return ", ".join(_g(float(v)) for v in outcome.objectives[row])
+        return ", ".join(_g(float(v)) for v in front.objectives[row])
 
-    for kind, row in outcome.ends().items():
+    for kind, row in front.ends().items():
         table.add_row(f"end {kind}", f"point {row}: ({values(row)})")
-    table.add_row("knee", f"point {outcome.knee}: ({values(outcome.knee)})")
-    reference = ", ".join(_g(float(v)) for v in outcome.reference)
-    table.add_row("hypervolume", f"{outcome.hypervolume:.6g} (reference {reference})")
+    table.add_row("knee", f"point {front.knee}: ({values(front.knee)})")
+    reference = ", ".join(_g(float(v)) for v in front.reference)
+    table.add_row("hypervolume", f"{front.hypervolume:.6g} (reference {reference})")
     if outcome.bound.value is not None:
         table.add_row(f"{problem.objective} lower bound", _g(outcome.bound.value))
-    if outcome.jerk_optimum is not None:
-        table.add_row(f"{problem.objective} optimum", f"{_g(outcome.jerk_optimum)} (LP-certified)")
+    if front.jerk_optimum is not None:
+        table.add_row(f"{problem.objective} optimum", f"{_g(front.jerk_optimum)} (LP-certified)")
     ga = outcome.ga
     reasons = {"generations": "generation limit", "hypervolume-stall": "hypervolume stalled"}
-    stop = (
-        "interrupted"
-        if ga is None
-        else f"{ga.generations_run} generations ({reasons.get(ga.stop_reason, ga.stop_reason)})"
-    )
+    reason = reasons.get(outcome.stop_reason, outcome.stop_reason)
+    stop = "interrupted" if ga is None else f"{ga.generations_run} generations ({reason})"
     table.add_row("search", f"{outcome.settings.preset}, {stop}, {outcome.evaluations} evaluations")
-    if outcome.seeded:
-        table.add_row("seeded with", escape(", ".join(outcome.seeded)))
+    if front.seeded:
+        table.add_row("seeded with", escape(", ".join(front.seeded)))
     return table

@@ -23,24 +23,24 @@ from jerkplan.output.plots.motion_data import missing_motion
 from jerkplan.output.result_data import ResultData
 from jerkplan.output.result_reader import read_result
 from jerkplan.output.writer import WrittenResult
-from jerkplan.planning.front import FrontOutcome
+from jerkplan.planning.outcome import Front
 
 __all__ = ["FigureSource", "front_source", "plot_files", "read_source", "write_figures"]
 
 FigureSource = ResultData | FrontData
 
 
-def front_source(written: WrittenResult, outcome: FrontOutcome) -> FrontData:
+def front_source(written: WrittenResult, front: Front) -> FrontData:
     """The front a solve has just written (``written.front_csv`` set), as :func:`read_source`
     reads it from the files (the front CSV holds every number to its last bit)."""
     assert written.front_csv is not None
     return front_data(
         written.front_csv,
-        outcome.kinds,
-        outcome.objectives,
-        outcome.violation,
-        outcome.x,
-        roles(outcome),
+        front.kinds,
+        front.objectives,
+        front.violation,
+        front.x,
+        roles(front),
         written.result,
     )
 

@@ -30,10 +30,10 @@ import numpy as np
 
 from jerkplan.errors import InputError
 from jerkplan.output.atomic import write_files_atomically
-from jerkplan.output.result_parts import front_ga_block, front_parts
+from jerkplan.output.result_parts import front_parts, ga_block
 from jerkplan.output.result_reader import MAX_CSV_BYTES
 from jerkplan.output.writer import WrittenResult, write_trajectory
-from jerkplan.planning.front import FrontOutcome
+from jerkplan.planning.outcome import Front, SolveOutcome
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.problem.yaml_source import read_input_text
 
@@ -54,24 +54,24 @@ def knot_columns(joint_names: Sequence[str], n_knots: int) -> list[str]:
     ]
 
 
-def roles(outcome: FrontOutcome) -> list[str]:
+def roles(front: Front) -> list[str]:
     """The ``role`` column: knee and ends, per row."""
-    labels: list[list[str]] = [[] for _ in range(outcome.x.shape[0])]
-    if outcome.feasible:
-        labels[outcome.knee].append("knee")
-        for kind, row in outcome.ends().items():
+    labels: list[list[str]] = [[] for _ in range(front.x.shape[0])]
+    if front.feasible:
+        labels[front.knee].append("knee")
+        for kind, row in front.ends().items():
             labels[row].append(f"end:{kind}")
     return [";".join(parts) for parts in labels]
 
 
-def front_csv_bytes(problem: Problem, outcome: FrontOutcome) -> bytes:
+def front_csv_bytes(problem: Problem, front: Front) -> bytes:
     """The front CSV's content; see the module docstring."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     knots = knot_columns(problem.joint_names, problem.spline.n_knots)
-    writer.writerow(["point", "role", *outcome.kinds, "violation", *knots])
+    writer.writerow(["point", "role", *front.kinds, "violation", *knots])
     for i, (role, values, violation, x) in enumerate(
-        zip(roles(outcome), outcome.objectives, outcome.violation, outcome.x, strict=True)
+        zip(roles(front), front.objectives, front.violation, front.x, strict=True)
     ):
         writer.writerow(
             [
@@ -87,27 +87,29 @@ def front_csv_bytes(problem: Problem, outcome: FrontOutcome) -> bytes:
 
 def write_front(
     problem: Problem,
-    outcome: FrontOutcome,
+    outcome: SolveOutcome,
     csv_path: Path,
     *,
     started: float,
     pick: int | None = None,
 ) -> WrittenResult:
     """Write the front CSV and the picked point (default: the knee) as ``csv_path`` + JSON;
-    the result's ``front_csv`` names the front CSV."""
+    the result's ``front_csv`` names the front CSV. ``outcome.front`` must be set."""
+    front = outcome.front
+    assert front is not None, "write_front needs a front"
     csv_path = Path(csv_path)
-    row = outcome.knee if pick is None else pick
+    row = front.knee if pick is None else pick
     front_file = front_csv_path(csv_path)
-    write_files_atomically([(front_file, front_csv_bytes(problem, outcome))])
+    write_files_atomically([(front_file, front_csv_bytes(problem, front))])
     lower = outcome.bound.value if outcome.bound.x is not None else None
     written = write_trajectory(
         problem,
-        outcome.x[row],
+        front.x[row],
         csv_path,
         command="solve",
         started=started,
         interrupted=outcome.interrupted,
-        ga=front_ga_block(outcome),
+        ga=ga_block(outcome),
         lower_bound=lower,
         certified=False,
         parts=front_parts(problem, outcome, row, front_file),

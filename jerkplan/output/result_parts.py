@@ -1,6 +1,6 @@
 """The parts of result.json that a solve adds, built from its typed outcome.
 
-`ga_block` and `front_ga_block` give the ``ga`` block, `solve_parts` and `front_parts` the
+`ga_block` gives the ``ga`` block (of one objective or a front), `solve_parts` and `front_parts` the
 top-level keys a solve adds besides it (``bound``, ``polish``, ``restoration``, ``source``,
 ``evaluations``, ``stop_reason``, ``infeasible_limits``; a front's ``front``, ``source`` and
 ``evaluations``), each as the `ResultFile` model of that key, so that nothing between the
@@ -28,15 +28,14 @@ from jerkplan.output.result_schema import (
     PolishInfo,
     RestorationInfo,
 )
-from jerkplan.planning.front import FrontOutcome
 from jerkplan.planning.objectives import UNITS
-from jerkplan.planning.solve import SolveOutcome, infeasibility
+from jerkplan.planning.outcome import SolveOutcome
+from jerkplan.planning.solve import infeasibility
 from jerkplan.problem.model import FloatArray, Problem
 
 __all__ = [
     "SolveParts",
     "front_block",
-    "front_ga_block",
     "front_parts",
     "ga_block",
     "solve_parts",
@@ -84,9 +83,19 @@ def ga_block(outcome: SolveOutcome) -> GaBlock:
     ``target-gap`` (the polished start was within ``ga.target_gap`` of the bound),
     ``time-limit`` or ``max-evaluations`` (spent before the GA), or ``interrupted`` (before
     its first population was judged). A GA that ran stops on ``generations``, ``stall``,
-    ``target``, ``target-gap``, ``time-limit``, ``max-evaluations`` or ``interrupted``.
+    ``target``, ``target-gap``, ``time-limit``, ``max-evaluations`` or ``interrupted``; a
+    front's on ``generations``, ``hypervolume-stall``, ``time-limit``, ``max-evaluations``
+    or ``interrupted``, its evaluations being the whole solve's and its histories in the
+    ``front`` block.
     """
     result, settings = outcome.ga, outcome.settings
+    if outcome.front is not None:
+        return _ga_block(
+            settings, seed=settings.seed,
+            generations_run=0 if result is None else result.generations_run,
+            evaluations=outcome.evaluations, stop_reason=outcome.stop_reason,
+            best_objective=None, feasible=outcome.front.feasible, history=_NO_HISTORY,
+        )  # fmt: skip
     if result is None:
         return _ga_block(
             settings, seed=settings.seed, generations_run=0, evaluations=0,
@@ -108,21 +117,6 @@ def ga_block(outcome: SolveOutcome) -> GaBlock:
             best_violation=_finite_list(history.best_violation),
             feasible_fraction=_finite_list(history.feasible_fraction),
         ),
-    )
-
-
-def front_ga_block(outcome: FrontOutcome) -> GaBlock:
-    """The ``ga`` block of a front result (a front's histories are in its ``front`` block)."""
-    settings, result = outcome.settings, outcome.ga
-    return _ga_block(
-        settings,
-        seed=settings.seed,
-        generations_run=0 if result is None else result.generations_run,
-        evaluations=outcome.evaluations,
-        stop_reason="interrupted" if result is None else result.stop_reason,
-        best_objective=None,
-        feasible=outcome.feasible,
-        history=_NO_HISTORY,
     )
 
 
@@ -211,7 +205,7 @@ def solve_parts(
     )
 
 
-def front_parts(problem: Problem, outcome: FrontOutcome, pick: int, front_file: Path) -> SolveParts:
+def front_parts(problem: Problem, outcome: SolveOutcome, pick: int, front_file: Path) -> SolveParts:
     """A front result's ``front`` block (of point ``pick``), ``source`` and ``evaluations``."""
     return SolveParts(
         source="front",
@@ -225,29 +219,31 @@ def _finite(value: float | None) -> float | None:
     return None if value is None or not math.isfinite(value) else float(value)
 
 
-def front_block(problem: Problem, outcome: FrontOutcome, pick: int, file: Path) -> dict[str, Any]:
-    """The ``front`` block of the picked point's result.json."""
+def front_block(problem: Problem, outcome: SolveOutcome, pick: int, file: Path) -> dict[str, Any]:
+    """The ``front`` block of the picked point's result.json (``outcome.front`` set)."""
+    front = outcome.front
+    assert front is not None, "a front block needs a front"
     history = outcome.ga.history if outcome.ga is not None else ()
     return {
-        "objectives": list(outcome.kinds),
-        "units": [UNITS[k] for k in outcome.kinds],
+        "objectives": list(front.kinds),
+        "units": [UNITS[k] for k in front.kinds],
         "file": file.name,
-        "size": int(outcome.x.shape[0]),
-        "feasible": outcome.feasible,
+        "size": int(front.x.shape[0]),
+        "feasible": front.feasible,
         "pick": int(pick),
-        "knee": int(outcome.knee),
-        "values": [float(v) for v in outcome.objectives[pick]],
+        "knee": int(front.knee),
+        "values": [float(v) for v in front.objectives[pick]],
         "ends": {
-            kind: {"point": row, "values": [float(v) for v in outcome.objectives[row]]}
-            for kind, row in outcome.ends().items()
+            kind: {"point": row, "values": [float(v) for v in front.objectives[row]]}
+            for kind, row in front.ends().items()
         },
-        "hypervolume": float(outcome.hypervolume),
-        "reference": [float(v) for v in outcome.reference],
+        "hypervolume": float(front.hypervolume),
+        "reference": [float(v) for v in front.reference],
         "jerk_objective": problem.objective,
         "jerk_lower_bound": _finite(outcome.bound.value),
-        "jerk_optimum": _finite(outcome.jerk_optimum),
-        "seeded": list(outcome.seeded),
-        "polished_jerk_end": outcome.polished,
+        "jerk_optimum": _finite(front.jerk_optimum),
+        "seeded": list(front.seeded),
+        "polished_jerk_end": front.polished,
         "problem": problem.path.name,
         "history": {
             "hypervolume": [float(h.hypervolume) for h in history],

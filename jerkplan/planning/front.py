@@ -35,6 +35,7 @@ from jerkplan.limits import Peaks
 from jerkplan.local import PolishSettings, polish
 from jerkplan.local.budget import Budget
 from jerkplan.planning.objectives import ObjectivesFitness
+from jerkplan.planning.outcome import Front, SolveOutcome, summary_reference
 from jerkplan.planning.solve import ObjectiveColumn, SolveOptions, effective_settings
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.problem.schema import JERK_OBJECTIVES
@@ -48,44 +49,6 @@ HELPED_PRESETS = frozenset({"front"})
 END_POLISH = PolishSettings(max_iterations=15, sqp_iterations=0, max_hops=0)
 """The jerk end's polish: SLP only, 15 programmes (about 300 evaluations on the planar task,
 against about 1,400 for the full polish of ``solve``, which ends within 1e-4 of it there)."""
-
-
-@dataclass(frozen=True)
-class FrontOutcome:
-    """What a front solve found.
-
-    Attributes:
-        kinds: the objectives, (M,). x: the front's knots, shape (F, D), sorted by the first
-            objective. objectives: shape (F, M). violation: total normalised, shape (F,)
-            (all 0 when ``feasible``). feasible: the front is of feasible points; when
-            False it is one least-violating point. knee: row of the knee in ``x``.
-        hypervolume: of the front against ``reference`` (M,): `summary_reference`.
-        bound: the jerk objective's kinematic LP (its value bounds any front's jerk end).
-        jerk_optimum: the single-objective jerk optimum when the LP certified it, else None.
-        ga: the front run, or None when interrupted before its first population.
-        evaluations: every evaluation: seeding, front run and polish.
-    """
-
-    kinds: tuple[str, ...]
-    x: FloatArray
-    objectives: FloatArray
-    violation: FloatArray
-    feasible: bool
-    knee: int
-    hypervolume: float
-    reference: FloatArray
-    settings: GASettings
-    bound: KinematicBound
-    jerk_optimum: float | None
-    ga: SearchResult | None
-    interrupted: bool
-    evaluations: int
-    seeded: tuple[str, ...]
-    polished: bool
-
-    def ends(self) -> dict[str, int]:
-        """Row of the point best in each objective, by kind."""
-        return {kind: int(np.argmin(self.objectives[:, m])) for m, kind in enumerate(self.kinds)}
 
 
 _SEED_POPULATION = 40
@@ -146,20 +109,11 @@ def _seed_run(
     return result.best_x
 
 
-def summary_reference(objectives: FloatArray) -> FloatArray:
-    """The reference point of a front's summary hypervolume, shape (M,): per objective, the
-    front's nadir plus 10 % of its range (plus 1e-9 of the nadir's size, so that a front of
-    one point, or one flat in an objective, still has a positive hypervolume)."""
-    nadir = objectives.max(axis=0)
-    span = np.ptp(objectives, axis=0)
-    return np.asarray(nadir + 0.1 * span + 1e-9 * (1.0 + np.abs(nadir)))
-
-
 def solve_front(
     problem: Problem,
     options: SolveOptions,
     on_generation: Callable[[GenerationRecord], None] | None = None,
-) -> FrontOutcome:
+) -> SolveOutcome:
     """Approximate the problem's Pareto front; see the module docstring for the method.
 
     ``options`` act as for one objective: ``time_limit`` and ``max_evaluations`` bound the
@@ -272,7 +226,7 @@ def solve_front(
         keep = np.array([int(np.argmin(total))], dtype=np.intp)
     X, F, total = X[keep], F[keep], total[keep]
     reference = summary_reference(F)
-    return FrontOutcome(
+    front = Front(
         kinds=kinds,
         x=X,
         objectives=F,
@@ -281,12 +235,20 @@ def solve_front(
         knee=pareto.knee_index(F) if feasible else 0,
         hypervolume=pareto.hypervolume(F, reference) if feasible else 0.0,
         reference=reference,
-        settings=settings,
-        bound=bound,
         jerk_optimum=jerk_optimum,
-        ga=result,
-        interrupted=interrupted,
-        evaluations=fitness.evaluations + polish_evaluations,
         seeded=tuple(seeded),
         polished=polished,
+    )
+    return SolveOutcome(
+        x=X[front.knee],
+        settings=settings,
+        ga=result,
+        bound=bound,
+        polished=None,
+        certified=False,
+        interrupted=interrupted,
+        source="front",
+        evaluations=fitness.evaluations + polish_evaluations,
+        stop_reason="interrupted" if result is None or interrupted else str(result.stop_reason),
+        front=front,
     )

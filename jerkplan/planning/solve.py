@@ -43,6 +43,7 @@ from jerkplan.limits import (
 from jerkplan.local import Budget, PolishResult, RestoreResult, polish, restore_feasibility
 from jerkplan.planning.fitness import ProblemFitness
 from jerkplan.planning.objectives import ObjectivesFitness
+from jerkplan.planning.outcome import Incumbent, SolveOutcome
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.problem.schema import JERK_OBJECTIVES
 from jerkplan.trajectory.baseline import baseline_knots
@@ -67,68 +68,6 @@ class SolveOptions:
     """Trajectory evaluations (every motion computed, polish included) the solve may spend."""
     knots: FloatArray | None = field(default=None, compare=False)
     """Warm start, shape (D,): knots to restore, polish and seed the GA with (a knots file)."""
-
-
-@dataclass(frozen=True)
-class Incumbent:
-    """The best answer so far, each time it improved.
-
-    Attributes:
-        evaluations: evaluations spent when it was found.
-        seconds: time since the solve started (``time.perf_counter``; not reproducible).
-        objective: its exact objective.
-        violation: its largest normalised violation (0 = feasible).
-        source: the step that produced it.
-    """
-
-    evaluations: int
-    seconds: float
-    objective: float
-    violation: float
-    source: str
-
-
-@dataclass(frozen=True)
-class SolveOutcome:
-    """What a solve found.
-
-    Attributes:
-        x: the chosen decision vector, shape (D,).
-        settings: the GA settings actually used (overrides applied).
-        ga: the GA run, or None when none was needed: the kinematic problem was proved
-            infeasible, the LP optimum meets every limit (``certified``, unless
-            ``force_search``), the start reached the target gap, or the budget ran out.
-        bound: the kinematic LP relaxation.
-        polished: the polish that produced ``x``, or else the last one run; None when none.
-        certified: ``x`` is the LP optimum and meets every limit: the global optimum.
-        interrupted: the user stopped the run; ``x`` is the best found so far.
-        source: which step produced ``x`` (``lower-bound``, ``restored``, ``knots``,
-            ``polish``, ``ga``, ``baseline``).
-        evaluations: trajectories evaluated in all (GA, restoration, polish, certification).
-        stop_reason: why the solve stopped (`jerkplan.output.result_parts.ga_block` lists
-            the values).
-        restoration: the feasibility restoration of the start, when it broke a limit.
-        start: the polish of the start (the LP optimum or the warm-start knots), or None.
-        trace: every improvement of the incumbent, in order.
-    """
-
-    x: FloatArray
-    settings: GASettings
-    ga: SearchResult | None
-    bound: KinematicBound
-    polished: PolishResult | None
-    certified: bool
-    interrupted: bool
-    source: str
-    evaluations: int
-    stop_reason: str = "generations"
-    restoration: RestoreResult | None = None
-    start: PolishResult | None = None
-    trace: tuple[Incumbent, ...] = ()
-
-    @property
-    def kinematically_infeasible(self) -> bool:
-        return self.bound.status == "infeasible"
 
 
 def effective_settings(problem: Problem, options: SolveOptions) -> GASettings:

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
@@ -75,25 +74,28 @@ def test_a_dollar_in_an_axis_value_is_drawn_as_text(
 
 
 MEASURE = (
-    "import resource, subprocess, sys, time\n"
-    "started = time.perf_counter()\n"
+    "import resource, subprocess, sys\n"
     "code = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL).returncode\n"
-    "seconds = time.perf_counter() - started\n"
-    "print(code, seconds, resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)\n"
+    "used = resource.getrusage(resource.RUSAGE_CHILDREN)\n"
+    "print(code, used.ru_utime + used.ru_stime, used.ru_maxrss)\n"
 )
+"""Runs a command; prints its exit code, its CPU seconds (user + system) and its peak
+resident set in kB. CPU time, not wall time: on a shared machine another process's load
+stretches the wall clock but barely the command's own CPU time."""
 
 
 @pytest.mark.slow
 def test_plot_of_100000_runs_takes_at_most_20_s_and_1_gb(tmp_path: Path) -> None:
-    """1,000 runs took 29.5 s and 5,000 over 300 s with one scatter call per point."""
+    """1,000 runs took 29.5 s and 5,000 over 300 s with one scatter call per point: the
+    guard is against that growth, so the limit is on the command's CPU time (5.1 s here,
+    with other work running beside it: a fourfold margin)."""
     manifest = synthetic_manifest(tmp_path / "runs.csv", 100_000)
     command = [sys.executable, "-m", "jerkplan", "plot", str(manifest)]
-    started = time.perf_counter()
     done = subprocess.run(
         [sys.executable, "-c", MEASURE, *command], capture_output=True, text=True, check=True
     )
     code, seconds, kilobytes = done.stdout.split()
     assert int(code) == 0, done.stderr
-    assert float(seconds) <= 20.0 and time.perf_counter() - started <= 25.0, seconds
+    assert float(seconds) <= 20.0, seconds
     assert int(kilobytes) * 1024 <= 1_000_000_000, kilobytes
     assert (tmp_path / "sweep.png").stat().st_size > 10_000

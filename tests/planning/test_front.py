@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from jerkplan.api import FrontOutcome, Problem, solve
+from jerkplan.api import Front, Problem, SolveOutcome, solve
 from jerkplan.bound.lp import certified, kinematic_bound
 from jerkplan.cli.app import app
 from jerkplan.ga import pareto
@@ -26,11 +26,17 @@ pytestmark = pytest.mark.slow  # front solves and figures
 KINEMATIC = '  q: {lower: "-2*pi", upper: "2*pi"}\n  v: 1.2\n  a: 1.0\n'
 
 
-def _front(problem: Problem, **options: Any) -> FrontOutcome:
-    """The front of ``jerkplan.solve`` (its solution is the knee)."""
+def _solved(problem: Problem, **options: Any) -> tuple[SolveOutcome, Front]:
+    """The outcome of ``jerkplan.solve`` and its front (its solution is the knee)."""
     solution = solve(problem, **options)
-    assert solution.front is not None and solution.knee == solution.front.knee
-    return solution.front
+    outcome, front = solution.outcome, solution.front
+    assert outcome is not None and front is not None and solution.knee == front.knee
+    assert np.array_equal(solution.x, front.x[front.knee]) and outcome.source == "front"
+    return outcome, front
+
+
+def _front(problem: Problem, **options: Any) -> Front:
+    return _solved(problem, **options)[1]
 
 
 def _write(tmp_path: Path, objective: str, ga: str, limits: str = KINEMATIC) -> Path:
@@ -71,9 +77,9 @@ def test_jerk_end_is_the_certified_optimum_on_a_kinematic_task(tmp_path: Path) -
 def test_nsga2_preset_is_unseeded_and_reproducible(tmp_path: Path) -> None:
     ga = "  preset: nsga2\n  population: 20\n  generations: 5\n  seed: 4\n"
     problem = load_problem(_write(tmp_path, "[peak, base-attitude-final]", ga))
-    a, b = _front(problem), _front(problem)
+    (run, a), b = _solved(problem), _front(problem)
     assert a.seeded == () and not a.polished
-    assert a.evaluations == 20 * 5
+    assert run.evaluations == 20 * 5
     assert a.x.tobytes() == b.x.tobytes()
 
 
@@ -175,7 +181,7 @@ def test_ctrl_c_stops_seeding_and_front_run(
         return original(self, X)
 
     monkeypatch.setattr(ObjectivesFitness, "__call__", counting)
-    outcome = _front(problem)
-    assert outcome.interrupted
+    outcome, front = _solved(problem)
+    assert outcome.interrupted and outcome.stop_reason == "interrupted"
     assert calls["n"] < stop_at + 5  # nothing ran on after the interrupt (polish skipped)
-    assert outcome.x.shape[0] >= 1 and not outcome.polished
+    assert front.x.shape[0] >= 1 and not front.polished

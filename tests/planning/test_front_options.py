@@ -9,7 +9,7 @@ from typing import Any
 import pytest
 from typer.testing import CliRunner
 
-from jerkplan.api import FrontOutcome, Problem, load_problem, solve
+from jerkplan.api import Problem, SolveOutcome, load_problem, solve
 from jerkplan.cli.app import app
 from jerkplan.errors import InputError
 from tests.support.problem_files import ROOT
@@ -20,11 +20,12 @@ SMALL = ("ga.population=20", "ga.generations=400")
 pytestmark = pytest.mark.slow
 
 
-def _front(problem: Problem, **options: Any) -> FrontOutcome:
-    """The front of ``jerkplan.solve`` (its solution is the knee)."""
+def _front(problem: Problem, **options: Any) -> SolveOutcome:
+    """The outcome of ``jerkplan.solve``, holding a front (its solution is the knee)."""
     solution = solve(problem, **options)
-    assert solution.front is not None and solution.knee == solution.front.knee
-    return solution.front
+    assert solution.outcome is not None and solution.outcome.front is not None
+    assert solution.knee == solution.outcome.front.knee
+    return solution.outcome
 
 
 def _problem(*texts: str) -> Problem:
@@ -47,8 +48,9 @@ def test_a_passed_time_limit_stops_the_front_run_at_its_first_population() -> No
 def test_force_search_leaves_the_lp_optimum_out_of_the_seeds() -> None:
     helped = _front(_problem(), max_evaluations=150)
     forced = _front(_problem(), max_evaluations=150, force_search=True)
-    assert any("LP optimum" in s for s in helped.seeded)
-    assert not any("LP optimum" in s for s in forced.seeded)
+    assert helped.front is not None and forced.front is not None
+    assert any("LP optimum" in s for s in helped.front.seeded)
+    assert not any("LP optimum" in s for s in forced.front.seeded)
 
 
 @pytest.mark.parametrize("field", ["target", "target_gap"])
