@@ -515,3 +515,13 @@ def export_result(
     (points every 1 / ``rate`` s), ``coefficients`` or ``mat``. ``result`` is the trajectory
     CSV (its result.json beside it); the file goes to ``output`` or beside the CSV."""
     return _export_result(Path(result), format, None if output is None else Path(output), rate)
+
+
+def view(result: str | Path, output: str | Path | None = None) -> Path:
+    """Write the 3-D viewer page of a written result, as ``jerkplan view``: one self-contained
+    HTML file (three.js and the motion inside) that plays the motion in a browser. ``result``
+    is the trajectory CSV (its result.json beside it); the page goes to ``output`` or to
+    ``<stem>-motion.html`` beside the CSV. Returns the page's path."""
+    from jerkplan.output.viewer import write_viewer
+
+    return write_viewer(Path(result), None if output is None else Path(output))

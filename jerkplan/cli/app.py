@@ -29,6 +29,7 @@ from jerkplan.cli.export import ExportOpt, RateOpt, say_exported
 from jerkplan.cli.export import export as _export_command
 from jerkplan.cli.signals import Interrupts, handle_interrupts, ignore_from_now_on
 from jerkplan.cli.sweep import sweep as _sweep_command
+from jerkplan.cli.view import view as _view_command
 from jerkplan.errors import (
     ExitCode,
     InfeasibleProblemError,
@@ -644,6 +645,7 @@ def plot(
 
 
 app.command("export")(_export_command)
+app.command("view")(_view_command)
 
 
 class SchemaChoice(StrEnum):
