@@ -40,6 +40,12 @@ def write_viewer(csv_path: Path, output: Path | None = None) -> Path:
     inputs = {csv_path.resolve(), csv_path.with_suffix(".json").resolve()}
     if path.resolve() in inputs:
         raise InputError("is the result being viewed: give another file", file=path, field="-o")
-    page = render_page(scene_from_result(read_result(csv_path)))
+    result = read_result(csv_path)
+    if result.document is None:
+        raise InputError(
+            "no result.json beside the CSV: the viewer rebuilds the robot it records",
+            file=result.json_path,
+        )
+    page = render_page(scene_from_result(result))
     write_files_atomically([(path, page.encode("utf-8"))])
     return path

@@ -38,7 +38,7 @@ SCENE_VERSION = 1
 MAX_SAMPLES = 4000
 """Most samples a page holds (about 0.3 MB of JSON a sample per 100 points)."""
 DIGITS = 12
-"""Decimals kept of every length (1e-12 m) and time (1e-12 s)."""
+"""Decimals kept of every length (1e-12 m) and rotation entry; times are kept exact."""
 
 
 def link_pairs(chain: tuple[int, ...]) -> list[tuple[int, int]]:
@@ -46,9 +46,10 @@ def link_pairs(chain: tuple[int, ...]) -> list[tuple[int, int]]:
     return [(a, b) for a, b in itertools.pairwise(chain) if BREAK not in (a, b)]
 
 
-def kept_samples(count: int, most: int = MAX_SAMPLES) -> np.ndarray[Any, np.dtype[np.intp]]:
-    """Indices of the samples a page keeps: all of ``count``, or ``most`` evenly spread (the
-    first and the last among them)."""
+def kept_samples(count: int, most: int | None = None) -> np.ndarray[Any, np.dtype[np.intp]]:
+    """Indices of the samples a page keeps, increasing: all of ``count``, or ``most``
+    (default `MAX_SAMPLES`) evenly spread, the first and the last among them."""
+    most = MAX_SAMPLES if most is None else most
     if count <= most:
         return np.arange(count)
     return np.unique(np.round(np.linspace(0, count - 1, most)).astype(np.intp))
@@ -104,7 +105,7 @@ def scene_of(motion: RobotMotion, result: ResultData) -> dict[str, Any]:
         "objective": objective,
         "joint_names": list(result.joint_names),
         "labels": _labels(result.joint_names, motion.points.shape[1]),
-        "times": _rounded(motion.times[keep]),
+        "times": motion.times[keep].tolist(),  # exact: the CSV's instants
         "points": _rounded(motion.points[keep]),
         "links": link_pairs(motion.chain),
         "base_rotation": _rounded(motion.base_rotation[keep].reshape(-1, 9)),

@@ -2,7 +2,8 @@
 // Inertial frame, z up, metres, seconds. The shown instant t is interpolated between the
 // document's samples (points linearly, the base attitude by slerp). `#t=SECONDS` in the URL
 // sets it; the slider, play and the limit marks move it. The shown instant and the
-// end-effector position there are written into <output id="state"> (data-time, data-ee).
+// end-effector position there are written into <output id="state"> (data-time, data-ee), and
+// every resource the page fetched but its own data: modules (data-requests: none expected).
 import * as THREE from "three";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 
@@ -264,6 +265,8 @@ function show(t, remember) {
   state.dataset.time = String(now);
   state.dataset.ee = [ee.x, ee.y, ee.z].map(String).join(",");
   state.dataset.webgl = renderer ? "1" : "0";
+  state.dataset.requests = performance.getEntriesByType("resource").map((e) => e.name)
+    .filter((name) => !name.startsWith("data:")).join(" ");
   state.textContent = `${now} ${state.dataset.ee}`;
   if (remember) {
     try { history.replaceState(null, "", "#t=" + now.toFixed(3)); } catch (err) { /* file: */ }
