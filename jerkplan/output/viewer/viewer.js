@@ -3,7 +3,7 @@
 // document's samples (points linearly, the base attitude by slerp). `#t=SECONDS` in the URL
 // sets it; the slider, play and the limit marks move it. The shown instant and the
 // end-effector position there are written into <output id="state"> (data-time, data-ee), and
-// every resource the page fetched but its own data: modules (data-requests: none expected).
+// every resource the page asked for but its own data: modules (data-requests: none expected).
 import * as THREE from "three";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 

@@ -54,7 +54,7 @@ def test_text_from_a_result_cannot_end_the_scene_s_script_element() -> None:
     ).count("</script>")
     page = parse_page(text)
 
-    assert json.loads("".join(page.scene_text)) == scene
+    assert json.loads(page.texts["scene"]) == scene
 
 
 def test_the_same_result_gives_the_same_page(ur5_result: Path, tmp_path: Path) -> None:
