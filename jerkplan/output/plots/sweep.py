@@ -25,6 +25,7 @@ from matplotlib.axes import Axes
 from jerkplan.output.plots._common import INK, new_figure, save_png
 from jerkplan.output.plots.sweep_data import (
     MAX_DRAWN,
+    Codes,
     PanelData,
     axis_runs,
     numbers,
@@ -142,7 +143,9 @@ def sweep_panels(
     `MAX_AXES` axes, or the run index when there is none), as `write_sweep_figure` draws it."""
     axes_shown = list(axis_keys[:MAX_AXES]) or ["index"]
     columns = {column: numbers(rows, column) for column, _, _ in _QUANTITIES}
-    along = [axis_runs(rows, axis, axis_keys) for axis in axes_shown]
+    codes = {key: Codes.of(rows, key) for key in dict.fromkeys([*axis_keys, *axes_shown])}
+    statuses = [row.get("status", "") for row in rows]
+    along = [axis_runs(codes, axis, axis_keys, statuses) for axis in axes_shown]
     return [
         [(panel_data(runs, columns[column], scale), runs.texts) for runs in along]
         for column, _, scale in _QUANTITIES

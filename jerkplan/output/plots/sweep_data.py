@@ -86,16 +86,43 @@ def to_float(text: str) -> float | None:
     return value if math.isfinite(value) else None
 
 
-def positions(values: Sequence[str]) -> tuple[FloatArray, list[str] | None]:
-    """x of each axis value: the number itself, or an even spread of the distinct texts (then
-    the texts in order, else None)."""
-    numbers = [to_float(value) for value in values]
+@dataclass(frozen=True)
+class Codes:
+    """One runs.csv column as codes: ``distinct`` (k,) its texts, sorted; ``inverse`` (R,)
+    each run's index into them (one sort, no loop over runs)."""
+
+    distinct: np.ndarray
+    inverse: np.ndarray
+
+    @classmethod
+    def of(cls, rows: Sequence[Mapping[str, str]], column: str) -> Codes:
+        texts = np.asarray([row.get(column, "") for row in rows], dtype=str)
+        distinct, inverse = np.unique(texts, return_inverse=True)
+        return cls(distinct, inverse.reshape(-1).astype(np.intp))
+
+    def first_seen(self) -> np.ndarray:
+        """Shape (k,): each distinct text's rank by its first run."""
+        return _first_seen(self.inverse, self.distinct.size)
+
+
+def _first_seen(inverse: np.ndarray, count: int) -> np.ndarray:
+    """Shape (count,): the rank of each code by the first index where ``inverse`` holds it."""
+    first = np.full(count, inverse.size, dtype=np.intp)
+    np.minimum.at(first, inverse, np.arange(inverse.size, dtype=np.intp))
+    rank = np.empty(count, dtype=np.intp)
+    rank[np.argsort(first, kind="stable")] = np.arange(count, dtype=np.intp)
+    return rank
+
+
+def positions(codes: Codes) -> tuple[FloatArray, list[str] | None]:
+    """x of each run on an axis: the number itself, or an even spread of the distinct texts
+    in the order of their first run (then those texts, else None)."""
+    numbers = [to_float(str(text)) for text in codes.distinct]
     if all(number is not None for number in numbers):
-        return np.array(numbers, dtype=np.float64), None
-    places: dict[str, int] = {}
-    for value in values:
-        places.setdefault(value, len(places))
-    return np.array([places[value] for value in values], dtype=np.float64), list(places)
+        return np.array(numbers, dtype=np.float64)[codes.inverse], None
+    rank = codes.first_seen()
+    texts = [str(text) for text in codes.distinct[np.argsort(rank)]]
+    return rank[codes.inverse].astype(np.float64), texts
 
 
 def numbers(rows: Sequence[Mapping[str, str]], column: str) -> tuple[FloatArray, int]:
@@ -143,17 +170,21 @@ def _medians(keys: np.ndarray, ys: FloatArray) -> tuple[np.ndarray, FloatArray]:
     return unique, low / 2 + high / 2
 
 
-def combinations(
-    rows: Sequence[Mapping[str, str]], others: Sequence[str]
-) -> tuple[np.ndarray, list[str]]:
-    """Each run's combination of the ``others`` axes' values, as an index (R,) into the
-    labels of the combinations, numbered in the order of their first run."""
-    keys = ["\x1f".join(row.get(axis, "") for axis in others) for row in rows]
-    places: dict[str, int] = {}
-    index = np.array([places.setdefault(key, len(places)) for key in keys], dtype=np.intp)
-    labels = [", ".join(f"{a}={v}" for a, v in zip(others, key.split("\x1f"), strict=True))
-              if others else "" for key in places]  # fmt: skip
-    return index, labels
+def combinations(codes: Sequence[Codes], names: Sequence[str]) -> tuple[np.ndarray, list[str]]:
+    """Each run's combination of the values of the axes ``names`` (their ``codes``), as an
+    index (R,) into the combinations' labels, numbered in the order of their first run."""
+    if not codes:
+        return np.zeros(0, dtype=np.intp), [""]
+    stacked = np.stack([c.inverse for c in codes], axis=1)  # (R, axes)
+    unique, inverse = np.unique(stacked, axis=0, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    rank = _first_seen(inverse, len(unique))
+    order = np.argsort(rank)
+    labels = [
+        ", ".join(f"{name}={c.distinct[k]}" for name, c, k in zip(names, codes, combo, strict=True))
+        for combo in unique[order]
+    ]
+    return rank[inverse], labels
 
 
 def lines_of(
@@ -202,13 +233,18 @@ class AxisRuns:
     joined: np.ndarray
 
 
-def axis_runs(rows: Sequence[Mapping[str, str]], axis: str, axis_keys: Sequence[str]) -> AxisRuns:
-    """The runs of ``rows`` along ``axis`` (one of ``axis_keys``, or "index")."""
-    x, texts = positions([row.get(axis, "") for row in rows])
-    group, labels = combinations(rows, [key for key in axis_keys if key != axis])
-    statuses = tuple(row.get("status", "") for row in rows)
-    joined = np.array([status == JOINED for status in statuses], dtype=bool)
-    return AxisRuns(x, texts, group, labels, statuses, joined)
+def axis_runs(
+    codes: Mapping[str, Codes], axis: str, axis_keys: Sequence[str], statuses: Sequence[str]
+) -> AxisRuns:
+    """The runs along ``axis`` (one of ``axis_keys``, or "index"); ``codes`` holds every
+    axis' column (`Codes.of`), ``statuses`` each run's status."""
+    x, texts = positions(codes[axis])
+    others = [key for key in axis_keys if key != axis]
+    group, labels = combinations([codes[key] for key in others], others)
+    if group.size == 0:
+        group = np.zeros(x.size, dtype=np.intp)
+    joined = np.asarray(statuses, dtype=str) == JOINED
+    return AxisRuns(x, texts, group, labels, tuple(statuses), joined)
 
 
 def panel_data(runs: AxisRuns, values: tuple[FloatArray, int], scale: float) -> PanelData:
