@@ -80,9 +80,10 @@ def _lines(ax: Axes, panel: PanelData, legend: bool) -> None:
         return
     if len(panel.lines) <= MAX_LINES:
         palette = colormaps["tab10"]
-        for k, line in enumerate(panel.lines):
+        for line in panel.lines:  # a combination's colour is the same down the column
             label = plain_text(line.label[:48]) if line.label else None
-            ax.plot(line.x, line.y, color=palette(k % 10), lw=1.0, zorder=4, label=label)
+            color = palette(line.group % 10)
+            ax.plot(line.x, line.y, color=color, lw=1.0, zorder=4, label=label)
         if legend and len(panel.lines) > 1:
             ax.legend(fontsize=6, frameon=False, loc="upper right")  # "best" scans every dot
         return

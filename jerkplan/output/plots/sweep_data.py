@@ -43,11 +43,14 @@ class SweepLine:
     Attributes:
         label: ``key=value`` of each other axis, ``", "``-joined ("" without other axes).
         x: shape (k,), increasing axis positions; y: shape (k,), the quantity (scaled).
+        group: the combination's number among the axis' combinations (by first run): the
+            same combination has the same number in every quantity's panel.
     """
 
     label: str
     x: FloatArray
     y: FloatArray
+    group: int = 0
 
 
 @dataclass(frozen=True)
@@ -209,7 +212,7 @@ def lines_of(
         strict=True,
     )  # the cells are sorted by combination (numbered by first run), then by x
     return tuple(
-        SweepLine(labels[int(part_g[0])], part_x, part_y)
+        SweepLine(labels[int(part_g[0])], part_x, part_y, int(part_g[0]))
         for part_g, part_x, part_y in parts
         if part_x.size >= 2
     )

@@ -162,6 +162,20 @@ def test_the_figure_draws_the_panels_lines_and_scales(monkeypatch: pytest.Monkey
         assert dots >= len(rows)  # every run is a dot (the first panel also holds the legend's)
 
 
+def test_a_combination_has_one_colour_down_its_column(monkeypatch: pytest.MonkeyPatch) -> None:
+    rows = _rows()
+    for row in rows:  # no gap for population 20 at seed 1: that combination's gap line is gone
+        if row["ga.population"] == "20" and row["ga.seed"] == "1":
+            row["gap"] = ""
+    figure = _drawn(monkeypatch, rows, AXES)
+    objective, gap = figure.axes[0], figure.axes[len(AXES)]
+    colours = {line.get_label(): line.get_color() for line in objective.lines}
+    assert len(gap.lines) == len(objective.lines) - 1
+    for line in gap.lines:
+        label = next(k for k, v in colours.items() if v == line.get_color())
+        assert label == line.get_label()
+
+
 def test_more_lines_than_the_legend_holds_are_one_grey_artist(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
