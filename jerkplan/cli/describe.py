@@ -148,7 +148,7 @@ def knots_table(problem: Problem, x: FloatArray, title: str) -> Table:
     """The inter-knots of decision vector ``x`` (shape (D,)): one row per knot and joint,
     so that it stays readable for any number of joints."""
     spline = problem.spline
-    knots = x.reshape(2, spline.n_knots, spline.n_joints)
+    knots = spline.knots(x)
     table = Table(title=title, title_justify="left")
     for column in ("knot", "time [s]", "joint", "q [rad]", "v [rad/s]"):
         table.add_column(escape(column))

@@ -59,7 +59,7 @@ def result_document(written: WrittenResult, exit_code: int, figures: list[str]) 
 
 def _knots(problem: Problem, x: FloatArray) -> dict[str, Any]:
     spline = problem.spline
-    knots = x.reshape(2, spline.n_knots, spline.n_joints)
+    knots = spline.knots(x)
     return {
         "time": spline.knot_times[1:-1].tolist(),
         "q": knots[0].tolist(),

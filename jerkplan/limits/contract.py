@@ -56,6 +56,9 @@ class Limit:
         source: reads the sampled quantity from a `SampledMotion`.
         order: for a quantity that is the spline's derivative ``order`` (0 = position .. 3 =
             jerk), the order; None for a quantity that is not affine in the knots (dynamics).
+        terminal: a quantity of the final instant only (an end-effector goal's errors: one
+            value per trajectory, ``source`` of shape (P, 1, channels)), not of every sample:
+            nothing between samples to search, its excess is its value.
     """
 
     kind: str
@@ -66,6 +69,7 @@ class Limit:
     scale: FloatArray
     source: ValueSource
     order: int | None = None
+    terminal: bool = False
 
     @classmethod
     def of_joints(
@@ -84,12 +88,20 @@ class Limit:
 
     @classmethod
     def of_norm(
-        cls, kind: str, quantity: str, unit: str, bound: float, source: ValueSource
+        cls,
+        kind: str,
+        quantity: str,
+        unit: str,
+        bound: float,
+        source: ValueSource,
+        terminal: bool = False,
     ) -> Limit:
         """An upper bound on one non-negative quantity, normalised by the bound itself."""
         upper = np.array([bound])
         scale = np.array([bound if np.isfinite(bound) else 1.0])
-        return cls(kind, quantity, unit, np.array([-np.inf]), upper, scale, source)
+        return cls(
+            kind, quantity, unit, np.array([-np.inf]), upper, scale, source, terminal=terminal
+        )
 
     # -- the sides: the one definition every consumer derives from ---------------------------
 

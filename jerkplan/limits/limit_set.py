@@ -26,6 +26,8 @@ from jerkplan.limits.motion import (
     base_attitude,
     base_force,
     base_moment,
+    end_effector_orientation,
+    end_effector_position,
     joint_torque,
 )
 from jerkplan.limits.peaks import (
@@ -48,6 +50,8 @@ LIMIT_KINDS: tuple[str, ...] = (
     "base_moment",
     "base_attitude",
     "jerk",
+    "end_effector_position",
+    "end_effector_orientation",
 )
 """Order of the limit kinds in every (P, K) margin or violation array."""
 
@@ -86,6 +90,22 @@ def problem_limits(limits: Limits) -> tuple[Limit, ...]:
         Limit.of_norm("base_moment", "base moment", "N m", limits.base_moment, base_moment),
         Limit.of_norm("base_attitude", "base attitude", "rad", limits.base_attitude, base_attitude),
         Limit.of_joints("jerk", "jerk", "rad/s^3", limits.jerk, partial(_kinematic, 3), order=3),
+        Limit.of_norm(
+            "end_effector_position",
+            "end-effector position error",
+            "m",
+            limits.end_effector_position,
+            end_effector_position,
+            terminal=True,
+        ),
+        Limit.of_norm(
+            "end_effector_orientation",
+            "end-effector orientation error",
+            "rad",
+            limits.end_effector_orientation,
+            end_effector_orientation,
+            terminal=True,
+        ),
     )
 
 
@@ -146,7 +166,9 @@ class LimitSet:
         extremes = tuple(
             limit.order for limit in self.affine if self.rule.exact and limit.order is not None
         )
-        own_dynamics, own_attitude = bool(self.dynamic), "base_attitude" in kinds
+        # an end-effector goal reads the base's rotation at the end (`MotionSampler._goal`)
+        goal = any(limit.terminal for limit in self.dynamic)
+        own_dynamics, own_attitude = bool(self.dynamic), "base_attitude" in kinds or goal
         wanted_attitude = own_attitude or attitude
         more = dynamics and not (own_dynamics and wanted_attitude == own_attitude)
         self.sampler = MotionSampler(

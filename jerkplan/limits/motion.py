@@ -13,6 +13,7 @@ from jerkplan.limits.intervals import IntervalPeaks
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.robot.attitude import attitude_rotations
 from jerkplan.robot.batch import BatchDynamics, DynamicsWorkspace, free_floating_dynamics
+from jerkplan.robot.end_pose import target_errors
 from jerkplan.robot.vec3 import exp_so3, rotation_angle
 from jerkplan.trajectory.extremes import SegmentExtremes, sampled_bounds, segment_extremes
 from jerkplan.trajectory.spline import KnotSpline, derivative_basis
@@ -44,6 +45,10 @@ class SampledMotion:
         readers: per limit kind, how its excess over time is read from this motion
             (a `jerkplan.limits.Limit` method bound to the limit, chosen by the rule that
             judged the motion); a limit with none is read at the grid samples.
+        end_pose_error: shape (P, 2), the end effector's distance (m) and rotation angle
+            (rad) from the problem's end-effector target at the final instant
+            (`jerkplan.robot.end_pose.target_errors`, with the base rotation integrated on
+            the grid), or None (no such goal, or no attitude sampled).
     """
 
     x: FloatArray
@@ -59,6 +64,7 @@ class SampledMotion:
     base_spin: FloatArray | None = None
     base_attitude_error: FloatArray | None = None
     readers: Mapping[str, Reader] = field(default_factory=dict)
+    end_pose_error: FloatArray | None = None
 
     @cached_property
     def extremes(self) -> SegmentExtremes | None:
@@ -96,6 +102,7 @@ class SampledMotion:
             base_rotation=take(self.base_rotation),
             base_spin=take(self.base_spin),
             base_attitude_error=take(self.base_attitude_error),
+            end_pose_error=take(self.end_pose_error),
         )
 
     def kinematic(self, order: int) -> FloatArray:
@@ -164,6 +171,18 @@ def base_moment(motion: SampledMotion) -> FloatArray | None:
 def base_attitude(motion: SampledMotion) -> FloatArray | None:
     """Base rotation angle from the start, shape (P, S * Ns, 1), rad, or None."""
     return _per_sample(motion.base_attitude)
+
+
+def end_effector_position(motion: SampledMotion) -> FloatArray | None:
+    """Distance from the end-effector target at the final instant, shape (P, 1, 1), m."""
+    error = motion.end_pose_error
+    return None if error is None else error[:, None, :1]
+
+
+def end_effector_orientation(motion: SampledMotion) -> FloatArray | None:
+    """Rotation angle from the target orientation at the final instant, (P, 1, 1), rad."""
+    error = motion.end_pose_error
+    return None if error is None else error[:, None, 1:]
 
 
 class MotionSampler:
@@ -254,7 +273,7 @@ class MotionSampler:
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
         samples = self.problem.spline.samples(X)
         if not self.dynamics:
-            return SampledMotion(x=X, samples=samples), None
+            return SampledMotion(x=X, samples=samples, end_pose_error=self._goal(X, None)), None
         population = samples.shape[0]
         q, qd, qdd = samples[:, 0], samples[:, 1], samples[:, 2]
         n = q.shape[-1]
@@ -286,8 +305,25 @@ class MotionSampler:
             base_attitude=attitude,
             base_rotation=rotation,
             base_spin=spin,
+            end_pose_error=self._goal(X, rotation),
         )
         return motion, everything
+
+    def _goal(self, X: FloatArray, rotation: FloatArray | None) -> FloatArray | None:
+        """The end pose's errors (P, 2) from the target, with the base rotation at the last
+        sample of ``rotation`` (P, S, Ns, 3, 3); None without a target, or for an inertial
+        one of a moving base without rotations."""
+        target, robot = self.problem.goal_pose, self.problem.robot
+        if target is None:
+            return None
+        spline = self.problem.spline
+        if target.frame == "spacecraft" or robot.base == "fixed":
+            final = np.broadcast_to(np.eye(3), (X.shape[0], 3, 3))
+        elif rotation is None:
+            return None
+        else:
+            final = rotation[:, -1, -1]
+        return target_errors(robot, target, spline.start.q, spline.goal_positions(X), final)
 
     def with_attitude_error(
         self, motion: SampledMotion, *, first_error: bool = False, error: FloatArray | None = None

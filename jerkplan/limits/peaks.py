@@ -148,7 +148,7 @@ def screen_bounds(
     P, S, Ns = motion.population, spline.n_segments, spline.samples_per_segment
     found: dict[str, IntervalPeaks] = {}
     for limit in limits:
-        values = limit.source(motion)
+        values = None if limit.terminal else limit.source(motion)
         if values is None:
             continue
         # per channel first (both sides of a joint share the curvature), then per side
@@ -315,7 +315,11 @@ def interval_peaks(
     starts = spline.knot_times[:-1, None] + spline.durations[:, None] * grid[None, :-1]
     found: dict[str, IntervalPeaks] = {}
     # every limit's sides side by side (columns), so that each step runs once for all
-    present = [(limit, values) for limit in limits if (values := limit.source(motion)) is not None]
+    present = [
+        (limit, values)
+        for limit in limits
+        if not limit.terminal and (values := limit.source(motion)) is not None
+    ]
     if not present:
         return found
     S = spline.n_segments

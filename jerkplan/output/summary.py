@@ -95,8 +95,7 @@ def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> R
         pydantic.ValidationError: the summary does not match its own schema (a bug).
     """
     spline = problem.spline
-    m, n = spline.n_knots, spline.n_joints
-    knots = report.x.reshape(2, m, n)
+    knots = spline.knots(report.x)
     minimum, maximum = report.extremes.overall()
     limits: dict[str, Any] = {}
     for limit in report.limits:

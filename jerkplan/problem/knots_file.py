@@ -82,4 +82,6 @@ def load_knots(path: Path, problem: Problem) -> FloatArray:
     names = problem.joint_names
     q = _matrix(document, prefix, "q", m, n, names)
     v = _matrix(document, prefix, "v", m, n, names)
-    return np.concatenate([q.ravel(), v.ravel()])
+    # an end-effector goal's final positions: the initial guess (`Problem.goal_pose`)
+    goal = [problem.spline.goal.q] if problem.spline.free_goal else []
+    return np.concatenate([q.ravel(), v.ravel(), *goal])

@@ -17,6 +17,7 @@ from jerkplan.problem.model import FloatArray, JointBounds, Limits, Problem
 from jerkplan.problem.overrides import Override, apply_overrides, attribute_error, recorded
 from jerkplan.problem.schema import (
     JERK_OBJECTIVES,
+    EndEffectorBlock,
     LimitsBlock,
     ProblemFile,
     RobotBlock,
@@ -33,6 +34,8 @@ from jerkplan.problem.values import (
     first_bad_number,
 )
 from jerkplan.problem.yaml_source import FieldPath, YamlDocument, read_yaml_mapping
+from jerkplan.robot.end_pose import PoseTarget, quaternion_rotation, rpy_rotation
+from jerkplan.robot.inverse import solve_inverse
 from jerkplan.robot.loading import load_robot
 from jerkplan.robot.model import Robot
 from jerkplan.robot.spec import RobotSpec, SpacecraftSpec
@@ -127,9 +130,13 @@ class _Resolver:
                 )
         return durations
 
-    def limits(self, block: LimitsBlock) -> Limits:
+    def limits(self, block: LimitsBlock, target: PoseTarget | None = None) -> Limits:
         robot = self.robot
         infinite = np.full(self.n, np.inf)
+        position = np.inf if target is None else target.position_tolerance
+        orientation = np.inf
+        if target is not None and target.rotation is not None:
+            orientation = target.orientation_tolerance
         return Limits(
             q=self.bounds(block.q, ("limits", "q"), robot.q_lower, robot.q_upper, "rad"),
             v=self.bounds(block.v, ("limits", "v"), -robot.v_limit, robot.v_limit, "rad/s"),
@@ -139,6 +146,39 @@ class _Resolver:
             base_moment=_or_inf(block.base_moment),
             base_attitude=_or_inf(block.base_attitude),
             jerk=self.bounds(block.jerk, ("limits", "jerk"), -infinite, infinite, "rad/s^3"),
+            end_effector_position=position,
+            end_effector_orientation=orientation,
+        )
+
+    def target(self, block: EndEffectorBlock) -> PoseTarget:
+        """The end-effector target of ``task.goal.end_effector``."""
+        path: FieldPath = ("task", "goal", "end_effector")
+        planar = self.robot.base == "planar"
+        size = len(block.position)
+        if size == 2 and not planar:
+            raise self.error(
+                (*path, "position"),
+                f"expected a position [x, y, z] in m, found {size} values ([x, y] is for "
+                "a robot on a planar base)",
+            )
+        position = np.zeros(3)
+        position[:size] = block.position
+        rotation = None
+        orientation = block.orientation
+        if orientation is not None:
+            if orientation.rpy is not None:
+                rotation = rpy_rotation(np.array(orientation.rpy))
+            elif orientation.quaternion is not None:
+                rotation = quaternion_rotation(np.array(orientation.quaternion))
+            elif orientation.angle is not None:
+                rotation = rpy_rotation(np.array([0.0, 0.0, orientation.angle]))
+        return PoseTarget(
+            frame=block.frame,
+            position=position,
+            rotation=rotation,
+            axes=np.arange(size, dtype=np.int64),
+            position_tolerance=float(block.tolerance.position),
+            orientation_tolerance=float(block.tolerance.orientation),
         )
 
     def check_state_in_limits(self, state: BoundaryState, limits: Limits, path: FieldPath) -> None:
@@ -171,9 +211,16 @@ class _Resolver:
         start: BoundaryState,
         goal: BoundaryState,
         total_time: float,
+        free_goal: bool = False,
     ) -> tuple[JointBounds, JointBounds]:
+        """The search box: the file's, or by default the joint limits (positions) and three
+        times the mean speed (velocities); where a joint has no limit, the reach around
+        start and goal (at least 0.1 rad; a half turn for a ``free_goal``, whose final
+        positions are searched for, and its speeds as if it travelled that far)."""
         span = np.abs(goal.q - start.q)
-        reach = np.maximum(span, 0.1)
+        reach = np.maximum(span, np.pi if free_goal else 0.1)
+        if free_goal:
+            span = reach
         q_default_lower = np.where(
             np.isfinite(limits.q.lower), limits.q.lower, np.minimum(start.q, goal.q) - reach
         )
@@ -237,6 +284,10 @@ def _config(
     v_box: JointBounds,
     ga: dict[str, Any],
 ) -> dict[str, Any]:
+    goal: dict[str, Any] = {k: getattr(spline.goal, k).tolist() for k in ("q", "v", "a")}
+    target = raw.task.goal.end_effector
+    if target is not None:  # its q: the initial guess of the final positions
+        goal["end_effector"] = target.model_dump(mode="json", exclude_none=True)
     spacecraft = None
     if raw.robot.spacecraft is not None:
         spacecraft = raw.robot.spacecraft.model_dump(mode="json")
@@ -252,7 +303,7 @@ def _config(
         },
         "task": {
             "start": {k: getattr(spline.start, k).tolist() for k in ("q", "v", "a")},
-            "goal": {k: getattr(spline.goal, k).tolist() for k in ("q", "v", "a")},
+            "goal": goal,
             "knots": spline.n_knots,
             "durations": spline.durations.tolist(),
         },
@@ -265,11 +316,22 @@ def _config(
             "base_moment": _finite_or_none(limits.base_moment),
             "base_attitude": _finite_or_none(limits.base_attitude),
             "jerk": _bounds_config(limits.jerk),
+            **_goal_limits(limits),
         },
         "objective": raw.objective,
         "search": {"q": _bounds_config(q_box), "v": _bounds_config(v_box)},
         "ga": ga,
         "sampling": {"per_segment": raw.sampling.per_segment},
+    }
+
+
+def _goal_limits(limits: Limits) -> dict[str, float | None]:
+    """The end-effector goal's tolerances, when there is one (else nothing)."""
+    if not np.isfinite(limits.end_effector_position):
+        return {}
+    return {
+        "end_effector_position": limits.end_effector_position,
+        "end_effector_orientation": _finite_or_none(limits.end_effector_orientation),
     }
 
 
@@ -324,18 +386,38 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
             )
     resolver = _Resolver(document, robot)
     start = resolver.state(raw.task.start, ("task", "start"))
-    goal = resolver.state(raw.task.goal, ("task", "goal"))
+    block = raw.task.goal.end_effector
+    target = None if block is None else resolver.target(block)
     durations = resolver.durations(raw.task)
-    limits = resolver.limits(raw.limits)
+    limits = resolver.limits(raw.limits, target)
     resolver.check_state_in_limits(start, limits, ("task", "start"))
-    resolver.check_state_in_limits(goal, limits, ("task", "goal"))
+    guess = None
+    if target is None:
+        goal_q = raw.task.goal.q
+        assert goal_q is not None  # the schema asks for q or end_effector
+        goal = resolver.state(
+            StateBlock(q=goal_q, v=raw.task.goal.v, a=raw.task.goal.a), ("task", "goal")
+        )
+        resolver.check_state_in_limits(goal, limits, ("task", "goal"))
+        q_box, v_box = resolver.search_box(
+            raw.search, limits, start, goal, float(durations.sum())
+        )
+    else:
+        # the final positions are searched for: the box reaches a half turn where the joints
+        # have no limits, and the initial guess is the free-floating IK's answer in it
+        q_box, v_box = resolver.search_box(
+            raw.search, limits, start, start, float(durations.sum()), free_goal=True
+        )
+        guess = solve_inverse(robot, target, start.q, q_box.lower, q_box.upper)
+        rest = np.zeros(robot.n_joints)
+        goal = BoundaryState(q=guess.q, v=rest, a=rest)
     spline = KnotSpline(
         start=start,
         goal=goal,
         durations=durations,
         samples_per_segment=raw.sampling.per_segment,
+        free_goal=target is not None,
     )
-    q_box, v_box = resolver.search_box(raw.search, limits, start, goal, float(durations.sum()))
     ga_config = raw.ga.resolved()
     return Problem(
         path=path,
@@ -349,6 +431,8 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         config=_config(raw, robot, spline, limits, q_box, v_box, ga_config),
         overrides=recorded(overrides),
         objectives=raw.objective_kinds if listed else (),
+        goal_pose=target,
+        goal_start=None if guess is None else guess.errors,
     )
 
 

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jerkplan.ga.settings import GASettings
+from jerkplan.robot.end_pose import PoseTarget
 from jerkplan.robot.model import Robot
 from jerkplan.trajectory.objectives import ObjectiveKind
 from jerkplan.trajectory.spline import KnotSpline
@@ -42,6 +43,9 @@ class Limits:
         base_force: N, norm of the force the arm applies to the base.
         base_moment: N m, norm of its moment about the base's centre of mass.
         base_attitude: rad, angle of the base rotation from its start.
+        end_effector_position, end_effector_orientation: m and rad, the tolerances of an
+            end-effector goal (`Problem.goal_pose`): distance and rotation angle from the
+            target at the final instant.
     """
 
     q: JointBounds
@@ -52,6 +56,8 @@ class Limits:
     base_force: float = float("inf")
     base_moment: float = float("inf")
     base_attitude: float = float("inf")
+    end_effector_position: float = float("inf")
+    end_effector_orientation: float = float("inf")
 
     @property
     def needs_dynamics(self) -> bool:
@@ -61,6 +67,8 @@ class Limits:
             or np.isfinite(self.base_force)
             or np.isfinite(self.base_moment)
             or np.isfinite(self.base_attitude)
+            or np.isfinite(self.end_effector_position)
+            or np.isfinite(self.end_effector_orientation)
         )
 
 
@@ -86,6 +94,12 @@ class Problem:
         objectives: every objective of a multi-objective problem (or of a list of one, or
             the one that is not a jerk kind), in the file's order; empty when ``objective``
             alone is minimised (`minimised` names the one a one-objective solve minimises).
+        goal_pose: the end-effector target of an end-effector goal, or None (a joint goal).
+            With one, the spline has a free goal (`KnotSpline.free_goal`): the final joint
+            positions are the last n decision entries, searched in ``search_q``'s box.
+        goal_start: for an end-effector goal, the initial guess's pose error (m, rad) at the
+            final instant along the straight joint path to ``spline.goal.q``
+            (`jerkplan.robot.inverse`), else None.
     """
 
     path: Path
@@ -99,6 +113,8 @@ class Problem:
     config: dict[str, Any] = field(default_factory=dict)
     overrides: dict[str, Any] = field(default_factory=dict)
     objectives: tuple[str, ...] = ()
+    goal_pose: PoseTarget | None = None
+    goal_start: tuple[float, float] | None = None
 
     @property
     def has_front(self) -> bool:
@@ -119,10 +135,16 @@ class Problem:
     def search_lower(self) -> FloatArray:
         """Lower corner of the search box, shape (D,), decision-vector layout."""
         m = self.spline.n_knots
-        return np.concatenate([np.tile(self.search_q.lower, m), np.tile(self.search_v.lower, m)])
+        goal = [self.search_q.lower] if self.spline.free_goal else []
+        return np.concatenate(
+            [np.tile(self.search_q.lower, m), np.tile(self.search_v.lower, m), *goal]
+        )
 
     @property
     def search_upper(self) -> FloatArray:
         """Upper corner of the search box, shape (D,), decision-vector layout."""
         m = self.spline.n_knots
-        return np.concatenate([np.tile(self.search_q.upper, m), np.tile(self.search_v.upper, m)])
+        goal = [self.search_q.upper] if self.spline.free_goal else []
+        return np.concatenate(
+            [np.tile(self.search_q.upper, m), np.tile(self.search_v.upper, m), *goal]
+        )

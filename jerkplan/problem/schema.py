@@ -66,9 +66,84 @@ class StateBlock(_Strict):
     a: PerJoint = 0.0
 
 
+class OrientationBlock(_Strict):
+    """Exactly one of: roll-pitch-yaw (rad, about fixed x, y, z: Rz(yaw) Ry(pitch) Rx(roll)), a
+    quaternion [x, y, z, w] (normalised on reading), or one angle about z (planar robots)."""
+
+    rpy: Vector3 | None = None
+    quaternion: tuple[Number, Number, Number, Number] | None = None
+    angle: Number | None = None
+
+    @model_validator(mode="after")
+    def _one_form(self) -> OrientationBlock:
+        given = [name for name in ("rpy", "quaternion", "angle") if getattr(self, name) is not None]
+        if len(given) != 1:
+            raise ValueError(
+                "give exactly one of 'rpy' ([roll, pitch, yaw], rad), 'quaternion' "
+                "([x, y, z, w]) and 'angle' (rad about z, planar robots)"
+            )
+        if self.quaternion is not None and not sum(v * v for v in self.quaternion) > 1e-12:
+            raise ValueError("expected a nonzero quaternion [x, y, z, w]")
+        return self
+
+
+class ToleranceBlock(_Strict):
+    position: Annotated[Number, Field(ge=1e-12, le=1.0)] = 1e-4
+    """m: largest distance from the target position counted as reached."""
+    orientation: Annotated[Number, Field(ge=1e-12, le=3.14)] = 1e-3
+    """rad: largest rotation angle from the target orientation counted as reached."""
+
+
+class EndEffectorBlock(_Strict):
+    """An end-effector target: a position (x, y, z in m; x, y for a planar robot), an optional
+    orientation, the frame both are given in, and the tolerance of each."""
+
+    position: tuple[Number, ...]
+    orientation: OrientationBlock | None = None
+    frame: Literal["inertial", "spacecraft"] = "inertial"
+    tolerance: ToleranceBlock = Field(default_factory=ToleranceBlock)
+
+    @field_validator("position", mode="before")
+    @classmethod
+    def _position(cls, value: Any) -> Any:
+        if isinstance(value, list) and len(value) in (2, 3):
+            return value
+        raise PydanticCustomError(
+            "jerkplan_position",
+            "expected a position [x, y, z] in m ([x, y] for a planar robot), found {found}",
+            {"found": describe_type(value) + (f" of {len(value)}" if isinstance(value, list) else "")},
+        )
+
+
+class GoalBlock(_Strict):
+    """The goal: joint positions (``q``, with optional ``v`` and ``a``), or an end-effector
+    target (``end_effector``; the final velocities and accelerations are zero)."""
+
+    q: PerJoint | None = None
+    v: PerJoint = 0.0
+    a: PerJoint = 0.0
+    end_effector: EndEffectorBlock | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _one_kind(cls, data: Any) -> Any:
+        if not isinstance(data, dict):
+            return data
+        if ("q" in data) == ("end_effector" in data):
+            raise ValueError(
+                "give exactly one of 'q' (joint positions) and 'end_effector' (a pose: "
+                "{position: [x, y, z], orientation: {rpy: [r, p, y]}, frame: inertial})"
+            )
+        if "end_effector" in data and ("v" in data or "a" in data):
+            raise ValueError(
+                "an end-effector goal ends at rest: leave 'v' and 'a' out (they are zero)"
+            )
+        return data
+
+
 class TaskBlock(_Strict):
     start: StateBlock
-    goal: StateBlock
+    goal: GoalBlock
     knots: Annotated[int, Field(ge=1, le=50, strict=True)]
     durations: Durations
 

@@ -15,6 +15,8 @@ BASELINE_DESCRIPTION = (
 def baseline_knots(spline: KnotSpline) -> FloatArray:
     """The baseline decision vector, shape (D,).
 
+    With a free goal (`KnotSpline.free_goal`), the goal's default positions end it.
+
     Knot positions are spaced between start and goal in proportion to the knot times (evenly
     for equal durations); every knot velocity is the mean velocity of the whole motion.
     """
@@ -24,4 +26,5 @@ def baseline_knots(spline: KnotSpline) -> FloatArray:
     q0, qf = spline.start.q, spline.goal.q
     positions = q0[None, :] + fraction[:, None] * (qf - q0)[None, :]
     velocities = np.broadcast_to((qf - q0) / total, positions.shape)
-    return np.concatenate([positions.ravel(), velocities.ravel()])
+    goal = [qf] if spline.free_goal else []  # a free goal's default final positions
+    return np.concatenate([positions.ravel(), velocities.ravel(), *goal])

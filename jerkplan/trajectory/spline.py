@@ -2,7 +2,9 @@
 
 Decision vector layout: ``x`` has ``D = 2 * m * n`` entries, ``x.reshape(2, m, n)``, where
 ``x[0, k, j]`` is the position (rad) and ``x[1, k, j]`` the velocity (rad/s) of joint ``j`` at
-inter-knot ``k + 1``. Every polynomial coefficient is affine in ``x``; the map is built once
+inter-knot ``k + 1``. A spline with a free goal (an end-effector goal, whose final joint
+positions are searched for) has ``n`` more entries at the end, the final positions (rad);
+its goal's ``q`` is then only a default for them. Every polynomial coefficient is affine in ``x``; the map is built once
 per problem by propagating affine forms (arrays whose last axis holds the ``D`` weights and
 then the constant), so that a whole population is one matrix product.
 """
@@ -34,12 +36,16 @@ class BoundaryState:
 
 
 def _affine_coefficients(
-    start: BoundaryState, goal: BoundaryState, durations: FloatArray, n_knots: int
+    start: BoundaryState,
+    goal: BoundaryState,
+    durations: FloatArray,
+    n_knots: int,
+    free_goal: bool = False,
 ) -> FloatArray:
     """Affine forms of the normalised-time coefficients, shape (m+1, n, 6, D+1)."""
     n = start.q.shape[0]
     m = n_knots
-    dim = 2 * m * n
+    dim = 2 * m * n + (n if free_goal else 0)
     n_segments = m + 1
 
     def constant(values: FloatArray) -> FloatArray:
@@ -72,7 +78,12 @@ def _affine_coefficients(
     b0 = q_knots[m]
     b1 = v_knots[m] * T
     b2 = acceleration * (T**2 / 2.0)
-    e1 = constant(goal.q) - b0 - b1 - b2
+    if free_goal:
+        goal_q = np.zeros((n, dim + 1))
+        goal_q[np.arange(n), 2 * m * n + np.arange(n)] = 1.0
+    else:
+        goal_q = constant(goal.q)
+    e1 = goal_q - b0 - b1 - b2
     e2 = constant(goal.v) * T - b1 - 2.0 * b2
     e3 = constant(goal.a) * T**2 - 2.0 * b2
     b3 = 10.0 * e1 - 4.0 * e2 + e3 / 2.0
@@ -100,12 +111,15 @@ class KnotSpline:
         start, goal: boundary states, arrays of shape (n,).
         durations: shape (m+1,), seconds, all > 0.
         samples_per_segment: grid points per segment, both ends included (>= 2).
+        free_goal: the final positions are decision variables (the last ``n`` entries of a
+            decision vector), ``goal.q`` only their default; ``goal.v`` and ``goal.a`` hold.
     """
 
     start: BoundaryState
     goal: BoundaryState
     durations: FloatArray
     samples_per_segment: int
+    free_goal: bool = False
 
     @property
     def n_joints(self) -> int:
@@ -122,7 +136,24 @@ class KnotSpline:
     @property
     def dimension(self) -> int:
         """Length D of a decision vector."""
+        return self.knot_dimension + (self.n_joints if self.free_goal else 0)
+
+    @property
+    def knot_dimension(self) -> int:
+        """Entries of a decision vector that are inter-knot positions and velocities, 2 m n."""
         return 2 * self.n_knots * self.n_joints
+
+    def knots(self, x: FloatArray) -> FloatArray:
+        """The inter-knots of decision vector ``x`` (D,): shape (2, m, n), positions then
+        velocities."""
+        return np.asarray(x)[: self.knot_dimension].reshape(2, self.n_knots, self.n_joints)
+
+    def goal_positions(self, X: FloatArray) -> FloatArray:
+        """Final joint positions of decision vectors ``X`` (P, D), shape (P, n), rad."""
+        X = np.atleast_2d(np.asarray(X, dtype=np.float64))
+        if self.free_goal:
+            return X[:, self.knot_dimension :].copy()
+        return np.broadcast_to(self.goal.q, (X.shape[0], self.n_joints)).copy()
 
     @cached_property
     def knot_times(self) -> FloatArray:
@@ -141,7 +172,9 @@ class KnotSpline:
 
     @cached_property
     def _coefficient_forms(self) -> FloatArray:
-        return _affine_coefficients(self.start, self.goal, self.durations, self.n_knots)
+        return _affine_coefficients(
+            self.start, self.goal, self.durations, self.n_knots, self.free_goal
+        )
 
     @cached_property
     def _coefficient_map(self) -> tuple[FloatArray, FloatArray]:
