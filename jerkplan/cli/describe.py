@@ -133,11 +133,14 @@ def result_table(
         if kind != problem.minimised:
             table.add_row(escape(kind), f"{value:.6g} {UNITS[kind]}")
     if lower_bound is not None:
-        gap = (report.objective - lower_bound) / lower_bound if lower_bound > 0 else float("nan")
         table.add_row("lower bound", f"{lower_bound:.6g} {unit}")
-        table.add_row(
-            "gap", f"{100.0 * gap:.4g} %" + ("  (certified optimum)" if certified else "")
-        )
+        if lower_bound > 0:
+            gap = (report.objective - lower_bound) / lower_bound
+            table.add_row(
+                "gap", f"{100.0 * gap:.4g} %" + ("  (certified optimum)" if certified else "")
+            )
+        else:  # no relative gap to a zero bound (e.g. an end-effector goal's relaxed LP)
+            table.add_row("gap", "none (the bound is 0)")
     for limit in report.limits:
         flag = "[red]violated[/]" if limit.violated else "met"
         table.add_row(f"margin {limit.kind}", f"{limit.worst_margin:.4g} {limit.unit} ({flag})")

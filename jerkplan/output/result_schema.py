@@ -65,6 +65,10 @@ class Knots(_Part):
     time: list[float] = Field(description="m inter-knot times [s]")
     q: list[list[float]] = Field(description="m rows of n joint positions [rad]")
     v: list[list[float]] = Field(description="m rows of n joint velocities [rad/s]")
+    goal_q: list[float] | None = Field(
+        default=None,
+        description="an end-effector goal's final joint positions [rad], n (searched for)",
+    )
 
 
 class LimitPeak(_Part):

@@ -10,8 +10,9 @@ import numpy as np
 
 from jerkplan.output.result_schema import SCHEMA_VERSION, GaBlock, ResultFile, Status
 from jerkplan.planning.report import LimitReport, TrajectoryReport
-from jerkplan.problem.model import Problem
+from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import BASELINE_DESCRIPTION
+from jerkplan.trajectory.spline import KnotSpline
 from jerkplan.version import __version__
 
 if TYPE_CHECKING:
@@ -64,6 +65,11 @@ def _plain(value: Any) -> Any:
     if isinstance(value, np.generic):
         return value.item()
     return value
+
+
+def _goal_q(spline: KnotSpline, x: FloatArray) -> dict[str, Any]:
+    """``goal_q``: a free goal's final joint positions (rad, (n,)), else nothing."""
+    return {"goal_q": spline.goal_positions(x)[0].tolist()} if spline.free_goal else {}
 
 
 def _peak(limit: LimitReport, problem: Problem) -> dict[str, Any] | None:
@@ -122,6 +128,7 @@ def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> R
             "time": spline.knot_times[1:-1].tolist(),
             "q": knots[0].tolist(),
             "v": knots[1].tolist(),
+            **_goal_q(spline, report.x),
         },
         "limits": limits,
         "exact_extremes": exact,

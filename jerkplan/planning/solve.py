@@ -44,6 +44,7 @@ from jerkplan.local import Budget, PolishResult, RestoreResult, polish, restore_
 from jerkplan.planning.fitness import ProblemFitness
 from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.planning.outcome import Incumbent, SolveOutcome
+from jerkplan.planning.reach import reach_start
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.problem.schema import JERK_OBJECTIVES
 from jerkplan.trajectory.baseline import baseline_knots
@@ -320,6 +321,11 @@ def solve_problem(
     restoration: RestoreResult | None = None
     origin = "knots" if options.knots is not None else "lower-bound"
     x_start = options.knots if options.knots is not None else (bound.x if use_bound else None)
+    if options.knots is None and problem.spline.free_goal:
+        # an end-effector goal's relaxed LP stays still: start at the IK's answer instead
+        reached_start = reach_start(problem)
+        if reached_start is not None:
+            x_start, origin = reached_start, "reach-start"
     try:
         if x_start is not None:
             x_start = np.clip(

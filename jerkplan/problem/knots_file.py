@@ -56,6 +56,31 @@ def _matrix(
     return out
 
 
+def _vector(
+    document: YamlDocument, where: FieldPath, value: Any, joint_names: tuple[str, ...]
+) -> FloatArray:
+    """A list of one number per joint (rad) at ``where``, shape (n,)."""
+    n = len(joint_names)
+    if not isinstance(value, list) or len(value) != n:
+        found = f"{len(value)} numbers" if isinstance(value, list) else repr(value)
+        raise InputError(
+            f"expected {n} numbers (one per joint: {', '.join(joint_names)}), found {found}",
+            file=document.path,
+            line=document.line_of(where),
+            field=format_field(where),
+        )
+    out = np.empty(n)
+    for j, item in enumerate(value):
+        try:
+            out[j] = parse_number(item)
+        except ExpressionError as exc:
+            path = (*where, j)
+            raise InputError(
+                str(exc), file=document.path, line=document.line_of(path), field=format_field(path)
+            ) from None
+    return out
+
+
 def load_knots(path: Path, problem: Problem) -> FloatArray:
     """The decision vector, shape (D,), of a knot file for ``problem``.
 
@@ -68,7 +93,7 @@ def load_knots(path: Path, problem: Problem) -> FloatArray:
     if "knots" in data and isinstance(data["knots"], dict):
         prefix = ("knots",)  # a previous result.json
         data = data["knots"]
-    allowed = {"q", "v", "time"} if prefix else {"q", "v"}
+    allowed = {"q", "v", "time", "goal_q"} if prefix else {"q", "v", "goal_q"}
     unknown = sorted(str(k) for k in data if k not in allowed)
     if unknown:
         where: FieldPath = (*prefix, unknown[0])
@@ -82,6 +107,10 @@ def load_knots(path: Path, problem: Problem) -> FloatArray:
     names = problem.joint_names
     q = _matrix(document, prefix, "q", m, n, names)
     v = _matrix(document, prefix, "v", m, n, names)
-    # an end-effector goal's final positions: the initial guess (`Problem.goal_pose`)
-    goal = [problem.spline.goal.q] if problem.spline.free_goal else []
+    # an end-effector goal's final positions: the file's ``goal_q``, else the initial guess
+    goal = []
+    if problem.spline.free_goal:
+        goal = [problem.spline.goal.q]
+        if "goal_q" in data:
+            goal = [_vector(document, (*prefix, "goal_q"), data["goal_q"], names)]
     return np.concatenate([q.ravel(), v.ravel(), *goal])

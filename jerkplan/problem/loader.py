@@ -153,19 +153,29 @@ class _Resolver:
     def target(self, block: EndEffectorBlock) -> PoseTarget:
         """The end-effector target of ``task.goal.end_effector``."""
         path: FieldPath = ("task", "goal", "end_effector")
-        planar = self.robot.base == "planar"
+        # a planar arm (its joints all turn about z: task rows x, y) reaches x, y and one angle
+        planar = self.robot.base == "planar" or self.robot.task_rows == (0, 1)
         size = len(block.position)
         if size == 2 and not planar:
             raise self.error(
                 (*path, "position"),
                 f"expected a position [x, y, z] in m, found {size} values ([x, y] is for "
-                "a robot on a planar base)",
+                "a planar arm)",
             )
         position = np.zeros(3)
         position[:size] = block.position
         rotation = None
         orientation = block.orientation
         if orientation is not None:
+            where = (*path, "orientation")
+            if planar and orientation.angle is None:
+                raise self.error(
+                    where, "a planar arm's orientation is one angle: give {angle: rad about z}"
+                )
+            if not planar and orientation.angle is not None:
+                raise self.error(
+                    where, "'angle' is for a planar arm: give rpy [r, p, y] or a quaternion"
+                )
             if orientation.rpy is not None:
                 rotation = rpy_rotation(np.array(orientation.rpy))
             elif orientation.quaternion is not None:
@@ -399,9 +409,7 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
             StateBlock(q=goal_q, v=raw.task.goal.v, a=raw.task.goal.a), ("task", "goal")
         )
         resolver.check_state_in_limits(goal, limits, ("task", "goal"))
-        q_box, v_box = resolver.search_box(
-            raw.search, limits, start, goal, float(durations.sum())
-        )
+        q_box, v_box = resolver.search_box(raw.search, limits, start, goal, float(durations.sum()))
     else:
         # the final positions are searched for: the box reaches a half turn where the joints
         # have no limits, and the initial guess is the free-floating IK's answer in it

@@ -94,6 +94,11 @@ class ToleranceBlock(_Strict):
     """rad: largest rotation angle from the target orientation counted as reached."""
 
 
+def _sized(value: Any) -> str:
+    """A found value's type, with its length when it is a list."""
+    return describe_type(value) + (f" of {len(value)}" if isinstance(value, list) else "")
+
+
 class EndEffectorBlock(_Strict):
     """An end-effector target: a position (x, y, z in m; x, y for a planar robot), an optional
     orientation, the frame both are given in, and the tolerance of each."""
@@ -111,7 +116,7 @@ class EndEffectorBlock(_Strict):
         raise PydanticCustomError(
             "jerkplan_position",
             "expected a position [x, y, z] in m ([x, y] for a planar robot), found {found}",
-            {"found": describe_type(value) + (f" of {len(value)}" if isinstance(value, list) else "")},
+            {"found": _sized(value)},
         )
 
 

@@ -23,8 +23,7 @@ from numpy.typing import NDArray
 
 from jerkplan.robot.attitude import attitude_rotations
 from jerkplan.robot.batch import free_floating_dynamics
-from jerkplan.robot.end_pose import PoseTarget, target_errors
-from jerkplan.robot.end_pose import arm_poses, end_pose
+from jerkplan.robot.end_pose import PoseTarget, arm_poses, end_pose, target_errors
 from jerkplan.robot.model import Robot
 
 Array = NDArray[np.float64]
@@ -59,7 +58,7 @@ def straight_path_rotations(robot: Robot, q_start: Array, q_end: Array) -> Array
     """Base rotation at the end of the straight joint paths from ``q_start`` (n,) to each of
     ``q_end`` (B, n), shape (B, 3, 3) (identity for a fixed base)."""
     q_end = np.atleast_2d(q_end)
-    B, n = q_end.shape
+    B = q_end.shape[0]
     if robot.base == "fixed":
         return np.broadcast_to(np.eye(3), (B, 3, 3)).copy()
     s = np.linspace(0.0, 1.0, PATH_SAMPLES)
@@ -147,8 +146,10 @@ def solve_inverse(
     normalised = (errors / tolerance).max(axis=1)
     reached = normalised <= 1.0
     distance = np.linalg.norm(X - q_start, axis=1)
-    best = int(np.argmin(np.where(reached, distance, np.inf))) if reached.any() else int(
-        np.argmin(normalised)
+    best = (
+        int(np.argmin(np.where(reached, distance, np.inf)))
+        if reached.any()
+        else int(np.argmin(normalised))
     )
     return InverseResult(
         q=X[best].copy(),

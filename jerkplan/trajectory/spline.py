@@ -4,9 +4,10 @@ Decision vector layout: ``x`` has ``D = 2 * m * n`` entries, ``x.reshape(2, m, n
 ``x[0, k, j]`` is the position (rad) and ``x[1, k, j]`` the velocity (rad/s) of joint ``j`` at
 inter-knot ``k + 1``. A spline with a free goal (an end-effector goal, whose final joint
 positions are searched for) has ``n`` more entries at the end, the final positions (rad);
-its goal's ``q`` is then only a default for them. Every polynomial coefficient is affine in ``x``; the map is built once
-per problem by propagating affine forms (arrays whose last axis holds the ``D`` weights and
-then the constant), so that a whole population is one matrix product.
+its goal's ``q`` is then only a default for them. Every polynomial coefficient is affine in
+``x``; the map is built once per problem by propagating affine forms (arrays whose last axis
+holds the ``D`` weights and then the constant), so that a whole population is one matrix
+product.
 """
 
 from __future__ import annotations
