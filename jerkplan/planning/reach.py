@@ -38,4 +38,4 @@ def reach_start(problem: Problem) -> FloatArray | None:
     if bound.x is None:
         return None
     x = np.concatenate([bound.x, problem.spline.goal.q])
-    return np.clip(x, problem.search_lower, problem.search_upper)
+    return np.asarray(np.clip(x, problem.search_lower, problem.search_upper))
