@@ -162,3 +162,36 @@ def test_goal_errors_match_an_independent_integration_of_the_base(
                 assert rotation_angle(mine.rotation[b].T @ rotation) < 1e-7
     print(f"{name}: largest error difference {differences} (50, 100 per segment)")
     assert differences[0] > 10.0 * differences[1] or differences[0] < 1e-10
+
+
+@pytest.mark.slow
+def test_goal_constraint_gradient_matches_differences_of_the_independent_integration(
+    tmp_path_factory: pytest.TempPathFactory,
+) -> None:
+    # the restoration's and the polish's linearisation of the goal rows (central differences
+    # of jerkplan's judgement, step 1e-6) against central differences (step 1e-4) of the
+    # DOP853 end pose: those err by O(h^2) ~ 1e-8 and by the integrator's ~1e-12 / 1e-4, the
+    # grid's error derivative is ~1e-7 of the gradient; 1e-4 of the largest entry holds with
+    # room, while a gradient that left out the base's turn (or the goal's own entries) fails.
+    problem = _problem("planar2dof", tmp_path_factory.mktemp("g"), 50)
+    target = problem.goal_pose
+    assert target is not None
+    limits = LimitSet(problem, Report())
+    goal = tuple(limit for limit in limits.active if limit.terminal)
+    assert [limit.kind for limit in goal] == ["end_effector_position", "end_effector_orientation"]
+    rng = np.random.default_rng(5)
+    lo, hi = problem.search_lower, problem.search_upper
+    x = np.clip(
+        baseline_knots(problem.spline) + 0.05 * (hi - lo) * rng.uniform(-1, 1, lo.size), lo, hi
+    )
+    jacobian = limits.linearise(x, 1e-6, goal).jacobian  # (2, D)
+    scale = np.array([target.position_tolerance, target.orientation_tolerance])
+
+    def g(z: Array) -> Array:
+        position, rotation = _integrated_end_pose(problem, z)
+        return pose_errors(target, position[None], rotation[None])[0] / scale
+
+    h = 1e-4
+    reference = np.stack([(g(x + h * e) - g(x - h * e)) / (2 * h) for e in np.eye(x.size)], axis=1)
+    assert np.abs(reference[:, -2:]).max() > 0.1 * np.abs(reference).max()  # the goal counts
+    np.testing.assert_allclose(jacobian, reference, rtol=0, atol=1e-4 * np.abs(reference).max())
