@@ -200,10 +200,17 @@ class _Resolver:
         for key, values, bounds, unit, quantity in checks:
             for j in range(self.n):
                 if not bounds.lower[j] <= values[j] <= bounds.upper[j]:
+                    # a value beyond a full turn is most likely written in degrees
+                    hint = (
+                        "; values are radians (90 deg is pi/2)"
+                        if abs(values[j]) > 2 * np.pi
+                        else ""
+                    )
                     raise self.error(
                         (*path, key, j) if self._is_list((*path, key)) else (*path, key),
                         f"{quantity} {values[j]:g} {unit} of joint {self.robot.joint_names[j]} "
-                        f"is outside limits.{key} [{bounds.lower[j]:g}, {bounds.upper[j]:g}]",
+                        f"is outside limits.{key} [{bounds.lower[j]:g}, {bounds.upper[j]:g}]"
+                        + (hint if key == "q" else ""),
                     )
 
     def _is_list(self, path: FieldPath) -> bool:
