@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jerkplan.limits.cache import JudgementCache, LimitSetData
-from jerkplan.limits.contract import Limit
+from jerkplan.limits.contract import Limit, ValueSource
 from jerkplan.limits.intervals import IntervalPeaks
 from jerkplan.limits.motion import (
     MotionSampler,
@@ -29,6 +29,8 @@ from jerkplan.limits.motion import (
     end_effector_orientation,
     end_effector_position,
     joint_torque,
+    via_orientation,
+    via_position,
 )
 from jerkplan.limits.peaks import (
     IntArray,
@@ -52,6 +54,8 @@ LIMIT_KINDS: tuple[str, ...] = (
     "jerk",
     "end_effector_position",
     "end_effector_orientation",
+    "via_end_effector_position",
+    "via_end_effector_orientation",
 )
 """Order of the limit kinds in every (P, K) margin or violation array."""
 
@@ -106,6 +110,32 @@ def problem_limits(limits: Limits) -> tuple[Limit, ...]:
             end_effector_orientation,
             terminal=True,
         ),
+        _via_limit(
+            "via_end_effector_position",
+            "via end-effector position error",
+            "m",
+            limits.via_position,
+            via_position,
+        ),
+        _via_limit(
+            "via_end_effector_orientation",
+            "via end-effector orientation error",
+            "rad",
+            limits.via_orientation,
+            via_orientation,
+        ),
+    )
+
+
+def _via_limit(
+    kind: str, quantity: str, unit: str, tolerances: tuple[float, ...], source: ValueSource
+) -> Limit:
+    """An upper bound per Cartesian via (one channel each), normalised by itself; unset
+    without vias (or where a via has no such tolerance: inf)."""
+    upper = np.array(tolerances, dtype=np.float64)
+    scale = np.where(np.isfinite(upper), upper, 1.0)
+    return Limit(
+        kind, quantity, unit, np.full(upper.size, -np.inf), upper, scale, source, terminal=True
     )
 
 

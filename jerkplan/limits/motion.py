@@ -49,6 +49,8 @@ class SampledMotion:
             (rad) from the problem's end-effector target at the final instant
             (`jerkplan.robot.end_pose.target_errors`, with the base rotation integrated on
             the grid), or None (no such goal, or no attitude sampled).
+        via_pose_error: shape (P, V, 2), the same at each of the V Cartesian vias' knots
+            (`Problem.via_poses`), or None.
     """
 
     x: FloatArray
@@ -65,6 +67,7 @@ class SampledMotion:
     base_attitude_error: FloatArray | None = None
     readers: Mapping[str, Reader] = field(default_factory=dict)
     end_pose_error: FloatArray | None = None
+    via_pose_error: FloatArray | None = None
 
     @cached_property
     def extremes(self) -> SegmentExtremes | None:
@@ -103,6 +106,7 @@ class SampledMotion:
             base_spin=take(self.base_spin),
             base_attitude_error=take(self.base_attitude_error),
             end_pose_error=take(self.end_pose_error),
+            via_pose_error=take(self.via_pose_error),
         )
 
     def kinematic(self, order: int) -> FloatArray:
@@ -183,6 +187,18 @@ def end_effector_orientation(motion: SampledMotion) -> FloatArray | None:
     """Rotation angle from the target orientation at the final instant, (P, 1, 1), rad."""
     error = motion.end_pose_error
     return None if error is None else error[:, None, 1:]
+
+
+def via_position(motion: SampledMotion) -> FloatArray | None:
+    """Distance from each Cartesian via's target at its knot, shape (P, 1, V), m."""
+    error = motion.via_pose_error
+    return None if error is None else error[:, None, :, 0]
+
+
+def via_orientation(motion: SampledMotion) -> FloatArray | None:
+    """Rotation angle from each Cartesian via's orientation at its knot, (P, 1, V), rad."""
+    error = motion.via_pose_error
+    return None if error is None else error[:, None, :, 1]
 
 
 class MotionSampler:
@@ -273,7 +289,13 @@ class MotionSampler:
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
         samples = self.problem.spline.samples(X)
         if not self.dynamics:
-            return SampledMotion(x=X, samples=samples, end_pose_error=self._goal(X, None)), None
+            motion = SampledMotion(
+                x=X,
+                samples=samples,
+                end_pose_error=self._goal(X, None),
+                via_pose_error=self._vias(X, None),
+            )
+            return motion, None
         population = samples.shape[0]
         q, qd, qdd = samples[:, 0], samples[:, 1], samples[:, 2]
         n = q.shape[-1]
@@ -306,6 +328,7 @@ class MotionSampler:
             base_rotation=rotation,
             base_spin=spin,
             end_pose_error=self._goal(X, rotation),
+            via_pose_error=self._vias(X, rotation),
         )
         return motion, everything
 
@@ -324,6 +347,28 @@ class MotionSampler:
         else:
             final = rotation[:, -1, -1]
         return target_errors(robot, target, spline.start.q, spline.goal_positions(X), final)
+
+    def _vias(self, X: FloatArray, rotation: FloatArray | None) -> FloatArray | None:
+        """The Cartesian vias' errors (P, V, 2), each with the base rotation at its knot (the
+        last sample of the segment ending there, of ``rotation`` (P, S, Ns, 3, 3)); None
+        without vias, or for an inertial one of a moving base without rotations."""
+        vias, robot = self.problem.via_poses, self.problem.robot
+        if not vias:
+            return None
+        spline = self.problem.spline
+        positions = spline.knots(X[0]).shape  # (2, m, n)
+        knots = X[:, : spline.knot_dimension].reshape(X.shape[0], *positions)[:, 0]
+        errors = []
+        for knot, target in vias:
+            if target.frame == "spacecraft" or robot.base == "fixed":
+                turned = np.broadcast_to(np.eye(3), (X.shape[0], 3, 3))
+            elif rotation is None:
+                return None
+            else:
+                turned = rotation[:, knot - 1, -1]
+            q = knots[:, knot - 1]
+            errors.append(target_errors(robot, target, spline.start.q, q, turned))
+        return np.stack(errors, axis=1)
 
     def with_attitude_error(
         self, motion: SampledMotion, *, first_error: bool = False, error: FloatArray | None = None

@@ -6,17 +6,27 @@ module fixes the final positions at the free-floating IK's answer (the spline's 
 `jerkplan.robot.inverse`), solves that joint goal's kinematic LP, and appends those positions:
 a motion of least jerk within the kinematic limits that ends where the IK's straight path did.
 Its end pose differs from the target only by the base rotation's dependence on the path,
-which the restoration then removes.
+which a restoration with more programmes than the default then removes (Cartesian vias
+too, which the LP relaxes).
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from jerkplan.bound.lp import kinematic_bound
+from jerkplan.limits import JudgementCache
+from jerkplan.local import Budget, restore_feasibility
+from jerkplan.local.budget import UNLIMITED
+from jerkplan.local.restore import DEFAULT_RESTORE
 from jerkplan.problem.model import FloatArray, Problem
+
+RESTORE_ITERATIONS = 300
+"""Programmes the first restoration may solve: a target's error starts at thousands of
+tolerances, and each programme's trust region moves it only so far (the default 60 stopped
+the planar vias at 75 tolerances)."""
 
 
 def joint_goal_problem(problem: Problem) -> Problem:
@@ -28,14 +38,35 @@ def joint_goal_problem(problem: Problem) -> Problem:
     return replace(problem, spline=spline, limits=limits, goal_pose=None, goal_start=None)
 
 
-def reach_start(problem: Problem) -> FloatArray | None:
-    """For an end-effector goal, the kinematic LP optimum to the IK's final positions with
-    those positions appended, shape (D,); None for a joint goal or when that LP has no
-    optimum (the caller then starts from the relaxed LP's)."""
-    if not problem.spline.free_goal:
+@dataclass(frozen=True)
+class ReachStart:
+    """The start of a problem with end-effector targets.
+
+    Attributes:
+        x: shape (D,), the least-violating point the restoration found.
+        evaluations: trajectories the restoration judged.
+    """
+
+    x: FloatArray
+    evaluations: int
+
+
+def reach_start(
+    problem: Problem, budget: Budget = UNLIMITED, cache: JudgementCache | None = None
+) -> ReachStart | None:
+    """For a problem with end-effector targets (a goal or Cartesian vias): the kinematic
+    LP optimum (to the IK's final positions for an end-effector goal, with those appended),
+    restored towards the targets with `RESTORE_ITERATIONS` programmes at most; None for a
+    problem without targets or when that LP has no optimum (the caller then starts from
+    the relaxed LP's)."""
+    if not problem.spline.free_goal and not problem.via_poses:
         return None
-    bound = kinematic_bound(joint_goal_problem(problem))
+    fixed = joint_goal_problem(problem) if problem.spline.free_goal else problem
+    bound = kinematic_bound(fixed)
     if bound.x is None:
         return None
-    x = np.concatenate([bound.x, problem.spline.goal.q])
-    return np.asarray(np.clip(x, problem.search_lower, problem.search_upper))
+    goal = [problem.spline.goal.q] if problem.spline.free_goal else []
+    x = np.clip(np.concatenate([bound.x, *goal]), problem.search_lower, problem.search_upper)
+    settings = replace(DEFAULT_RESTORE, max_iterations=RESTORE_ITERATIONS)
+    restored = restore_feasibility(problem, x, settings, budget=budget, cache=cache)
+    return ReachStart(x=restored.x, evaluations=restored.evaluations)

@@ -321,11 +321,12 @@ def solve_problem(
     restoration: RestoreResult | None = None
     origin = "knots" if options.knots is not None else "lower-bound"
     x_start = options.knots if options.knots is not None else (bound.x if use_bound else None)
-    if options.knots is None and problem.spline.free_goal:
-        # an end-effector goal's relaxed LP stays still: start at the IK's answer instead
-        reached_start = reach_start(problem)
-        if reached_start is not None:
-            x_start, origin = reached_start, "reach-start"
+    if options.knots is None and (problem.spline.free_goal or problem.via_poses):
+        # an end-effector target's relaxed LP ignores it: start near the target instead
+        aimed = reach_start(problem, tracker.remaining(options), cache)
+        if aimed is not None:
+            x_start, origin = aimed.x, "reach-start"
+            tracker.local_evaluations += aimed.evaluations
     try:
         if x_start is not None:
             x_start = np.clip(

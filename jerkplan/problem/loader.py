@@ -6,6 +6,7 @@ All checking happens here, once; everything downstream trusts a `Problem`.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, cast
 
@@ -33,6 +34,7 @@ from jerkplan.problem.values import (
     PerJointValue,
     first_bad_number,
 )
+from jerkplan.problem.vias import resolve_vias
 from jerkplan.problem.yaml_source import FieldPath, YamlDocument, read_yaml_mapping
 from jerkplan.robot.end_pose import PoseTarget, quaternion_rotation, rpy_rotation
 from jerkplan.robot.inverse import solve_inverse
@@ -150,9 +152,10 @@ class _Resolver:
             end_effector_orientation=orientation,
         )
 
-    def target(self, block: EndEffectorBlock) -> PoseTarget:
-        """The end-effector target of ``task.goal.end_effector``."""
-        path: FieldPath = ("task", "goal", "end_effector")
+    def target(
+        self, block: EndEffectorBlock, path: FieldPath = ("task", "goal", "end_effector")
+    ) -> PoseTarget:
+        """The end-effector target of ``block``, at ``path`` in the file."""
         # a planar arm (its joints all turn about z: task rows x, y) reaches x, y and one angle
         planar = self.robot.base == "planar" or self.robot.task_rows == (0, 1)
         size = len(block.position)
@@ -323,6 +326,7 @@ def _config(
             "goal": goal,
             "knots": spline.n_knots,
             "durations": spline.durations.tolist(),
+            **_vias_config(raw),
         },
         "limits": {
             "q": _bounds_config(limits.q),
@@ -340,6 +344,13 @@ def _config(
         "ga": ga,
         "sampling": {"per_segment": raw.sampling.per_segment},
     }
+
+
+def _vias_config(raw: ProblemFile) -> dict[str, Any]:
+    """``task.via`` as read, when there are vias (else nothing)."""
+    if not raw.task.via:
+        return {}
+    return {"via": [via.model_dump(mode="json", exclude_none=True) for via in raw.task.via]}
 
 
 def _goal_limits(limits: Limits) -> dict[str, float | None]:
@@ -433,6 +444,13 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         samples_per_segment=raw.sampling.per_segment,
         free_goal=target is not None,
     )
+    vias = resolve_vias(resolver, raw.task.via, spline.knot_times, limits.q, robot.joint_names)
+    if vias.poses:
+        limits = replace(
+            limits,
+            via_position=vias.position_tolerances,
+            via_orientation=vias.orientation_tolerances,
+        )
     ga_config = raw.ga.resolved()
     return Problem(
         path=path,
@@ -448,6 +466,8 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         objectives=raw.objective_kinds if listed else (),
         goal_pose=target,
         goal_start=None if guess is None else guess.errors,
+        knot_q=vias.knot_q,
+        via_poses=vias.poses,
     )
 
 

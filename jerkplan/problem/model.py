@@ -46,6 +46,8 @@ class Limits:
         end_effector_position, end_effector_orientation: m and rad, the tolerances of an
             end-effector goal (`Problem.goal_pose`): distance and rotation angle from the
             target at the final instant.
+        via_position, via_orientation: m and rad, per Cartesian via (`Problem.via_poses`),
+            its tolerances (orientation inf for a via without one); empty without vias.
     """
 
     q: JointBounds
@@ -58,6 +60,8 @@ class Limits:
     base_attitude: float = float("inf")
     end_effector_position: float = float("inf")
     end_effector_orientation: float = float("inf")
+    via_position: tuple[float, ...] = ()
+    via_orientation: tuple[float, ...] = ()
 
     @property
     def needs_dynamics(self) -> bool:
@@ -69,6 +73,7 @@ class Limits:
             or np.isfinite(self.base_attitude)
             or np.isfinite(self.end_effector_position)
             or np.isfinite(self.end_effector_orientation)
+            or bool(self.via_position)
         )
 
 
@@ -100,6 +105,9 @@ class Problem:
         goal_start: for an end-effector goal, the initial guess's pose error (m, rad) at the
             final instant along the straight joint path to ``spline.goal.q``
             (`jerkplan.robot.inverse`), else None.
+        knot_q: shape (m, n), rad, the inter-knot positions that joint vias fix (NaN where
+            free; the search box holds them there), or None without joint vias.
+        via_poses: per Cartesian via, its inter-knot (1..m) and end-effector target.
     """
 
     path: Path
@@ -115,6 +123,8 @@ class Problem:
     objectives: tuple[str, ...] = ()
     goal_pose: PoseTarget | None = None
     goal_start: tuple[float, float] | None = None
+    knot_q: FloatArray | None = None
+    via_poses: tuple[tuple[int, PoseTarget], ...] = ()
 
     @property
     def has_front(self) -> bool:
@@ -136,15 +146,20 @@ class Problem:
         """Lower corner of the search box, shape (D,), decision-vector layout."""
         m = self.spline.n_knots
         goal = [self.search_q.lower] if self.spline.free_goal else []
-        return np.concatenate(
-            [np.tile(self.search_q.lower, m), np.tile(self.search_v.lower, m), *goal]
-        )
+        q = self._fixed(np.tile(self.search_q.lower, m))
+        return np.concatenate([q, np.tile(self.search_v.lower, m), *goal])
 
     @property
     def search_upper(self) -> FloatArray:
         """Upper corner of the search box, shape (D,), decision-vector layout."""
         m = self.spline.n_knots
         goal = [self.search_q.upper] if self.spline.free_goal else []
-        return np.concatenate(
-            [np.tile(self.search_q.upper, m), np.tile(self.search_v.upper, m), *goal]
-        )
+        q = self._fixed(np.tile(self.search_q.upper, m))
+        return np.concatenate([q, np.tile(self.search_v.upper, m), *goal])
+
+    def _fixed(self, q: FloatArray) -> FloatArray:
+        """Inter-knot positions ``q`` (m n,) with the joint vias' values where they fix one."""
+        if self.knot_q is None:
+            return q
+        fixed = self.knot_q.ravel()
+        return np.where(np.isnan(fixed), q, fixed)

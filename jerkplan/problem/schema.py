@@ -146,11 +146,31 @@ class GoalBlock(_Strict):
         return data
 
 
+class ViaBlock(_Strict):
+    """A waypoint at an inter-knot's time: joint positions ``q`` (that knot's, fixed) or an
+    end-effector pose ``end_effector`` (a constraint with its tolerance)."""
+
+    time: Annotated[Number, Field(gt=0.0)]
+    q: PerJoint | None = None
+    end_effector: EndEffectorBlock | None = None
+
+    @model_validator(mode="before")
+    @classmethod
+    def _one_kind(cls, data: Any) -> Any:
+        if isinstance(data, dict) and ("q" in data) == ("end_effector" in data):
+            raise ValueError(
+                "give exactly one of 'q' (joint positions) and 'end_effector' (a pose)"
+            )
+        return data
+
+
 class TaskBlock(_Strict):
     start: StateBlock
     goal: GoalBlock
     knots: Annotated[int, Field(ge=1, le=50, strict=True)]
     durations: Durations
+    via: list[ViaBlock] = Field(default_factory=list)
+    """Waypoints at inter-knot times, in any order."""
 
 
 PositiveNumber = Annotated[Number, Field(ge=MIN_POSITIVE)]
