@@ -79,10 +79,14 @@ def _base_rate(r: Robot, q: Array, qd: Array) -> Array:
     return np.asarray(-np.linalg.solve(M[:6, :6], M[:6, 6:] @ qd))
 
 
-def _integrated_end_pose(problem: Problem, x: Array) -> tuple[Array, Array]:
-    """End-effector position (3,) and rotation (3, 3) at the end of the motion of ``x``, the
-    base pose integrated by scipy's DOP853 on the base twist (position and quaternion)."""
+def _integrated_end_pose(
+    problem: Problem, x: Array, knot: int | None = None
+) -> tuple[Array, Array]:
+    """End-effector position (3,) and rotation (3, 3) at the end of the motion of ``x`` (or
+    at its inter-knot ``knot``), the base pose integrated by scipy's DOP853 on the base twist
+    (position and quaternion)."""
     r, spline = problem.robot, problem.spline
+    last = spline.n_segments if knot is None else knot
 
     def joints(t: float) -> tuple[Array, Array]:
         segment = int(np.clip(np.searchsorted(spline.knot_times, t, side="right") - 1, 0, None))
@@ -108,10 +112,10 @@ def _integrated_end_pose(problem: Problem, x: Array) -> tuple[Array, Array]:
 
     # each segment on its own: the jerk jumps at the knots, so one step across one loses order
     state = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
-    for a, b in zip(spline.knot_times[:-1], spline.knot_times[1:], strict=True):
+    for a, b in zip(spline.knot_times[:last], spline.knot_times[1 : last + 1], strict=True):
         out = solve_ivp(rate, (a, b), state, method="DOP853", rtol=1e-12, atol=1e-13)
         state = out.y[:, -1]
-    q_end, _ = joints(float(spline.knot_times[-1]))
+    q_end, _ = joints(float(spline.knot_times[last]))
     quat = state[3:7] / np.linalg.norm(state[3:7])
     base = pin.SE3(pin.Quaternion(quat[3], *quat[:3]).toRotationMatrix(), state[:3])
     data = r.model.createData()
