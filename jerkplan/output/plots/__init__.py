@@ -22,7 +22,9 @@ motion                  1800 x 1125   result.json (its robot), base_p* and base_
 ======================  ============  ====================================================
 
 Limits (dashed, in the joint's colour) and the title's robot, objective and status come from
-the JSON summary when there is one. A figure the result cannot feed is skipped with a reason.
+the JSON summary when there is one; so do the end-effector targets (the goal's and the
+Cartesian vias', inertial frame) that end_effector_path marks with a red cross and a dashed
+circle of their position tolerance. A figure the result cannot feed is skipped with a reason.
 matplotlib is imported only in this package, and used without pyplot.
 """
 

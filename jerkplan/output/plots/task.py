@@ -7,6 +7,7 @@ from typing import Any
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
+from matplotlib.patches import Circle
 
 from jerkplan.output.plots._common import (
     INK,
@@ -22,6 +23,7 @@ from jerkplan.output.plots._common import (
     side_legend,
 )
 from jerkplan.output.plots.base import series_panel
+from jerkplan.output.plots.targets import MarkedTarget, marked_targets
 from jerkplan.output.result_data import ResultData
 
 #: A path whose z stays within this band [m] is drawn as a planar x-y motion.
@@ -67,6 +69,8 @@ def _projection(ax: Axes, result: ResultData, i: int, j: int, *, labels: bool) -
         )
     ax.plot(ee[0, i], ee[0, j], "o", ms=8, mfc="white", mec=INK, mew=1.5, label="start")
     ax.plot(ee[-1, i], ee[-1, j], "*", ms=13, color=INK, label="goal")
+    for target in marked_targets(result):
+        _mark_target(ax, target, i, j)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel(f"{AXIS_NAMES[i]} [m]")
     ax.set_ylabel(f"{AXIS_NAMES[j]} [m]")
@@ -75,6 +79,20 @@ def _projection(ax: Axes, result: ResultData, i: int, j: int, *, labels: bool) -
     if not labels:
         for line in ax.get_lines():
             line.set_label(f"_{line.get_label()}")
+
+
+TARGET_COLOR = "tab:red"
+
+
+def _mark_target(ax: Axes, target: MarkedTarget, i: int, j: int) -> None:
+    """A target as a cross and its position tolerance as a circle (too small to see at the
+    figure's scale unless zoomed: the cross marks it)."""
+    p = target.position
+    label = f"{target.label} (within {target.tolerance:g} m)"
+    ax.plot(p[i], p[j], "x", ms=10, mew=1.8, color=TARGET_COLOR, label=label)
+    ax.add_patch(
+        Circle((p[i], p[j]), target.tolerance, fill=False, ec=TARGET_COLOR, lw=0.8, ls="--")
+    )
 
 
 def path_figure(result: ResultData) -> Figure:
@@ -115,6 +133,9 @@ def _path_3d(ax: Any, result: ResultData) -> None:
         ax.plot(k[:, 0], k[:, 1], k[:, 2], "D", ms=4, color=KNOT_COLOR, mec=INK, mew=0.6)
     ax.plot([ee[0, 0]], [ee[0, 1]], [ee[0, 2]], "o", ms=7, mfc="white", mec=INK, mew=1.5)
     ax.plot([ee[-1, 0]], [ee[-1, 1]], [ee[-1, 2]], "*", ms=11, color=INK)
+    for target in marked_targets(result):
+        p = target.position
+        ax.plot([p[0]], [p[1]], [p[2]], "x", ms=9, mew=1.8, color=TARGET_COLOR)
     ax.set_xlabel("x [m]", fontsize=8)
     ax.set_ylabel("y [m]", fontsize=8)
     ax.set_zlabel("z [m]", fontsize=8)
