@@ -47,8 +47,11 @@ class Polynomials:
             return BoundaryState(*(np.asarray(getattr(block, k), dtype=np.float64) for k in "qva"))
 
         durations = np.asarray(task.durations, dtype=np.float64)
-        spline = KnotSpline(state("start"), state("goal"), durations, samples_per_segment=2)
         knots = document.knots
+        goal = state("goal")
+        if knots.goal_q is not None:  # an end-effector goal: the final positions solved for
+            goal = BoundaryState(np.asarray(knots.goal_q, dtype=np.float64), goal.v, goal.a)
+        spline = KnotSpline(state("start"), goal, durations, samples_per_segment=2)
         x = np.concatenate([np.ravel(knots.q), np.ravel(knots.v)]).astype(np.float64)
         normalised = spline.coefficients(x[None, :])[0]  # (S, n, 6), in t / T_s
         powers = durations[:, None, None] ** -np.arange(N_COEFFICIENTS, dtype=np.float64)
