@@ -403,6 +403,14 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         ) from None
     listed = not (isinstance(raw.objective, str) and raw.objective in JERK_OBJECTIVES)
     front = len(raw.objective_kinds) > 1
+    if front and raw.task.goal.end_effector is not None:
+        raise InputError(
+            "an end-effector goal takes one objective for now (a front's files hold the "
+            "inter-knots only, not the final positions searched for)",
+            file=path,
+            line=document.line_of(("objective",)),
+            field="objective",
+        )
     for name in ("target", "target_gap"):
         if front and getattr(raw.ga, name) is not None:
             raise InputError(

@@ -68,3 +68,19 @@ def test_a_joint_goal_beyond_a_full_turn_hints_at_radians(tmp_path: Path) -> Non
     done = _validate(tmp_path, "{q: [0.0, -1.0, 4.0, -1.9, -1.5708, 0.6]}")
     message = done.stdout + done.stderr
     assert done.returncode == 2 and "radians" not in message
+
+
+def test_an_end_effector_goal_with_a_front_is_exit_2(tmp_path: Path) -> None:
+    text = (ROOT / "configs" / "ur5-reach.yaml").read_text()
+    path = tmp_path / "front.yaml"
+    path.write_text(text.replace("objective: segment-peak-sum", "objective: [peak, effort]"))
+    done = subprocess.run(
+        [sys.executable, "-m", "jerkplan", "validate", str(path)],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=120,
+    )
+    message = done.stdout + done.stderr
+    assert done.returncode == 2, message
+    assert "objective" in message and "one objective" in message
