@@ -56,6 +56,27 @@ def problem_tables(problem: Problem) -> Group:
     if problem.has_front:
         head.add_row("objectives (front)", escape(", ".join(problem.objectives)))
     head.add_row("decision vector", f"{problem.spline.dimension} knot parameters")
+    target = problem.goal_pose
+    if target is not None:  # the goal q column is then the IK's answer, the search's start
+        where = ", ".join(f"{v:.6g}" for v in target.position[target.axes])
+        head.add_row(
+            "end-effector goal",
+            escape(
+                f"[{where}] m in the {target.frame} frame"
+                + ("" if target.rotation is None else ", with orientation")
+                + f"; within {target.position_tolerance:g} m"
+                + ("" if target.rotation is None else f", {target.orientation_tolerance:g} rad")
+            ),
+        )
+        if problem.goal_start is not None:
+            head.add_row(
+                "IK start",
+                f"goal q below: {problem.goal_start[0]:.3g} m, {problem.goal_start[1]:.3g} rad "
+                "from the target along the straight path",
+            )
+    for knot, via in problem.via_poses:
+        where = ", ".join(f"{v:.6g}" for v in via.position[via.axes])
+        head.add_row(f"via at knot {knot}", escape(f"end effector at [{where}] m ({via.frame})"))
 
     joints = Table(title="joints", title_justify="left")
     for column in (
