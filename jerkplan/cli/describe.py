@@ -56,6 +56,27 @@ def problem_tables(problem: Problem) -> Group:
     if problem.has_front:
         head.add_row("objectives (front)", escape(", ".join(problem.objectives)))
     head.add_row("decision vector", f"{problem.spline.dimension} knot parameters")
+    target = problem.goal_pose
+    if target is not None:  # the goal q column is then the IK's answer, the search's start
+        where = ", ".join(f"{v:.6g}" for v in target.position[target.axes])
+        head.add_row(
+            "end-effector goal",
+            escape(
+                f"[{where}] m in the {target.frame} frame"
+                + ("" if target.rotation is None else ", with orientation")
+                + f"; within {target.position_tolerance:g} m"
+                + ("" if target.rotation is None else f", {target.orientation_tolerance:g} rad")
+            ),
+        )
+        if problem.goal_start is not None:
+            head.add_row(
+                "IK start",
+                f"goal q below: {problem.goal_start[0]:.3g} m, {problem.goal_start[1]:.3g} rad "
+                "from the target along the straight path",
+            )
+    for knot, via in problem.via_poses:
+        where = ", ".join(f"{v:.6g}" for v in via.position[via.axes])
+        head.add_row(f"via at knot {knot}", escape(f"end effector at [{where}] m ({via.frame})"))
 
     joints = Table(title="joints", title_justify="left")
     for column in (
@@ -133,11 +154,14 @@ def result_table(
         if kind != problem.minimised:
             table.add_row(escape(kind), f"{value:.6g} {UNITS[kind]}")
     if lower_bound is not None:
-        gap = (report.objective - lower_bound) / lower_bound if lower_bound > 0 else float("nan")
         table.add_row("lower bound", f"{lower_bound:.6g} {unit}")
-        table.add_row(
-            "gap", f"{100.0 * gap:.4g} %" + ("  (certified optimum)" if certified else "")
-        )
+        if lower_bound > 0:
+            gap = (report.objective - lower_bound) / lower_bound
+            table.add_row(
+                "gap", f"{100.0 * gap:.4g} %" + ("  (certified optimum)" if certified else "")
+            )
+        else:  # no relative gap to a zero bound (e.g. an end-effector goal's relaxed LP)
+            table.add_row("gap", "none (the bound is 0)")
     for limit in report.limits:
         flag = "[red]violated[/]" if limit.violated else "met"
         table.add_row(f"margin {limit.kind}", f"{limit.worst_margin:.4g} {limit.unit} ({flag})")
@@ -148,7 +172,7 @@ def knots_table(problem: Problem, x: FloatArray, title: str) -> Table:
     """The inter-knots of decision vector ``x`` (shape (D,)): one row per knot and joint,
     so that it stays readable for any number of joints."""
     spline = problem.spline
-    knots = x.reshape(2, spline.n_knots, spline.n_joints)
+    knots = spline.knots(x)
     table = Table(title=title, title_justify="left")
     for column in ("knot", "time [s]", "joint", "q [rad]", "v [rad/s]"):
         table.add_column(escape(column))

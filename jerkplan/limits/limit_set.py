@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jerkplan.limits.cache import JudgementCache, LimitSetData
-from jerkplan.limits.contract import Limit
+from jerkplan.limits.contract import Limit, ValueSource
 from jerkplan.limits.intervals import IntervalPeaks
 from jerkplan.limits.motion import (
     MotionSampler,
@@ -26,7 +26,11 @@ from jerkplan.limits.motion import (
     base_attitude,
     base_force,
     base_moment,
+    end_effector_orientation,
+    end_effector_position,
     joint_torque,
+    via_orientation,
+    via_position,
 )
 from jerkplan.limits.peaks import (
     IntArray,
@@ -48,6 +52,10 @@ LIMIT_KINDS: tuple[str, ...] = (
     "base_moment",
     "base_attitude",
     "jerk",
+    "end_effector_position",
+    "end_effector_orientation",
+    "via_end_effector_position",
+    "via_end_effector_orientation",
 )
 """Order of the limit kinds in every (P, K) margin or violation array."""
 
@@ -86,6 +94,48 @@ def problem_limits(limits: Limits) -> tuple[Limit, ...]:
         Limit.of_norm("base_moment", "base moment", "N m", limits.base_moment, base_moment),
         Limit.of_norm("base_attitude", "base attitude", "rad", limits.base_attitude, base_attitude),
         Limit.of_joints("jerk", "jerk", "rad/s^3", limits.jerk, partial(_kinematic, 3), order=3),
+        Limit.of_norm(
+            "end_effector_position",
+            "end-effector position error",
+            "m",
+            limits.end_effector_position,
+            end_effector_position,
+            terminal=True,
+        ),
+        Limit.of_norm(
+            "end_effector_orientation",
+            "end-effector orientation error",
+            "rad",
+            limits.end_effector_orientation,
+            end_effector_orientation,
+            terminal=True,
+        ),
+        _via_limit(
+            "via_end_effector_position",
+            "via end-effector position error",
+            "m",
+            limits.via_position,
+            via_position,
+        ),
+        _via_limit(
+            "via_end_effector_orientation",
+            "via end-effector orientation error",
+            "rad",
+            limits.via_orientation,
+            via_orientation,
+        ),
+    )
+
+
+def _via_limit(
+    kind: str, quantity: str, unit: str, tolerances: tuple[float, ...], source: ValueSource
+) -> Limit:
+    """An upper bound per Cartesian via (one channel each), normalised by itself; unset
+    without vias (or where a via has no such tolerance: inf)."""
+    upper = np.array(tolerances, dtype=np.float64)
+    scale = np.where(np.isfinite(upper), upper, 1.0)
+    return Limit(
+        kind, quantity, unit, np.full(upper.size, -np.inf), upper, scale, source, terminal=True
     )
 
 
@@ -146,7 +196,9 @@ class LimitSet:
         extremes = tuple(
             limit.order for limit in self.affine if self.rule.exact and limit.order is not None
         )
-        own_dynamics, own_attitude = bool(self.dynamic), "base_attitude" in kinds
+        # an end-effector goal reads the base's rotation at the end (`MotionSampler._goal`)
+        goal = any(limit.terminal for limit in self.dynamic)
+        own_dynamics, own_attitude = bool(self.dynamic), "base_attitude" in kinds or goal
         wanted_attitude = own_attitude or attitude
         more = dynamics and not (own_dynamics and wanted_attitude == own_attitude)
         self.sampler = MotionSampler(

@@ -44,6 +44,7 @@ from jerkplan.local import Budget, PolishResult, RestoreResult, polish, restore_
 from jerkplan.planning.fitness import ProblemFitness
 from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.planning.outcome import Incumbent, SolveOutcome
+from jerkplan.planning.reach import reach_start
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.problem.schema import JERK_OBJECTIVES
 from jerkplan.trajectory.baseline import baseline_knots
@@ -320,6 +321,12 @@ def solve_problem(
     restoration: RestoreResult | None = None
     origin = "knots" if options.knots is not None else "lower-bound"
     x_start = options.knots if options.knots is not None else (bound.x if use_bound else None)
+    if options.knots is None and (problem.spline.free_goal or problem.via_poses):
+        # an end-effector target's relaxed LP ignores it: start near the target instead
+        aimed = reach_start(problem, tracker.remaining(options), cache)
+        if aimed is not None:
+            x_start, origin = aimed.x, "reach-start"
+            tracker.local_evaluations += aimed.evaluations
     try:
         if x_start is not None:
             x_start = np.clip(
