@@ -43,6 +43,7 @@ UNITS: dict[str, str] = {
     "base-attitude-final": "rad",
     "base-moment": "N m",
     "effort": "N^2 m^2 s",
+    "time": "s",
 }
 """SI unit of every objective kind."""
 

@@ -13,6 +13,12 @@ import numpy as np
 from pydantic import ValidationError
 
 from jerkplan.errors import InputError
+from jerkplan.problem.free_durations import (
+    FreeDurations,
+    FreeDurationsBlock,
+    check_time_objectives,
+    resolve_free,
+)
 from jerkplan.problem.model import FloatArray, JointBounds, Limits, Problem
 from jerkplan.problem.overrides import Override, apply_overrides, attribute_error, recorded
 from jerkplan.problem.schema import (
@@ -30,6 +36,7 @@ from jerkplan.problem.values import (
     MIN_SEGMENT_S,
     Interval,
     PerJointValue,
+    SubfieldError,
     first_bad_number,
 )
 from jerkplan.problem.yaml_source import FieldPath, YamlDocument, read_yaml_mapping
@@ -106,6 +113,9 @@ class _Resolver:
     def durations(self, task: TaskBlock) -> FloatArray:
         path: FieldPath = ("task", "durations")
         n_segments = task.knots + 1
+        if isinstance(task.durations, FreeDurationsBlock):
+            free = self.free_durations(task.durations, n_segments)
+            return free.total_max * free.fractions
         if isinstance(task.durations, tuple):
             if len(task.durations) != n_segments:
                 raise self.error(
@@ -126,6 +136,12 @@ class _Resolver:
                     f"in, {MIN_SEGMENT_S:g} s to {MAX_SEGMENT_S:g} s per segment",
                 )
         return durations
+
+    def free_durations(self, block: FreeDurationsBlock, n_segments: int) -> FreeDurations:
+        try:
+            return resolve_free(block, n_segments)
+        except SubfieldError as exc:
+            raise self.error(("task", "durations", *exc.path), str(exc)) from None
 
     def limits(self, block: LimitsBlock) -> Limits:
         robot = self.robot
@@ -326,6 +342,15 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
     start = resolver.state(raw.task.start, ("task", "start"))
     goal = resolver.state(raw.task.goal, ("task", "goal"))
     durations = resolver.durations(raw.task)
+    free = (
+        resolver.free_durations(raw.task.durations, raw.task.knots + 1)
+        if isinstance(raw.task.durations, FreeDurationsBlock)
+        else None
+    )
+    trouble = check_time_objectives(raw.objective_kinds, free)
+    if trouble is not None:
+        where, message = trouble
+        raise resolver.error(where, message)
     limits = resolver.limits(raw.limits)
     resolver.check_state_in_limits(start, limits, ("task", "start"))
     resolver.check_state_in_limits(goal, limits, ("task", "goal"))
@@ -335,8 +360,13 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         durations=durations,
         samples_per_segment=raw.sampling.per_segment,
     )
-    q_box, v_box = resolver.search_box(raw.search, limits, start, goal, float(durations.sum()))
+    # a free total: the box's default speeds are those of the shortest total
+    shortest = float(durations.sum()) if free is None else free.total_min
+    q_box, v_box = resolver.search_box(raw.search, limits, start, goal, shortest)
     ga_config = raw.ga.resolved()
+    config = _config(raw, robot, spline, limits, q_box, v_box, ga_config)
+    if free is not None:
+        config["task"]["free_durations"] = free.config()
     return Problem(
         path=path,
         robot=robot,
@@ -346,9 +376,10 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         search_q=q_box,
         search_v=v_box,
         ga=raw.ga,
-        config=_config(raw, robot, spline, limits, q_box, v_box, ga_config),
+        config=config,
         overrides=recorded(overrides),
         objectives=raw.objective_kinds if listed else (),
+        free_durations=free,
     )
 
 

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jerkplan.ga.settings import GASettings
+from jerkplan.problem.free_durations import FreeDurations
 from jerkplan.robot.model import Robot
 from jerkplan.trajectory.objectives import ObjectiveKind
 from jerkplan.trajectory.spline import KnotSpline
@@ -86,6 +87,9 @@ class Problem:
         objectives: every objective of a multi-objective problem (or of a list of one, or
             the one that is not a jerk kind), in the file's order; empty when ``objective``
             alone is minimised (`minimised` names the one a one-objective solve minimises).
+        free_durations: ``task.durations`` written as a mapping (free total or split), the
+            outer search's range; None for fixed durations. ``spline`` then holds the
+            largest total, split as given (evenly for a free split).
     """
 
     path: Path
@@ -99,6 +103,7 @@ class Problem:
     config: dict[str, Any] = field(default_factory=dict)
     overrides: dict[str, Any] = field(default_factory=dict)
     objectives: tuple[str, ...] = ()
+    free_durations: FreeDurations | None = None
 
     @property
     def has_front(self) -> bool:

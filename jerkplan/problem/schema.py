@@ -12,10 +12,10 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 from pydantic_core import PydanticCustomError
 
 from jerkplan.ga.settings import GASettings
+from jerkplan.problem.free_durations import TIME_OBJECTIVE, DurationsField
 from jerkplan.problem.values import (
     MIN_POSITIVE,
     Bound,
-    Durations,
     Inertia,
     IntervalField,
     Number,
@@ -70,7 +70,7 @@ class TaskBlock(_Strict):
     start: StateBlock
     goal: StateBlock
     knots: Annotated[int, Field(ge=1, le=50, strict=True)]
-    durations: Durations
+    durations: DurationsField
 
 
 PositiveNumber = Annotated[Number, Field(ge=MIN_POSITIVE)]
@@ -116,8 +116,8 @@ class ProblemFile(_Strict):
         if not isinstance(data, dict):
             return data
         objective = data.get("objective")
-        if not isinstance(objective, list) or len(objective) < 2:
-            return data
+        if not isinstance(objective, list) or len(objective) < 2 or TIME_OBJECTIVE in objective:
+            return data  # a jerk-time front is made of one-objective solves
         ga = data.get("ga")
         if ga is None:
             return {**data, "ga": {"preset": "front"}}
@@ -129,7 +129,7 @@ class ProblemFile(_Strict):
     @classmethod
     def _objective(cls, value: Any) -> Any:
         kinds = value if isinstance(value, list) else [value]
-        known = all(isinstance(k, str) and k in ALL_OBJECTIVES for k in kinds)
+        known = all(isinstance(k, str) and k in (*ALL_OBJECTIVES, TIME_OBJECTIVE) for k in kinds)
         if isinstance(value, list) and known and 1 <= len(kinds) <= MAX_OBJECTIVES:
             if len(set(kinds)) == len(kinds):
                 return value
@@ -138,7 +138,7 @@ class ProblemFile(_Strict):
         raise PydanticCustomError(
             "jerkplan_objective",
             "expected one of {kinds}, or a list of 1 to {most} distinct ones",
-            {"kinds": ", ".join(ALL_OBJECTIVES), "most": MAX_OBJECTIVES},
+            {"kinds": ", ".join((*ALL_OBJECTIVES, TIME_OBJECTIVE)), "most": MAX_OBJECTIVES},
         )
 
     @property
