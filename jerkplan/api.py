@@ -25,10 +25,10 @@ from __future__ import annotations
 import time
 import warnings
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -58,8 +58,10 @@ from jerkplan.planning.solve import (
     effective_settings,
     solve_problem,
 )
+from jerkplan.planning.time_objective import solve_time
 from jerkplan.problem.budget import budget_from
 from jerkplan.problem.budget import check_memory as _check_memory
+from jerkplan.problem.free_durations import TIME_OBJECTIVE
 from jerkplan.problem.knots_file import load_knots
 from jerkplan.problem.loader import load_problem as _load_problem
 from jerkplan.problem.model import FloatArray, JointBounds, Problem
@@ -148,6 +150,8 @@ class Solution:
             knee, ends, hypervolume), or None.
         judgements: the run's cold judgements, which its report, certificate and
             infeasibility list read (a fresh cache if None).
+        extra: more top-level keys of result.json (an outer search over durations: its
+            ``time`` block, ``objective``, ``lower_bound``), or None.
     """
 
     problem: Problem
@@ -158,6 +162,7 @@ class Solution:
     started: float = field(default_factory=time.perf_counter)
     front: FrontOutcome | None = None
     judgements: JudgementCache | None = field(default=None, compare=False, repr=False)
+    extra: dict[str, Any] | None = field(default=None, compare=False)
 
     @cached_property
     def _cache(self) -> JudgementCache:
@@ -227,10 +232,18 @@ class Solution:
             from jerkplan.output.front import write_front
 
             return write_front(
-                self.problem, self.front, Path(csv_path), started=self.started, pick=self.knee
+                self.problem,
+                self.front,
+                Path(csv_path),
+                started=self.started,
+                pick=self.knee,
+                extra=self.extra,
             )
         outcome = self.outcome
         lower_bound = self.bound.value if self.bound is not None else None
+        parts = solve_parts(outcome, self.problem, self._cache) if outcome is not None else None
+        if parts is not None and self.extra is not None:
+            parts = replace(parts, extra=self.extra)
         return write_trajectory(
             self.problem,
             self.x,
@@ -241,7 +254,7 @@ class Solution:
             ga=ga_block(outcome) if outcome is not None else None,
             lower_bound=lower_bound,
             certified=self.certified,
-            parts=solve_parts(outcome, self.problem, self._cache) if outcome is not None else None,
+            parts=parts,
             report=self.report,
         )
 
@@ -397,6 +410,8 @@ def solve(
         problem, seed, generations, population, polish, force_search, time_limit,
         max_evaluations, knots,
     )  # fmt: skip
+    if TIME_OBJECTIVE in problem.objectives:
+        return _solve_time(problem, options, on_generation, started)
     if problem.has_front:
         front = _solve_front(problem, options, on_generation)
         x = front.x[front.knee]
@@ -404,6 +419,28 @@ def solve(
     cache = JudgementCache(problem)
     outcome = solve_problem(problem, options, on_generation, cache)
     return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache)
+
+
+def _solve_time(
+    problem: Problem,
+    options: SolveOptions,
+    on_generation: OnGeneration | None,
+    started: float,
+) -> Solution:
+    """`solve` of a problem with the ``time`` objective: the shortest motion, or with a jerk
+    objective the jerk-time front (`jerkplan.planning.time_objective`)."""
+    timed = solve_time(problem, options, on_generation)
+    if timed.front is not None:
+        front = timed.front
+        return Solution(
+            timed.problem, front.x[front.knee], "solve", bound=front.bound, started=started,
+            front=front, extra=timed.extra,
+        )  # fmt: skip
+    outcome = timed.outcome
+    assert outcome is not None
+    return Solution(
+        timed.problem, timed.x, "solve", outcome, outcome.bound, started, extra=timed.extra
+    )
 
 
 def solve_front(

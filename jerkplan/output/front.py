@@ -25,6 +25,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -92,6 +93,7 @@ def write_front(
     *,
     started: float,
     pick: int | None = None,
+    extra: dict[str, Any] | None = None,
 ) -> WrittenResult:
     """Write the front CSV and the picked point (default: the knee) as ``csv_path`` + JSON;
     the result's ``front_csv`` names the front CSV."""
@@ -110,7 +112,7 @@ def write_front(
         ga=front_ga_block(outcome),
         lower_bound=lower,
         certified=False,
-        parts=front_parts(problem, outcome, row, front_file),
+        parts=replace(front_parts(problem, outcome, row, front_file), extra=extra),
     )
     return replace(written, front_csv=front_file)
 

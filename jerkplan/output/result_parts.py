@@ -119,11 +119,19 @@ def front_ga_block(outcome: FrontOutcome) -> GaBlock:
         seed=settings.seed,
         generations_run=0 if result is None else result.generations_run,
         evaluations=outcome.evaluations,
-        stop_reason="interrupted" if result is None else result.stop_reason,
+        stop_reason=_front_stop(outcome),
         best_objective=None,
         feasible=outcome.feasible,
         history=_NO_HISTORY,
     )
+
+
+def _front_stop(outcome: FrontOutcome) -> str:
+    """Why a front's search stopped: its GA's reason; ``interrupted`` before its first
+    population; ``per-duration`` for a jerk-time front (one solve per total, no front GA)."""
+    if outcome.ga is not None:
+        return str(outcome.ga.stop_reason)
+    return "per-duration" if "time" in outcome.kinds and not outcome.interrupted else "interrupted"
 
 
 @dataclass(frozen=True)
@@ -140,11 +148,18 @@ class SolveParts:
     infeasible_limits: tuple[BrokenLimit, ...] = ()
     front: dict[str, Any] | None = None
     one_objective: bool = True
+    extra: dict[str, Any] | None = None
+    """More top-level keys (an outer search's ``time`` block and its ``objective``); they
+    replace the summary's own keys of the same name."""
 
     def fields(self) -> dict[str, Any]:
         """The keys to set on `ResultFile`, as its models."""
+        more = {} if self.extra is None else dict(self.extra)
         if not self.one_objective:
-            return {"front": self.front, "source": self.source, "evaluations": self.evaluations}
+            return {
+                "front": self.front, "source": self.source, "evaluations": self.evaluations,
+                **more,
+            }  # fmt: skip
         fields: dict[str, Any] = {
             "bound": self.bound,
             "polish": self.polish,
@@ -155,7 +170,7 @@ class SolveParts:
         }
         if self.infeasible_limits:
             fields["infeasible_limits"] = list(self.infeasible_limits)
-        return fields
+        return {**fields, **more}
 
 
 def _bound_info(bound: KinematicBound) -> BoundInfo:

@@ -1,0 +1,298 @@
+"""``objective: time``: the shortest motion that keeps every limit (docs/method.md).
+
+An outer search over the total duration T (the split fixed: even or given) with today's
+fixed-duration problem inside (`jerkplan.planning.durations.at_durations`):
+
+1. the kinematic bracket: `jerkplan.bound.shortest.shortest_duration` bisects the linear
+   programme of the kinematic limits (q, v, a, jerk) on T; below its ``lower`` no knots meet
+   them (the LP is infeasible), so no motion at all does: ``lower`` is a certified lower
+   bound on the shortest T whenever feasibility is monotone in T (start and goal at rest);
+2. without dynamic limits the LP's knots at its ``upper`` meet every limit at every instant
+   (exact judgement): T is bracketed to `RELATIVE_TOLERANCE` both ways;
+3. with dynamic limits (torque, base force, moment, attitude), the LP's path is scaled in
+   time until it meets every limit (`shortest_scaling`: a judged-feasible motion, the first
+   upper bound), then T is bisected between the best upper bound and the largest total at
+   which a solve (bound, GA, polish) found nothing, each feasible solve's answer scaled down
+   again; at most `MAX_SOLVES` solves. The upper bound is a motion judged feasible; the
+   search's failures are no proof, so the certified lower bound stays the kinematic one.
+
+The answer is then solved once more at the upper bound with the jerk objective (the
+tie-breaker: the least jerk found at the shortest T), warm-started with the shortest motion,
+which stays the answer if that solve finds nothing better.
+
+Without rest at the start or goal, time scaling changes the boundary states: no scaling,
+the solves go up from the kinematic ``upper`` by `GROWTH` until one is feasible, and the
+kinematic ``lower`` is reported as not certified.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from jerkplan.bound.shortest import RELATIVE_TOLERANCE, ShortestDuration, shortest_duration
+from jerkplan.ga.types import GenerationRecord
+from jerkplan.limits import JudgementCache
+from jerkplan.planning.durations import (
+    at_durations,
+    at_rest,
+    judge,
+    scale_knots,
+    shortest_scaling,
+)
+from jerkplan.planning.solve import SolveOptions, SolveOutcome, solve_problem
+from jerkplan.problem.free_durations import FreeDurations
+from jerkplan.problem.model import FloatArray, Problem
+from jerkplan.trajectory.baseline import baseline_knots
+
+MAX_SOLVES = 8
+"""Solves the bisection of T with dynamic limits may spend (the tie-breaker not counted)."""
+
+GROWTH = 1.25
+"""Factor by which T grows between solves when time scaling does not apply."""
+
+
+@dataclass(frozen=True)
+class Step:
+    """One total tried: ``how`` is ``lp`` (the kinematic bisection's verdict), ``scaled``
+    (a feasible motion time-scaled and judged), or ``solve`` (a solve's answer judged)."""
+
+    total: float
+    feasible: bool
+    how: str
+
+
+@dataclass(frozen=True)
+class ShortestMotion:
+    """The shortest motion found at one split.
+
+    Attributes:
+        problem: the problem at the chosen durations (fixed; its jerk objective).
+        x: the knots, shape (D,): feasible at ``upper`` when ``upper`` is not None, else the
+            least-violating answer of a solve at the largest total.
+        upper: s, a total at which ``x`` meets every limit (exact judgement); None if none
+            was found up to the largest total.
+        lower: s, the kinematic LP's infeasible total (0 when unknown).
+        lower_certified: ``lower`` bounds every motion (monotone feasibility).
+        kinematic: the kinematic bisection.
+        fractions: the split, (m+1,).
+        dynamic: the problem has dynamic limits (torque, base).
+        search_failed: s, the largest total at which a solve found nothing (no proof).
+        outcome: the tie-breaking solve at ``upper`` (or the solve at the largest total).
+        steps: every total judged, in order.
+        solves, judgements: solves run (the tie-breaker included) and scaling judgements.
+    """
+
+    problem: Problem
+    x: FloatArray
+    upper: float | None
+    lower: float
+    lower_certified: bool
+    kinematic: ShortestDuration
+    fractions: FloatArray
+    dynamic: bool
+    search_failed: float | None
+    outcome: SolveOutcome | None
+    steps: tuple[Step, ...]
+    solves: int
+    judgements: int
+    tie_breaker: float | None = None
+    evaluations: int = 0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def feasible(self) -> bool:
+        return self.upper is not None
+
+    def block(self, split: str) -> dict[str, Any]:
+        """result.json's ``time`` block: which total is which bound, and how it was found."""
+        total = self.upper
+        return {
+            "total": total,
+            "durations": None if total is None else (total * self.fractions).tolist(),
+            "split": split,
+            "fractions": self.fractions.tolist(),
+            "upper_bound": {
+                "value": total,
+                "meaning": "a total at which the written motion meets every limit at every "
+                "instant (exact judgement); the shortest found, not proved shortest"
+                if self.dynamic
+                else "a total at which the written motion meets every limit at every instant "
+                "(exact judgement)",
+            },
+            "lower_bound": {
+                "value": self.lower,
+                "certified": self.lower_certified and split != "free",
+                "limits": "kinematic (q, v, a, jerk)",
+                "meaning": _lower_meaning(self.lower_certified, split),
+            },
+            "tolerance": RELATIVE_TOLERANCE,
+            "bracketed": total is not None
+            and self.lower_certified
+            and split != "free"
+            and total - self.lower <= RELATIVE_TOLERANCE * total,
+            "search_failed_at": self.search_failed,
+            "tie_breaker": {"kind": self.problem.objective, "value": self.tie_breaker},
+            "solves": self.solves,
+            "programmes": self.kinematic.programmes,
+            "judgements": self.judgements,
+            "steps": [
+                {"total": step.total, "feasible": step.feasible, "how": step.how}
+                for step in self.steps
+            ],
+            **self.extra,
+        }
+
+
+def _lower_meaning(certified: bool, split: str) -> str:
+    """What the kinematic lower bound of the ``time`` block means."""
+    text = (
+        "below it no knots meet the kinematic limits even at the samples (the linear "
+        "programme is infeasible)"
+    )
+    if not certified:
+        return text + "; not a bound: the start or goal moves, so time scaling does not apply"
+    if split == "free":
+        return text + " at the chosen split only; the split was searched, not bounded"
+    return text + "; feasibility is monotone in T, so no shorter motion exists at this split"
+
+
+def _solve(
+    problem: Problem,
+    options: SolveOptions,
+    knots: FloatArray | None,
+    on_generation: Callable[[GenerationRecord], None] | None,
+) -> tuple[SolveOutcome, bool]:
+    """Solve ``problem`` (fixed durations) warm-started at ``knots``; its answer and whether
+    it meets every limit (exact judgement)."""
+    run = SolveOptions(
+        seed=options.seed,
+        generations=options.generations,
+        population=options.population,
+        polish=options.polish,
+        force_search=options.force_search,
+        time_limit=options.time_limit,
+        max_evaluations=options.max_evaluations,
+        knots=knots,
+    )
+    cache = JudgementCache(problem)
+    outcome = solve_problem(problem, run, on_generation, cache)
+    return outcome, bool(judge(problem, outcome.x[None, :], cache)[0])
+
+
+def shortest_motion(
+    problem: Problem,
+    free: FreeDurations,
+    fractions: FloatArray,
+    options: SolveOptions,
+    on_generation: Callable[[GenerationRecord], None] | None = None,
+) -> ShortestMotion:
+    """The shortest total in [``free.total_min``, ``free.total_max``] at split ``fractions``
+    (m+1,) at which a motion meets every limit, and that motion (module docstring)."""
+    fractions = np.asarray(fractions, dtype=np.float64)
+    low, high = free.total_min, free.total_max
+    top = at_durations(problem, high * fractions)
+    kinematic = shortest_duration(top)
+    dynamic = problem.limits.needs_dynamics
+    scalable = at_rest(top)
+    certified = kinematic.certified and scalable
+    steps: list[Step] = []
+    if kinematic.lower > 0.0:
+        steps.append(Step(kinematic.lower, False, "lp"))
+    if kinematic.upper is not None:
+        steps.append(Step(kinematic.upper, not dynamic, "lp"))
+    solves = judgements = evaluations = 0
+
+    def finish(
+        upper: float | None,
+        x: FloatArray | None,
+        failed: float | None,
+        outcome: SolveOutcome | None = None,
+    ) -> ShortestMotion:
+        nonlocal solves, evaluations
+        total = high if upper is None else upper
+        at = at_durations(problem, total * fractions)
+        tie = None
+        if upper is not None and x is not None:  # the tie-breaker: least jerk at ``upper``
+            outcome, feasible = _solve(at, options, x, on_generation)
+            solves += 1
+            evaluations += outcome.evaluations
+            if feasible:
+                x = outcome.x
+            from jerkplan.trajectory.objectives import objective_values
+
+            tie = float(objective_values(at.spline, x[None, :], at.objective)[0])
+        elif x is None:
+            outcome, _ = _solve(at, options, None, on_generation)
+            solves += 1
+            evaluations += outcome.evaluations
+            x = outcome.x
+        return ShortestMotion(
+            problem=at, x=np.asarray(x), upper=upper, lower=kinematic.lower,
+            lower_certified=certified, kinematic=kinematic, fractions=fractions,
+            dynamic=dynamic, search_failed=failed, outcome=outcome, steps=tuple(steps),
+            solves=solves, judgements=judgements, tie_breaker=tie, evaluations=evaluations,
+        )  # fmt: skip
+
+    if kinematic.upper is None or kinematic.lower >= high:
+        return finish(None, None, None)  # not even the kinematic limits at the largest total
+    start = max(kinematic.upper, low)
+    x0 = kinematic.x
+    if start > kinematic.upper and x0 is not None:  # the smallest total is longer: scale up
+        x0 = scale_knots(top, x0, start / kinematic.upper) if scalable else None
+    if x0 is None:
+        x0 = np.clip(baseline_knots(top.spline), top.search_lower, top.search_upper)
+    if not dynamic:
+        return finish(start, x0, None)
+
+    # the first upper bound: the LP's path, time-scaled until every limit holds
+    best: tuple[float, FloatArray] | None = None
+    below = max(kinematic.lower, 0.0)
+    if scalable:
+        s_high = high / start
+        at_high = at_durations(problem, high * fractions)
+        x_high = scale_knots(top, x0, s_high)
+        judgements += 1
+        if bool(judge(at_high, x_high[None, :])[0]):
+            s, used = shortest_scaling(at_high, x_high, start / high)
+            judgements += used
+            best = (s * high, scale_knots(top, x_high, s))
+            steps.append(Step(best[0], True, "scaled"))
+    failed: float | None = None
+    candidate = start
+    guess: FloatArray | None = x0
+    while solves < MAX_SOLVES:
+        if best is not None:
+            if best[0] - max(below, low) <= RELATIVE_TOLERANCE * best[0] or best[0] <= low:
+                break
+            candidate = 0.5 * (max(below, low) + best[0])
+            guess = scale_knots(top, best[1], candidate / best[0]) if scalable else best[1]
+        at = at_durations(problem, candidate * fractions)
+        outcome, feasible = _solve(at, options, guess, on_generation)
+        solves += 1
+        evaluations += outcome.evaluations
+        steps.append(Step(candidate, feasible, "solve"))
+        if not feasible:
+            failed = candidate
+            below = max(below, candidate)
+            if best is None:
+                if candidate >= high:
+                    break
+                candidate = min(candidate * GROWTH, high)
+                guess = outcome.x
+            continue
+        x_found, t_found = outcome.x, candidate
+        if scalable and t_found > max(below, low):
+            s, used = shortest_scaling(at, x_found, max(below, low) / t_found)
+            judgements += used
+            if s < 1.0:
+                x_found, t_found = scale_knots(top, x_found, s), s * t_found
+                steps.append(Step(t_found, True, "scaled"))
+        if best is None or t_found < best[0]:
+            best = (t_found, x_found)
+    if best is None:
+        return finish(None, None, failed)
+    return finish(best[0], best[1], failed)

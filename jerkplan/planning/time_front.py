@@ -1,0 +1,130 @@
+"""``objective: [<jerk kind>, time]``: the smoothness-time front (docs/method.md).
+
+The shortest motion (`jerkplan.planning.shortest_motion`, at the problem's split or the
+free split it found) is the front's short end. The jerk objective is then solved at
+``points`` totals from that shortest total to the largest, geometrically spaced (the jerk
+falls as about T^-3, so the short end gets the closer points), the split kept, each solve a
+fixed-duration problem warm-started with the previous point's motion time-scaled to the new
+total (feasible there when start and goal are at rest, so every point after the first has a
+feasible start). The non-dominated feasible points are the front; its knee
+(`jerkplan.ga.pareto.knee_index`) is written as the trajectory.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from jerkplan.bound.lp import KinematicBound
+from jerkplan.ga import pareto
+from jerkplan.ga.types import GenerationRecord
+from jerkplan.planning.durations import at_durations, at_rest, judge, scale_knots
+from jerkplan.planning.front import FrontOutcome, summary_reference
+from jerkplan.planning.shortest_motion import ShortestMotion, _solve
+from jerkplan.planning.solve import SolveOptions, effective_settings
+from jerkplan.planning.time_objective import TimedResult
+from jerkplan.problem.free_durations import TIME_OBJECTIVE
+from jerkplan.problem.model import Problem
+from jerkplan.trajectory.objectives import objective_values
+
+
+def front_totals(shortest: float, longest: float, points: int) -> list[float]:
+    """The totals a front is solved at: ``points`` from ``shortest`` to ``longest``, s,
+    geometrically spaced (both ends included)."""
+    if longest <= shortest:
+        return [shortest]
+    return [float(t) for t in np.geomspace(shortest, longest, points)]
+
+
+def time_front(
+    problem: Problem,
+    options: SolveOptions,
+    found: ShortestMotion,
+    block: dict[str, Any],
+    on_generation: Callable[[GenerationRecord], None] | None = None,
+) -> TimedResult:
+    """The jerk-time front from the shortest motion ``found`` (module docstring), as a
+    `TimedResult` whose problem is at the knee's durations."""
+    free = problem.free_durations
+    assert free is not None
+    kinds = (problem.objective, TIME_OBJECTIVE)
+    fractions = found.fractions
+    settings = effective_settings(problem, options)
+    if found.upper is None:  # nothing feasible: one least-violating point
+        F = np.array([[np.inf, free.total_max]])
+        jerk = float(objective_values(found.problem.spline, found.x[None, :], kinds[0])[0])
+        F[0, 0] = jerk
+        bound = found.outcome.bound if found.outcome is not None else None
+        front = _outcome(kinds, found.x[None, :], F, False, settings, bound, 0)
+        extra = {"time": {**block, "front_totals": [free.total_max]}}
+        return TimedResult(found.problem, found.x, None, front, extra, found)
+    totals = front_totals(found.upper, free.total_max, free.points)
+    scalable = at_rest(found.problem)
+    rows, values, evaluations = [found.x], [(float(found.tie_breaker or 0.0), totals[0])], 0
+    bound = found.outcome.bound if found.outcome is not None else None
+    for total in totals[1:]:
+        at = at_durations(problem, total * fractions)
+        previous_x, previous_total = rows[-1], values[-1][1]
+        warm = scale_knots(at, previous_x, total / previous_total) if scalable else previous_x
+        outcome, feasible = _solve(at, options, warm, on_generation)
+        evaluations += outcome.evaluations
+        bound = outcome.bound  # the last, at the largest total: below every point's jerk
+        if feasible:
+            x = outcome.x
+        elif bool(judge(at, warm[None, :])[0]):
+            x = warm
+        else:
+            continue
+        rows.append(np.asarray(x))
+        values.append((float(objective_values(at.spline, x[None, :], kinds[0])[0]), total))
+    X = np.asarray(rows)
+    F = np.asarray(values, dtype=np.float64)
+    keep = np.nonzero(pareto.non_dominated(F))[0]
+    keep = keep[np.argsort(F[keep, 0], kind="stable")]
+    X, F = X[keep], F[keep]
+    knee = pareto.knee_index(F) if F.shape[0] > 2 else 0
+    front = _outcome(kinds, X, F, True, settings, bound, knee, evaluations + found.evaluations)
+    knee_problem = at_durations(problem, F[knee, 1] * fractions)
+    extra = {
+        "time": {
+            **block,
+            "front_totals": totals,
+            "front_durations_of_point": "total (column time) times fractions",
+        }
+    }
+    return TimedResult(knee_problem, X[knee], None, front, extra, found)
+
+
+def _outcome(
+    kinds: tuple[str, ...],
+    X: np.ndarray,
+    F: np.ndarray,
+    feasible: bool,
+    settings: Any,
+    bound: KinematicBound | None,
+    knee: int,
+    evaluations: int = 0,
+) -> FrontOutcome:
+    reference = summary_reference(F)
+    if bound is None:
+        bound = KinematicBound("unsupported", None, None, "no solve at the shortest total")
+    return FrontOutcome(
+        kinds=kinds,
+        x=X,
+        objectives=F,
+        violation=np.zeros(F.shape[0]) if feasible else np.ones(F.shape[0]),
+        feasible=feasible,
+        knee=knee,
+        hypervolume=pareto.hypervolume(F, reference) if feasible else 0.0,
+        reference=reference,
+        settings=settings,
+        bound=bound,
+        jerk_optimum=None,
+        ga=None,
+        interrupted=False,
+        evaluations=evaluations,
+        seeded=(),
+        polished=False,
+    )
