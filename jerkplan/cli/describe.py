@@ -196,7 +196,11 @@ def front_table(problem: Problem, outcome: FrontOutcome) -> Table:
     ga = outcome.ga
     reasons = {"generations": "generation limit", "hypervolume-stall": "hypervolume stalled"}
     stop = (
-        "interrupted"
+        (
+            "one solve per total"
+            if "time" in outcome.kinds and not outcome.interrupted
+            else "interrupted"
+        )
         if ga is None
         else f"{ga.generations_run} generations ({reasons.get(ga.stop_reason, ga.stop_reason)})"
     )

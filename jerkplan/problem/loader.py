@@ -14,6 +14,7 @@ from pydantic import ValidationError
 
 from jerkplan.errors import InputError
 from jerkplan.problem.free_durations import (
+    TIME_OBJECTIVE,
     FreeDurations,
     FreeDurationsBlock,
     check_time_objectives,
@@ -328,7 +329,8 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
             exc.message, file=path, line=document.line_of(where), field=exc.field
         ) from None
     listed = not (isinstance(raw.objective, str) and raw.objective in JERK_OBJECTIVES)
-    front = len(raw.objective_kinds) > 1
+    # a jerk-time front is made of one-objective solves, which may stop at a target
+    front = len(raw.objective_kinds) > 1 and TIME_OBJECTIVE not in raw.objective_kinds
     for name in ("target", "target_gap"):
         if front and getattr(raw.ga, name) is not None:
             raise InputError(
