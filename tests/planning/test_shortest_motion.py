@@ -1,0 +1,169 @@
+"""``objective: time``: the shortest motion, its two-sided certificate, time scaling, free
+splits against a brute-force grid, and the jerk-time front."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.optimize import linprog
+from typer.testing import CliRunner
+
+from jerkplan.bound.program import ConvexProgram
+from jerkplan.bound.shortest import RELATIVE_TOLERANCE, shortest_duration
+from jerkplan.cli.app import app
+from jerkplan.planning.durations import at_durations, scale_knots
+from jerkplan.planning.report import build_report
+from jerkplan.planning.solve import SolveOptions
+from jerkplan.planning.split_search import free_split
+from jerkplan.planning.time_objective import shortest
+from jerkplan.problem.loader import load_problem
+from jerkplan.problem.model import FloatArray, Problem
+from tests.support.problem_files import PAPER_LIMITS, paper_task
+
+KINEMATIC = "  v: 1.2\n  a: 1.0\n  tau: none\n"
+GA = "  population: 10\n  generations: 3\n"
+
+
+def _problem(
+    tmp_path: Path,
+    limits: str = KINEMATIC,
+    durations: str = "{total: {min: 2, max: 8}, split: even}",
+    objective: str = "time",
+    knots: int = 2,
+) -> Problem:
+    text = paper_task(limits, GA).replace("durations: [2, 2, 2]", f"durations: {durations}")
+    text = text.replace("knots: 2", f"knots: {knots}")
+    path = tmp_path / "time.yaml"
+    path.write_text(text + f"objective: {objective}\n")
+    return load_problem(path)
+
+
+def _farkas(A: FloatArray, b: FloatArray, lower: FloatArray, upper: FloatArray) -> FloatArray:
+    """A ray y >= 0, sum 1, maximising min over the box of (A^T y) x - b^T y: positive iff
+    {A x <= b, lower <= x <= upper} is empty (Farkas' lemma, box form)."""
+    R, D = A.shape
+    # variables (y (R), p (D), q (D)); A^T y = p - q; maximise l p - u q - b y
+    c = np.concatenate([b, -lower, upper])
+    A_eq = np.vstack(
+        [np.hstack([A.T, -np.eye(D), np.eye(D)]), np.concatenate([np.ones(R), np.zeros(2 * D)])]
+    )
+    b_eq = np.concatenate([np.zeros(D), [1.0]])
+    result = linprog(c, A_eq=A_eq, b_eq=b_eq, bounds=(0, None), method="highs")
+    assert result.status == 0, result.message
+    return np.asarray(result.x[:R])
+
+
+def test_the_shortest_kinematic_motion_is_certified_both_ways(tmp_path: Path) -> None:
+    problem = _problem(tmp_path)
+    found, block = shortest(problem, SolveOptions())
+    assert found.upper is not None and found.lower_certified and block["bracketed"]
+    # the bracket is the bisection's: within 1e-3 of the upper end
+    assert 0 < found.upper - found.lower <= RELATIVE_TOLERANCE * found.upper
+    # upper: the written motion meets every limit, judged by the report's own rule
+    np.testing.assert_allclose(found.problem.spline.durations.sum(), found.upper, rtol=1e-14)
+    assert build_report(found.problem, found.x).feasible
+    # lower: no knots meet the grid's limit rows there; a Farkas ray, checked with numpy
+    program = ConvexProgram(at_durations(problem, found.lower * found.fractions))
+    A, b = program.limit_A, program.limit_b
+    y = _farkas(A, b, program.lower, program.upper)
+    g = A.T @ y
+    certificate = np.minimum(g * program.lower, g * program.upper).sum() - y @ b
+    # round-off of these sums is below 1e-12 of their terms' size
+    noise = 1e-12 * (np.abs(g) @ np.maximum(np.abs(program.lower), np.abs(program.upper)))
+    assert np.all(y >= 0.0) and certificate > noise + 1e-12 * (np.abs(y) @ np.abs(b))
+    # and the same ray says nothing at the upper end, where the system has a point
+    at_upper = ConvexProgram(at_durations(problem, found.upper * found.fractions))
+    assert np.all(at_upper.limit_A @ found.x <= at_upper.limit_b + 1e-9)
+
+
+def test_uniform_time_scaling_divides_torque_by_s_squared(tmp_path: Path) -> None:
+    """Zero gravity: M(q) qdd + C(q, qd) qd scales as 1/s^2 along the same path (Pinocchio's
+    dynamics against the scaling law the outer search relies on)."""
+    problem = _problem(tmp_path, "  tau: 100.0\n", "[2, 2, 2]", "segment-peak-sum")
+    rng = np.random.default_rng(4)
+    x = rng.uniform(problem.search_lower, problem.search_upper) * 0.3
+    peaks = []
+    for s in (1.0, 1.7, 0.6):
+        scaled = at_durations(problem, s * problem.spline.durations)
+        report = build_report(scaled, scale_knots(problem, x, s))
+        (tau,) = [limit for limit in report.limits if limit.kind == "tau"]
+        peaks.append((100.0 - tau.worst_margin) * s**2)
+    # the peak is located on the exact dynamics to about 1e-9 of its value
+    np.testing.assert_allclose(peaks, peaks[0], rtol=1e-7)
+
+
+def test_with_dynamic_limits_the_upper_bound_is_judged_and_the_lower_is_kinematic(
+    tmp_path: Path, runner: CliRunner
+) -> None:
+    problem = _problem(tmp_path, PAPER_LIMITS)
+    found, block = shortest(problem, SolveOptions())
+    kinematic = shortest_duration(at_durations(problem, 8.0 * found.fractions))
+    assert found.upper is not None and found.lower == kinematic.lower
+    assert found.upper >= kinematic.upper  # the dynamic limits only add to the kinematic
+    assert build_report(found.problem, found.x).feasible
+    assert block["lower_bound"]["certified"] and block["upper_bound"]["value"] == found.upper
+    # every total a step found feasible is at least the answer; none below the LP's lower
+    assert all(s["total"] >= found.upper for s in block["steps"] if s["feasible"])
+    assert all(s["total"] >= found.lower for s in block["steps"])
+    # the command writes the same, objective time, and exits 0 (feasible)
+    out = tmp_path / "out.csv"
+    result = runner.invoke(app, ["solve", str(problem.path), "-o", str(out), "--no-plots"])
+    assert result.exit_code == 0, result.output
+    written = json.loads(out.with_suffix(".json").read_text())
+    assert written["objective"] == {"kind": "time", "value": found.upper}
+    assert written["lower_bound"] == found.lower and written["time"]["total"] == found.upper
+    assert written["config"]["task"]["durations"] == (found.upper * found.fractions).tolist()
+
+
+@pytest.mark.slow
+def test_a_free_split_is_at_least_as_short_as_a_brute_force_grid(tmp_path: Path) -> None:
+    """One knot, two segments: the split is one number; a grid of 41 splits is the reference."""
+    durations = "{total: {min: 2, max: 8}, split: free, min_segment: 0.2}"
+    problem = _problem(tmp_path, durations=durations, knots=1)
+    free = problem.free_durations
+    assert free is not None
+    found, record = free_split(problem, free, SolveOptions())
+    assert record["floor"] == pytest.approx(0.1)  # min_segment / the smallest total
+    grid = np.linspace(0.1, 0.9, 41)  # every split allowed, steps of 0.02
+    uppers = [
+        shortest_duration(at_durations(problem, 8.0 * np.array([f, 1 - f]))).upper for f in grid
+    ]
+    best = min(u for u in uppers if u is not None)
+    assert found.upper is not None
+    # both are bisected to 1e-3 (relative): the search may not be longer than the grid's best
+    assert found.upper <= best * (1 + 2 * RELATIVE_TOLERANCE), (found.upper, best, record)
+    assert record["best_score"] <= record["even_score"]
+    assert np.all(found.fractions * found.upper >= free.min_segment - 1e-12)
+
+
+def test_the_jerk_time_front_runs_from_the_shortest_motion_to_the_largest_total(
+    tmp_path: Path, runner: CliRunner
+) -> None:
+    durations = "{total: {min: 2, max: 8}, split: even, points: 6}"
+    problem = _problem(tmp_path, durations=durations, objective="[segment-peak-sum, time]")
+    out = tmp_path / "front.csv"
+    result = runner.invoke(app, ["solve", str(problem.path), "-o", str(out), "--no-plots"])
+    assert result.exit_code == 0, result.output
+    rows = list(csv.DictReader((tmp_path / "front-front.csv").open()))
+    written = json.loads(out.with_suffix(".json").read_text())
+    shortest_total = written["time"]["total"]
+    totals = np.array([float(r["time"]) for r in rows])
+    jerks = np.array([float(r["segment-peak-sum"]) for r in rows])
+    assert len(rows) == 6 and written["front"]["objectives"] == ["segment-peak-sum", "time"]
+    np.testing.assert_allclose(totals.min(), shortest_total, rtol=1e-15)
+    np.testing.assert_allclose(totals.max(), 8.0, rtol=1e-15)
+    order = np.argsort(totals)
+    # non-dominated: the longer, the smoother; and never rougher than the shorter point's
+    # motion time-scaled (jerk x (T_short / T)^3), which warm-starts each solve
+    assert np.all(np.diff(jerks[order]) < 0)
+    scaled = jerks[order][:-1] * (totals[order][:-1] / totals[order][1:]) ** 3
+    assert np.all(jerks[order][1:] <= scaled * (1 + 1e-9))
+    # every point meets every limit at its own durations
+    names = [k for k in rows[0] if k[0] in "qv" and k[1].isdigit()]
+    for row, total in zip(rows, totals, strict=True):
+        x = np.array([float(row[k]) for k in names])
+        assert build_report(at_durations(problem, total * np.full(3, 1 / 3)), x).feasible
