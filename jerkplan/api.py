@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from jerkplan.bound.diagnosis import diagnose
 from jerkplan.bound.lp import KinematicBound, kinematic_bound
 from jerkplan.bound.lp import certified as meets_every_limit
 from jerkplan.bound.shortest import ShortestDuration
@@ -418,7 +419,13 @@ def solve(
         return Solution(problem, x, "solve", bound=front.bound, started=started, front=front)
     cache = JudgementCache(problem)
     outcome = solve_problem(problem, options, on_generation, cache)
-    return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache)
+    extra = None
+    if outcome.kinematically_infeasible:  # which kinematic limits, and from what total
+        extra = {"diagnosis": diagnose(problem)}
+    return Solution(
+        problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache,
+        extra=extra,
+    )  # fmt: skip
 
 
 def _solve_time(

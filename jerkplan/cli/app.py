@@ -29,7 +29,7 @@ from jerkplan.cli.export import ExportOpt, RateOpt, say_exported
 from jerkplan.cli.export import export as _export_command
 from jerkplan.cli.signals import Interrupts, handle_interrupts, ignore_from_now_on
 from jerkplan.cli.sweep import sweep as _sweep_command
-from jerkplan.cli.time_text import time_lines
+from jerkplan.cli.time_text import diagnosis_lines, time_lines
 from jerkplan.errors import (
     ExitCode,
     InfeasibleProblemError,
@@ -282,6 +282,9 @@ def _finish(
             stdout.print(f"stopped: {_STOP_TEXT.get(outcome.stop_reason, outcome.stop_reason)}")
         if solution.extra is not None and "time" in solution.extra:
             for line in time_lines(solution.extra["time"]):
+                stdout.print(escape(line))
+        if solution.extra is not None and "diagnosis" in solution.extra:
+            for line in diagnosis_lines(solution.extra["diagnosis"]):
                 stdout.print(escape(line))
     if not as_json:
         files = [written.csv_path, written.json_path]

@@ -28,3 +28,19 @@ def time_lines(block: dict[str, Any]) -> list[str]:
     if tie.get("value") is not None:
         lines.append(f"tie-breaker {tie['kind']} {tie['value']:.6g} at that duration")
     return lines
+
+
+def diagnosis_lines(block: dict[str, Any]) -> list[str]:
+    """Which kinematic limits cannot be met (proved by the LP) and the shortest total at
+    which they all can (result.json's ``diagnosis``)."""
+    lines = []
+    alone = block.get("cannot_be_met_alone") or []
+    together = block.get("cannot_be_met_together") or []
+    if alone:
+        lines.append(
+            "cannot be met on their own (LP, knots in the search box): " + ", ".join(alone)
+        )
+    if together:
+        groups = "; ".join(" + ".join(group) for group in together)
+        lines.append(f"cannot be met together (LP), each alone can: {groups}")
+    return lines

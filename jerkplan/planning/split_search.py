@@ -51,10 +51,13 @@ def project(f: FloatArray, floor: float) -> FloatArray:
 def split_score(problem: Problem, free: FreeDurations, fractions: FloatArray) -> float:
     """The shortest total found cheaply at ``fractions`` (module docstring): kinematic LP,
     then with dynamic limits the LP path time-scaled; ``inf`` when the kinematic limits
-    cannot be met up to the largest total."""
+    cannot be met up to the largest total, or the LP solver fails on some total."""
     high = free.total_max
     top = at_durations(problem, high * fractions)
-    kinematic = shortest_duration(top)
+    try:
+        kinematic = shortest_duration(top)
+    except RuntimeError:  # HiGHS could not decide some total at this split: pass it by
+        return float("inf")
     if kinematic.upper is None or kinematic.x is None or kinematic.upper > high:
         return float("inf")
     start = max(kinematic.upper, free.total_min)

@@ -167,3 +167,44 @@ def test_the_jerk_time_front_runs_from_the_shortest_motion_to_the_largest_total(
     for row, total in zip(rows, totals, strict=True):
         x = np.array([float(row[k]) for k in names])
         assert build_report(at_durations(problem, total * np.full(3, 1 / 3)), x).feasible
+
+
+def _kinematic(tmp_path: Path, v: float, a: float) -> Problem:
+    """The paper's task at 6 s, v and a limits only, knot velocities free in +-5 rad/s."""
+    limits = f"  v: {v}\n  a: {a}\n  tau: none\n"
+    text = paper_task(limits, GA) + "search:\n  v: {lower: -5, upper: 5}\n"
+    path = tmp_path / "diagnose.yaml"
+    path.write_text(text)
+    return load_problem(path)
+
+
+def test_the_diagnosis_names_what_cannot_be_met_alone_as_hand_bounds_say(tmp_path: Path) -> None:
+    from jerkplan.bound.diagnosis import diagnose
+
+    travel = 4 * np.pi / 3 - np.pi / 18  # joint 1, rad, in 6 s from rest to rest
+    # a mean speed of travel / 6 = 0.669 rad/s needs |v| >= 0.669 somewhere
+    assert "v" in diagnose(_kinematic(tmp_path, 0.6, 5.0))["cannot_be_met_alone"]
+    # rest to rest over `travel` in T needs |a| >= 4 travel / T^2 = 0.446 rad/s^2 (bang-bang)
+    assert 4 * travel / 36 > 0.4
+    assert diagnose(_kinematic(tmp_path, 5.0, 0.4))["cannot_be_met_alone"] == ["a"]
+
+
+def test_a_combination_that_cannot_be_met_comes_with_the_total_that_meets_it(
+    tmp_path: Path, runner: CliRunner
+) -> None:
+    from jerkplan.bound.diagnosis import diagnose
+    from jerkplan.bound.lp import kinematic_bound
+
+    problem = _kinematic(tmp_path, 1.0, 0.7)
+    found = diagnose(problem)
+    assert found["cannot_be_met_alone"] == [] and found["cannot_be_met_together"] == [["v", "a"]]
+    shortest = found["shortest_kinematic_duration"]
+    assert shortest["infeasible_total"] >= 6.0 and shortest["certified"]
+    # at the reported total the kinematic programme has an optimum: a second method agrees
+    longer = at_durations(problem, shortest["feasible_total"] * np.full(3, 1 / 3))
+    assert kinematic_bound(longer).status == "optimal"
+    out = tmp_path / "out.csv"
+    result = runner.invoke(app, ["solve", str(problem.path), "-o", str(out), "--no-plots"])
+    assert result.exit_code == 3, result.output
+    assert "cannot be met together (LP), each alone can: v + a" in result.output
+    assert json.loads(out.with_suffix(".json").read_text())["diagnosis"] == found
