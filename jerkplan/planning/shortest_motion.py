@@ -27,6 +27,7 @@ kinematic ``lower`` is reported as not certified.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -47,6 +48,7 @@ from jerkplan.planning.solve import SolveOptions, SolveOutcome, solve_problem
 from jerkplan.problem.free_durations import FreeDurations
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots
+from jerkplan.trajectory.objectives import objective_values
 
 MAX_SOLVES = 8
 """Solves the bisection of T with dynamic limits may spend (the tie-breaker not counted)."""
@@ -137,6 +139,7 @@ class ShortestMotion:
             "search_failed_at": self.search_failed,
             "tie_breaker": {"kind": self.problem.objective, "value": self.tie_breaker},
             "solves": self.solves,
+            "evaluations": self.evaluations,
             "programmes": self.kinematic.programmes,
             "judgements": self.judgements,
             "steps": [
@@ -160,26 +163,59 @@ def _lower_meaning(certified: bool, split: str) -> str:
     return text + "; feasibility is monotone in T, so no shorter motion exists at this split"
 
 
+@dataclass
+class OuterBudget:
+    """The solve's ``time_limit`` and ``max_evaluations`` shared by every inner solve of an
+    outer search, and whether one of them was interrupted (then no further solve starts)."""
+
+    options: SolveOptions
+    started: float = field(default_factory=time.perf_counter)
+    evaluations: int = 0
+    interrupted: SolveOutcome | None = None
+
+    def spent(self) -> bool:
+        """Whether no inner solve may start any more."""
+        options = self.options
+        late = options.time_limit is not None and (
+            time.perf_counter() - self.started >= options.time_limit
+        )
+        used = options.max_evaluations is not None and self.evaluations >= options.max_evaluations
+        return late or used or self.interrupted is not None
+
+    def inner(self, knots: FloatArray | None) -> SolveOptions:
+        """The options of the next inner solve: what is left of the budget, ``knots``."""
+        options = self.options
+        time_limit = None
+        if options.time_limit is not None:
+            time_limit = max(options.time_limit - (time.perf_counter() - self.started), 1e-9)
+        evaluations = None
+        if options.max_evaluations is not None:
+            evaluations = max(options.max_evaluations - self.evaluations, 0)
+        return SolveOptions(
+            seed=options.seed,
+            generations=options.generations,
+            population=options.population,
+            polish=options.polish,
+            force_search=options.force_search,
+            time_limit=time_limit,
+            max_evaluations=evaluations,
+            knots=knots,
+        )
+
+
 def _solve(
     problem: Problem,
-    options: SolveOptions,
+    budget: OuterBudget,
     knots: FloatArray | None,
     on_generation: Callable[[GenerationRecord], None] | None,
 ) -> tuple[SolveOutcome, bool]:
-    """Solve ``problem`` (fixed durations) warm-started at ``knots``; its answer and whether
-    it meets every limit (exact judgement)."""
-    run = SolveOptions(
-        seed=options.seed,
-        generations=options.generations,
-        population=options.population,
-        polish=options.polish,
-        force_search=options.force_search,
-        time_limit=options.time_limit,
-        max_evaluations=options.max_evaluations,
-        knots=knots,
-    )
+    """Solve ``problem`` (fixed durations) warm-started at ``knots`` within what is left of
+    ``budget``; its answer and whether it meets every limit (exact judgement)."""
     cache = JudgementCache(problem)
-    outcome = solve_problem(problem, run, on_generation, cache)
+    outcome = solve_problem(problem, budget.inner(knots), on_generation, cache)
+    budget.evaluations += outcome.evaluations
+    if outcome.interrupted:
+        budget.interrupted = outcome
     return outcome, bool(judge(problem, outcome.x[None, :], cache)[0])
 
 
@@ -187,11 +223,12 @@ def shortest_motion(
     problem: Problem,
     free: FreeDurations,
     fractions: FloatArray,
-    options: SolveOptions,
+    options: SolveOptions | OuterBudget,
     on_generation: Callable[[GenerationRecord], None] | None = None,
 ) -> ShortestMotion:
     """The shortest total in [``free.total_min``, ``free.total_max``] at split ``fractions``
     (m+1,) at which a motion meets every limit, and that motion (module docstring)."""
+    budget = options if isinstance(options, OuterBudget) else OuterBudget(options)
     fractions = np.asarray(fractions, dtype=np.float64)
     low, high = free.total_min, free.total_max
     top = at_durations(problem, high * fractions)
@@ -216,20 +253,22 @@ def shortest_motion(
         total = high if upper is None else upper
         at = at_durations(problem, total * fractions)
         tie = None
-        if upper is not None and x is not None:  # the tie-breaker: least jerk at ``upper``
-            outcome, feasible = _solve(at, options, x, on_generation)
+        if budget.interrupted is not None:  # no tie-breaker: the best so far, as it is
+            outcome = budget.interrupted
+            x = outcome.x if x is None else x
+        elif upper is not None and x is not None:  # the tie-breaker: least jerk at ``upper``
+            outcome, feasible = _solve(at, budget, x, on_generation)
             solves += 1
             evaluations += outcome.evaluations
             if feasible:
                 x = outcome.x
-            from jerkplan.trajectory.objectives import objective_values
-
-            tie = float(objective_values(at.spline, x[None, :], at.objective)[0])
         elif x is None:
-            outcome, _ = _solve(at, options, None, on_generation)
+            outcome, _ = _solve(at, budget, None, on_generation)
             solves += 1
             evaluations += outcome.evaluations
             x = outcome.x
+        if upper is not None and x is not None:
+            tie = float(objective_values(at.spline, x[None, :], at.objective)[0])
         return ShortestMotion(
             problem=at, x=np.asarray(x), upper=upper, lower=kinematic.lower,
             lower_certified=certified, kinematic=kinematic, fractions=fractions,
@@ -264,14 +303,14 @@ def shortest_motion(
     failed: float | None = None
     candidate = start
     guess: FloatArray | None = x0
-    while solves < MAX_SOLVES:
+    while solves < MAX_SOLVES and not budget.spent():
         if best is not None:
             if best[0] - max(below, low) <= RELATIVE_TOLERANCE * best[0] or best[0] <= low:
                 break
             candidate = 0.5 * (max(below, low) + best[0])
             guess = scale_knots(top, best[1], candidate / best[0]) if scalable else best[1]
         at = at_durations(problem, candidate * fractions)
-        outcome, feasible = _solve(at, options, guess, on_generation)
+        outcome, feasible = _solve(at, budget, guess, on_generation)
         solves += 1
         evaluations += outcome.evaluations
         steps.append(Step(candidate, feasible, "solve"))

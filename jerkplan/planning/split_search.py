@@ -23,7 +23,7 @@ import numpy as np
 from jerkplan.bound.shortest import shortest_duration
 from jerkplan.ga.types import GenerationRecord
 from jerkplan.planning.durations import at_durations, at_rest, judge, scale_knots, shortest_scaling
-from jerkplan.planning.shortest_motion import ShortestMotion, shortest_motion
+from jerkplan.planning.shortest_motion import OuterBudget, ShortestMotion, shortest_motion
 from jerkplan.planning.solve import SolveOptions, effective_settings
 from jerkplan.problem.free_durations import FreeDurations
 from jerkplan.problem.model import FloatArray, Problem
@@ -114,16 +114,17 @@ def search_split(
 def free_split(
     problem: Problem,
     free: FreeDurations,
-    options: SolveOptions,
+    options: SolveOptions | OuterBudget,
     on_generation: Callable[[GenerationRecord], None] | None = None,
 ) -> tuple[ShortestMotion, dict[str, Any]]:
     """The shortest motion over free splits (module docstring) and the split search's record."""
-    seed = effective_settings(problem, options).seed
+    budget = options if isinstance(options, OuterBudget) else OuterBudget(options)
+    seed = effective_settings(problem, budget.options).seed
     best, record = search_split(problem, free, seed)
-    found = shortest_motion(problem, free, best, options, on_generation)
+    found = shortest_motion(problem, free, best, budget, on_generation)
     even = np.full(free.n_segments, 1.0 / free.n_segments)
-    if not np.allclose(best, even, rtol=0.0, atol=1e-12):
-        at_even = shortest_motion(problem, free, even, options, on_generation)
+    if not np.allclose(best, even, rtol=0.0, atol=1e-12) and not budget.spent():
+        at_even = shortest_motion(problem, free, even, budget, on_generation)
         if at_even.upper is not None and (found.upper is None or at_even.upper < found.upper):
             record["chosen"] = "even"
             return at_even, record

@@ -22,7 +22,7 @@ from jerkplan.ga import pareto
 from jerkplan.ga.types import GenerationRecord
 from jerkplan.planning.durations import at_durations, at_rest, judge, scale_knots
 from jerkplan.planning.front import FrontOutcome, summary_reference
-from jerkplan.planning.shortest_motion import ShortestMotion, _solve
+from jerkplan.planning.shortest_motion import OuterBudget, ShortestMotion, _solve
 from jerkplan.planning.solve import SolveOptions, effective_settings
 from jerkplan.planning.time_objective import TimedResult
 from jerkplan.problem.free_durations import TIME_OBJECTIVE
@@ -40,7 +40,7 @@ def front_totals(shortest: float, longest: float, points: int) -> list[float]:
 
 def time_front(
     problem: Problem,
-    options: SolveOptions,
+    options: SolveOptions | OuterBudget,
     found: ShortestMotion,
     block: dict[str, Any],
     on_generation: Callable[[GenerationRecord], None] | None = None,
@@ -51,7 +51,8 @@ def time_front(
     assert free is not None
     kinds = (problem.objective, TIME_OBJECTIVE)
     fractions = found.fractions
-    settings = effective_settings(problem, options)
+    budget = options if isinstance(options, OuterBudget) else OuterBudget(options)
+    settings = effective_settings(problem, budget.options)
     if found.upper is None:  # nothing feasible: one least-violating point
         F = np.array([[np.inf, free.total_max]])
         jerk = float(objective_values(found.problem.spline, found.x[None, :], kinds[0])[0])
@@ -65,10 +66,12 @@ def time_front(
     rows, values, evaluations = [found.x], [(float(found.tie_breaker or 0.0), totals[0])], 0
     bound = found.outcome.bound if found.outcome is not None else None
     for total in totals[1:]:
+        if budget.spent():  # the budget is the whole front's: the points so far are kept
+            break
         at = at_durations(problem, total * fractions)
         previous_x, previous_total = rows[-1], values[-1][1]
         warm = scale_knots(at, previous_x, total / previous_total) if scalable else previous_x
-        outcome, feasible = _solve(at, options, warm, on_generation)
+        outcome, feasible = _solve(at, budget, warm, on_generation)
         evaluations += outcome.evaluations
         bound = outcome.bound  # the last, at the largest total: below every point's jerk
         if feasible:
@@ -79,13 +82,15 @@ def time_front(
             continue
         rows.append(np.asarray(x))
         values.append((float(objective_values(at.spline, x[None, :], kinds[0])[0]), total))
+    interrupted = budget.interrupted is not None
     X = np.asarray(rows)
     F = np.asarray(values, dtype=np.float64)
     keep = np.nonzero(pareto.non_dominated(F))[0]
     keep = keep[np.argsort(F[keep, 0], kind="stable")]
     X, F = X[keep], F[keep]
     knee = pareto.knee_index(F) if F.shape[0] > 2 else 0
-    front = _outcome(kinds, X, F, True, settings, bound, knee, evaluations + found.evaluations)
+    spent = evaluations + found.evaluations
+    front = _outcome(kinds, X, F, True, settings, bound, knee, spent, interrupted)
     knee_problem = at_durations(problem, F[knee, 1] * fractions)
     extra = {
         "time": {
@@ -106,6 +111,7 @@ def _outcome(
     bound: KinematicBound | None,
     knee: int,
     evaluations: int = 0,
+    interrupted: bool = False,
 ) -> FrontOutcome:
     reference = summary_reference(F)
     if bound is None:
@@ -123,7 +129,7 @@ def _outcome(
         bound=bound,
         jerk_optimum=None,
         ga=None,
-        interrupted=False,
+        interrupted=interrupted,
         evaluations=evaluations,
         seeded=(),
         polished=False,

@@ -12,7 +12,7 @@ from typing import Any
 
 from jerkplan.ga.types import GenerationRecord
 from jerkplan.planning.front import FrontOutcome
-from jerkplan.planning.shortest_motion import ShortestMotion, shortest_motion
+from jerkplan.planning.shortest_motion import OuterBudget, ShortestMotion, shortest_motion
 from jerkplan.planning.solve import SolveOptions, SolveOutcome
 from jerkplan.problem.free_durations import TIME_OBJECTIVE
 from jerkplan.problem.model import FloatArray, Problem
@@ -41,7 +41,7 @@ class TimedResult:
 
 def shortest(
     problem: Problem,
-    options: SolveOptions,
+    options: SolveOptions | OuterBudget,
     on_generation: Callable[[GenerationRecord], None] | None = None,
 ) -> tuple[ShortestMotion, dict[str, Any]]:
     """The shortest motion at the problem's split (a free split searched) and its ``time``
@@ -79,10 +79,11 @@ def solve_time(
     on_generation: Callable[[GenerationRecord], None] | None = None,
 ) -> TimedResult:
     """Solve a problem whose objectives include ``time`` (module docstring)."""
-    found, block = shortest(problem, options, on_generation)
+    budget = OuterBudget(options)  # one budget for the whole outer search
+    found, block = shortest(problem, budget, on_generation)
     if problem.has_front:
         from jerkplan.planning.time_front import time_front
 
-        return time_front(problem, options, found, block, on_generation)
+        return time_front(problem, budget, found, block, on_generation)
     extra = {"time": block, **_objective_keys(found, block["split"])}
     return TimedResult(found.problem, found.x, found.outcome, None, extra, found)

@@ -208,3 +208,16 @@ def test_a_combination_that_cannot_be_met_comes_with_the_total_that_meets_it(
     assert result.exit_code == 3, result.output
     assert "cannot be met together (LP), each alone can: v + a" in result.output
     assert json.loads(out.with_suffix(".json").read_text())["diagnosis"] == found
+
+
+def test_the_budget_is_the_whole_outer_search_s_and_scaling_answers_without_it(
+    tmp_path: Path,
+) -> None:
+    problem = _problem(tmp_path, PAPER_LIMITS)
+    found, block = shortest(problem, SolveOptions(max_evaluations=150))
+    # each inner solve gets what is left; one that starts with nothing left still judges
+    # its warm start and the LP optimum (a few evaluations each)
+    assert block["evaluations"] <= 150 + 5 * block["solves"], block
+    # the LP path time-scaled is a judged-feasible motion found without any solve
+    assert found.upper is not None and build_report(found.problem, found.x).feasible
+    assert any(step["how"] == "scaled" for step in block["steps"])
