@@ -49,6 +49,7 @@ from jerkplan.output.paths import check_output_paths
 from jerkplan.output.result_data import ResultData
 from jerkplan.output.result_parts import ga_block, solve_parts
 from jerkplan.output.writer import WrittenResult, write_trajectory
+from jerkplan.planning.dynamic_diagnosis import dynamic_diagnosis
 from jerkplan.planning.front import FrontOutcome
 from jerkplan.planning.front import solve_front as _solve_front
 from jerkplan.planning.objectives import UNITS
@@ -419,13 +420,14 @@ def solve(
         return Solution(problem, x, "solve", bound=front.bound, started=started, front=front)
     cache = JudgementCache(problem)
     outcome = solve_problem(problem, options, on_generation, cache)
-    extra = None
+    solution = Solution(
+        problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache
+    )
     if outcome.kinematically_infeasible:  # which kinematic limits, and from what total
-        extra = {"diagnosis": diagnose(problem)}
-    return Solution(
-        problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache,
-        extra=extra,
-    )  # fmt: skip
+        return replace(solution, extra={"diagnosis": diagnose(problem)})
+    if not outcome.interrupted and not solution.report.feasible:  # a dynamic limit's turn
+        return replace(solution, extra={"diagnosis": dynamic_diagnosis(problem, outcome.x, cache)})
+    return solution
 
 
 def _solve_time(

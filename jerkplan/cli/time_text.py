@@ -34,6 +34,18 @@ def diagnosis_lines(block: dict[str, Any]) -> list[str]:
     """Which kinematic limits cannot be met (proved by the LP) and the shortest total at
     which they all can (result.json's ``diagnosis``)."""
     lines = []
+    broken = block.get("not_met_within_budget") or []
+    if broken:
+        lines.append(
+            "not met within the search's budget (no proof that they cannot be): "
+            + ", ".join(broken)
+        )
+        scaling = block.get("time_scaling") or {}
+        if scaling.get("total") is not None:
+            lines.append(
+                f"the written motion, slowed to a total of {scaling['total']:.6g} s (every "
+                f"duration x {scaling['scale']:.4g}), meets every limit"
+            )
     alone = block.get("cannot_be_met_alone") or []
     together = block.get("cannot_be_met_together") or []
     if alone:

@@ -221,3 +221,28 @@ def test_the_budget_is_the_whole_outer_search_s_and_scaling_answers_without_it(
     # the LP path time-scaled is a judged-feasible motion found without any solve
     assert found.upper is not None and build_report(found.problem, found.x).feasible
     assert any(step["how"] == "scaled" for step in block["steps"])
+
+
+def test_an_answer_broken_by_a_dynamic_limit_is_slowed_until_it_meets_every_limit(
+    tmp_path: Path, runner: CliRunner
+) -> None:
+    """The issue's case: torque limited to 0.05 N m. The limits are "not met within budget",
+    and the written motion slowed by the reported factor meets them (the report's rule)."""
+    limits = PAPER_LIMITS.replace("tau: 3.0", "tau: 0.05")
+    problem = _problem(tmp_path, limits, "[2, 2, 2]", "segment-peak-sum")
+    out = tmp_path / "slow.csv"
+    result = runner.invoke(app, ["solve", str(problem.path), "-o", str(out), "--no-plots"])
+    assert result.exit_code == 3, result.output
+    assert "no proof that they cannot be" in result.output
+    written = json.loads(out.with_suffix(".json").read_text())
+    diagnosis = written["diagnosis"]
+    assert "tau" in diagnosis["not_met_within_budget"]
+    assert {e["kind"] for e in written["infeasible_limits"]} == set(
+        diagnosis["not_met_within_budget"]
+    )
+    scaling = diagnosis["time_scaling"]
+    x = np.concatenate([np.ravel(written["knots"]["q"]), np.ravel(written["knots"]["v"])])
+    for s, feasible in ((scaling["scale"], True), (scaling["infeasible_scale"], False)):
+        slowed = at_durations(problem, s * problem.spline.durations)
+        assert build_report(slowed, scale_knots(problem, x, s)).feasible is feasible
+    np.testing.assert_allclose(scaling["total"], 6.0 * scaling["scale"], rtol=1e-15)

@@ -1,0 +1,83 @@
+"""What an infeasible answer would need: the limits it breaks and a duration that meets them.
+
+A solve that ends infeasible with the kinematic limits feasible was stopped by a dynamic
+limit (torque, base force, moment, attitude) within its budget: such a limit is reported
+"not met within budget", never "cannot be met" (the search is no proof). When the start and
+goal are at rest and every broken limit falls as time stretches (velocity, acceleration,
+jerk, torque, base force and moment; not position or base attitude, which the path fixes),
+the written motion scaled in time (`jerkplan.planning.durations`) meets them from some
+factor s >= 1 on: `dynamic_diagnosis` bisects s by the exact judgement (at most
+`MAX_JUDGEMENTS` judgements of one trajectory), giving a total at which a motion of this
+very path meets every limit.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from jerkplan.limits import FEASIBILITY_TOLERANCE, JudgementCache
+from jerkplan.planning.durations import at_durations, at_rest, judge, scale_knots
+from jerkplan.planning.solve import infeasibility
+from jerkplan.problem.model import FloatArray, Problem
+
+SCALING_KINDS = frozenset({"v", "a", "jerk", "tau", "base_force", "base_moment"})
+"""Limit kinds whose quantity falls when time is stretched along the same path."""
+
+MAX_JUDGEMENTS = 40
+LARGEST_SCALE = 2.0**10
+
+
+def dynamic_diagnosis(
+    problem: Problem, x: FloatArray, cache: JudgementCache | None = None
+) -> dict[str, Any]:
+    """The diagnosis of an infeasible answer ``x`` (shape (D,)) of ``problem`` (module
+    docstring), JSON-ready."""
+    broken = infeasibility(problem, x, cache)
+    kinds = [entry["kind"] for entry in broken]
+    block: dict[str, Any] = {
+        "not_met_within_budget": kinds,
+        "meaning": "the search found no motion meeting these limits within its budget; "
+        "that is no proof that none exists",
+        "time_scaling": None,
+    }
+    if not kinds or not at_rest(problem) or not set(kinds) <= SCALING_KINDS:
+        why = (
+            "the start or goal moves"
+            if kinds and not at_rest(problem)
+            else "a broken limit does not fall with time (position or base attitude)"
+        )
+        block["time_scaling"] = {"total": None, "why_not": why} if kinds else None
+        return block
+    durations = problem.spline.durations
+    judged = 0
+
+    def feasible(s: float) -> bool:
+        nonlocal judged
+        judged += 1
+        scaled = at_durations(problem, s * durations)
+        return bool(judge(scaled, scale_knots(problem, x, s)[None, :])[0])
+
+    lower, upper = 1.0, 2.0
+    while not feasible(upper):
+        lower, upper = upper, 2.0 * upper
+        if upper > LARGEST_SCALE or judged >= MAX_JUDGEMENTS:
+            block["time_scaling"] = {"total": None, "why_not": "not met up to 1024 times"}
+            return block
+    while upper - lower > 1e-4 * upper and judged < MAX_JUDGEMENTS:
+        middle = 0.5 * (lower + upper)
+        if feasible(middle):
+            upper = middle
+        else:
+            lower = middle
+    block["time_scaling"] = {
+        "total": float(upper * np.sum(durations)),
+        "scale": float(upper),
+        "infeasible_scale": float(lower),
+        "meaning": "the written motion with every duration times scale meets every limit "
+        "at every instant (exact judgement)",
+        "judgements": judged,
+        "tolerance": FEASIBILITY_TOLERANCE,
+    }
+    return block
