@@ -50,16 +50,11 @@ from jerkplan.output.result_data import ResultData
 from jerkplan.output.result_parts import ga_block, solve_parts
 from jerkplan.output.writer import WrittenResult, write_trajectory
 from jerkplan.planning.dynamic_diagnosis import dynamic_diagnosis
-from jerkplan.planning.front import FrontOutcome
-from jerkplan.planning.front import solve_front as _solve_front
 from jerkplan.planning.objectives import UNITS
+from jerkplan.planning.outcome import Front, SolveOutcome
 from jerkplan.planning.report import TrajectoryReport, build_report
-from jerkplan.planning.solve import (
-    SolveOptions,
-    SolveOutcome,
-    effective_settings,
-    solve_problem,
-)
+from jerkplan.planning.run import solve as _solve
+from jerkplan.planning.solve import SolveOptions, effective_settings
 from jerkplan.planning.time_objective import solve_time
 from jerkplan.problem.budget import budget_from
 from jerkplan.problem.budget import check_memory as _check_memory
@@ -82,6 +77,7 @@ __all__ = [
     "Exported",
     "Figures",
     "FloatArray",
+    "Front",
     "FrontOutcome",
     "GASettings",
     "GenerationRecord",
@@ -94,6 +90,7 @@ __all__ = [
     "RobotEntry",
     "ShortestDuration",
     "Solution",
+    "SolveOutcome",
     "TrajectoryReport",
     "WrittenResult",
     "bound_solution",
@@ -112,6 +109,10 @@ __all__ = [
     "solve_front",
     "solve_settings",
 ]
+
+FrontOutcome = Front
+"""Deprecated since 0.3: the front is `Front` (``Solution.front``); its search, bound and
+evaluations are the `SolveOutcome`'s (``Solution.outcome``)."""
 
 OnGeneration = Callable[[GenerationRecord], None]
 """A progress callback, called with the `GenerationRecord` of every generation (a front's
@@ -153,7 +154,8 @@ class Solution:
         judgements: the run's cold judgements, which its report, certificate and
             infeasibility list read (a fresh cache if None).
         extra: more top-level keys of result.json (an outer search over durations: its
-            ``time`` block, ``objective``, ``lower_bound``), or None.
+            ``time`` block, ``objective``, ``lower_bound``; an infeasible solve's
+            ``diagnosis``), or None.
     """
 
     problem: Problem
@@ -162,7 +164,6 @@ class Solution:
     outcome: SolveOutcome | None = None
     bound: KinematicBound | None = None
     started: float = field(default_factory=time.perf_counter)
-    front: FrontOutcome | None = None
     judgements: JudgementCache | None = field(default=None, compare=False, repr=False)
     extra: dict[str, Any] | None = field(default=None, compare=False)
 
@@ -176,14 +177,17 @@ class Solution:
         return build_report(self.problem, self.x, self._cache)
 
     @property
+    def front(self) -> Front | None:
+        """The Pareto front of a several-objective solve (``outcome.front``), or None."""
+        return None if self.outcome is None else self.outcome.front
+
+    @property
     def knee(self) -> int | None:
         """Row of ``x`` in ``front.x`` (the knee), or None without a front."""
         return None if self.front is None else self.front.knee
 
     @property
     def interrupted(self) -> bool:
-        if self.front is not None:
-            return self.front.interrupted
         return self.outcome is not None and self.outcome.interrupted
 
     @property
@@ -230,18 +234,18 @@ class Solution:
     def write(self, csv_path: str | Path) -> WrittenResult:
         """Write the trajectory CSV at ``csv_path`` and result.json beside it, atomically;
         for a front, ``<stem>-front.csv`` too (`WrittenResult.front_csv`)."""
-        if self.front is not None:
+        outcome = self.outcome
+        if outcome is not None and outcome.front is not None:
             from jerkplan.output.front import write_front
 
             return write_front(
                 self.problem,
-                self.front,
+                outcome,
                 Path(csv_path),
                 started=self.started,
                 pick=self.knee,
                 extra=self.extra,
             )
-        outcome = self.outcome
         lower_bound = self.bound.value if self.bound is not None else None
         parts = solve_parts(outcome, self.problem, self._cache) if outcome is not None else None
         if parts is not None and self.extra is not None:
@@ -413,43 +417,23 @@ def solve(
         max_evaluations, knots,
     )  # fmt: skip
     if TIME_OBJECTIVE in problem.objectives:
-        return _solve_time(problem, options, on_generation, started)
-    if problem.has_front:
-        front = _solve_front(problem, options, on_generation)
-        x = front.x[front.knee]
-        return Solution(problem, x, "solve", bound=front.bound, started=started, front=front)
+        timed = solve_time(problem, options, on_generation)
+        return Solution(
+            timed.problem, timed.x, "solve", timed.outcome, timed.outcome.bound, started,
+            extra=timed.extra,
+        )  # fmt: skip
     cache = JudgementCache(problem)
-    outcome = solve_problem(problem, options, on_generation, cache)
+    outcome = _solve(problem, options, on_generation, cache)
     solution = Solution(
         problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache
     )
+    if outcome.front is not None or outcome.interrupted:
+        return solution
     if outcome.kinematically_infeasible:  # which kinematic limits, and from what total
         return replace(solution, extra={"diagnosis": diagnose(problem)})
-    if not outcome.interrupted and not solution.report.feasible:  # a dynamic limit's turn
+    if not solution.report.feasible:  # the search met no dynamic limit: what would
         return replace(solution, extra={"diagnosis": dynamic_diagnosis(problem, outcome.x, cache)})
     return solution
-
-
-def _solve_time(
-    problem: Problem,
-    options: SolveOptions,
-    on_generation: OnGeneration | None,
-    started: float,
-) -> Solution:
-    """`solve` of a problem with the ``time`` objective: the shortest motion, or with a jerk
-    objective the jerk-time front (`jerkplan.planning.time_objective`)."""
-    timed = solve_time(problem, options, on_generation)
-    if timed.front is not None:
-        front = timed.front
-        return Solution(
-            timed.problem, front.x[front.knee], "solve", bound=front.bound, started=started,
-            front=front, extra=timed.extra,
-        )  # fmt: skip
-    outcome = timed.outcome
-    assert outcome is not None
-    return Solution(
-        timed.problem, timed.x, "solve", outcome, outcome.bound, started, extra=timed.extra
-    )
 
 
 def solve_front(
@@ -464,7 +448,7 @@ def solve_front(
     max_evaluations: int | None = None,
     knots: str | Path | None = None,
     on_generation: Callable[[GenerationRecord], None] | None = None,
-) -> FrontOutcome:
+) -> Front:
     """Deprecated since 0.3: ``solve(problem, ...).front``; kept for the 0.2 API."""
     warnings.warn(
         "jerkplan.api.solve_front is deprecated: solve(problem) returns a problem's front "
@@ -472,13 +456,15 @@ def solve_front(
         DeprecationWarning,
         stacklevel=2,
     )
-    if not problem.objectives:
-        raise ValueError("solve_front needs a problem with an objective list")
+    if not problem.has_front:
+        raise ValueError("solve_front needs a problem with several objectives")
     options = _options(
         problem, seed, generations, population, polish, force_search, time_limit,
         max_evaluations, knots,
     )  # fmt: skip
-    return _solve_front(problem, options, on_generation)
+    front = _solve(problem, options, on_generation).front
+    assert front is not None  # a problem with several objectives has a front
+    return front
 
 
 def evaluate(

@@ -44,7 +44,8 @@ from jerkplan.planning.durations import (
     scale_knots,
     shortest_scaling,
 )
-from jerkplan.planning.solve import SolveOptions, SolveOutcome, solve_problem
+from jerkplan.planning.outcome import SolveOutcome
+from jerkplan.planning.solve import SolveOptions, solve_problem
 from jerkplan.problem.free_durations import FreeDurations
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots

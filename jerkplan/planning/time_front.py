@@ -21,7 +21,7 @@ from jerkplan.bound.lp import KinematicBound
 from jerkplan.ga import pareto
 from jerkplan.ga.types import GenerationRecord
 from jerkplan.planning.durations import at_durations, at_rest, judge, scale_knots
-from jerkplan.planning.front import FrontOutcome, summary_reference
+from jerkplan.planning.outcome import Front, SolveOutcome, summary_reference
 from jerkplan.planning.shortest_motion import OuterBudget, ShortestMotion, _solve
 from jerkplan.planning.solve import SolveOptions, effective_settings
 from jerkplan.planning.time_objective import TimedResult
@@ -60,7 +60,7 @@ def time_front(
         bound = found.outcome.bound if found.outcome is not None else None
         front = _outcome(kinds, found.x[None, :], F, False, settings, bound, 0)
         extra = {"time": {**block, "front_totals": [free.total_max]}}
-        return TimedResult(found.problem, found.x, None, front, extra, found)
+        return TimedResult(found.problem, found.x, front, extra, found)
     totals = front_totals(found.upper, free.total_max, free.points)
     scalable = at_rest(found.problem)
     rows, values, evaluations = [found.x], [(float(found.tie_breaker or 0.0), totals[0])], 0
@@ -99,7 +99,7 @@ def time_front(
             "front_durations_of_point": "total (column time) times fractions",
         }
     }
-    return TimedResult(knee_problem, X[knee], None, front, extra, found)
+    return TimedResult(knee_problem, X[knee], front, extra, found)
 
 
 def _outcome(
@@ -112,11 +112,13 @@ def _outcome(
     knee: int,
     evaluations: int = 0,
     interrupted: bool = False,
-) -> FrontOutcome:
+) -> SolveOutcome:
+    """The front as a solve's outcome: no front GA (``ga`` None, stop reason
+    ``per-duration``), its knee as ``x``."""
     reference = summary_reference(F)
     if bound is None:
         bound = KinematicBound("unsupported", None, None, "no solve at the shortest total")
-    return FrontOutcome(
+    front = Front(
         kinds=kinds,
         x=X,
         objectives=F,
@@ -125,12 +127,20 @@ def _outcome(
         knee=knee,
         hypervolume=pareto.hypervolume(F, reference) if feasible else 0.0,
         reference=reference,
-        settings=settings,
-        bound=bound,
         jerk_optimum=None,
-        ga=None,
-        interrupted=interrupted,
-        evaluations=evaluations,
         seeded=(),
         polished=False,
+    )
+    return SolveOutcome(
+        x=X[knee],
+        settings=settings,
+        ga=None,
+        bound=bound,
+        polished=None,
+        certified=False,
+        interrupted=interrupted,
+        source="front",
+        evaluations=evaluations,
+        stop_reason="interrupted" if interrupted else "per-duration",
+        front=front,
     )

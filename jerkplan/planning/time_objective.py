@@ -11,9 +11,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from jerkplan.ga.types import GenerationRecord
-from jerkplan.planning.front import FrontOutcome
+from jerkplan.planning.outcome import SolveOutcome
 from jerkplan.planning.shortest_motion import OuterBudget, ShortestMotion, shortest_motion
-from jerkplan.planning.solve import SolveOptions, SolveOutcome
+from jerkplan.planning.solve import SolveOptions
 from jerkplan.problem.free_durations import TIME_OBJECTIVE
 from jerkplan.problem.model import FloatArray, Problem
 
@@ -25,16 +25,15 @@ class TimedResult:
     Attributes:
         problem: the problem at the written motion's durations (fixed; jerk objective).
         x: the written knots, shape (D,).
-        outcome: the last solve at those durations (the tie-breaker), or None for a front.
-        front: the jerk-time front, or None.
+        outcome: the last solve at those durations (the tie-breaker), or for a front the
+            front (``outcome.front``) with its knee as ``x``.
         extra: result.json's added keys.
         shortest: the shortest-motion search (the front's first point comes from it).
     """
 
     problem: Problem
     x: FloatArray
-    outcome: SolveOutcome | None
-    front: FrontOutcome | None
+    outcome: SolveOutcome
     extra: dict[str, Any]
     shortest: ShortestMotion
 
@@ -86,4 +85,5 @@ def solve_time(
 
         return time_front(problem, budget, found, block, on_generation)
     extra = {"time": block, **_objective_keys(found, block["split"])}
-    return TimedResult(found.problem, found.x, found.outcome, None, extra, found)
+    assert found.outcome is not None  # the tie-breaker's, or the solve at the largest total
+    return TimedResult(found.problem, found.x, found.outcome, extra, found)
