@@ -25,13 +25,14 @@ from __future__ import annotations
 import time
 import warnings
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from jerkplan.bound.diagnosis import diagnose
 from jerkplan.bound.lp import KinematicBound, kinematic_bound
 from jerkplan.bound.lp import certified as meets_every_limit
 from jerkplan.bound.shortest import ShortestDuration
@@ -48,13 +49,16 @@ from jerkplan.output.paths import check_output_paths
 from jerkplan.output.result_data import ResultData
 from jerkplan.output.result_parts import ga_block, solve_parts
 from jerkplan.output.writer import WrittenResult, write_trajectory
+from jerkplan.planning.dynamic_diagnosis import dynamic_diagnosis
 from jerkplan.planning.objectives import UNITS
 from jerkplan.planning.outcome import Front, SolveOutcome
 from jerkplan.planning.report import TrajectoryReport, build_report
 from jerkplan.planning.run import solve as _solve
 from jerkplan.planning.solve import SolveOptions, effective_settings
+from jerkplan.planning.time_objective import solve_time
 from jerkplan.problem.budget import budget_from
 from jerkplan.problem.budget import check_memory as _check_memory
+from jerkplan.problem.free_durations import TIME_OBJECTIVE
 from jerkplan.problem.knots_file import load_knots
 from jerkplan.problem.loader import load_problem as _load_problem
 from jerkplan.problem.model import FloatArray, JointBounds, Problem
@@ -149,6 +153,9 @@ class Solution:
             knee, ends, hypervolume), or None.
         judgements: the run's cold judgements, which its report, certificate and
             infeasibility list read (a fresh cache if None).
+        extra: more top-level keys of result.json (an outer search over durations: its
+            ``time`` block, ``objective``, ``lower_bound``; an infeasible solve's
+            ``diagnosis``), or None.
     """
 
     problem: Problem
@@ -158,6 +165,7 @@ class Solution:
     bound: KinematicBound | None = None
     started: float = field(default_factory=time.perf_counter)
     judgements: JudgementCache | None = field(default=None, compare=False, repr=False)
+    extra: dict[str, Any] | None = field(default=None, compare=False)
 
     @cached_property
     def _cache(self) -> JudgementCache:
@@ -231,9 +239,17 @@ class Solution:
             from jerkplan.output.front import write_front
 
             return write_front(
-                self.problem, outcome, Path(csv_path), started=self.started, pick=self.knee
+                self.problem,
+                outcome,
+                Path(csv_path),
+                started=self.started,
+                pick=self.knee,
+                extra=self.extra,
             )
         lower_bound = self.bound.value if self.bound is not None else None
+        parts = solve_parts(outcome, self.problem, self._cache) if outcome is not None else None
+        if parts is not None and self.extra is not None:
+            parts = replace(parts, extra=self.extra)
         return write_trajectory(
             self.problem,
             self.x,
@@ -244,7 +260,7 @@ class Solution:
             ga=ga_block(outcome) if outcome is not None else None,
             lower_bound=lower_bound,
             certified=self.certified,
-            parts=solve_parts(outcome, self.problem, self._cache) if outcome is not None else None,
+            parts=parts,
             report=self.report,
         )
 
@@ -400,9 +416,24 @@ def solve(
         problem, seed, generations, population, polish, force_search, time_limit,
         max_evaluations, knots,
     )  # fmt: skip
+    if TIME_OBJECTIVE in problem.objectives:
+        timed = solve_time(problem, options, on_generation)
+        return Solution(
+            timed.problem, timed.x, "solve", timed.outcome, timed.outcome.bound, started,
+            extra=timed.extra,
+        )  # fmt: skip
     cache = JudgementCache(problem)
     outcome = _solve(problem, options, on_generation, cache)
-    return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache)
+    solution = Solution(
+        problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache
+    )
+    if outcome.front is not None or outcome.interrupted:
+        return solution
+    if outcome.kinematically_infeasible:  # which kinematic limits, and from what total
+        return replace(solution, extra={"diagnosis": diagnose(problem)})
+    if not solution.report.feasible:  # the search met no dynamic limit: what would
+        return replace(solution, extra={"diagnosis": dynamic_diagnosis(problem, outcome.x, cache)})
+    return solution
 
 
 def solve_front(

@@ -224,7 +224,11 @@ def front_table(problem: Problem, outcome: SolveOutcome) -> Table:
     ga = outcome.ga
     reasons = {"generations": "generation limit", "hypervolume-stall": "hypervolume stalled"}
     reason = reasons.get(outcome.stop_reason, outcome.stop_reason)
-    stop = "interrupted" if ga is None else f"{ga.generations_run} generations ({reason})"
+    if ga is None:  # a jerk-time front is one solve per total, with no front GA
+        timed = "time" in front.kinds and not outcome.interrupted
+        stop = "one solve per total" if timed else "interrupted"
+    else:
+        stop = f"{ga.generations_run} generations ({reason})"
     table.add_row("search", f"{outcome.settings.preset}, {stop}, {outcome.evaluations} evaluations")
     if front.seeded:
         table.add_row("seeded with", escape(", ".join(front.seeded)))

@@ -134,11 +134,18 @@ class SolveParts:
     infeasible_limits: tuple[BrokenLimit, ...] = ()
     front: dict[str, Any] | None = None
     one_objective: bool = True
+    extra: dict[str, Any] | None = None
+    """More top-level keys (an outer search's ``time`` block and its ``objective``); they
+    replace the summary's own keys of the same name."""
 
     def fields(self) -> dict[str, Any]:
         """The keys to set on `ResultFile`, as its models."""
+        more = {} if self.extra is None else dict(self.extra)
         if not self.one_objective:
-            return {"front": self.front, "source": self.source, "evaluations": self.evaluations}
+            return {
+                "front": self.front, "source": self.source, "evaluations": self.evaluations,
+                **more,
+            }  # fmt: skip
         fields: dict[str, Any] = {
             "bound": self.bound,
             "polish": self.polish,
@@ -149,7 +156,7 @@ class SolveParts:
         }
         if self.infeasible_limits:
             fields["infeasible_limits"] = list(self.infeasible_limits)
-        return fields
+        return {**fields, **more}
 
 
 def _bound_info(bound: KinematicBound) -> BoundInfo:

@@ -38,8 +38,8 @@ from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.planning.outcome import Front, SolveOutcome, summary_reference
 from jerkplan.planning.solve import ObjectiveColumn, SolveOptions, effective_settings
 from jerkplan.problem.model import FloatArray, Problem
-from jerkplan.problem.schema import JERK_OBJECTIVES
 from jerkplan.trajectory.baseline import baseline_knots
+from jerkplan.trajectory.objectives import JERK_OBJECTIVES
 
 SEED_SHARE = 0.1
 """Fraction of the budget each single-objective seeding run may spend (``front`` preset)."""

@@ -34,8 +34,8 @@ from jerkplan.ga.types import Evaluation
 from jerkplan.limits import FEASIBILITY_TOLERANCE, LIMIT_KINDS, LimitSet, Rule, Screen
 from jerkplan.limits.motion import SampledMotion
 from jerkplan.problem.model import FloatArray, Problem
-from jerkplan.problem.schema import DYNAMIC_OBJECTIVES, JERK_OBJECTIVES
-from jerkplan.trajectory.objectives import OBJECTIVE_UNITS, objective_values
+from jerkplan.problem.schema import DYNAMIC_OBJECTIVES
+from jerkplan.trajectory.objectives import JERK_OBJECTIVES, OBJECTIVE_UNITS, objective_values
 
 UNITS: dict[str, str] = {
     **OBJECTIVE_UNITS,
@@ -43,6 +43,7 @@ UNITS: dict[str, str] = {
     "base-attitude-final": "rad",
     "base-moment": "N m",
     "effort": "N^2 m^2 s",
+    "time": "s",
 }
 """SI unit of every objective kind."""
 

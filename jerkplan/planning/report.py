@@ -12,11 +12,10 @@ from jerkplan.limits.motion import SampledMotion
 from jerkplan.limits.worst import WorstInstant, worst_instant
 from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.problem.model import FloatArray, Problem
-from jerkplan.problem.schema import JERK_OBJECTIVES
 from jerkplan.robot.report import MotionReport, motion_report
 from jerkplan.trajectory.baseline import baseline_knots
 from jerkplan.trajectory.extremes import Extremes, segment_extremes
-from jerkplan.trajectory.objectives import objective_values
+from jerkplan.trajectory.objectives import JERK_OBJECTIVES, objective_values
 from jerkplan.trajectory.spline import KnotSpline
 
 

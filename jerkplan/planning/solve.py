@@ -46,9 +46,8 @@ from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.planning.outcome import Incumbent, SolveOutcome
 from jerkplan.planning.reach import reach_start
 from jerkplan.problem.model import FloatArray, Problem
-from jerkplan.problem.schema import JERK_OBJECTIVES
 from jerkplan.trajectory.baseline import baseline_knots
-from jerkplan.trajectory.objectives import objective_values
+from jerkplan.trajectory.objectives import JERK_OBJECTIVES, objective_values
 
 
 @dataclass(frozen=True)

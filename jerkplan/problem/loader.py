@@ -14,10 +14,16 @@ import numpy as np
 from pydantic import ValidationError
 
 from jerkplan.errors import InputError
+from jerkplan.problem.free_durations import (
+    TIME_OBJECTIVE,
+    FreeDurations,
+    FreeDurationsBlock,
+    check_time_objectives,
+    resolve_free,
+)
 from jerkplan.problem.model import FloatArray, JointBounds, Limits, Problem
 from jerkplan.problem.overrides import Override, apply_overrides, attribute_error, recorded
 from jerkplan.problem.schema import (
-    JERK_OBJECTIVES,
     EndEffectorBlock,
     LimitsBlock,
     ProblemFile,
@@ -32,6 +38,7 @@ from jerkplan.problem.values import (
     MIN_SEGMENT_S,
     Interval,
     PerJointValue,
+    SubfieldError,
     first_bad_number,
 )
 from jerkplan.problem.vias import resolve_vias
@@ -41,7 +48,7 @@ from jerkplan.robot.inverse import solve_inverse
 from jerkplan.robot.loading import load_robot
 from jerkplan.robot.model import Robot
 from jerkplan.robot.spec import RobotSpec, SpacecraftSpec
-from jerkplan.trajectory.objectives import ObjectiveKind
+from jerkplan.trajectory.objectives import JERK_OBJECTIVES, ObjectiveKind
 from jerkplan.trajectory.spline import BoundaryState, KnotSpline
 
 
@@ -111,6 +118,9 @@ class _Resolver:
     def durations(self, task: TaskBlock) -> FloatArray:
         path: FieldPath = ("task", "durations")
         n_segments = task.knots + 1
+        if isinstance(task.durations, FreeDurationsBlock):
+            free = self.free_durations(task.durations, n_segments)
+            return free.total_max * free.fractions
         if isinstance(task.durations, tuple):
             if len(task.durations) != n_segments:
                 raise self.error(
@@ -131,6 +141,12 @@ class _Resolver:
                     f"in, {MIN_SEGMENT_S:g} s to {MAX_SEGMENT_S:g} s per segment",
                 )
         return durations
+
+    def free_durations(self, block: FreeDurationsBlock, n_segments: int) -> FreeDurations:
+        try:
+            return resolve_free(block, n_segments)
+        except SubfieldError as exc:
+            raise self.error(("task", "durations", *exc.path), str(exc)) from None
 
     def limits(self, block: LimitsBlock, target: PoseTarget | None = None) -> Limits:
         robot = self.robot
@@ -402,8 +418,7 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
             exc.message, file=path, line=document.line_of(where), field=exc.field
         ) from None
     listed = not (isinstance(raw.objective, str) and raw.objective in JERK_OBJECTIVES)
-    front = len(raw.objective_kinds) > 1
-    if front and raw.task.goal.end_effector is not None:
+    if len(raw.objective_kinds) > 1 and raw.task.goal.end_effector is not None:
         raise InputError(
             "an end-effector goal takes one objective for now (a front's files hold the "
             "inter-knots only, not the final positions searched for)",
@@ -411,6 +426,8 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
             line=document.line_of(("objective",)),
             field="objective",
         )
+    # a jerk-time front is made of one-objective solves, which may stop at a target
+    front = len(raw.objective_kinds) > 1 and TIME_OBJECTIVE not in raw.objective_kinds
     for name in ("target", "target_gap"):
         if front and getattr(raw.ga, name) is not None:
             raise InputError(
@@ -425,8 +442,25 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
     block = raw.task.goal.end_effector
     target = None if block is None else resolver.target(block)
     durations = resolver.durations(raw.task)
+    free = (
+        resolver.free_durations(raw.task.durations, raw.task.knots + 1)
+        if isinstance(raw.task.durations, FreeDurationsBlock)
+        else None
+    )
+    if free is not None and (target is not None or raw.task.via):
+        raise resolver.error(
+            ("task", "durations"),
+            "expected fixed durations with an end-effector goal or via-points (free durations "
+            "move the knot times and the outer search keeps the goal's joint positions)",
+        )
+    trouble = check_time_objectives(raw.objective_kinds, free)
+    if trouble is not None:
+        where, message = trouble
+        raise resolver.error(where, message)
     limits = resolver.limits(raw.limits, target)
     resolver.check_state_in_limits(start, limits, ("task", "start"))
+    # a free total: the box's default speeds are those of the shortest total
+    shortest = float(durations.sum()) if free is None else free.total_min
     guess = None
     if target is None:
         goal_q = raw.task.goal.q
@@ -435,12 +469,12 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
             StateBlock(q=goal_q, v=raw.task.goal.v, a=raw.task.goal.a), ("task", "goal")
         )
         resolver.check_state_in_limits(goal, limits, ("task", "goal"))
-        q_box, v_box = resolver.search_box(raw.search, limits, start, goal, float(durations.sum()))
+        q_box, v_box = resolver.search_box(raw.search, limits, start, goal, shortest)
     else:
         # the final positions are searched for: the box reaches a half turn where the joints
         # have no limits, and the initial guess is the free-floating IK's answer in it
         q_box, v_box = resolver.search_box(
-            raw.search, limits, start, start, float(durations.sum()), free_goal=True
+            raw.search, limits, start, start, shortest, free_goal=True
         )
         guess = solve_inverse(robot, target, start.q, q_box.lower, q_box.upper)
         rest = np.zeros(robot.n_joints)
@@ -460,6 +494,9 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
             via_orientation=vias.orientation_tolerances,
         )
     ga_config = raw.ga.resolved()
+    config = _config(raw, robot, spline, limits, q_box, v_box, ga_config)
+    if free is not None:
+        config["task"]["free_durations"] = free.config()
     return Problem(
         path=path,
         robot=robot,
@@ -469,13 +506,14 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         search_q=q_box,
         search_v=v_box,
         ga=raw.ga,
-        config=_config(raw, robot, spline, limits, q_box, v_box, ga_config),
+        config=config,
         overrides=recorded(overrides),
         objectives=raw.objective_kinds if listed else (),
         goal_pose=target,
         goal_start=None if guess is None else guess.errors,
         knot_q=vias.knot_q,
         via_poses=vias.poses,
+        free_durations=free,
     )
 
 

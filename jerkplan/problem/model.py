@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jerkplan.ga.settings import GASettings
+from jerkplan.problem.free_durations import FreeDurations
 from jerkplan.robot.end_pose import PoseTarget
 from jerkplan.robot.model import Robot
 from jerkplan.trajectory.objectives import ObjectiveKind
@@ -108,6 +109,9 @@ class Problem:
         knot_q: shape (m, n), rad, the inter-knot positions that joint vias fix (NaN where
             free; the search box holds them there), or None without joint vias.
         via_poses: per Cartesian via, its inter-knot (1..m) and end-effector target.
+        free_durations: ``task.durations`` written as a mapping (free total or split), the
+            outer search's range; None for fixed durations. ``spline`` then holds the
+            largest total, split as given (evenly for a free split).
     """
 
     path: Path
@@ -125,6 +129,7 @@ class Problem:
     goal_start: tuple[float, float] | None = None
     knot_q: FloatArray | None = None
     via_poses: tuple[tuple[int, PoseTarget], ...] = ()
+    free_durations: FreeDurations | None = None
 
     @property
     def has_front(self) -> bool:

@@ -6,26 +6,25 @@ resolves it against the robot (joint counts, defaults from the URDF) into a `Pro
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal, get_args
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
 from jerkplan.ga.settings import GASettings
+from jerkplan.problem.free_durations import TIME_OBJECTIVE, DurationsField
 from jerkplan.problem.values import (
     MIN_POSITIVE,
     Bound,
-    Durations,
     Inertia,
     IntervalField,
     Number,
     PerJoint,
     Vector3,
 )
-from jerkplan.trajectory.objectives import ObjectiveKind
+from jerkplan.trajectory.objectives import JERK_OBJECTIVES
 
 DynamicObjectiveKind = Literal["base-attitude", "base-attitude-final", "base-moment", "effort"]
-JERK_OBJECTIVES: tuple[str, ...] = get_args(ObjectiveKind)
 DYNAMIC_OBJECTIVES: tuple[str, ...] = (
     "base-attitude",
     "base-attitude-final",
@@ -168,7 +167,7 @@ class TaskBlock(_Strict):
     start: StateBlock
     goal: GoalBlock
     knots: Annotated[int, Field(ge=1, le=50, strict=True)]
-    durations: Durations
+    durations: DurationsField
     via: list[ViaBlock] = Field(default_factory=list)
     """Waypoints at inter-knot times, in any order."""
 
@@ -216,8 +215,8 @@ class ProblemFile(_Strict):
         if not isinstance(data, dict):
             return data
         objective = data.get("objective")
-        if not isinstance(objective, list) or len(objective) < 2:
-            return data
+        if not isinstance(objective, list) or len(objective) < 2 or TIME_OBJECTIVE in objective:
+            return data  # a jerk-time front is made of one-objective solves
         ga = data.get("ga")
         if ga is None:
             return {**data, "ga": {"preset": "front"}}
@@ -229,7 +228,7 @@ class ProblemFile(_Strict):
     @classmethod
     def _objective(cls, value: Any) -> Any:
         kinds = value if isinstance(value, list) else [value]
-        known = all(isinstance(k, str) and k in ALL_OBJECTIVES for k in kinds)
+        known = all(isinstance(k, str) and k in (*ALL_OBJECTIVES, TIME_OBJECTIVE) for k in kinds)
         if isinstance(value, list) and known and 1 <= len(kinds) <= MAX_OBJECTIVES:
             if len(set(kinds)) == len(kinds):
                 return value
@@ -238,7 +237,7 @@ class ProblemFile(_Strict):
         raise PydanticCustomError(
             "jerkplan_objective",
             "expected one of {kinds}, or a list of 1 to {most} distinct ones",
-            {"kinds": ", ".join(ALL_OBJECTIVES), "most": MAX_OBJECTIVES},
+            {"kinds": ", ".join((*ALL_OBJECTIVES, TIME_OBJECTIVE)), "most": MAX_OBJECTIVES},
         )
 
     @property

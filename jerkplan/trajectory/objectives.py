@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 
 from jerkplan.trajectory.spline import FloatArray, KnotSpline
 
 ObjectiveKind = Literal["segment-peak-sum", "peak", "squared-integral"]
+
+JERK_OBJECTIVES: tuple[str, ...] = get_args(ObjectiveKind)
+"""The jerk objectives, the kinds the kinematic bound and the polish are for."""
 
 OBJECTIVE_UNITS: dict[str, str] = {
     "segment-peak-sum": "rad/s^3",
