@@ -56,6 +56,8 @@ class Limit:
         source: reads the sampled quantity from a `SampledMotion`.
         order: for a quantity that is the spline's derivative ``order`` (0 = position .. 3 =
             jerk), the order; None for a quantity that is not affine in the knots (dynamics).
+        own_peaks: its interval peaks come from its own judgement between samples
+            (`jerkplan.limits.clearance`), not from the dynamics' peak search.
     """
 
     kind: str
@@ -66,6 +68,7 @@ class Limit:
     scale: FloatArray
     source: ValueSource
     order: int | None = None
+    own_peaks: bool = False
 
     @classmethod
     def of_joints(

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jerkplan.limits.cache import JudgementCache, LimitSetData
+from jerkplan.limits.clearance import EXACT_TOLERANCE, SCREEN_TOLERANCE, clearance_limit
 from jerkplan.limits.contract import Limit
 from jerkplan.limits.intervals import IntervalPeaks
 from jerkplan.limits.motion import (
@@ -48,6 +49,7 @@ LIMIT_KINDS: tuple[str, ...] = (
     "base_moment",
     "base_attitude",
     "jerk",
+    "clearance",
 )
 """Order of the limit kinds in every (P, K) margin or violation array."""
 
@@ -138,15 +140,18 @@ class LimitSet:
     ) -> None:
         self.problem = problem
         self.rule = rule
-        self.limits = problem_limits(problem.limits)
+        clearance, self._clearance = clearance_limit(problem)
+        self.limits = (*problem_limits(problem.limits), clearance)
         self.active = tuple(limit for limit in self.limits if limit.is_set)
         self.dynamic = tuple(limit for limit in self.active if not limit.affine)
         self.affine = tuple(limit for limit in self.active if limit.affine)
-        kinds = {limit.kind for limit in self.dynamic}
+        # the dynamic limits whose peaks the dynamics' search locates (not the clearance's)
+        self._searched = tuple(limit for limit in self.dynamic if not limit.own_peaks)
+        kinds = {limit.kind for limit in self._searched}
         extremes = tuple(
             limit.order for limit in self.affine if self.rule.exact and limit.order is not None
         )
-        own_dynamics, own_attitude = bool(self.dynamic), "base_attitude" in kinds
+        own_dynamics, own_attitude = bool(self._searched), "base_attitude" in kinds
         wanted_attitude = own_attitude or attitude
         more = dynamics and not (own_dynamics and wanted_attitude == own_attitude)
         self.sampler = MotionSampler(
@@ -182,10 +187,11 @@ class LimitSet:
         key = self._cold_key(X, data)
         motion = None if key is None or data.cache is None else data.cache.get(key)
         if motion is None:
-            motion = replace(self.rule.judge(self, X, data), readers=self._readers)
+            judged = self._with_clearance(self.rule.judge(self, X, data))
+            motion = replace(judged, readers=self._readers)
             if key is not None and data.cache is not None:
                 data.cache.put(key, motion)
-        elif motion.peaks is not None and self.rule.exact and self.dynamic:
+        elif motion.peaks is not None and self.rule.exact and self._searched:
             self._learn(X, motion, data)  # what `located` would have kept
         if X.shape[0] == 1:
             data.last = (X.copy(), motion)
@@ -234,6 +240,8 @@ class LimitSet:
         of the attitude's, is left out)."""
         centre = X[:1]
         spline = self.problem.spline
+        if not self._searched:
+            return self._frozen_clearance(X, self.sampled(X, data))
         recent = data.recent.get(centre.tobytes())
         if recent is None:
             judged = self.located(centre, data)
@@ -242,8 +250,8 @@ class LimitSet:
         else:  # judged just before (the SLP's accepted step): start the next ones from it
             reference, error = recent
             data.warm = WarmStart.of(reference, spline)
-        entries = frozen_entries(self.dynamic, reference, spline)
-        query = frozen_points(self.dynamic, reference, X.shape[0], spline, entries)
+        entries = frozen_entries(self._searched, reference, spline)
+        query = frozen_points(self._searched, reference, X.shape[0], spline, entries)
         # the centre's attitude error was estimated when it was judged: every row reads it
         motion, points = self.sampler.with_points(
             X,
@@ -252,8 +260,31 @@ class LimitSet:
             error=error,
             workspace=data.workspace,
         )
-        peaks = frozen_peaks(self.dynamic, reference, motion, spline, points, entries)
-        return replace(motion, peaks=peaks)
+        peaks = frozen_peaks(self._searched, reference, motion, spline, points, entries)
+        return self._frozen_clearance(X, replace(motion, peaks=peaks))
+
+    def _with_clearance(self, motion: SampledMotion, rule: Rule | None = None) -> SampledMotion:
+        """``motion`` with the clearance limit's interval peaks (`jerkplan.limits.clearance`)
+        by ``rule`` (default: the set's), when the limit is set and the rule judges between
+        samples."""
+        rule = self.rule if rule is None else rule
+        if self._clearance is None or not rule.between_samples:
+            return motion
+        tolerance = EXACT_TOLERANCE if rule.exact else SCREEN_TOLERANCE
+        worst = rule.exact and rule.search != "near"
+        found, _, _ = self._clearance.peaks(motion.x, motion.samples, tolerance, worst)
+        return replace(motion, peaks={**(motion.peaks or {}), "clearance": found})
+
+    def _frozen_clearance(self, X: FloatArray, motion: SampledMotion) -> SampledMotion:
+        """``motion`` (of ``X``, (R, D)) with the clearance's peaks of every row read at the
+        instants and pairs located for row 0 (`ClearanceJudge.frozen`)."""
+        if self._clearance is None:
+            return motion
+        worst = self.rule.search != "near"
+        centre = motion.samples[:1]
+        peaks, minima, pair = self._clearance.peaks(X[:1], centre, EXACT_TOLERANCE, worst)
+        frozen = self._clearance.frozen(X, minima, pair, peaks.excess[0])
+        return replace(motion, peaks={**(motion.peaks or {}), "clearance": frozen})
 
     def located(self, X: FloatArray, data: LimitSetData) -> SampledMotion:
         """An exact motion with dynamic limits, their peaks located as the rule searches. A
@@ -261,6 +292,8 @@ class LimitSet:
         single one (`WarmStart`: clusters around them go with the grid call), which are
         usually where theirs are."""
         spline = self.problem.spline
+        if not self._searched:
+            return replace(self.sampled(X, data), peaks={})
         warm = data.warm if X.shape[0] <= _WARM_POPULATION else None
         if warm is not None and warm.count:
             query = warm.query(spline, X.shape[0])
@@ -274,7 +307,7 @@ class LimitSet:
         ) -> PointMotion:
             return self.sampler.at_points(motion, population, segment, sample, t, data.workspace)
 
-        peaks = interval_peaks(self.dynamic, motion, spline, evaluate, warm, self.rule.search)
+        peaks = interval_peaks(self._searched, motion, spline, evaluate, warm, self.rule.search)
         judged = replace(motion, peaks=peaks)
         self._learn(X, judged, data)
         return judged
@@ -327,7 +360,7 @@ class LimitSet:
             extreme_orders=orders,
             readers=certify.readers(self),
         )
-        if self.dynamic:
+        if self._searched:
 
             def evaluate(
                 population: IntArray, segment: IntArray, sample: IntArray, t: FloatArray
@@ -336,9 +369,9 @@ class LimitSet:
 
             part = replace(
                 part,
-                peaks=interval_peaks(self.dynamic, part, spline, evaluate, None, certify.search),
+                peaks=interval_peaks(self._searched, part, spline, evaluate, None, certify.search),
             )
-        return self.violations(part)
+        return self.violations(self._with_clearance(part, certify))
 
     def grid_violations(self, motion: SampledMotion) -> FloatArray:
         """Normalised violations at the grid samples only, shape (P, K), >= 0: a necessary

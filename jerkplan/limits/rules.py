@@ -101,7 +101,8 @@ class Screen(Rule):
 
     def judge(self, limits: Judged, X: FloatArray, data: LimitSetData) -> SampledMotion:
         motion = limits.sampled(X, data)
-        return replace(motion, peaks=screen_bounds(limits.active, motion, limits.problem.spline))
+        screened = tuple(limit for limit in limits.active if not limit.own_peaks)
+        return replace(motion, peaks=screen_bounds(screened, motion, limits.problem.spline))
 
     def readers(self, limits: Judged) -> dict[str, Reader]:
         return {limit.kind: limit.interval_excess for limit in limits.active}

@@ -13,6 +13,13 @@ import numpy as np
 from pydantic import ValidationError
 
 from jerkplan.errors import InputError
+from jerkplan.problem.clearance_loader import (
+    clearance_config,
+    link_radius_config,
+    problem_clearance,
+    required_clearance,
+    zones_config,
+)
 from jerkplan.problem.model import FloatArray, JointBounds, Limits, Problem
 from jerkplan.problem.overrides import Override, apply_overrides, attribute_error, recorded
 from jerkplan.problem.schema import (
@@ -139,6 +146,7 @@ class _Resolver:
             base_moment=_or_inf(block.base_moment),
             base_attitude=_or_inf(block.base_attitude),
             jerk=self.bounds(block.jerk, ("limits", "jerk"), -infinite, infinite, "rad/s^3"),
+            clearance=required_clearance(block.clearance),
         )
 
     def check_state_in_limits(self, state: BoundaryState, limits: Limits, path: FieldPath) -> None:
@@ -249,6 +257,7 @@ def _config(
             "end_effector": robot.ee_frame_name,
             "spacecraft": spacecraft,
             "joint_names": list(robot.joint_names),
+            **link_radius_config(raw),
         },
         "task": {
             "start": {k: getattr(spline.start, k).tolist() for k in ("q", "v", "a")},
@@ -265,11 +274,13 @@ def _config(
             "base_moment": _finite_or_none(limits.base_moment),
             "base_attitude": _finite_or_none(limits.base_attitude),
             "jerk": _bounds_config(limits.jerk),
+            **clearance_config(limits.clearance),
         },
         "objective": raw.objective,
         "search": {"q": _bounds_config(q_box), "v": _bounds_config(v_box)},
         "ga": ga,
         "sampling": {"per_segment": raw.sampling.per_segment},
+        **zones_config(raw),
     }
 
 
@@ -349,6 +360,7 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         config=_config(raw, robot, spline, limits, q_box, v_box, ga_config),
         overrides=recorded(overrides),
         objectives=raw.objective_kinds if listed else (),
+        clearance=problem_clearance(raw, robot, limits, path, document),
     )
 
 

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from jerkplan.ga.settings import GASettings
+from jerkplan.robot.clearance import ClearanceGeometry
 from jerkplan.robot.model import Robot
 from jerkplan.trajectory.objectives import ObjectiveKind
 from jerkplan.trajectory.spline import KnotSpline
@@ -42,6 +43,8 @@ class Limits:
         base_force: N, norm of the force the arm applies to the base.
         base_moment: N m, norm of its moment about the base's centre of mass.
         base_attitude: rad, angle of the base rotation from its start.
+        clearance: m, the required clearance to the spacecraft, between the arm's links and
+            to the keep-out zones (inf: a category not checked), or None (no clearance limit).
     """
 
     q: JointBounds
@@ -52,6 +55,7 @@ class Limits:
     base_force: float = float("inf")
     base_moment: float = float("inf")
     base_attitude: float = float("inf")
+    clearance: tuple[float, float, float] | None = None
 
     @property
     def needs_dynamics(self) -> bool:
@@ -86,6 +90,7 @@ class Problem:
         objectives: every objective of a multi-objective problem (or of a list of one, or
             the one that is not a jerk kind), in the file's order; empty when ``objective``
             alone is minimised (`minimised` names the one a one-objective solve minimises).
+        clearance: the bodies and pairs of the clearance limit, or None without one.
     """
 
     path: Path
@@ -99,6 +104,7 @@ class Problem:
     config: dict[str, Any] = field(default_factory=dict)
     overrides: dict[str, Any] = field(default_factory=dict)
     objectives: tuple[str, ...] = ()
+    clearance: ClearanceGeometry | None = None
 
     @property
     def has_front(self) -> bool:

@@ -12,6 +12,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator, model_valida
 from pydantic_core import PydanticCustomError
 
 from jerkplan.ga.settings import GASettings
+from jerkplan.problem.clearance_schema import ClearanceField, ZoneBlock
 from jerkplan.problem.values import (
     MIN_POSITIVE,
     Bound,
@@ -52,6 +53,7 @@ class RobotBlock(_Strict):
     base: Literal["free-flyer", "planar", "fixed"] = "free-flyer"
     end_effector: str | None = None
     spacecraft: SpacecraftBlock | None = None
+    link_radius: Annotated[Number, Field(gt=0, le=10)] | None = None
 
     @model_validator(mode="after")
     def _one_source(self) -> RobotBlock:
@@ -86,6 +88,7 @@ class LimitsBlock(_Strict):
     base_moment: PositiveNumber | None = None
     base_attitude: PositiveNumber | None = None
     jerk: Bound | None = None
+    clearance: ClearanceField | None = None
 
 
 class SearchBlock(_Strict):
@@ -108,6 +111,7 @@ class ProblemFile(_Strict):
     search: SearchBlock = Field(default_factory=SearchBlock)
     ga: GASettings = Field(default_factory=GASettings)
     sampling: SamplingBlock = Field(default_factory=SamplingBlock)
+    zones: list[ZoneBlock] = Field(default_factory=list)
 
     @model_validator(mode="before")
     @classmethod
