@@ -149,7 +149,21 @@ def interval_minima(
     flagged = (coarse < cap) & (floor >= threshold[:, None, None, :])
     refined = flagged.copy()
     if flagged.any():
-        _search(geometry, spline, X, samples, accel, speed, flagged, d, threshold, tolerance, lower, value, t)
+        _search(
+            geometry,
+            spline,
+            X,
+            samples,
+            accel,
+            speed,
+            flagged,
+            d,
+            threshold,
+            tolerance,
+            lower,
+            value,
+            t,
+        )
     return ClearanceMinima(
         lower=lower.reshape(P, -1, C),
         coarse=coarse.reshape(P, -1, C),
@@ -203,7 +217,9 @@ def _search(
         dm, _, _ = geometry.distances(q, np.repeat(c, SPLIT - 1))
         dm = dm.reshape(L, SPLIT - 1)
         n = q.shape[1]
-        speeds = np.concatenate([qa[:, None], np.abs(qd).reshape(L, SPLIT - 1, n), qb[:, None]], axis=1)
+        speeds = np.concatenate(
+            [qa[:, None], np.abs(qd).reshape(L, SPLIT - 1, n), qb[:, None]], axis=1
+        )
         # the entries' smallest evaluated distances, and where
         best = np.argmin(dm, axis=1)
         found = dm[np.arange(L), best]
@@ -220,7 +236,9 @@ def _search(
         sa, sb = speeds[:, :-1].reshape(-1, n), speeds[:, 1:].reshape(-1, n)
         part_p, part_s, part_c = np.repeat(p, SPLIT), np.repeat(s, SPLIT), np.repeat(c, SPLIT)
         T = spline.durations[part_s]
-        own = np.einsum("bj,bj->b", 0.5 * (sa + sb + accel[part_p, part_s] * (w * T)[:, None]), reach[part_c])
+        own = np.einsum(
+            "bj,bj->b", 0.5 * (sa + sb + accel[part_p, part_s] * (w * T)[:, None]), reach[part_c]
+        )
         part_rate = np.minimum(np.repeat(rate, SPLIT), own * T)
         bound = np.minimum(np.minimum(va, vb), 0.5 * (va + vb - part_rate * w))
         part_entry = np.repeat(entry, SPLIT)
@@ -239,10 +257,14 @@ def _search(
         entry, thr, rate = entry[index], thr[index], part_rate[keep]
         ta, tb, da, db = pa[keep], pb[keep], va[keep], vb[keep]
         qa, qb = sa[keep], sb[keep]
-    np.minimum.at(flat_lower, entry, np.minimum(np.minimum(da, db), 0.5 * (da + db - rate * (tb - ta))))
+    np.minimum.at(
+        flat_lower, entry, np.minimum(np.minimum(da, db), 0.5 * (da + db - rate * (tb - ta)))
+    )
 
 
-def required_per_pair(geometry: ClearanceGeometry, required: tuple[float, float, float]) -> FloatArray:
+def required_per_pair(
+    geometry: ClearanceGeometry, required: tuple[float, float, float]
+) -> FloatArray:
     """Each pair's required clearance, (C,), m, from its category's."""
     return np.asarray(required, dtype=np.float64)[geometry.category]
 
@@ -270,7 +292,9 @@ class ClearanceJudge:
     limit's grid source and its peaks share one evaluation.
     """
 
-    def __init__(self, problem: Problem, geometry: ClearanceGeometry, required: tuple[float, float, float]) -> None:
+    def __init__(
+        self, problem: Problem, geometry: ClearanceGeometry, required: tuple[float, float, float]
+    ) -> None:
         self.problem = problem
         self.geometry = geometry
         self.required = np.asarray(required, dtype=np.float64)
@@ -281,15 +305,26 @@ class ClearanceJudge:
         )
         self._memo: list[tuple[weakref.ref[FloatArray], tuple[float, bool], ClearanceMinima]] = []
 
-    def minima(self, X: FloatArray, samples: FloatArray, tolerance: float, worst: bool) -> ClearanceMinima:
+    def minima(
+        self, X: FloatArray, samples: FloatArray, tolerance: float, worst: bool
+    ) -> ClearanceMinima:
         """`interval_minima` of the motion of ``X`` (P, D) with ``samples``, memoised."""
         key = (tolerance, worst)
         for ref, k, found in self._memo:
             if ref() is samples and k == key:
                 return found
-        cutoff = None if worst else float(self.required[self.channels].max(initial=0.0) + CUTOFF_MARGIN)
+        cutoff = (
+            None if worst else float(self.required[self.channels].max(initial=0.0) + CUTOFF_MARGIN)
+        )
         found = interval_minima(
-            self.geometry, self.problem.spline, X, samples, self.pair_required, tolerance, worst, cutoff
+            self.geometry,
+            self.problem.spline,
+            X,
+            samples,
+            self.pair_required,
+            tolerance,
+            worst,
+            cutoff,
         )
         self._memo.append((weakref.ref(samples), key, found))
         del self._memo[:-4]
@@ -305,7 +340,9 @@ class ClearanceJudge:
         d, _, _ = self.geometry.distances(samples[:, 0].reshape(-1, n))
         return category_reduce(self.geometry, d.reshape(P, S * Ns, -1), every)[0]
 
-    def peaks(self, X: FloatArray, samples: FloatArray, tolerance: float, worst: bool) -> tuple[IntervalPeaks, ClearanceMinima, IntArray]:
+    def peaks(
+        self, X: FloatArray, samples: FloatArray, tolerance: float, worst: bool
+    ) -> tuple[IntervalPeaks, ClearanceMinima, IntArray]:
         """The limit's `IntervalPeaks` (P, I, K): excess ``required - minimum`` per channel,
         with the minimising pair (P, I, K)."""
         found = self.minima(X, samples, tolerance, worst)
@@ -314,10 +351,11 @@ class ClearanceJudge:
         required = self.required[self.channels]
         spline = self.problem.spline
         Ns = spline.samples_per_segment
-        I = lower.shape[1]
-        segment = np.arange(I) // (Ns - 1)
+        segment = np.arange(lower.shape[1]) // (Ns - 1)
         t = np.take_along_axis(found.t, pair, axis=-1)
-        time = spline.knot_times[segment][None, :, None] + spline.durations[segment][None, :, None] * t
+        time = (
+            spline.knot_times[segment][None, :, None] + spline.durations[segment][None, :, None] * t
+        )
         located = np.take_along_axis(found.refined, pair, axis=-1)
         peaks = IntervalPeaks(
             excess=required - lower,
@@ -327,22 +365,24 @@ class ClearanceJudge:
         )
         return peaks, found, pair
 
-    def frozen(self, X: FloatArray, centre: ClearanceMinima, pair: IntArray, excess: FloatArray) -> IntervalPeaks:
+    def frozen(
+        self, X: FloatArray, centre: ClearanceMinima, pair: IntArray, excess: FloatArray
+    ) -> IntervalPeaks:
         """Peaks of every row of ``X`` (R, D) read at the centre's (row 0's) minimising pairs
         and instants: ``excess`` (I, K) of the centre plus the change of those distances."""
         spline = self.problem.spline
         R = X.shape[0]
-        I, K = pair.shape[1], pair.shape[2]
+        intervals, K = pair.shape[1], pair.shape[2]
         Ns = spline.samples_per_segment
-        segment = np.broadcast_to((np.arange(I) // (Ns - 1))[:, None], (I, K))
+        segment = np.broadcast_to((np.arange(intervals) // (Ns - 1))[:, None], (intervals, K))
         t = np.take_along_axis(centre.t[:1], pair[:1], axis=-1)[0]  # (I, K)
-        rows = np.repeat(np.arange(R), I * K)
+        rows = np.repeat(np.arange(R), intervals * K)
         seg = np.tile(segment.reshape(-1), R)
         tt = np.tile(t.reshape(-1), R)
         pp = np.tile(pair[0].reshape(-1), R)
         q, _ = configurations(spline, X, rows, seg, tt)
         dist, _, _ = self.geometry.distances(q, pp)
-        dist = dist.reshape(R, I, K)
+        dist = dist.reshape(R, intervals, K)
         value = excess[None] - (dist - dist[:1])
         time = spline.knot_times[segment] + spline.durations[segment] * t
         return IntervalPeaks(
@@ -361,7 +401,15 @@ def clearance_limit(problem: Problem) -> tuple[Limit, ClearanceJudge | None]:
     if required is None or geometry is None:
         unset = np.full(len(CATEGORIES), -np.inf)
         limit = Limit(
-            "clearance", "clearance", "m", unset, -unset, np.ones(len(CATEGORIES)), _nothing, None, True
+            "clearance",
+            "clearance",
+            "m",
+            unset,
+            -unset,
+            np.ones(len(CATEGORIES)),
+            _nothing,
+            None,
+            True,
         )
         return limit, None
     judge = ClearanceJudge(problem, geometry, required)
@@ -372,7 +420,17 @@ def clearance_limit(problem: Problem) -> tuple[Limit, ClearanceJudge | None]:
     def source(motion: SampledMotion) -> FloatArray:
         return judge.grid_values(motion.x, motion.samples)
 
-    limit = Limit("clearance", "clearance", "m", lower, np.full(len(CATEGORIES), np.inf), scale, source, None, True)
+    limit = Limit(
+        "clearance",
+        "clearance",
+        "m",
+        lower,
+        np.full(len(CATEGORIES), np.inf),
+        scale,
+        source,
+        None,
+        True,
+    )
     return limit, judge
 
 

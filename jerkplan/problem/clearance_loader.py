@@ -5,12 +5,14 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from jerkplan.errors import InputError
 from jerkplan.problem.clearance_schema import ClearanceBlock, ClearanceField
 from jerkplan.problem.model import Limits
 from jerkplan.problem.schema import ProblemFile
 from jerkplan.problem.yaml_source import YamlDocument
-from jerkplan.robot.clearance import ClearanceGeometry
+from jerkplan.robot.clearance import CATEGORIES, ClearanceGeometry
 from jerkplan.robot.clearance_setup import Zone, clearance_geometry
 from jerkplan.robot.model import Robot
 
@@ -69,11 +71,45 @@ def problem_clearance(
             )
         return None
     try:
-        return clearance_geometry(robot, raw.robot.link_radius, _zones(raw), file=path)
+        geometry = clearance_geometry(robot, raw.robot.link_radius, _zones(raw), file=path)
     except InputError as exc:
         raise InputError(
             exc.message, file=path, line=document.line_of(("limits", "clearance")), field=exc.field
         ) from None
+    for name, state in (("start", raw.task.start), ("goal", raw.task.goal)):
+        _check_state(geometry, limits.clearance, name, state.q, robot, path, document)
+    return geometry
+
+
+def _check_state(
+    geometry: ClearanceGeometry,
+    required: tuple[float, float, float],
+    name: str,
+    q: float | tuple[float, ...],
+    robot: Robot,
+    path: Path,
+    document: YamlDocument,
+) -> None:
+    """Raise when the start or goal configuration is closer than the clearance it needs."""
+    if geometry.count == 0:
+        return
+    values = np.broadcast_to(np.asarray(q, dtype=np.float64), (robot.n_joints,))
+    d, _, _ = geometry.distances(values[None, :])
+    need = np.asarray(required)[geometry.category]
+    short = d[0] - need
+    worst = int(np.argmin(short))
+    if short[worst] < 0.0:
+        first, second = geometry.names[worst]
+        category = CATEGORIES[int(geometry.category[worst])]
+        raise InputError(
+            f"the {name} configuration has {first} {d[0, worst]:.4g} m from {second}, below "
+            f"limits.clearance.{category} = {need[worst]:g} m (stand-ins of the collision "
+            "geometry); lower the clearance or move the "
+            f"{name}",
+            file=path,
+            line=document.line_of(("task", name, "q")),
+            field=f"task.{name}.q",
+        )
 
 
 def clearance_config(required: tuple[float, float, float] | None) -> dict[str, Any]:
@@ -81,7 +117,11 @@ def clearance_config(required: tuple[float, float, float] | None) -> dict[str, A
     if required is None:
         return {}
     names = ("spacecraft", "self", "zones")
-    return {"clearance": {k: (v if v != float("inf") else None) for k, v in zip(names, required, strict=True)}}
+    return {
+        "clearance": {
+            k: (v if v != float("inf") else None) for k, v in zip(names, required, strict=True)
+        }
+    }
 
 
 def link_radius_config(raw: ProblemFile) -> dict[str, Any]:

@@ -27,7 +27,7 @@ class _Strict(BaseModel):
 
 class ClearanceBlock(_Strict):
     spacecraft: Distance | None = None
-    self: Distance | None = None  # type: ignore[misc]
+    self: Distance | None = None
     zones: Distance | None = None
 
     @model_validator(mode="after")
@@ -58,11 +58,21 @@ class ZoneBlock(_Strict):
 
     @model_validator(mode="after")
     def _fields(self) -> ZoneBlock:
-        needs = {"sphere": ("centre", "radius"), "capsule": ("start", "end", "radius"), "box": ("centre", "size")}
+        needs = {
+            "sphere": ("centre", "radius"),
+            "capsule": ("start", "end", "radius"),
+            "box": ("centre", "size"),
+        }
         for name in needs[self.shape]:
             if getattr(self, name) is None:
                 raise ValueError(f"a {self.shape} zone needs {', '.join(needs[self.shape])}")
-        extra = [n for n in ("centre", "start", "end", "radius", "size") if n not in needs[self.shape] and getattr(self, n) is not None]
+        extra = [
+            n
+            for n in ("centre", "start", "end", "radius", "size")
+            if n not in needs[self.shape] and getattr(self, n) is not None
+        ]
         if extra:
-            raise ValueError(f"a {self.shape} zone takes {', '.join(needs[self.shape])}, not {', '.join(extra)}")
+            raise ValueError(
+                f"a {self.shape} zone takes {', '.join(needs[self.shape])}, not {', '.join(extra)}"
+            )
         return self

@@ -192,13 +192,15 @@ class ClearanceGeometry:
         _, _, _, radius = self._capsule_table()
         centres, axes, halves = self._box_arrays()
         Ccc = self.cc_first.size
+        rows = np.arange(q.shape[0])
+
+        def take(values: FloatArray, index: IntArray) -> FloatArray:
+            return values[:, index] if pairs is None else values[rows, index]
+
         if pairs is None:
-            take = lambda arr, index: arr[:, index]  # noqa: E731
             first, second = self.cc_first, self.cc_second
             capsule, box = self.cb_capsule, self.cb_box
         else:
-            rows = np.arange(q.shape[0])
-            take = lambda arr, index: arr[rows, index]  # noqa: E731
             pairs = np.asarray(pairs, dtype=np.int64)
             is_cc = pairs < Ccc
             ccp = np.where(is_cc, pairs, 0) if Ccc else np.zeros_like(pairs)
@@ -224,7 +226,9 @@ class ClearanceGeometry:
             d_cb, s_cb = segment_box_signed_distance(local0, local1, h)
         else:
             mid = 0.5 * (local0 + local1)
-            cheap = point_box_signed_distance(mid, h) - 0.5 * np.linalg.norm(local1 - local0, axis=-1)
+            cheap = point_box_signed_distance(mid, h) - 0.5 * np.linalg.norm(
+                local1 - local0, axis=-1
+            )
             near = cheap - radius[capsule] < cutoff
             d_cb, s_cb = cheap, np.full(cheap.shape, 0.5)
             if near.any():
@@ -339,7 +343,9 @@ def build_geometry(
         if is_cc:
             jb = int(joints_all[b])
             rb = _body_reach(robot, jb, starts[b], ends[b]) if jb >= 0 else np.zeros(robot.n_joints)
-            common = set(_ancestors(robot.chain.parent, ja)) & set(_ancestors(robot.chain.parent, jb))
+            common = set(_ancestors(robot.chain.parent, ja)) & set(
+                _ancestors(robot.chain.parent, jb)
+            )
             reach[row] = ra + rb
             reach[row, sorted(common)] = 0.0
             names.append((names_all[a], names_all[b]))

@@ -103,9 +103,7 @@ def clearance_geometry(
         )
     boxes: list[Box] = []
     if robot.base != "fixed":
-        box = spacecraft_box(
-            robot.chain.base_mass, robot.chain.base_inertia, robot.chain.base_com
-        )
+        box = spacecraft_box(robot.chain.base_mass, robot.chain.base_inertia, robot.chain.base_com)
         if box is not None:
             boxes.append(box)
     capsules: list[Capsule] = []

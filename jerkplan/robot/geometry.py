@@ -77,16 +77,20 @@ def fit_capsule(points: FloatArray) -> tuple[FloatArray, FloatArray, float]:
         lo = hi = 0.5 * (lo + hi)
     a, b = centre + lo * axis, centre + hi * axis
     n = points.shape[0]
-    d, _, _ = segment_distance(points, points, np.broadcast_to(a, (n, 3)), np.broadcast_to(b, (n, 3)))
+    d, _, _ = segment_distance(
+        points, points, np.broadcast_to(a, (n, 3)), np.broadcast_to(b, (n, 3))
+    )
     return a, b, float(d.max())
 
 
 _BOX_CORNERS = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1) for k in (-1, 1)], float)
 
 
-def _shape_capsule(geometry: object, placement: pin.SE3) -> tuple[FloatArray, FloatArray, float] | None:
+def _shape_capsule(
+    geometry: object, placement: pin.SE3
+) -> tuple[FloatArray, FloatArray, float] | None:
     """The capsule containing a coal shape placed at ``placement`` in its joint frame."""
-    import coal
+    import coal  # type: ignore[import-untyped]
 
     R, p = np.asarray(placement.rotation), np.asarray(placement.translation)
     if isinstance(geometry, coal.Sphere):
@@ -134,7 +138,9 @@ def collision_model(
         ValueError, RuntimeError: a mesh that cannot be found or read (the caller names it).
     """
     path = str(robot.urdf_path)
-    root = {"free-flyer": pin.JointModelFreeFlyer(), "planar": pin.JointModelPlanar()}.get(robot.base)
+    root = {"free-flyer": pin.JointModelFreeFlyer(), "planar": pin.JointModelPlanar()}.get(
+        robot.base
+    )
     with _quiet():
         model = pin.buildModelFromUrdf(path) if root is None else pin.buildModelFromUrdf(path, root)
         dirs = [str(d) for d in package_dirs]
@@ -163,7 +169,9 @@ def mesh_stand_ins(robot: Robot, geometry: pin.GeometryModel) -> StandIns:
         fitted = _shape_capsule(obj.geometry, obj.placement)
         if fitted is None:
             kind = type(obj.geometry).__name__
-            raise ValueError(f"collision element {obj.name!r} is a {kind}, which jerkplan cannot bound")
+            raise ValueError(
+                f"collision element {obj.name!r} is a {kind}, which jerkplan cannot bound"
+            )
         a, b, r = fitted
         joint = int(obj.parentJoint)
         names.append(str(obj.name))
