@@ -76,6 +76,9 @@ def problem_clearance(
         raise InputError(
             exc.message, file=path, line=document.line_of(("limits", "clearance")), field=exc.field
         ) from None
+    # only the categories the limit checks
+    checked = np.isfinite(np.asarray(limits.clearance))[geometry.category]
+    geometry = geometry.subset(checked)
     for name, state in (("start", raw.task.start), ("goal", raw.task.goal)):
         _check_state(geometry, limits.clearance, name, state.q, robot, path, document)
     return geometry

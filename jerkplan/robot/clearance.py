@@ -21,7 +21,7 @@ pair's distance changes no faster than ``sum_j reach[c, j] |qd_j|`` (m/s).
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -247,6 +247,20 @@ class ClearanceGeometry:
         wb = np.where(is_cc[:, None], wb_cc, w_cb)
         return value, wa, wb
 
+    def subset(self, keep: NDArray[np.bool_]) -> ClearanceGeometry:
+        """The same bodies with only the pairs ``keep`` (C,) selects."""
+        Ccc = self.cc_first.size
+        return replace(
+            self,
+            cc_first=self.cc_first[keep[:Ccc]],
+            cc_second=self.cc_second[keep[:Ccc]],
+            cb_capsule=self.cb_capsule[keep[Ccc:]],
+            cb_box=self.cb_box[keep[Ccc:]],
+            category=self.category[keep],
+            names=tuple(n for n, k in zip(self.names, keep, strict=True) if k),
+            reach=self.reach[keep],
+        )
+
     def speed_bound(self, qd_abs: FloatArray) -> FloatArray:
         """Bound on ``|d distance / dt|`` of every pair, m/s, shape (..., C), from bounds
         ``qd_abs`` (..., n) on the joints' speeds (rad/s, m/s)."""
@@ -392,19 +406,4 @@ def _exclude(geometry: ClearanceGeometry, seed: int) -> ClearanceGeometry:
         )
         for c in np.flatnonzero(drop)
     )
-    keep = ~drop
-    Ccc = geometry.cc_first.size
-    return ClearanceGeometry(
-        arm=geometry.arm,
-        boxes=geometry.boxes,
-        capsules=geometry.capsules,
-        cc_first=geometry.cc_first[keep[:Ccc]],
-        cc_second=geometry.cc_second[keep[:Ccc]],
-        cb_capsule=geometry.cb_capsule[keep[Ccc:]],
-        cb_box=geometry.cb_box[keep[Ccc:]],
-        category=geometry.category[keep],
-        names=tuple(n for n, k in zip(geometry.names, keep, strict=True) if k),
-        reach=geometry.reach[keep],
-        excluded=excluded,
-        chain_robot=robot,
-    )
+    return replace(geometry.subset(~drop), excluded=excluded)
