@@ -11,7 +11,7 @@ Between samples it holds by a speed bound. Over a sample interval of length ``h`
     min over the interval >= min(d0, d1, (d0 + d1 - L h) / 2),
 
 a rigorous lower bound. Where that bound falls below the threshold (the required clearance;
-for the report, also the smallest distance found in the category) and is more than the
+for the exact rules, plus `BAND`) and is more than the
 tolerance below the interval's smallest evaluated distance, the interval is split into
 `SPLIT` parts, the distance evaluated at the new points and each part bounded the same way,
 until every part is within the tolerance of its own evaluated distances or above the
@@ -56,6 +56,10 @@ EXACT_TOLERANCE = 1e-4
 
 SCREEN_TOLERANCE = 1e-3
 """m: the same for the GA's screen (cheaper, still a lower bound)."""
+
+BAND = 0.03
+"""m: the exact rules search intervals whose end-sample bound is up to this above the
+requirement (about the largest gap between that bound and the minimum on a UR5 interval)."""
 
 CUTOFF_MARGIN = 0.25
 """m: box pairs farther than the largest required clearance plus this are bounded cheaply
@@ -110,7 +114,10 @@ def interval_minima(
         X: (P, D) knots; samples: (P, 4, S, Ns, n), ``spline.samples(X)``.
         required: (C,), m, each pair's required clearance (-inf: none).
         tolerance: m, the search stops within this of the minimum.
-        worst: unused (kept for the rules' call); every rule searches the same intervals.
+        worst: search every interval whose bound is within `BAND` above the requirement
+            too (the exact rules: their minimum is then within the tolerance of the true one
+            wherever the limit can bind, so the polish sees the true constraint); False
+            (the screen): only those whose bound is below it.
         cutoff: passed to `ClearanceGeometry.distances` for the grid samples.
     """
     P, _, S, Ns, n = samples.shape
@@ -136,7 +143,7 @@ def interval_minima(
     t = np.where(d0 <= d1, grid[None, None, :-1, None], grid[None, None, 1:, None])
     t = np.broadcast_to(t, value.shape).copy()
     lower = coarse.copy()
-    threshold = np.broadcast_to(required, (P, C)).copy()
+    threshold = np.broadcast_to(required + (BAND if worst else 0.0), (P, C)).copy()
     # an interval's category minimum is below each pair's smallest evaluated distance there:
     # a pair whose bound is above it cannot be the minimum
     floor = np.full(value.shape, np.inf)
@@ -146,7 +153,7 @@ def interval_minima(
             floor[..., mine] = value[..., mine].min(axis=-1, keepdims=True)
     cap = np.minimum(threshold[:, None, None, :], floor - tolerance)
     # an interval already broken at a sample is bounded by its end samples alone
-    flagged = (coarse < cap) & (floor >= threshold[:, None, None, :])
+    flagged = (coarse < cap) & (floor >= required)
     refined = flagged.copy()
     if flagged.any():
         _search(

@@ -271,8 +271,7 @@ class LimitSet:
         if self._clearance is None or not rule.between_samples:
             return motion
         tolerance = EXACT_TOLERANCE if rule.exact else SCREEN_TOLERANCE
-        worst = rule.exact and rule.search != "near"
-        found, _, _ = self._clearance.peaks(motion.x, motion.samples, tolerance, worst)
+        found, _, _ = self._clearance.peaks(motion.x, motion.samples, tolerance, rule.exact)
         return replace(motion, peaks={**(motion.peaks or {}), "clearance": found})
 
     def _frozen_clearance(self, X: FloatArray, motion: SampledMotion) -> SampledMotion:
@@ -280,9 +279,8 @@ class LimitSet:
         instants and pairs located for row 0 (`ClearanceJudge.frozen`)."""
         if self._clearance is None:
             return motion
-        worst = self.rule.search != "near"
         centre = motion.samples[:1]
-        peaks, minima, pair = self._clearance.peaks(X[:1], centre, EXACT_TOLERANCE, worst)
+        peaks, minima, pair = self._clearance.peaks(X[:1], centre, EXACT_TOLERANCE, True)
         frozen = self._clearance.frozen(X, minima, pair, peaks.excess[0])
         return replace(motion, peaks={**(motion.peaks or {}), "clearance": frozen})
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -11,6 +12,7 @@ import numpy as np
 from jerkplan.output.result_schema import SCHEMA_VERSION, GaBlock, ResultFile, Status
 from jerkplan.planning.report import LimitReport, TrajectoryReport
 from jerkplan.problem.model import Problem
+from jerkplan.robot.clearance import CATEGORIES
 from jerkplan.trajectory.baseline import BASELINE_DESCRIPTION
 from jerkplan.version import __version__
 
@@ -66,6 +68,18 @@ def _plain(value: Any) -> Any:
     return value
 
 
+def _channel(limit: LimitReport, channel: int) -> str:
+    """A norm's channel is its kind; the clearance's, its category."""
+    return CATEGORIES[channel] if limit.kind == "clearance" else limit.kind
+
+
+def _pairs(limit: LimitReport) -> dict[str, Any]:
+    """The clearance's closest pairs, for its limit entry (nothing for other limits)."""
+    if not limit.pairs:
+        return {}
+    return {"pairs": [_plain(dataclasses.asdict(pair)) for pair in limit.pairs]}
+
+
 def _peak(limit: LimitReport, problem: Problem) -> dict[str, Any] | None:
     """The ``peak`` block of one limit entry (where it comes closest, and how), or None."""
     worst = limit.worst
@@ -77,7 +91,9 @@ def _peak(limit: LimitReport, problem: Problem) -> dict[str, Any] | None:
         "value": worst.value,
         "bound": worst.bound,
         "side": worst.side,
-        "channel": problem.robot.joint_names[worst.channel] if joint else limit.kind,
+        "channel": problem.robot.joint_names[worst.channel]
+        if joint
+        else _channel(limit, worst.channel),
         "time": worst.time,
         "method": worst.method,
         "bracket": None if worst.bracket is None else list(worst.bracket),
@@ -106,6 +122,7 @@ def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> R
             "violation": limit.violation,
             "unit": limit.unit,
             "peak": _peak(limit, problem),
+            **_pairs(limit),
         }
     exact = {
         name: {"min": minimum[order].tolist(), "max": maximum[order].tolist()}

@@ -8,6 +8,7 @@ import numpy as np
 
 from jerkplan.limits import FEASIBILITY_TOLERANCE, JudgementCache, LimitSet, Peaks, Report
 from jerkplan.limits.attitude_check import AttitudeMaximum, attitude_maximum
+from jerkplan.limits.clearance_report import ClearancePair, clearance_pairs
 from jerkplan.limits.motion import SampledMotion
 from jerkplan.limits.worst import WorstInstant, worst_instant
 from jerkplan.planning.objectives import ObjectivesFitness
@@ -32,6 +33,7 @@ class LimitReport:
         unit: the unit.
         worst: where and how the limit comes closest (`jerkplan.limits.worst`), or None.
         attitude: for ``base_attitude``, the error-controlled integration's maximum.
+        pairs: for ``clearance``, the closest pair of each category checked.
     """
 
     kind: str
@@ -40,6 +42,7 @@ class LimitReport:
     unit: str
     worst: WorstInstant | None = None
     attitude: AttitudeMaximum | None = None
+    pairs: tuple[ClearancePair, ...] = ()
 
     @property
     def violated(self) -> bool:
@@ -130,6 +133,7 @@ def build_report(
                 unit=limit.unit,
                 worst=worst_instant(limit, motion, spline),
                 attitude=attitude,
+                pairs=clearance_pairs(problem, x) if limit.kind == "clearance" else (),
             )
         )
     limits = tuple(reports)

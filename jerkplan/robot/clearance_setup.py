@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import NDArray
 
 from jerkplan.errors import InputError
 from jerkplan.robot.clearance import (
@@ -27,6 +28,8 @@ from jerkplan.robot.clearance import (
 from jerkplan.robot.examples import EXAMPLES, LOCKED, robots_folder
 from jerkplan.robot.geometry import collision_model, link_stand_ins, mesh_stand_ins
 from jerkplan.robot.model import Robot
+
+FloatArray = NDArray[np.float64]
 
 SRDF_FILES: dict[str, str] = {
     "ur5": "ur_description/srdf/ur5.srdf",
@@ -129,3 +132,45 @@ def clearance_geometry(
         frozenset(zone.name for zone in zones),
         disabled,
     )
+
+
+def mesh_distances(
+    robot: Robot, pairs: Sequence[tuple[str, str]], q: FloatArray
+) -> list[float | None]:
+    """coal's distance (m) between the collision geometry of each pair of stand-in names at
+    configuration ``q`` (n,), base frame; the spacecraft is its box, a zone its own shape;
+    None for a pair coal reports in contact (its depth is not a clearance)."""
+    import coal  # type: ignore[import-untyped]
+    import pinocchio as pin
+
+    from jerkplan.robot.configuration import pin_configuration
+
+    folder = robots_folder()
+    dirs = [] if folder is None else [folder.parent.parent, folder]
+    example = _example_of(robot)
+    meshes = collision_model(robot, dirs, LOCKED.get(example or ""))
+    names = [obj.name for obj in meshes.geometryObjects]
+    data = robot.model.createData()
+    geometry_data = pin.GeometryData(meshes)
+    pin.updateGeometryPlacements(
+        robot.model, data, meshes, geometry_data, pin_configuration(robot, q)
+    )
+    box = spacecraft_box(robot.chain.base_mass, robot.chain.base_inertia, robot.chain.base_com)
+    out: list[float | None] = []
+    for first, second in pairs:
+        shapes = []
+        for name in (first, second):
+            if name in names:
+                i = names.index(name)
+                shapes.append((meshes.geometryObjects[i].geometry, geometry_data.oMg[i]))
+            elif name == "spacecraft" and box is not None:
+                shapes.append((coal.Box(*(2.0 * box.half)), pin.SE3(box.axes, box.centre)))
+        if len(shapes) < 2:
+            out.append(None)
+            continue
+        request, result = coal.DistanceRequest(), coal.DistanceResult()
+        (s1, m1), (s2, m2) = shapes
+        coal.distance(s1, coal.Transform3s(m1), s2, coal.Transform3s(m2), request, result)
+        value = float(result.min_distance)
+        out.append(value if value > 0.0 else None)
+    return out

@@ -24,8 +24,17 @@ def axis_rotations(axis: FloatArray, angle: FloatArray) -> FloatArray:
     return np.asarray(np.eye(3) + s * K + (1.0 - c) * (K @ K))
 
 
+def _times(R: FloatArray, M: FloatArray) -> FloatArray:
+    """``R @ M`` for a stack R (B, 3, 3) and one M (3, 3), as one BLAS product."""
+    return np.asarray((R.reshape(-1, 3) @ M).reshape(R.shape))
+
+
 def joint_frames(chain: Chain, q: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Every arm joint frame in the base frame at configurations ``q`` (B, n).
+
+    A revolute joint's rotation ``exp(angle K)`` is ``I + sin K + (1 - cos) K^2``, so the
+    frame is ``P + sin (P K) + (1 - cos) (P K^2)`` with ``P`` the placed parent frame: every
+    product is of a stack by a constant matrix.
 
     Returns:
         rotations (B, n, 3, 3) and origins (B, n, 3), m.
@@ -36,16 +45,19 @@ def joint_frames(chain: Chain, q: FloatArray) -> tuple[FloatArray, FloatArray]:
     for k in range(n):
         parent = int(chain.parent[k])
         if parent < 0:
-            R_parent = np.broadcast_to(np.eye(3), (B, 3, 3))
-            p_parent = np.zeros((B, 3))
+            placed = np.broadcast_to(chain.place_rot[k], (B, 3, 3))
+            origin = np.broadcast_to(chain.place_pos[k], (B, 3))
         else:
             R_parent, p_parent = R[:, parent], p[:, parent]
-        placed = R_parent @ chain.place_rot[k]  # (B, 3, 3)
-        origin = p_parent + R_parent @ chain.place_pos[k]
+            placed = _times(R_parent, chain.place_rot[k])
+            origin = p_parent + (R_parent.reshape(-1, 3) @ chain.place_pos[k]).reshape(B, 3)
         if chain.revolute[k]:
-            R[:, k] = placed @ axis_rotations(chain.axis[k], q[:, k])
+            x, y, z = chain.axis[k]
+            K = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+            s, c = np.sin(q[:, k])[:, None, None], np.cos(q[:, k])[:, None, None]
+            R[:, k] = placed + s * _times(placed, K) + (1.0 - c) * _times(placed, K @ K)
             p[:, k] = origin
         else:
             R[:, k] = placed
-            p[:, k] = origin + (placed @ chain.axis[k]) * q[:, k, None]
+            p[:, k] = origin + (placed.reshape(-1, 3) @ chain.axis[k]).reshape(B, 3) * q[:, k, None]
     return R, p
