@@ -14,6 +14,8 @@ from rich.markup import escape
 from rich.table import Table
 from rich.text import Text
 
+from jerkplan.cli.clearance_table import clearance_table
+
 if TYPE_CHECKING:
     from jerkplan.api import FloatArray, JointBounds, Problem, SolveOutcome, TrajectoryReport
 
@@ -98,7 +100,10 @@ def problem_tables(problem: Problem) -> Group:
     ga.add_column("value")
     for key, value in problem.config["ga"].items():
         ga.add_row(key, Text(_format_setting(value)))
-    return Group(head, joints, segments, ga)
+    clearance = clearance_table(problem)
+    if clearance is None:
+        return Group(head, joints, segments, ga)
+    return Group(head, joints, segments, clearance, ga)
 
 
 def _format_setting(value: Any) -> str:
