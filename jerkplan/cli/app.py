@@ -15,6 +15,7 @@ import typer
 from rich.markup import escape
 from rich.text import Text
 
+from jerkplan.cli.clearance_table import clearance_where
 from jerkplan.cli.console import (
     ClickException,
     NoArgsIsHelpError,
@@ -194,7 +195,7 @@ def _progress_callback(
 def _infeasible_message(report: TrajectoryReport) -> str:
     """Which limits the written trajectory breaks, and by how much, in one line."""
     broken = [
-        f"{limit.kind} by {-limit.worst_margin:.4g} {limit.unit}"
+        f"{limit.kind} by {-limit.worst_margin:.4g} {limit.unit}{clearance_where(limit.pairs)}"
         for limit in report.limits
         if limit.violated
     ]
