@@ -57,11 +57,15 @@ EXACT_TOLERANCE = 1e-4
 SCREEN_TOLERANCE = 1e-3
 """m: the same for the GA's screen (cheaper, still a lower bound)."""
 
+SCREEN_LEVELS = 2
+"""Levels of splitting the screen searches at most (parts of 1/16 of an interval: its bound
+is then at most ``L h / 32`` below the minimum, about a millimetre on the UR5)."""
+
 BAND = 0.03
 """m: the exact rules search intervals whose end-sample bound is up to this above the
 requirement (about the largest gap between that bound and the minimum on a UR5 interval)."""
 
-CUTOFF_MARGIN = 0.25
+CUTOFF_MARGIN = 0.1
 """m: box pairs farther than the largest required clearance plus this are bounded cheaply
 (`ClearanceGeometry.distances` ``cutoff``) on the screen's samples."""
 
@@ -114,7 +118,7 @@ def interval_minima(
         X: (P, D) knots; samples: (P, 4, S, Ns, n), ``spline.samples(X)``.
         required: (C,), m, each pair's required clearance (-inf: none).
         tolerance: m, the search stops within this of the minimum.
-        worst: search every interval whose bound is within `BAND` above the requirement
+        worst: search up to `MAX_LEVELS` levels (else `SCREEN_LEVELS`), and every interval whose bound is within `BAND` above the requirement
             too (the exact rules: their minimum is then within the tolerance of the true one
             wherever the limit can bind, so the polish sees the true constraint); False
             (the screen): only those whose bound is below it.
@@ -167,6 +171,7 @@ def interval_minima(
             d,
             threshold,
             tolerance,
+            MAX_LEVELS if worst else SCREEN_LEVELS,
             lower,
             value,
             t,
@@ -192,6 +197,7 @@ def _search(
     d: FloatArray,
     threshold: FloatArray,
     tolerance: float,
+    levels: int,
     lower: FloatArray,
     value: FloatArray,
     t: FloatArray,
@@ -215,7 +221,7 @@ def _search(
     reach = geometry.reach
     thr = threshold[p, c]
     fractions = np.arange(1, SPLIT) / SPLIT
-    for _ in range(MAX_LEVELS):
+    for _ in range(levels):
         width = tb - ta
         tm = ta[:, None] + width[:, None] * fractions[None, :]  # (L, SPLIT-1)
         L = ta.size
