@@ -118,10 +118,11 @@ def interval_minima(
         X: (P, D) knots; samples: (P, 4, S, Ns, n), ``spline.samples(X)``.
         required: (C,), m, each pair's required clearance (-inf: none).
         tolerance: m, the search stops within this of the minimum.
-        worst: search up to `MAX_LEVELS` levels (else `SCREEN_LEVELS`), and every interval whose bound is within `BAND` above the requirement
-            too (the exact rules: their minimum is then within the tolerance of the true one
-            wherever the limit can bind, so the polish sees the true constraint); False
-            (the screen): only those whose bound is below it.
+        worst: the exact rules' search: up to `MAX_LEVELS` levels, on every interval
+            whose bound is within `BAND` above the requirement too (their minimum is then
+            within the tolerance of the true one wherever the limit can bind, so the
+            polish sees the true constraint); False (the screen): `SCREEN_LEVELS` levels,
+            only where the bound is below the requirement.
         cutoff: passed to `ClearanceGeometry.distances` for the grid samples.
     """
     P, _, S, Ns, n = samples.shape
