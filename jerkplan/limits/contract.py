@@ -59,6 +59,8 @@ class Limit:
         terminal: a quantity of the final instant only (an end-effector goal's errors: one
             value per trajectory, ``source`` of shape (P, 1, channels)), not of every sample:
             nothing between samples to search, its excess is its value.
+        own_peaks: its interval peaks come from its own judgement between samples
+            (`jerkplan.limits.clearance`), not from the dynamics' peak search.
     """
 
     kind: str
@@ -70,6 +72,7 @@ class Limit:
     source: ValueSource
     order: int | None = None
     terminal: bool = False
+    own_peaks: bool = False
 
     @classmethod
     def of_joints(

@@ -14,6 +14,13 @@ import numpy as np
 from pydantic import ValidationError
 
 from jerkplan.errors import InputError
+from jerkplan.problem.clearance_loader import (
+    clearance_config,
+    link_radius_config,
+    problem_clearance,
+    required_clearance,
+    zones_config,
+)
 from jerkplan.problem.free_durations import (
     TIME_OBJECTIVE,
     FreeDurations,
@@ -166,6 +173,7 @@ class _Resolver:
             jerk=self.bounds(block.jerk, ("limits", "jerk"), -infinite, infinite, "rad/s^3"),
             end_effector_position=position,
             end_effector_orientation=orientation,
+            clearance=required_clearance(block.clearance),
         )
 
     def target(
@@ -336,6 +344,7 @@ def _config(
             "end_effector": robot.ee_frame_name,
             "spacecraft": spacecraft,
             "joint_names": list(robot.joint_names),
+            **link_radius_config(raw),
         },
         "task": {
             "start": {k: getattr(spline.start, k).tolist() for k in ("q", "v", "a")},
@@ -354,11 +363,13 @@ def _config(
             "base_attitude": _finite_or_none(limits.base_attitude),
             "jerk": _bounds_config(limits.jerk),
             **_goal_limits(limits),
+            **clearance_config(limits.clearance),
         },
         "objective": raw.objective,
         "search": {"q": _bounds_config(q_box), "v": _bounds_config(v_box)},
         "ga": ga,
         "sampling": {"per_segment": raw.sampling.per_segment},
+        **zones_config(raw),
     }
 
 
@@ -514,6 +525,7 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         knot_q=vias.knot_q,
         via_poses=vias.poses,
         free_durations=free,
+        clearance=problem_clearance(raw, robot, limits, path, document),
     )
 
 

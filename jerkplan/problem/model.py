@@ -11,6 +11,7 @@ from numpy.typing import NDArray
 
 from jerkplan.ga.settings import GASettings
 from jerkplan.problem.free_durations import FreeDurations
+from jerkplan.robot.clearance import ClearanceGeometry
 from jerkplan.robot.end_pose import PoseTarget
 from jerkplan.robot.model import Robot
 from jerkplan.trajectory.objectives import ObjectiveKind
@@ -49,6 +50,8 @@ class Limits:
             target at the final instant.
         via_position, via_orientation: m and rad, per Cartesian via (`Problem.via_poses`),
             its tolerances (orientation inf for a via without one); empty without vias.
+        clearance: m, the required clearance to the spacecraft, between the arm's links and
+            to the keep-out zones (inf: a category not checked), or None (no clearance limit).
     """
 
     q: JointBounds
@@ -63,6 +66,7 @@ class Limits:
     end_effector_orientation: float = float("inf")
     via_position: tuple[float, ...] = ()
     via_orientation: tuple[float, ...] = ()
+    clearance: tuple[float, float, float] | None = None
 
     @property
     def needs_dynamics(self) -> bool:
@@ -112,6 +116,7 @@ class Problem:
         free_durations: ``task.durations`` written as a mapping (free total or split), the
             outer search's range; None for fixed durations. ``spline`` then holds the
             largest total, split as given (evenly for a free split).
+        clearance: the bodies and pairs of the clearance limit, or None without one.
     """
 
     path: Path
@@ -130,6 +135,7 @@ class Problem:
     knot_q: FloatArray | None = None
     via_poses: tuple[tuple[int, PoseTarget], ...] = ()
     free_durations: FreeDurations | None = None
+    clearance: ClearanceGeometry | None = None
 
     @property
     def has_front(self) -> bool:
