@@ -1,0 +1,164 @@
+"""Rigorous enclosures of the joint torques over a box of knots, as first-order Taylor models.
+
+The spline is affine in the knots ``x`` (shape (D,)), so at a sample time the joint angles,
+rates and accelerations are exact affine functions of ``x``. With zero momentum and zero
+gravity the free-floating arm obeys the Euler-Lagrange equations of its reduced kinetic
+energy ``qd^T H*(q) qd / 2`` (Routh reduction at momentum zero), with the generalised
+inertia ``H* = H_m - H_bm^T H_b^-1 H_bm``:
+
+    tau = H* qdd + c*,   c*_k = sum_ij (dH*_ki/dq_j - dH*_ij/dq_k / 2) qd_i qd_j,
+    dH*/dq_j = dH_m - dH_bm^T W - W^T dH_bm + W^T dH_b W,   W = H_b^-1 H_bm.
+
+``H`` and its derivatives are exact trigonometric polynomials of ``q``
+(`jerkplan.bound.inertia_series`); each term ``Re(c e^{i k.q})`` is expanded to first order
+in ``x`` with the remainder ``|c| (k.dq)^2 / 2`` (``|e^{i d} - 1 - i d| <= d^2 / 2``), and
+the products, the inverse and the sums above are first-order Taylor models
+(`jerkplan.bound.taylor`). The result: for every sample, joint and ``x`` in the box,
+``tau(x) = value + grad . (x - x0) + r``, ``|r| <= rem``: valid linear cuts of a torque
+limit over the box, tight to the square of its size. The identity with the project's
+recipe (docs/method.md, Pinocchio's crba and nonLinearEffects) is checked by the tests.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from jerkplan.bound.inertia_series import DEGREE_CHECK, InertiaSeries
+from jerkplan.bound.taylor import Taylor, inverse
+from jerkplan.problem.model import FloatArray
+from jerkplan.robot.model import Robot
+from jerkplan.trajectory.spline import KnotSpline
+
+Index = slice | NDArray[np.int64]
+"""Rows or columns of a matrix: a slice or an index array."""
+
+
+class TorqueEnclosure:
+    """Torque models of one robot and spline at fixed sample points, for any box.
+
+    Attributes:
+        series: the robot's mass matrix as a Fourier series.
+        n_base: base degrees of freedom (0, 3 or 6).
+        Pq, Pv, Pa: shape (B, n, D), the affine maps of q, v, a at the B points.
+        oq, ov, oa: shape (B, n), their offsets (rad, rad/s, rad/s^2).
+    """
+
+    def __init__(
+        self,
+        robot: Robot,
+        spline: KnotSpline,
+        segments: NDArray[np.int64],
+        t: FloatArray,
+        series: InertiaSeries | None = None,
+    ) -> None:
+        """Args: segments, t: shape (B,), segment index and normalised time of each point."""
+        self.series = InertiaSeries(robot) if series is None else series
+        self.n_base = robot.n_base
+        self.base_dofs = coupled_base_dofs(self.series, robot.n_base)
+        self.Pq, self.oq = spline.point_map(segments, t, 0)
+        self.Pv, self.ov = spline.point_map(segments, t, 1)
+        self.Pa, self.oa = spline.point_map(segments, t, 2)
+
+    def _inertia(self, x0: FloatArray, rho: FloatArray) -> tuple[Taylor, list[Taylor]]:
+        """Models of ``H`` (B, nv, nv) and of ``dH/dq_j`` for every joint j."""
+        s = self.series
+        q0 = self.Pq @ x0 + self.oq  # (B, n)
+        theta = q0 @ s.modes.T  # (B, T)
+        theta_grad = np.einsum("tn,bnd->btd", s.modes, self.Pq)  # (B, T, D)
+        reach = np.abs(theta_grad) @ rho  # (B, T), |k . dq| over the box
+        z = np.exp(1j * theta)[:, :, None, None] * s.coefficients[None]  # (B, T, nv, nv)
+        half_square = 0.5 * reach**2
+        pad = DEGREE_CHECK * s.scale
+
+        def model(w: NDArray[np.complex128], weight: float) -> Taylor:
+            value = w.real.sum(axis=1)
+            grad = np.einsum("btij,btd->bijd", -w.imag, theta_grad)
+            rem = np.einsum("btij,bt->bij", np.abs(w), half_square) + pad * weight
+            return Taylor(value, grad, rem, rho).padded()
+
+        H = model(z, 1.0)
+        dH = [model(1j * s.modes[None, :, j, None, None] * z, 2.0) for j in range(s.n)]
+        return H, dH
+
+    def torque(self, x0: FloatArray, rho: FloatArray) -> Taylor:
+        """Models of the joint torques at the B points over the box ``x0 +- rho``.
+
+        Args:
+            x0, rho: shape (D,), the box's centre and half-widths (knot units).
+
+        Returns:
+            a model of shape (B, n), N m.
+
+        Raises:
+            ValueError: the base inertia cannot be inverted over the box (far too wide).
+        """
+        H, dH = self._inertia(x0, rho)
+        nb = self.n_base
+        n = self.series.n
+
+        def block(M: Taylor, rows: Index, cols: Index) -> Taylor:
+            if isinstance(rows, np.ndarray) and isinstance(cols, np.ndarray):
+                return M.entries((slice(None), rows[:, None], cols[None, :]))
+            return M.entries((slice(None), rows, cols))
+
+        b, m = self.base_dofs, slice(nb, nb + n)
+        Hm = block(H, m, m)
+        if b.size:
+            Hbm = block(H, b, m)
+            W = inverse(block(H, b, b)) @ Hbm
+            Hstar = Hm - Hbm.transposed() @ W
+            dstar = [
+                block(d, m, m)
+                - block(d, b, m).transposed() @ W
+                - W.transposed() @ block(d, b, m)
+                + W.transposed() @ block(d, b, b) @ W
+                for d in dH
+            ]
+        else:
+            Hstar, dstar = Hm, [block(d, m, m) for d in dH]
+        v = Taylor.affine(self.Pv @ x0 + self.ov, self.Pv, rho)  # (B, n)
+        a = Taylor.affine(self.Pa @ x0 + self.oa, self.Pa, rho)
+        G = _stack(dstar)  # (B, j, k, i): dH*_ki / dq_j
+        column = v.column().expanded(1)  # (B, 1, n, 1)
+        row = column.transposed()  # (B, 1, 1, n)
+        v_j = v.expanded(2).expanded(3)  # (B, n, 1, 1)
+        first = ((G @ column) * v_j).sum(1)  # (B, k, 1): sum_ij G_j[k, i] v_i v_j
+        second = (row @ G @ column).entries((slice(None), slice(None), 0, 0))  # (B, k)
+        inertial = (Hstar @ a.column()).entries((slice(None), slice(None), 0))
+        bias = first.entries((slice(None), slice(None), 0)) - second.scaled(0.5)
+        return (inertial + bias).padded()
+
+
+PATTERN_TOLERANCE = 1e-13
+"""An entry of ``H`` whose Fourier coefficients are all below this, relative to the largest
+entry, is identically zero (round-off of the transform of exact zeros is about 1e-16)."""
+
+
+def coupled_base_dofs(series: InertiaSeries, n_base: int) -> NDArray[np.int64]:
+    """The base degrees of freedom the arm's motion can reach, shape (k,), sorted.
+
+    ``H_bm^T H_b^-1 H_bm`` only involves the base dofs connected to a joint through entries
+    of ``H`` that are not identically zero; the others (the out-of-plane dofs of a planar
+    arm) form a block of ``H_b`` that the inverse never mixes in. Leaving them out keeps the
+    inverse's enclosure tight.
+    """
+    pattern = np.abs(series.coefficients).max(axis=0) > PATTERN_TOLERANCE * series.scale
+    reached = np.zeros(pattern.shape[0], dtype=bool)
+    reached[n_base:] = True
+    while True:
+        grown = reached | pattern[reached].any(axis=0)
+        if np.array_equal(grown, reached):
+            break
+        reached = grown
+    return np.flatnonzero(reached[:n_base]).astype(np.int64)
+
+
+def _stack(models: list[Taylor]) -> Taylor:
+    """Models of one shape stacked on a new entry axis 1."""
+    return Taylor(
+        np.stack([t.value for t in models], axis=1),
+        np.stack([t.grad for t in models], axis=1),
+        np.stack([t.rem for t in models], axis=1),
+        models[0].rho,
+    )
