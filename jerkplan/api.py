@@ -28,10 +28,11 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from jerkplan.bound.branch import DEFAULT_NODES, DEFAULT_TOLERANCE, Proof
 from jerkplan.bound.lp import KinematicBound, kinematic_bound
 from jerkplan.bound.lp import certified as meets_every_limit
 from jerkplan.bound.shortest import ShortestDuration
@@ -481,6 +482,32 @@ def _front_point(problem: Problem, front: Solution | str | Path, pick: int) -> F
 def lower_bound(problem: Problem) -> KinematicBound:
     """The certified kinematic lower bound, as ``jerkplan bound``."""
     return kinematic_bound(problem)
+
+
+def prove_bound(
+    problem: Problem,
+    incumbent: Solution,
+    tolerance: float = DEFAULT_TOLERANCE,
+    max_nodes: int = DEFAULT_NODES,
+) -> Proof:
+    """Branch and bound against a feasible ``incumbent`` (``jerkplan bound --branch``): a
+    lower bound that sees the torque limits (`jerkplan.bound.branch`).
+
+    Raises:
+        ValueError: the incumbent is not feasible, or the objective is not an LP one.
+    """
+    from jerkplan.bound.proof import prove
+
+    if incumbent.status != "feasible":
+        raise ValueError("the incumbent of a branch and bound must meet every limit")
+    return prove(problem, incumbent.objective, tolerance, max_nodes)
+
+
+def proof_document(proof: Proof) -> dict[str, Any]:
+    """The ``proof`` block of ``bound --branch --json``: bound, gap, tolerance, nodes, ..."""
+    from jerkplan.bound.proof import proof_document as document
+
+    return document(proof)
 
 
 def describe_robot(name: str) -> RobotDescription:

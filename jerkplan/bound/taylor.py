@@ -15,6 +15,7 @@ gradient has one more axis, the last, of length D.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -113,13 +114,9 @@ class Taylor:
         """A vector (..., k) as a one-column matrix (..., k, 1)."""
         return self._with(self.value[..., None], self.grad[..., None, :], self.rem[..., None])
 
-    def entries(self, index: tuple[object, ...]) -> Taylor:
+    def entries(self, index: tuple[Any, ...]) -> Taylor:
         """The entries ``index`` (an index of the entry axes only)."""
-        return self._with(
-            self.value[index],  # type: ignore[index]
-            self.grad[(*index, slice(None))],  # type: ignore[index]
-            self.rem[index],  # type: ignore[index]
-        )
+        return self._with(self.value[index], self.grad[(*index, slice(None))], self.rem[index])
 
     def sum(self, axis: int) -> Taylor:
         """Sum over one entry axis (``axis`` counted in the entry axes, >= 0)."""
@@ -163,4 +160,4 @@ def inverse(matrix: Taylor) -> Taylor:
     inverse_bound = absC + growth * absC.max(axis=-2, keepdims=True)
     grad = -np.einsum("...ik,...kld,...lj->...ijd", C, matrix.grad, C)
     rem = absC @ matrix.rem @ absC + N @ N @ inverse_bound
-    return Taylor(C, grad, rem, matrix.rho).padded()
+    return Taylor(np.asarray(C, dtype=np.float64), grad, rem, matrix.rho).padded()

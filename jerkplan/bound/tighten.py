@@ -69,7 +69,12 @@ class Tightener:
                 cost = np.zeros(D + self.n_s)
                 cost[d] = sign
                 result = linprog(
-                    cost, A_ub=rows, b_ub=rhs, bounds=bounds, method="highs", options=LINPROG_OPTIONS
+                    cost,
+                    A_ub=rows,
+                    b_ub=rhs,
+                    bounds=bounds,
+                    method="highs",
+                    options=LINPROG_OPTIONS,
                 )
                 if result.status == 2:
                     return None

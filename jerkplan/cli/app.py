@@ -43,6 +43,7 @@ if TYPE_CHECKING:
         Figures,
         GenerationRecord,
         OnGeneration,
+        Problem,
         RobotDescription,
         RobotEntry,
         ShortestDuration,
@@ -523,6 +524,31 @@ def _shortest_text(duration: ShortestDuration) -> str:
     )
 
 
+def _branch(
+    problem: Problem, knots: Path | None, gap: float, nodes: int, as_json: bool, unit: str
+) -> dict[str, object]:
+    """`bound --branch`: the incumbent (a quiet solve, or --knots), the tree, its lines."""
+    from jerkplan import api
+
+    incumbent = api.evaluate(problem, knots) if knots is not None else api.solve(problem)
+    if incumbent.status != "feasible":
+        raise InfeasibleProblemError("the incumbent breaks a limit: nothing to branch against")
+    try:
+        proof = api.prove_bound(problem, incumbent, gap, nodes)
+    except ValueError as error:
+        raise SolverError(str(error)) from error
+    if not as_json:
+        verdict = "proven" if proof.proven else "not proven"
+        stdout.print(
+            f"proven bound {proof.bound:.10g} {unit} against {proof.incumbent:.10g}: "
+            f"gap {100 * proof.gap:.3g} % ({verdict} to {100 * proof.tolerance:.3g} %), "
+            f"{proof.nodes} nodes, {proof.open} open"
+        )
+        if proof.relaxed:
+            stdout.print(f"relaxed in the bound: {', '.join(proof.relaxed)}")
+    return api.proof_document(proof)
+
+
 @app.command()
 def bound(
     config: ConfigArg,
@@ -542,6 +568,24 @@ def bound(
             "be met, the split of the durations kept.",
         ),
     ] = False,
+    branch: Annotated[
+        bool,
+        typer.Option(
+            "--branch",
+            help="Also prove a bound that sees the torque limits: branch and bound against "
+            "the incumbent of a solve (or of --knots).",
+        ),
+    ] = False,
+    knots: Annotated[
+        Path | None,
+        typer.Option("--knots", help="With --branch: a feasible knots file or result.json."),
+    ] = None,
+    gap: Annotated[
+        float, typer.Option("--gap", min=0.0, help="With --branch: relative gap to stop at.")
+    ] = 1e-3,
+    nodes: Annotated[
+        int, typer.Option("--nodes", min=1, help="With --branch: boxes bounded at most.")
+    ] = 4000,
 ) -> None:
     """Solve the kinematic relaxation exactly: a certified lower bound on any solve result."""
 
@@ -571,10 +615,12 @@ def bound(
             stdout.print(f"lower bound {result.value:.10g} {unit} ({problem.objective})")
         if not (quiet or as_json):
             stdout.print(knots_table(problem, result.x, "knots attaining the bound"))
+        proof = _branch(problem, knots, gap, nodes, as_json, unit) if branch else None
         if output is None and as_json:
             from jerkplan.cli.json_output import bound_document, emit
 
-            emit(bound_document(problem, result, unit, certified=None, files=None))
+            document = bound_document(problem, result, unit, certified=None, files=None)
+            emit(document if proof is None else {**document, "proof": proof})
         if output is not None:
             solution = api.bound_solution(problem, result, started)
             written = solution.write(output)
