@@ -1,0 +1,89 @@
+"""Branch and bound on a D = 4 task (one inter-knot) where the torque limit binds.
+
+Independent references: the solve's polished optimum (a feasible point found by the GA and
+the SQP, checked by every limit at every instant) and a dense grid of the knot box judged
+by every limit at the grid samples (the limits as the bound's rows see them).
+"""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from jerkplan import api
+from jerkplan.bound.branch import BranchAndBound
+from jerkplan.limits import Grid, LimitSet
+from jerkplan.problem.model import Problem
+from jerkplan.trajectory.objectives import objective_values
+from tests.support.planar_tasks import URDF
+
+TASK = f"""robot:
+  urdf: {URDF}
+  base: free-flyer
+  end_effector: end_effector
+task:
+  start: {{q: ["pi/18", "pi/25"]}}
+  goal:  {{q: ["4*pi/3", "6*pi/5"]}}
+  knots: 1
+  durations: [3, 3]
+limits:
+  q: {{lower: "-2*pi", upper: "2*pi"}}
+  v: 1.2
+  a: 1.0
+  tau: 3.0
+objective: segment-peak-sum
+ga: {{seed: 1, population: 60, generations: 150}}
+sampling:
+  per_segment: 50
+"""
+
+
+@pytest.fixture(scope="module")
+def problem(tmp_path_factory: pytest.TempPathFactory) -> Problem:
+    path: Path = tmp_path_factory.mktemp("d4") / "d4.yaml"
+    path.write_text(TASK)
+    return api.load_problem(path)
+
+
+@pytest.mark.slow
+def test_proof_closes_below_every_feasible_point(problem: Problem) -> None:
+    """Gap <= 1e-3 against the polished optimum; the bound is above the kinematic one (the
+    torque limit binds) and below the polished optimum and every feasible grid point."""
+    incumbent = api.solve(problem)
+    assert incumbent.status == "feasible"
+    kinematic = api.lower_bound(problem).value
+    assert kinematic is not None
+    tree = BranchAndBound(problem)
+    proof = tree.run(incumbent.objective, tolerance=1e-3, max_nodes=2000)
+    assert proof.proven and proof.gap <= 1e-3
+    assert proof.bound >= (1.0 - 1e-3) * incumbent.objective
+    assert proof.bound <= incumbent.objective
+    assert proof.bound > kinematic * (1.0 + 1e-2)  # the torque limit costs 2 % here
+    # a dense grid of the box the tree started from (tightened against the incumbent)
+    lo, hi = np.asarray(problem.search_lower), np.asarray(problem.search_upper)
+    box = tree.tightener.box(lo, hi, incumbent.objective * 1.01)
+    assert box is not None
+    axes = [np.linspace(a, b, 13) for a, b in zip(box[0], box[1], strict=True)]
+    X = np.array(list(itertools.product(*axes)))
+    limit_set = LimitSet(problem, Grid())
+    feasible = limit_set.feasible(limit_set.motion(X))
+    assert feasible.any()
+    values = objective_values(problem.spline, X[feasible], problem.objective)
+    assert proof.bound <= values.min()
+
+
+def test_node_budget_stops_the_tree_with_a_valid_bound(problem: Problem) -> None:
+    """Three nodes: not proven, the bound at least the kinematic one and at most the
+    incumbent given; the same bytes twice (a count, no clock)."""
+    kinematic = api.lower_bound(problem).value
+    assert kinematic is not None
+    incumbent = 2.5784575017205  # the polished optimum of this task, seed 1
+    first = BranchAndBound(problem).run(incumbent, max_nodes=3)
+    second = BranchAndBound(problem).run(incumbent, max_nodes=3)
+    assert first == second
+    assert not first.proven and first.nodes == 3
+    assert kinematic - 1e-9 <= first.bound <= incumbent
+    assert first.relaxed == ()
