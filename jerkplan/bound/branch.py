@@ -23,10 +23,11 @@ import heapq
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from jerkplan.bound.program import ConvexProgram
 from jerkplan.bound.tighten import Tightener
-from jerkplan.bound.torque_cuts import TorqueCuts
+from jerkplan.bound.torque_cuts import CutRows, TorqueCuts
 from jerkplan.problem.model import FloatArray, Problem
 
 DEFAULT_TOLERANCE = 1e-3
@@ -35,8 +36,17 @@ DEFAULT_TOLERANCE = 1e-3
 DEFAULT_NODES = 4000
 """Nodes bounded at most."""
 
-ROOT_ROUNDS = 4
+ROOT_ROUNDS = 2
 """Rounds of tightening of the root box (each with the torque cuts of the last box)."""
+
+NODE_ROUNDS = 2
+"""Rounds of tightening of the ranges of the samples a node's minimiser binds, per node."""
+
+ACTIVE_SLACK = 1e-7
+"""A torque cut whose scaled slack at a node's minimiser is at most this binds it."""
+
+TIGHTENED_SAMPLES = 4
+"""Binding samples whose ranges are tightened in one round (the tightest first)."""
 
 
 @dataclass(frozen=True)
@@ -77,6 +87,22 @@ def relaxed_limits(problem: Problem) -> tuple[str, ...]:
     return tuple(names)
 
 
+Local = tuple[FloatArray, FloatArray]
+"""Proven ranges of every grid sample's ``(q, v, a)`` over a node, two arrays (B, 3n)."""
+
+
+@dataclass
+class _Node:
+    """A box of knots, its bound and what its children inherit."""
+
+    value: float
+    lo: FloatArray
+    hi: FloatArray
+    local: Local | None
+    rows: FloatArray | None
+    points: NDArray[np.int64] | None
+
+
 class BranchAndBound:
     """The tree of one problem (module docstring)."""
 
@@ -87,32 +113,91 @@ class BranchAndBound:
         self.program = ConvexProgram(problem) if program is None else program
         self.cuts = TorqueCuts(problem) if problem.limits.tau.is_set else None
         self.tightener = Tightener(self.program)
+        self.root_width = np.ones(self.program.dimension)
 
-    def _rows(self, lo: FloatArray, hi: FloatArray) -> tuple[FloatArray, FloatArray] | None:
-        return None if self.cuts is None else self.cuts.rows(lo, hi)
+    def _rows(
+        self,
+        lo: FloatArray,
+        hi: FloatArray,
+        local: Local | None = None,
+        points: NDArray[np.int64] | None = None,
+    ) -> CutRows | None:
+        return None if self.cuts is None else self.cuts.rows(lo, hi, local, points)
 
-    def _bound(
-        self, lo: FloatArray, hi: FloatArray
-    ) -> tuple[float, FloatArray | None, FloatArray | None]:
-        """The node's bound (inf when infeasible), its minimiser and its cut rows."""
-        rows = self._rows(lo, hi)
+    def _solve(
+        self, lo: FloatArray, hi: FloatArray, local: Local | None, points: NDArray[np.int64] | None
+    ) -> tuple[float, FloatArray | None, CutRows | None]:
+        rows = self._rows(lo, hi, local, points)
         if rows is None:
             solution = self.program.solve(lower=lo, upper=hi)
         else:
-            solution = self.program.solve(rows[0], rows[1], lower=lo, upper=hi)
+            solution = self.program.solve(rows.A, rows.b, lower=lo, upper=hi)
         if solution.status == "infeasible":
-            return np.inf, None, None
+            return np.inf, None, rows
         if solution.status != "optimal" or solution.value is None:
             raise RuntimeError(f"a node's programme failed: {solution.message}")
-        return float(solution.value), solution.x, None if rows is None else rows[0]
+        return float(solution.value), solution.x, rows
 
-    def _split(
-        self, lo: FloatArray, hi: FloatArray, x: FloatArray | None, rows: FloatArray | None
-    ) -> int:
+    def _bound(
+        self,
+        lo: FloatArray,
+        hi: FloatArray,
+        local: Local | None,
+        points: NDArray[np.int64] | None,
+        incumbent: float,
+    ) -> _Node:
+        """The node's bound (inf when infeasible), its ranges and its cut rows.
+
+        Where the minimiser of the node's programme sits on torque cuts, the ranges of
+        those samples' ``(q, v, a)`` are tightened over the node's relaxation and the
+        programme solved again with the narrower cuts, `NODE_ROUNDS` times at most.
+        """
+        value, x, rows = self._solve(lo, hi, local, points)
+        for _ in range(NODE_ROUNDS):
+            if x is None or rows is None or self.cuts is None:
+                break
+            active = self._critical(x, rows)
+            if active.size == 0:
+                break
+            P, o = self.cuts.enclosure.local_map
+            forms = P[active].reshape(-1, P.shape[-1])
+            found = self.tightener.extremes(lo, hi, incumbent, forms, (rows.A, rows.b))
+            if found is None:
+                return _Node(np.inf, lo, hi, local, None, points)
+            least, greatest = self.cuts.projection(lo, hi) if local is None else local
+            least, greatest = least.copy(), greatest.copy()
+            offsets = o[active].reshape(-1)
+            shape = (active.size, P.shape[1])
+            least[active] = np.maximum(least[active], (found[0] + offsets).reshape(shape))
+            greatest[active] = np.minimum(greatest[active], (found[1] + offsets).reshape(shape))
+            local = (least, greatest)
+            value, x, rows = self._solve(lo, hi, local, points)
+        if rows is None:
+            return _Node(value, lo, hi, local, None, points)
+        return _Node(value, lo, hi, local, rows.A, rows.live)
+
+    def _critical(self, x: FloatArray, rows: CutRows) -> NDArray[np.int64]:
+        """The samples whose ranges to tighten: where ``x`` breaks the torque limit (worst
+        first), then where it sits on a cut (tightest first); `TIGHTENED_SAMPLES` at most."""
+        assert self.cuts is not None
+        P, o = self.cuts.enclosure.local_map
+        u = P[rows.live] @ x + o[rows.live]
+        tau = self.cuts.enclosure.local_torque(u, np.zeros_like(u)).value  # (L, n)
+        excess = np.maximum(tau - self.cuts.upper, self.cuts.lower - tau).max(axis=1)
+        broken = np.flatnonzero(excess > 0.0)
+        broken = rows.live[broken[np.argsort(-excess[broken], kind="stable")]]
+        slack = rows.b - rows.A @ x
+        binding = np.flatnonzero(slack <= ACTIVE_SLACK)
+        binding = rows.point[binding[np.argsort(slack[binding], kind="stable")]]
+        samples = np.concatenate([broken, binding]).astype(np.int64)
+        _, first = np.unique(samples, return_index=True)
+        return samples[np.sort(first)][:TIGHTENED_SAMPLES]
+
+    def _split(self, node: _Node) -> int:
         """The coordinate to split (module docstring)."""
-        width = hi - lo
-        if rows is not None and rows.shape[0] and x is not None:
-            score = width * np.abs(rows).max(axis=0)
+        width = node.hi - node.lo
+        if node.rows is not None and node.rows.shape[0]:
+            score = width * np.abs(node.rows).max(axis=0)
             if score.max() > 0.0:
                 return int(np.argmax(score))
         return int(np.argmax(width / self.root_width))
@@ -137,41 +222,39 @@ class BranchAndBound:
         target = incumbent * (1.0 - tolerance)
         pruned = np.inf
         for _ in range(ROOT_ROUNDS):
-            box = self.tightener.box(lo, hi, incumbent, self._rows(lo, hi))
+            rows = self._rows(lo, hi)
+            box = self.tightener.box(lo, hi, incumbent, None if rows is None else (rows.A, rows.b))
             if box is None:
                 return self._proof(incumbent, incumbent, tolerance, 0, 0, relaxed)
             lo, hi = box
-        heap: list[tuple[float, int, FloatArray, FloatArray, FloatArray | None]] = []
-        value, x, rows = self._bound(lo, hi)
+        root = self._bound(lo, hi, None, None, incumbent)
         nodes = 1
         counter = 0
-        if value < target:
-            heap.append((value, counter, lo, hi, x))
-            split_rows = {counter: rows}
+        heap: list[tuple[float, int, _Node]] = []
+        if root.value < target:
+            heap.append((root.value, counter, root))
         else:
-            pruned = min(pruned, value)
-            split_rows = {}
+            pruned = min(pruned, root.value)
         while heap and nodes < max_nodes:
             if heap[0][0] >= target:
                 break
-            value, key, lo, hi, x = heapq.heappop(heap)
-            d = self._split(lo, hi, x, split_rows.pop(key))
-            middle = 0.5 * (lo[d] + hi[d])
+            value, _, node = heapq.heappop(heap)
+            d = self._split(node)
+            middle = 0.5 * (node.lo[d] + node.hi[d])
             for side in (0, 1):
-                child_lo, child_hi = lo.copy(), hi.copy()
+                child_lo, child_hi = node.lo.copy(), node.hi.copy()
                 if side == 0:
                     child_hi[d] = middle
                 else:
                     child_lo[d] = middle
-                child, child_x, child_rows = self._bound(child_lo, child_hi)
+                child = self._bound(child_lo, child_hi, node.local, node.points, incumbent)
                 nodes += 1
-                child = max(child, value)  # a child's box is inside its parent's
-                if child >= target:
-                    pruned = min(pruned, child)
+                child.value = max(child.value, value)  # a child's box is inside its parent's
+                if child.value >= target:
+                    pruned = min(pruned, child.value)
                     continue
                 counter += 1
-                split_rows[counter] = child_rows
-                heapq.heappush(heap, (child, counter, child_lo, child_hi, child_x))
+                heapq.heappush(heap, (child.value, counter, child))
         bound = min(pruned, heap[0][0] if heap else np.inf, incumbent)
         return self._proof(bound, incumbent, tolerance, nodes, len(heap), relaxed)
 

@@ -60,42 +60,53 @@ class TorqueEnclosure:
         self.Pv, self.ov = spline.point_map(segments, t, 1)
         self.Pa, self.oa = spline.point_map(segments, t, 2)
 
-    def _inertia(self, x0: FloatArray, rho: FloatArray) -> tuple[Taylor, list[Taylor]]:
-        """Models of ``H`` (B, nv, nv) and of ``dH/dq_j`` for every joint j."""
+    @property
+    def local_map(self) -> tuple[FloatArray, FloatArray]:
+        """``u = P x + o``: the local variables (q, v, a) of every point, shapes (B, 3n, D)
+        and (B, 3n)."""
+        P = np.concatenate([self.Pq, self.Pv, self.Pa], axis=1)
+        o = np.concatenate([self.oq, self.ov, self.oa], axis=1)
+        return P, o
+
+    def _inertia(self, q0: FloatArray, rho: FloatArray) -> tuple[Taylor, list[Taylor]]:
+        """Models of ``H`` (B, nv, nv) and of ``dH/dq_j`` for every joint j over the local
+        boxes ``u0 +- rho`` (q the first n of the 3n variables)."""
         s = self.series
-        q0 = self.Pq @ x0 + self.oq  # (B, n)
+        n = s.n
         theta = q0 @ s.modes.T  # (B, T)
-        theta_grad = np.einsum("tn,bnd->btd", s.modes, self.Pq)  # (B, T, D)
-        reach = np.abs(theta_grad) @ rho  # (B, T), |k . dq| over the box
+        theta_grad = np.zeros((q0.shape[0], s.modes.shape[0], 3 * n))
+        theta_grad[:, :, :n] = s.modes
+        reach = np.abs(s.modes) @ rho[:, :n].T  # (T, B), |k . dq| over the box
         z = np.exp(1j * theta)[:, :, None, None] * s.coefficients[None]  # (B, T, nv, nv)
-        half_square = 0.5 * reach**2
+        half_square = 0.5 * reach.T**2
         pad = DEGREE_CHECK * s.scale
 
         def model(w: NDArray[np.complex128], weight: float) -> Taylor:
             value = w.real.sum(axis=1)
-            grad = np.einsum("btij,btd->bijd", -w.imag, theta_grad)
+            grad = np.einsum("btij,btk->bijk", -w.imag, theta_grad)
             rem = np.einsum("btij,bt->bij", np.abs(w), half_square) + pad * weight
             return Taylor(value, grad, rem, rho).padded()
 
         H = model(z, 1.0)
-        dH = [model(1j * s.modes[None, :, j, None, None] * z, 2.0) for j in range(s.n)]
+        dH = [model(1j * s.modes[None, :, j, None, None] * z, 2.0) for j in range(n)]
         return H, dH
 
-    def torque(self, x0: FloatArray, rho: FloatArray) -> Taylor:
-        """Models of the joint torques at the B points over the box ``x0 +- rho``.
+    def local_torque(self, u0: FloatArray, rho: FloatArray) -> Taylor:
+        """Models of the joint torques over boxes of the local variables.
 
         Args:
-            x0, rho: shape (D,), the box's centre and half-widths (knot units).
+            u0, rho: shape (B, 3n), centre and half-widths of each point's box of
+                ``(q, v, a)`` (rad, rad/s, rad/s^2).
 
         Returns:
-            a model of shape (B, n), N m.
+            a model of shape (B, n), N m, its gradient in ``(q, v, a)``: (B, n, 3n).
 
         Raises:
-            ValueError: the base inertia cannot be inverted over the box (far too wide).
+            ValueError: the base inertia cannot be inverted over a box (far too wide).
         """
-        H, dH = self._inertia(x0, rho)
-        nb = self.n_base
         n = self.series.n
+        H, dH = self._inertia(u0[:, :n], rho)
+        nb = self.n_base
 
         def block(M: Taylor, rows: Index, cols: Index) -> Taylor:
             if isinstance(rows, np.ndarray) and isinstance(cols, np.ndarray):
@@ -117,8 +128,13 @@ class TorqueEnclosure:
             ]
         else:
             Hstar, dstar = Hm, [block(d, m, m) for d in dH]
-        v = Taylor.affine(self.Pv @ x0 + self.ov, self.Pv, rho)  # (B, n)
-        a = Taylor.affine(self.Pa @ x0 + self.oa, self.Pa, rho)
+        unit = np.eye(3 * n)
+        v = Taylor.affine(
+            u0[:, n : 2 * n], np.broadcast_to(unit[n : 2 * n], (u0.shape[0], n, 3 * n)), rho
+        )
+        a = Taylor.affine(
+            u0[:, 2 * n :], np.broadcast_to(unit[2 * n :], (u0.shape[0], n, 3 * n)), rho
+        )
         G = _stack(dstar)  # (B, j, k, i): dH*_ki / dq_j
         column = v.column().expanded(1)  # (B, 1, n, 1)
         row = column.transposed()  # (B, 1, 1, n)
@@ -128,6 +144,21 @@ class TorqueEnclosure:
         inertial = (Hstar @ a.column()).entries((slice(None), slice(None), 0))
         bias = first.entries((slice(None), slice(None), 0)) - second.scaled(0.5)
         return (inertial + bias).padded()
+
+    def torque(self, x0: FloatArray, rho: FloatArray) -> Taylor:
+        """Models of the joint torques at the B points over the box of knots ``x0 +- rho``.
+
+        Args:
+            x0, rho: shape (D,), the box's centre and half-widths (knot units).
+
+        Returns:
+            a model of shape (B, n), N m, its gradient in the knots: (B, n, D).
+        """
+        P, o = self.local_map
+        local = self.local_torque(P @ x0 + o, np.abs(P) @ rho)
+        grad = np.einsum("bjk,bkd->bjd", local.grad, P)
+        box = np.broadcast_to(rho, (P.shape[0], rho.size))
+        return Taylor(local.value, grad, local.rem, box)
 
 
 PATTERN_TOLERANCE = 1e-13

@@ -111,6 +111,11 @@ class IncrementalLP:
         self._rows.append(A)
         self._rhs.append(b)
 
+    def change_cost(self, cost: FloatArray) -> None:
+        """Replace the objective, shape (N,); the next solve starts from the last basis."""
+        self.cost = np.asarray(cost, dtype=np.float64)
+        self._highs.changeColsCost(self._n, np.arange(self._n, dtype=np.int32), self.cost)
+
     def solve(self) -> LPResult:
         """Solve from the last basis (the first call: from the slack basis)."""
         self._highs.run()

@@ -1,6 +1,6 @@
 """First-order Taylor models: a function of the knots over a box as affine part plus remainder.
 
-Over a box ``|x - x0| <= rho`` (shape (D,) each) a `Taylor` encloses a set of real arrays
+Over a box ``|x - x0| <= rho`` (shape (K,) each) a `Taylor` encloses a set of real arrays
 ``f(x)`` entrywise: ``f(x) = value + grad . (x - x0) + r`` with ``|r| <= rem`` for every ``x``
 in the box. The affine part is exact; only the remainder is bounded, and it shrinks with
 the square of the box (products of two affine parts, Taylor's theorem for the exponential
@@ -8,8 +8,9 @@ of `jerkplan.bound.dynamics_enclosure`). Every operation returns a model of the 
 result; `Taylor.padded` widens the remainder for the floating-point round-off of the
 evaluation (`ROUND_OFF`).
 
-Conventions: the leading axes are the entries (any shape, matrices on the last two), the
-gradient has one more axis, the last, of length D.
+Conventions: the axes of an entry array are a leading one of length B (B boxes, one per
+sample point, each with its own radii), then any shape (matrices on the last two); the
+gradient has one more axis, the last, of length K (the box's variables).
 """
 
 from __future__ import annotations
@@ -32,10 +33,10 @@ class Taylor:
     """``value + grad . (x - x0) + [-rem, rem]`` over the box of radii ``rho``.
 
     Attributes:
-        value: shape E (any), the affine part at ``x0``.
-        grad: shape E + (D,), its gradient in the knots.
+        value: shape E = (B, ...), the affine part at ``x0``.
+        grad: shape E + (K,), its gradient in the box's variables.
         rem: shape E, the remainder's radius, >= 0.
-        rho: shape (D,), the box's half-widths.
+        rho: shape (B, K), the half-widths of the B boxes.
     """
 
     value: FloatArray
@@ -51,7 +52,7 @@ class Taylor:
     @property
     def spread(self) -> FloatArray:
         """Largest deviation of the affine part from ``value`` over the box, shape E."""
-        return np.asarray(np.abs(self.grad) @ self.rho)
+        return np.asarray(np.einsum("b...k,bk->b...", np.abs(self.grad), self.rho))
 
     @property
     def deviation(self) -> FloatArray:
