@@ -1,17 +1,24 @@
 """Branch and bound over the knot box: a lower bound that sees the torque limits.
 
-A node is a box of knots. Its bound is the kinematic convex programme
-(`jerkplan.bound.program`) restricted to the box, with the torque cuts valid over it
-(`jerkplan.bound.torque_cuts`): no trajectory of the box that meets the limits does better.
+A node is a box of knots with proven ranges of every grid sample's joint angles, rates and
+accelerations (``u = (q, v, a)``, affine in the knots) and some ranges it was split on. Its
+bound is the kinematic convex programme (`jerkplan.bound.program`) restricted to the box
+and its split ranges, with the torque cuts valid over it (`jerkplan.bound.torque_cuts`): no
+trajectory of the node that meets the limits does better. Where the programme's minimiser
+breaks the torque limit or sits on a cut, the ranges of those samples are tightened over
+the node's relaxation (`jerkplan.bound.tighten`) and the programme solved again.
+
 Best-first (least bound, then the oldest node), a node is pruned when its bound is within
 the tolerance of the incumbent (a feasible objective value, from the GA and the polish) or
-its programme is infeasible, and otherwise split in two at the middle of the coordinate
-that most widens its torque models (its half-width times the largest gradient of a torque
-row over it; the widest coordinate relative to the root when no row binds). The proven
-bound is the least bound of the open and pruned nodes; the search stops when it is within
-the relative tolerance of the incumbent or after a number of nodes (a count, so the result
-does not depend on the machine). The root box is first shrunk to the knots that can beat
-the incumbent (`jerkplan.bound.tighten`), with the torque cuts, a few rounds.
+its programme is infeasible. Otherwise it is split in two at the middle of the range of the
+critical sample's variable (the sample the minimiser breaks worst) whose halving most
+narrows that sample's torque model: spatial branching on ``u``, the few numbers the
+nonlinearity depends on, instead of on all D knots; a knot coordinate is split (the one
+that most widens the node's cuts) when no sample is critical. The proven bound is the least
+bound of the open and pruned nodes; the search stops when it is within the relative
+tolerance of the incumbent or after a number of nodes (a count, so the result does not
+depend on the machine). The root box is first shrunk to the knots that can beat the
+incumbent, a few rounds.
 
 Limits the bound does not model (base force and moment, attitude, clearance, Cartesian
 goals) are relaxed: the bound holds with them, only weaker; `Proof.relaxed` names them.
@@ -91,6 +98,10 @@ Local = tuple[FloatArray, FloatArray]
 """Proven ranges of every grid sample's ``(q, v, a)`` over a node, two arrays (B, 3n)."""
 
 
+Half = tuple[FloatArray, FloatArray, "Local | None", "Local | None"]
+"""A child's box of knots, its ranges and its branched ranges."""
+
+
 @dataclass
 class _Node:
     """A box of knots, its bound and what its children inherit."""
@@ -101,6 +112,8 @@ class _Node:
     local: Local | None
     rows: FloatArray | None
     points: NDArray[np.int64] | None
+    enforced: Local | None = None
+    critical: int | None = None
 
 
 class BranchAndBound:
@@ -124,14 +137,34 @@ class BranchAndBound:
     ) -> CutRows | None:
         return None if self.cuts is None else self.cuts.rows(lo, hi, local, points)
 
+    def _enforced_rows(self, enforced: Local | None) -> tuple[FloatArray, FloatArray]:
+        """The branched ranges ``least <= P x + o <= greatest`` as rows ``A @ x <= b``."""
+        D = self.program.dimension
+        if enforced is None or self.cuts is None:
+            return np.zeros((0, D)), np.zeros(0)
+        P, o = self.cuts.enclosure.local_map
+        upper = np.isfinite(enforced[1])
+        lower = np.isfinite(enforced[0])
+        A = np.concatenate([P[upper], -P[lower]])
+        b = np.concatenate([enforced[1][upper] - o[upper], o[lower] - enforced[0][lower]])
+        return A, b
+
     def _solve(
-        self, lo: FloatArray, hi: FloatArray, local: Local | None, points: NDArray[np.int64] | None
+        self,
+        lo: FloatArray,
+        hi: FloatArray,
+        local: Local | None,
+        points: NDArray[np.int64] | None,
+        enforced: Local | None = None,
     ) -> tuple[float, FloatArray | None, CutRows | None]:
         rows = self._rows(lo, hi, local, points)
-        if rows is None:
+        eA, eb = self._enforced_rows(enforced)
+        if rows is not None:
+            eA, eb = np.concatenate([rows.A, eA]), np.concatenate([rows.b, eb])
+        if eA.shape[0] == 0:
             solution = self.program.solve(lower=lo, upper=hi)
         else:
-            solution = self.program.solve(rows.A, rows.b, lower=lo, upper=hi)
+            solution = self.program.solve(eA, eb, lower=lo, upper=hi)
         if solution.status == "infeasible":
             return np.inf, None, rows
         if solution.status != "optimal" or solution.value is None:
@@ -145,6 +178,7 @@ class BranchAndBound:
         local: Local | None,
         points: NDArray[np.int64] | None,
         incumbent: float,
+        enforced: Local | None = None,
     ) -> _Node:
         """The node's bound (inf when infeasible), its ranges and its cut rows.
 
@@ -152,18 +186,22 @@ class BranchAndBound:
         those samples' ``(q, v, a)`` are tightened over the node's relaxation and the
         programme solved again with the narrower cuts, `NODE_ROUNDS` times at most.
         """
-        value, x, rows = self._solve(lo, hi, local, points)
+        value, x, rows = self._solve(lo, hi, local, points, enforced)
+        critical: int | None = None
         for _ in range(NODE_ROUNDS):
             if x is None or rows is None or self.cuts is None:
                 break
             active = self._critical(x, rows)
             if active.size == 0:
                 break
+            critical = int(active[0])
             P, o = self.cuts.enclosure.local_map
             forms = P[active].reshape(-1, P.shape[-1])
-            found = self.tightener.extremes(lo, hi, incumbent, forms, (rows.A, rows.b))
+            eA, eb = self._enforced_rows(enforced)
+            extra = (np.concatenate([rows.A, eA]), np.concatenate([rows.b, eb]))
+            found = self.tightener.extremes(lo, hi, incumbent, forms, extra)
             if found is None:
-                return _Node(np.inf, lo, hi, local, None, points)
+                return _Node(np.inf, lo, hi, local, None, points, enforced)
             least, greatest = self.cuts.projection(lo, hi) if local is None else local
             least, greatest = least.copy(), greatest.copy()
             offsets = o[active].reshape(-1)
@@ -171,10 +209,10 @@ class BranchAndBound:
             least[active] = np.maximum(least[active], (found[0] + offsets).reshape(shape))
             greatest[active] = np.minimum(greatest[active], (found[1] + offsets).reshape(shape))
             local = (least, greatest)
-            value, x, rows = self._solve(lo, hi, local, points)
+            value, x, rows = self._solve(lo, hi, local, points, enforced)
         if rows is None:
-            return _Node(value, lo, hi, local, None, points)
-        return _Node(value, lo, hi, local, rows.A, rows.live)
+            return _Node(value, lo, hi, local, None, points, enforced, critical)
+        return _Node(value, lo, hi, local, rows.A, rows.live, enforced, critical)
 
     def _critical(self, x: FloatArray, rows: CutRows) -> NDArray[np.int64]:
         """The samples whose ranges to tighten: where ``x`` breaks the torque limit (worst
@@ -192,6 +230,49 @@ class BranchAndBound:
         samples = np.concatenate([broken, binding]).astype(np.int64)
         _, first = np.unique(samples, return_index=True)
         return samples[np.sort(first)][:TIGHTENED_SAMPLES]
+
+    def _children(self, node: _Node) -> list[Half]:
+        """The two halves of a node: of the range of the critical sample's variable whose
+        halving most narrows its torque model, or else of a knot coordinate (`_split`)."""
+        if node.critical is not None and node.local is not None and self.cuts is not None:
+            b = node.critical
+            least, greatest = node.local[0][b], node.local[1][b]
+            u0, rho = 0.5 * (least + greatest), 0.5 * (greatest - least)
+            K = u0.size
+            trial_rho = np.repeat(rho[None, :], K, axis=0)
+            trial_rho[np.arange(K), np.arange(K)] *= 0.5
+            trial_u0 = np.repeat(u0[None, :], K, axis=0)
+            try:
+                rem = self.cuts.enclosure.local_torque(trial_u0, trial_rho).rem.max(axis=1)
+            except ValueError:
+                rem = -rho
+            k = int(np.argmin(rem))
+            if rho[k] > 0.0:
+                middle = u0[k]
+                halves: list[Half] = []
+                for side in (0, 1):
+                    local = (node.local[0].copy(), node.local[1].copy())
+                    if node.enforced is None:
+                        full = np.full_like(node.local[0], np.inf)
+                        enforced = (-full, full.copy())
+                    else:
+                        enforced = (node.enforced[0].copy(), node.enforced[1].copy())
+                    bound_side = 1 if side == 0 else 0
+                    local[bound_side][b, k] = middle
+                    enforced[bound_side][b, k] = middle
+                    halves.append((node.lo, node.hi, local, enforced))
+                return halves
+        d = self._split(node)
+        middle = 0.5 * (node.lo[d] + node.hi[d])
+        knot_halves: list[Half] = []
+        for side in (0, 1):
+            child_lo, child_hi = node.lo.copy(), node.hi.copy()
+            if side == 0:
+                child_hi[d] = middle
+            else:
+                child_lo[d] = middle
+            knot_halves.append((child_lo, child_hi, node.local, node.enforced))
+        return knot_halves
 
     def _split(self, node: _Node) -> int:
         """The coordinate to split (module docstring)."""
@@ -239,15 +320,8 @@ class BranchAndBound:
             if heap[0][0] >= target:
                 break
             value, _, node = heapq.heappop(heap)
-            d = self._split(node)
-            middle = 0.5 * (node.lo[d] + node.hi[d])
-            for side in (0, 1):
-                child_lo, child_hi = node.lo.copy(), node.hi.copy()
-                if side == 0:
-                    child_hi[d] = middle
-                else:
-                    child_lo[d] = middle
-                child = self._bound(child_lo, child_hi, node.local, node.points, incumbent)
+            for child_lo, child_hi, local, enforced in self._children(node):
+                child = self._bound(child_lo, child_hi, local, node.points, incumbent, enforced)
                 nodes += 1
                 child.value = max(child.value, value)  # a child's box is inside its parent's
                 if child.value >= target:
