@@ -18,7 +18,11 @@ from jerkplan.bound.branch import BranchAndBound
 from jerkplan.limits import Grid, LimitSet
 from jerkplan.problem.model import Problem
 from jerkplan.trajectory.objectives import objective_values
-from tests.support.planar_tasks import URDF
+from tests.support.planar_tasks import CONFIG, CONTINUOUS_OPTIMUM, URDF
+
+GRID_OPTIMUM = 2.5083415
+"""configs/planar2dof.yaml with the limits held at the grid samples only: the polish's
+optimum under that rule (tests/support/planar_tasks.py)."""
 
 TASK = f"""robot:
   urdf: {URDF}
@@ -87,3 +91,16 @@ def test_node_budget_stops_the_tree_with_a_valid_bound(problem: Problem) -> None
     assert not first.proven and first.nodes == 3
     assert kinematic - 1e-9 <= first.bound <= incumbent
     assert first.relaxed == ()
+
+
+@pytest.mark.slow
+def test_paper_task_is_proven_within_a_tenth_of_a_percent() -> None:
+    """configs/planar2dof.yaml (D = 8, the torque limit of joint 1 binding): the bound closes
+    to 0.1 % of the polished optimum, stays below it and below the grid optimum (a feasible
+    point of the limits on the grid, the bound's own rows), and above the kinematic bound."""
+    problem = api.load_problem(CONFIG)
+    proof = BranchAndBound(problem).run(CONTINUOUS_OPTIMUM, tolerance=1e-3, max_nodes=1000)
+    assert proof.proven
+    assert proof.bound >= (1.0 - 1e-3) * CONTINUOUS_OPTIMUM  # 2.50653
+    assert proof.bound <= GRID_OPTIMUM
+    assert proof.relaxed == ("base_force", "base_moment")

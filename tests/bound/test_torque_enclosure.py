@@ -96,11 +96,11 @@ def test_taylor_products_and_inverse_hold_on_random_matrices() -> None:
     A0 = rng.normal(size=(r, r)) + 4.0 * np.eye(r)
     A1 = rng.normal(size=(r, r, D))
     B0, B1 = rng.normal(size=(r, r)), rng.normal(size=(r, r, D))
-    A = Taylor.affine(A0, A1, rho)
-    B = Taylor.affine(B0, B1, rho)
+    A = Taylor.affine(A0[None], A1[None], rho[None])  # one box: a leading axis of 1
+    B = Taylor.affine(B0[None], B1[None], rho[None])
     product = A @ B
     inv = inverse(A)
     for dx in rng.uniform(-1.0, 1.0, (500, D)) * rho:
         a, b = A0 + A1 @ dx, B0 + B1 @ dx
-        assert np.all(np.abs(a @ b - product.value - product.grad @ dx) <= product.rem)
-        assert np.all(np.abs(np.linalg.inv(a) - inv.value - inv.grad @ dx) <= inv.rem)
+        assert np.all(np.abs(a @ b - product.value[0] - product.grad[0] @ dx) <= product.rem[0])
+        assert np.all(np.abs(np.linalg.inv(a) - inv.value[0] - inv.grad[0] @ dx) <= inv.rem[0])
