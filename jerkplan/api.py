@@ -47,7 +47,7 @@ from jerkplan.output.export import Exported
 from jerkplan.output.export import export_result as _export_result
 from jerkplan.output.paths import check_output_paths
 from jerkplan.output.result_data import ResultData
-from jerkplan.output.result_parts import ga_block, solve_parts
+from jerkplan.output.result_parts import SolveParts, ga_block, solve_parts
 from jerkplan.output.writer import WrittenResult, write_trajectory
 from jerkplan.planning.objectives import UNITS
 from jerkplan.planning.outcome import Front, SolveOutcome
@@ -82,6 +82,7 @@ __all__ = [
     "KinematicBound",
     "OnGeneration",
     "Problem",
+    "Proof",
     "ResultData",
     "RobotDescription",
     "RobotEntry",
@@ -100,6 +101,9 @@ __all__ = [
     "load_problem",
     "lower_bound",
     "plot",
+    "proof_document",
+    "prove",
+    "prove_bound",
     "read_result",
     "schema_text",
     "solve",
@@ -150,6 +154,7 @@ class Solution:
             knee, ends, hypervolume), or None.
         judgements: the run's cold judgements, which its report, certificate and
             infeasibility list read (a fresh cache if None).
+        proof: the branch and bound's proven bound against this solution (`prove`), or None.
     """
 
     problem: Problem
@@ -159,6 +164,7 @@ class Solution:
     bound: KinematicBound | None = None
     started: float = field(default_factory=time.perf_counter)
     judgements: JudgementCache | None = field(default=None, compare=False, repr=False)
+    proof: Proof | None = None
 
     @cached_property
     def _cache(self) -> JudgementCache:
@@ -245,9 +251,22 @@ class Solution:
             ga=ga_block(outcome) if outcome is not None else None,
             lower_bound=lower_bound,
             certified=self.certified,
-            parts=solve_parts(outcome, self.problem, self._cache) if outcome is not None else None,
+            parts=self._parts(),
             report=self.report,
         )
+
+    def _parts(self) -> SolveParts | None:
+        """The keys a solve adds to result.json (the proof's too, when there is one)."""
+        if self.outcome is None:
+            return None
+        parts = solve_parts(self.outcome, self.problem, self._cache)
+        if self.proof is None:
+            return parts
+        from dataclasses import replace
+
+        from jerkplan.output.result_schema import ProofInfo
+
+        return replace(parts, proof=ProofInfo(**proof_document(self.proof)))
 
     def plot(
         self,
@@ -501,6 +520,23 @@ def prove_bound(
     if incumbent.status != "feasible":
         raise ValueError("the incumbent of a branch and bound must meet every limit")
     return prove(problem, incumbent.objective, tolerance, max_nodes)
+
+
+def prove(
+    solution: Solution,
+    tolerance: float = DEFAULT_TOLERANCE,
+    max_nodes: int = DEFAULT_NODES,
+) -> Solution:
+    """``solution`` with the branch and bound's proof against it (``solve --prove``), or
+    unchanged when it is not feasible or its objective is not an LP one (no tree)."""
+    from dataclasses import replace
+
+    if solution.front is not None or solution.status != "feasible":
+        return solution
+    if solution.problem.minimised not in ("segment-peak-sum", "peak"):
+        return solution
+    proof = prove_bound(solution.problem, solution, tolerance, max_nodes)
+    return replace(solution, proof=proof)
 
 
 def proof_document(proof: Proof) -> dict[str, Any]:

@@ -44,6 +44,7 @@ if TYPE_CHECKING:
         GenerationRecord,
         OnGeneration,
         Problem,
+        Proof,
         RobotDescription,
         RobotEntry,
         ShortestDuration,
@@ -405,6 +406,14 @@ def solve(
     ] = False,
     overrides: SetOpt = None,
     as_json: JsonOpt = False,
+    prove: Annotated[
+        bool,
+        typer.Option(
+            "--prove",
+            help="Then prove a bound that sees the torque limits (branch and bound against "
+            "the result): result.json gains proof.",
+        ),
+    ] = False,
 ) -> None:
     """Bound, search the knots with the GA, polish; write the trajectory CSV and JSON summary."""
 
@@ -438,6 +447,10 @@ def solve(
                     )
                 finally:
                     stop()
+                if prove:
+                    solution = api.prove(solution)
+                    if solution.proof is not None and not (quiet or as_json):
+                        stdout.print(_proof_text(solution.proof, api.UNITS[problem.objective]))
             extras = Extras(plots, animate, frames, speed, tuple(export or ()), rate)
             _finish(solution, output, extras, quiet=quiet, interrupts=interrupts, as_json=as_json)
 
@@ -538,15 +551,21 @@ def _branch(
     except ValueError as error:
         raise SolverError(str(error)) from error
     if not as_json:
-        verdict = "proven" if proof.proven else "not proven"
-        stdout.print(
-            f"proven bound {proof.bound:.10g} {unit} against {proof.incumbent:.10g}: "
-            f"gap {100 * proof.gap:.3g} % ({verdict} to {100 * proof.tolerance:.3g} %), "
-            f"{proof.nodes} nodes, {proof.open} open"
-        )
-        if proof.relaxed:
-            stdout.print(f"relaxed in the bound: {', '.join(proof.relaxed)}")
+        stdout.print(_proof_text(proof, unit))
     return api.proof_document(proof)
+
+
+def _proof_text(proof: Proof, unit: str) -> str:
+    """What `bound --branch` and `solve --prove` print about the tree."""
+    verdict = "proven" if proof.proven else "not proven"
+    text = (
+        f"proven bound {proof.bound:.10g} {unit} against {proof.incumbent:.10g}: "
+        f"gap {100 * proof.gap:.3g} % ({verdict} to {100 * proof.tolerance:.3g} %), "
+        f"{proof.nodes} nodes, {proof.open} open"
+    )
+    if proof.relaxed:
+        text += f"; relaxed in the bound: {', '.join(proof.relaxed)}"
+    return text
 
 
 @app.command()

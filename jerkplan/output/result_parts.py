@@ -26,6 +26,7 @@ from jerkplan.output.result_schema import (
     GaBlock,
     History,
     PolishInfo,
+    ProofInfo,
     RestorationInfo,
 )
 from jerkplan.planning.objectives import UNITS
@@ -134,6 +135,7 @@ class SolveParts:
     infeasible_limits: tuple[BrokenLimit, ...] = ()
     front: dict[str, Any] | None = None
     one_objective: bool = True
+    proof: ProofInfo | None = None
 
     def fields(self) -> dict[str, Any]:
         """The keys to set on `ResultFile`, as its models."""
@@ -149,6 +151,8 @@ class SolveParts:
         }
         if self.infeasible_limits:
             fields["infeasible_limits"] = list(self.infeasible_limits)
+        if self.proof is not None:
+            fields["proof"] = self.proof
         return fields
 
 

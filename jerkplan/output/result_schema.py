@@ -267,6 +267,19 @@ class BoundInfo(_Part):
     )
 
 
+class ProofInfo(_Part):
+    """The branch and bound's proven lower bound (``solve --prove``)."""
+
+    bound: float = Field(description="proven lower bound of every feasible objective")
+    gap: float = Field(description="(incumbent - bound) / incumbent")
+    tolerance: float = Field(description="the relative gap the tree stops at")
+    nodes: Count = Field(description="boxes of knots bounded")
+    open: Count = Field(description="boxes left unexplored when it stopped")
+    proven: bool = Field(description="whether gap <= tolerance")
+    incumbent: float = Field(description="the feasible objective the gap is measured against")
+    relaxed: list[str] = Field(description="set limits the bound does not model")
+
+
 class PolishInfo(_Part):
     """The local refinement of the GA's best (``solve`` with polish)."""
 
@@ -344,6 +357,9 @@ class ResultFile(_Part):
     stop_reason: str | None = Field(None, description="why the solve stopped (solve)")
     restoration: RestorationInfo | None = Field(
         None, description="the feasibility restoration of the start (solve); null if none"
+    )
+    proof: ProofInfo | None = Field(
+        None, description="the branch and bound's proven bound (solve --prove); absent if none"
     )
     infeasible_limits: list[BrokenLimit] | None = Field(
         None, description="the limits an infeasible result breaks, worst first (solve)"
