@@ -215,15 +215,14 @@ class BranchAndBound:
         return _Node(value, lo, hi, local, rows.A, rows.live, enforced, critical)
 
     def _critical(self, x: FloatArray, rows: CutRows) -> NDArray[np.int64]:
-        """The samples whose ranges to tighten: where ``x`` breaks the torque limit (worst
-        first), then where it sits on a cut (tightest first); `TIGHTENED_SAMPLES` at most."""
+        """The samples whose ranges to tighten: where ``x`` breaks the torque limit by the
+        models' affine parts (worst first), then where it sits on a cut (tightest first);
+        `TIGHTENED_SAMPLES` at most."""
         assert self.cuts is not None
-        P, o = self.cuts.enclosure.local_map
-        u = P[rows.live] @ x + o[rows.live]
-        tau = self.cuts.enclosure.local_torque(u, np.zeros_like(u)).value  # (L, n)
+        tau = rows.slope @ x + rows.offset  # (L, n), the models' affine parts
         excess = np.maximum(tau - self.cuts.upper, self.cuts.lower - tau).max(axis=1)
         broken = np.flatnonzero(excess > 0.0)
-        broken = rows.live[broken[np.argsort(-excess[broken], kind="stable")]]
+        broken = rows.points[broken[np.argsort(-excess[broken], kind="stable")]]
         slack = rows.b - rows.A @ x
         binding = np.flatnonzero(slack <= ACTIVE_SLACK)
         binding = rows.point[binding[np.argsort(slack[binding], kind="stable")]]

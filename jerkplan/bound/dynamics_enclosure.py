@@ -40,6 +40,9 @@ class TorqueEnclosure:
     Attributes:
         series: the robot's mass matrix as a Fourier series.
         n_base: base degrees of freedom (0, 3 or 6).
+        coefficients: shape (T, k, k), the series restricted to the k coupled base dofs and
+            joints (`coupled_base_dofs`).
+        base_dofs, joint_dofs: where those are in the restricted matrix.
         Pq, Pv, Pa: shape (B, n, D), the affine maps of q, v, a at the B points.
         oq, ov, oa: shape (B, n), their offsets (rad, rad/s, rad/s^2).
     """
@@ -55,7 +58,13 @@ class TorqueEnclosure:
         """Args: segments, t: shape (B,), segment index and normalised time of each point."""
         self.series = InertiaSeries(robot) if series is None else series
         self.n_base = robot.n_base
-        self.base_dofs = coupled_base_dofs(self.series, robot.n_base)
+        coupled = coupled_base_dofs(self.series, robot.n_base)
+        n = self.series.n
+        # only the coupled base dofs and the joints enter: the rest of H is never read
+        kept = np.concatenate([coupled, np.arange(robot.n_base, robot.n_base + n)])
+        self.coefficients = np.ascontiguousarray(self.series.coefficients[:, kept][:, :, kept])
+        self.base_dofs = np.arange(coupled.size, dtype=np.int64)
+        self.joint_dofs = slice(coupled.size, coupled.size + n)
         self.Pq, self.oq = spline.point_map(segments, t, 0)
         self.Pv, self.ov = spline.point_map(segments, t, 1)
         self.Pa, self.oa = spline.point_map(segments, t, 2)
@@ -69,15 +78,16 @@ class TorqueEnclosure:
         return P, o
 
     def _inertia(self, q0: FloatArray, rho: FloatArray) -> tuple[Taylor, list[Taylor]]:
-        """Models of ``H`` (B, nv, nv) and of ``dH/dq_j`` for every joint j over the local
-        boxes ``u0 +- rho`` (q the first n of the 3n variables)."""
+        """Models of ``H`` and of ``dH/dq_j`` for every joint j over the local boxes
+        ``u0 +- rho`` (q the first n of the 3n variables), restricted to the coupled base
+        dofs and the joints: (B, k, k)."""
         s = self.series
         n = s.n
         theta = q0 @ s.modes.T  # (B, T)
         theta_grad = np.zeros((q0.shape[0], s.modes.shape[0], 3 * n))
         theta_grad[:, :, :n] = s.modes
         reach = np.abs(s.modes) @ rho[:, :n].T  # (T, B), |k . dq| over the box
-        z = np.exp(1j * theta)[:, :, None, None] * s.coefficients[None]  # (B, T, nv, nv)
+        z = np.exp(1j * theta)[:, :, None, None] * self.coefficients[None]  # (B, T, k, k)
         half_square = 0.5 * reach.T**2
         pad = DEGREE_CHECK * s.scale
 
@@ -106,14 +116,13 @@ class TorqueEnclosure:
         """
         n = self.series.n
         H, dH = self._inertia(u0[:, :n], rho)
-        nb = self.n_base
 
         def block(M: Taylor, rows: Index, cols: Index) -> Taylor:
             if isinstance(rows, np.ndarray) and isinstance(cols, np.ndarray):
                 return M.entries((slice(None), rows[:, None], cols[None, :]))
             return M.entries((slice(None), rows, cols))
 
-        b, m = self.base_dofs, slice(nb, nb + n)
+        b, m = self.base_dofs, self.joint_dofs
         Hm = block(H, m, m)
         if b.size:
             Hbm = block(H, b, m)

@@ -101,7 +101,15 @@ class TorqueCuts:
         scale = np.abs(A).max(axis=1) if A.shape[0] else np.zeros(0)
         scale = np.where(scale > 0.0, scale, 1.0)
         live = points[(up | down).any(axis=1)]
-        return CutRows(A / scale[:, None], b / scale, point.astype(np.int64), live)
+        return CutRows(
+            A / scale[:, None],
+            b / scale,
+            point.astype(np.int64),
+            live,
+            points,
+            g,
+            tau.value - shift,
+        )
 
 
 @dataclass(frozen=True)
@@ -114,9 +122,15 @@ class CutRows:
         point: shape (R,), the point (grid sample) of each row.
         live: the points whose torque may break a limit somewhere in the box, sorted: the
             only ones any box inside it needs.
+        points: the points modelled, (L,).
+        slope, offset: the models' affine parts in the knots, ``slope @ x + offset``, shapes
+            (L, n, D) and (L, n), N m: an estimate of the torque (for choosing, not proving).
     """
 
     A: FloatArray
     b: FloatArray
     point: NDArray[np.int64]
     live: NDArray[np.int64]
+    points: NDArray[np.int64]
+    slope: FloatArray
+    offset: FloatArray
