@@ -425,6 +425,13 @@ def solve(
             api.check_output_paths(output, inputs=inputs)
             with interrupts.raising():
                 problem = api.load_problem(config, overrides or ())
+            if prove and problem.has_front:
+                from jerkplan.errors import InputError
+
+                raise InputError(
+                    "expected a one-objective problem: a front has no one optimum to prove",
+                    field="--prove",
+                )
             settings = api.solve_settings(
                 problem, seed=seed, generations=generations, population=population
             )
