@@ -52,7 +52,7 @@ NODE_ROUNDS = 2
 ACTIVE_SLACK = 1e-7
 """A torque cut whose scaled slack at a node's minimiser is at most this binds it."""
 
-TIGHTENED_SAMPLES = 4
+TIGHTENED_SAMPLES = 2
 """Binding samples whose ranges are tightened in one round (the tightest first)."""
 
 
