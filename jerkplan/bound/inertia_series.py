@@ -33,8 +33,9 @@ DEGREE_CHECK = 1e-10
 """Largest error, relative to the largest entry of ``H``, of the series against ``crba`` at
 random angles that the construction accepts (round-off of the transform is about 1e-15)."""
 
-MAX_TERMS = 5**5
-"""Most Fourier terms (5 per joint) a series is built with: up to 5 joints."""
+MAX_TERMS = 5**6
+"""Most Fourier terms (5 per joint) a series is built with: up to 6 joints (a UR5; a Panda's
+7 joints would take 78,125 terms, about 200 MB a sample and model)."""
 
 
 class UnsupportedChainError(ValueError):

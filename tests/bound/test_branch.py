@@ -104,3 +104,21 @@ def test_paper_task_is_proven_within_a_tenth_of_a_percent() -> None:
     assert proof.bound >= (1.0 - 1e-3) * CONTINUOUS_OPTIMUM  # 2.50653
     assert proof.bound <= GRID_OPTIMUM
     assert proof.relaxed == ("base_force", "base_moment")
+
+
+@pytest.mark.slow
+def test_out_of_reach_the_proof_is_the_kinematic_bound() -> None:
+    """The UR5 task (D = 24, 6 joints) is beyond the rule (`branchable`): no tree, the
+    kinematic bound with its gap, never worse than before."""
+    from jerkplan.bound.proof import branchable, prove
+    from tests.support.planar_tasks import REPO
+
+    problem = api.load_problem(REPO / "bench" / "tasks" / "ur5-light.yaml")
+    assert not branchable(problem)
+    kinematic = api.lower_bound(problem).value
+    assert kinematic is not None
+    proof = prove(problem, 1.1 * kinematic)
+    assert proof.nodes == 0 and not proof.proven
+    assert proof.bound == kinematic
+    assert abs(proof.gap - 0.1 / 1.1) <= 1e-12
+    assert proof.relaxed == ("base_force", "base_moment", "base_attitude")

@@ -15,6 +15,7 @@ from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.robot.pinocchio_dynamics import samples_dynamics
 from tests.support.planar_tasks import CONFIG, INSIDE_START
+from tests.support.planar_tasks import REPO as ROOT
 
 
 @pytest.fixture(scope="module")
@@ -104,3 +105,26 @@ def test_taylor_products_and_inverse_hold_on_random_matrices() -> None:
         a, b = A0 + A1 @ dx, B0 + B1 @ dx
         assert np.all(np.abs(a @ b - product.value[0] - product.grad[0] @ dx) <= product.rem[0])
         assert np.all(np.abs(np.linalg.inv(a) - inv.value[0] - inv.grad[0] @ dx) <= inv.rem[0])
+
+
+@pytest.mark.slow
+def test_ur5_models_hold_at_random_points_of_small_boxes() -> None:
+    """The method generalises to a 6-joint arm on a spacecraft (15,625 Fourier terms): at
+    three instants of the UR5 task, 60 random points of boxes of radius 0.01 and 0.03 lie
+    within the models."""
+    from jerkplan.bound.inertia_series import InertiaSeries
+
+    problem = load_problem(ROOT / "bench" / "tasks" / "ur5-light.yaml")
+    series = InertiaSeries(problem.robot)
+    enclosure = TorqueEnclosure(
+        problem.robot, problem.spline, np.array([0, 1, 2]), np.array([0.3, 0.5, 0.8]), series
+    )
+    rng = np.random.default_rng(3)
+    centre = 0.5 * (np.asarray(problem.search_lower) + np.asarray(problem.search_upper))
+    for radius in (0.01, 0.03):
+        rho = np.full(centre.size, radius)
+        model = enclosure.torque(centre, rho)
+        X = centre + rng.uniform(-1.0, 1.0, (60, centre.size)) * rho
+        tau = _torques(problem, enclosure, X)
+        affine = model.value + np.einsum("bnd,pd->pbn", model.grad, X - centre)
+        assert np.all(np.abs(tau - affine) <= model.rem)
