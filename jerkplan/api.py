@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from jerkplan.bound.branch import DEFAULT_NODES, DEFAULT_TOLERANCE, Proof
 from jerkplan.bound.diagnosis import diagnose
 from jerkplan.bound.lp import KinematicBound, kinematic_bound
 from jerkplan.bound.lp import certified as meets_every_limit
@@ -47,7 +48,7 @@ from jerkplan.output.export import Exported
 from jerkplan.output.export import export_result as _export_result
 from jerkplan.output.paths import check_output_paths
 from jerkplan.output.result_data import ResultData
-from jerkplan.output.result_parts import ga_block, solve_parts
+from jerkplan.output.result_parts import SolveParts, ga_block, solve_parts
 from jerkplan.output.writer import WrittenResult, write_trajectory
 from jerkplan.planning.dynamic_diagnosis import dynamic_diagnosis
 from jerkplan.planning.objectives import UNITS
@@ -85,6 +86,7 @@ __all__ = [
     "KinematicBound",
     "OnGeneration",
     "Problem",
+    "Proof",
     "ResultData",
     "RobotDescription",
     "RobotEntry",
@@ -103,6 +105,9 @@ __all__ = [
     "load_problem",
     "lower_bound",
     "plot",
+    "proof_document",
+    "prove",
+    "prove_bound",
     "read_result",
     "schema_text",
     "solve",
@@ -156,6 +161,7 @@ class Solution:
         extra: more top-level keys of result.json (an outer search over durations: its
             ``time`` block, ``objective``, ``lower_bound``; an infeasible solve's
             ``diagnosis``), or None.
+        proof: the branch and bound's proven bound against this solution (`prove`), or None.
     """
 
     problem: Problem
@@ -166,6 +172,7 @@ class Solution:
     started: float = field(default_factory=time.perf_counter)
     judgements: JudgementCache | None = field(default=None, compare=False, repr=False)
     extra: dict[str, Any] | None = field(default=None, compare=False)
+    proof: Proof | None = None
 
     @cached_property
     def _cache(self) -> JudgementCache:
@@ -247,7 +254,7 @@ class Solution:
                 extra=self.extra,
             )
         lower_bound = self.bound.value if self.bound is not None else None
-        parts = solve_parts(outcome, self.problem, self._cache) if outcome is not None else None
+        parts = self._parts()
         if parts is not None and self.extra is not None:
             parts = replace(parts, extra=self.extra)
         return write_trajectory(
@@ -263,6 +270,15 @@ class Solution:
             parts=parts,
             report=self.report,
         )
+
+    def _parts(self) -> SolveParts | None:
+        """The keys a solve adds to result.json (the proof's too, when there is one)."""
+        if self.outcome is None:
+            return None
+        parts = solve_parts(self.outcome, self.problem, self._cache)
+        if self.proof is None:
+            return parts
+        return replace(parts, proof=ProofInfo(**proof_document(self.proof)))
 
     def plot(
         self,
@@ -512,6 +528,49 @@ def _front_point(problem: Problem, front: Solution | str | Path, pick: int) -> F
 def lower_bound(problem: Problem) -> KinematicBound:
     """The certified kinematic lower bound, as ``jerkplan bound``."""
     return kinematic_bound(problem)
+
+
+def prove_bound(
+    problem: Problem,
+    incumbent: Solution,
+    tolerance: float = DEFAULT_TOLERANCE,
+    max_nodes: int = DEFAULT_NODES,
+) -> Proof:
+    """Branch and bound against a feasible ``incumbent`` (``jerkplan bound --branch``): a
+    lower bound that sees the torque limits (`jerkplan.bound.branch`).
+
+    Raises:
+        ValueError: the incumbent is not feasible, or the objective is not an LP one.
+    """
+    from jerkplan.bound.proof import prove
+
+    if incumbent.status != "feasible":
+        raise ValueError("the incumbent of a branch and bound must meet every limit")
+    return prove(problem, incumbent.objective, tolerance, max_nodes)
+
+
+def prove(
+    solution: Solution,
+    tolerance: float = DEFAULT_TOLERANCE,
+    max_nodes: int = DEFAULT_NODES,
+) -> Solution:
+    """``solution`` with the branch and bound's proof against it (``solve --prove``), or
+    unchanged when it is not feasible or its objective is not an LP one (no tree)."""
+    from dataclasses import replace
+
+    if solution.front is not None or solution.status != "feasible":
+        return solution
+    if solution.problem.minimised not in ("segment-peak-sum", "peak"):
+        return solution
+    proof = prove_bound(solution.problem, solution, tolerance, max_nodes)
+    return replace(solution, proof=proof)
+
+
+def proof_document(proof: Proof) -> dict[str, Any]:
+    """The ``proof`` block of ``bound --branch --json``: bound, gap, tolerance, nodes, ..."""
+    from jerkplan.bound.proof import proof_document as document
+
+    return document(proof)
 
 
 def describe_robot(name: str) -> RobotDescription:

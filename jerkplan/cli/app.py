@@ -46,6 +46,8 @@ if TYPE_CHECKING:
         Figures,
         GenerationRecord,
         OnGeneration,
+        Problem,
+        Proof,
         RobotDescription,
         RobotEntry,
         ShortestDuration,
@@ -413,6 +415,14 @@ def solve(
     ] = False,
     overrides: SetOpt = None,
     as_json: JsonOpt = False,
+    prove: Annotated[
+        bool,
+        typer.Option(
+            "--prove",
+            help="Then prove a bound that sees the torque limits (branch and bound against "
+            "the result): result.json gains proof.",
+        ),
+    ] = False,
 ) -> None:
     """Bound, search the knots with the GA, polish; write the trajectory CSV and JSON summary."""
 
@@ -424,6 +434,13 @@ def solve(
             api.check_output_paths(output, inputs=inputs)
             with interrupts.raising():
                 problem = api.load_problem(config, overrides or ())
+            if prove and problem.has_front:
+                from jerkplan.errors import InputError
+
+                raise InputError(
+                    "expected a one-objective problem: a front has no one optimum to prove",
+                    field="--prove",
+                )
             settings = api.solve_settings(
                 problem, seed=seed, generations=generations, population=population
             )
@@ -446,6 +463,10 @@ def solve(
                     )
                 finally:
                     stop()
+                if prove:
+                    solution = api.prove(solution)
+                    if solution.proof is not None and not (quiet or as_json):
+                        stdout.print(_proof_text(solution.proof, api.UNITS[problem.objective]))
             extras = Extras(plots, animate, frames, speed, tuple(export or ()), rate)
             _finish(solution, output, extras, quiet=quiet, interrupts=interrupts, as_json=as_json)
 
@@ -532,6 +553,37 @@ def _shortest_text(duration: ShortestDuration) -> str:
     )
 
 
+def _branch(
+    problem: Problem, knots: Path | None, gap: float, nodes: int, as_json: bool, unit: str
+) -> dict[str, object]:
+    """`bound --branch`: the incumbent (a quiet solve, or --knots), the tree, its lines."""
+    from jerkplan import api
+
+    incumbent = api.evaluate(problem, knots) if knots is not None else api.solve(problem)
+    if incumbent.status != "feasible":
+        raise InfeasibleProblemError("the incumbent breaks a limit: nothing to branch against")
+    try:
+        proof = api.prove_bound(problem, incumbent, gap, nodes)
+    except ValueError as error:
+        raise SolverError(str(error)) from error
+    if not as_json:
+        stdout.print(_proof_text(proof, unit))
+    return api.proof_document(proof)
+
+
+def _proof_text(proof: Proof, unit: str) -> str:
+    """What `bound --branch` and `solve --prove` print about the tree."""
+    verdict = "proven" if proof.proven else "not proven"
+    text = (
+        f"proven bound {proof.bound:.10g} {unit} against {proof.incumbent:.10g}: "
+        f"gap {100 * proof.gap:.3g} % ({verdict} to {100 * proof.tolerance:.3g} %), "
+        f"{proof.nodes} nodes, {proof.open} open"
+    )
+    if proof.relaxed:
+        text += f"; relaxed in the bound: {', '.join(proof.relaxed)}"
+    return text
+
+
 @app.command()
 def bound(
     config: ConfigArg,
@@ -551,6 +603,24 @@ def bound(
             "be met, the split of the durations kept.",
         ),
     ] = False,
+    branch: Annotated[
+        bool,
+        typer.Option(
+            "--branch",
+            help="Also prove a bound that sees the torque limits: branch and bound against "
+            "the incumbent of a solve (or of --knots).",
+        ),
+    ] = False,
+    knots: Annotated[
+        Path | None,
+        typer.Option("--knots", help="With --branch: a feasible knots file or result.json."),
+    ] = None,
+    gap: Annotated[
+        float, typer.Option("--gap", min=0.0, help="With --branch: relative gap to stop at.")
+    ] = 1e-3,
+    nodes: Annotated[
+        int, typer.Option("--nodes", min=1, help="With --branch: boxes bounded at most.")
+    ] = 4000,
 ) -> None:
     """Solve the kinematic relaxation exactly: a certified lower bound on any solve result."""
 
@@ -580,10 +650,12 @@ def bound(
             stdout.print(f"lower bound {result.value:.10g} {unit} ({problem.objective})")
         if not (quiet or as_json):
             stdout.print(knots_table(problem, result.x, "knots attaining the bound"))
+        proof = _branch(problem, knots, gap, nodes, as_json, unit) if branch else None
         if output is None and as_json:
             from jerkplan.cli.json_output import bound_document, emit
 
-            emit(bound_document(problem, result, unit, certified=None, files=None))
+            document = bound_document(problem, result, unit, certified=None, files=None)
+            emit(document if proof is None else {**document, "proof": proof})
         if output is not None:
             solution = api.bound_solution(problem, result, started)
             written = solution.write(output)

@@ -26,6 +26,7 @@ from jerkplan.output.result_schema import (
     GaBlock,
     History,
     PolishInfo,
+    ProofInfo,
     RestorationInfo,
 )
 from jerkplan.planning.objectives import UNITS
@@ -137,6 +138,7 @@ class SolveParts:
     extra: dict[str, Any] | None = None
     """More top-level keys (an outer search's ``time`` block and its ``objective``); they
     replace the summary's own keys of the same name."""
+    proof: ProofInfo | None = None
 
     def fields(self) -> dict[str, Any]:
         """The keys to set on `ResultFile`, as its models."""
@@ -156,6 +158,8 @@ class SolveParts:
         }
         if self.infeasible_limits:
             fields["infeasible_limits"] = list(self.infeasible_limits)
+        if self.proof is not None:
+            fields["proof"] = self.proof
         return {**fields, **more}
 
 
