@@ -49,6 +49,7 @@ from jerkplan.output.export import export_result as _export_result
 from jerkplan.output.paths import check_output_paths
 from jerkplan.output.result_data import ResultData
 from jerkplan.output.result_parts import SolveParts, ga_block, solve_parts
+from jerkplan.output.result_schema import ProofInfo
 from jerkplan.output.writer import WrittenResult, write_trajectory
 from jerkplan.planning.dynamic_diagnosis import dynamic_diagnosis
 from jerkplan.planning.objectives import UNITS
