@@ -24,6 +24,7 @@ from bench import (
     bench_dynamics,
     bench_motion,
     bench_pareto,
+    bench_proof,
     bench_quality,
     bench_speed,
     bench_sweep,
@@ -114,6 +115,20 @@ feasibility and polished, so it reaches both targets on every seed after a small
 CMA-ES's evaluations and time; the engine with the `cma` preset needs fewer evaluations than
 pycma to reach either; scipy's DE with its defaults does not come within 0.1 % in the budget.
 The UR5 on a light spacecraft is in the next section.""",
+    ),
+    Section(
+        "proof.json",
+        "Proof of the optimum under a binding torque limit (branch and bound)",
+        _json(bench_proof.report, bench_proof.NAME),
+        """\
+`solve --prove` solves, then runs the branch and bound over the knot box against the
+solve's answer: first-order Taylor models of the torques over each node's box give valid
+linear cuts added to the kinematic programme, the node's ranges are tightened and the
+critical sample's q, v or a range is split, until the proven bound is within the tolerance
+(0.1 %) of the answer or the node budget is spent. The kinematic bound is the LP's alone.
+The bound relaxes the limits it does not model (`relaxed`); they do not bind at these
+optima. A proof costs more than the stall window it could replace, so `solve` runs the tree
+only when asked (`--prove`).""",
     ),
     Section(
         "speed-ur5-light.json",
