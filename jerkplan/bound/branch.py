@@ -91,6 +91,17 @@ def relaxed_limits(problem: Problem) -> tuple[str, ...]:
         names.append("base_moment")
     if np.isfinite(limits.base_attitude):
         names.append("base_attitude")
+    if limits.clearance is not None:
+        names.append("clearance")
+    # a Cartesian goal or via: the programme sees final positions anywhere in the search box
+    for kind, tolerances in (
+        ("end_effector_position", (limits.end_effector_position,)),
+        ("end_effector_orientation", (limits.end_effector_orientation,)),
+        ("via_end_effector_position", limits.via_position),
+        ("via_end_effector_orientation", limits.via_orientation),
+    ):
+        if np.isfinite(tolerances).any():
+            names.append(kind)
     return tuple(names)
 
 

@@ -2,7 +2,9 @@
 
 `prove` takes the incumbent from a feasible solution (a solve's, or knots judged by every
 limit), then runs `BranchAndBound` to the tolerance or the node budget, where the problem is
-small enough (`branchable`: D <= 12 and at most 3 joints); otherwise the proof is the
+small enough and its goal is joint positions (`branchable`: D <= 12, at most 3 joints, no
+end-effector goal or Cartesian via: their relaxation lets the final positions go anywhere in
+the box, which no split of the inter-knots tightens); otherwise the proof is the
 kinematic bound, never worse than before, with its gap. `proof_document`
 is the ``proof`` block of ``bound --branch --json`` and of result.json.
 """
@@ -30,9 +32,10 @@ sample (a UR5's 15,625 would take gigabytes at the 150 samples of a grid)."""
 
 
 def branchable(problem: Problem) -> bool:
-    """Whether `prove` runs the tree on ``problem`` (`MAX_DIMENSION`, `MAX_JOINTS`); else the
-    proof is the kinematic bound's, with its gap."""
-    return problem.spline.dimension <= MAX_DIMENSION and problem.spline.n_joints <= MAX_JOINTS
+    """Whether `prove` runs the tree on ``problem`` (`MAX_DIMENSION`, `MAX_JOINTS`, a joint
+    goal and no Cartesian via); else the proof is the kinematic bound's, with its gap."""
+    small = problem.spline.dimension <= MAX_DIMENSION and problem.spline.n_joints <= MAX_JOINTS
+    return small and problem.goal_pose is None and not problem.via_poses
 
 
 def prove(

@@ -435,10 +435,14 @@ def solve(
             with interrupts.raising():
                 problem = api.load_problem(config, overrides or ())
             if prove and problem.has_front:
-                from jerkplan.errors import InputError
-
                 raise InputError(
                     "expected a one-objective problem: a front has no one optimum to prove",
+                    field="--prove",
+                )
+            if prove and "time" in problem.objectives:
+                raise InputError(
+                    "expected a jerk objective: the time objective's answer carries its own "
+                    "bounds (result.json's time block)",
                     field="--prove",
                 )
             settings = api.solve_settings(

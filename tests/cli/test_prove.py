@@ -13,8 +13,11 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
+from jerkplan.bound.branch import relaxed_limits
+from jerkplan.bound.proof import branchable, prove
 from jerkplan.cli.app import app
 from jerkplan.output.result_schema import ResultFile
+from jerkplan.problem.loader import load_problem
 from tests.bound.test_branch import TASK
 from tests.support.problem_files import ROOT
 
@@ -86,3 +89,25 @@ def test_prove_on_a_front_is_refused(tmp_path: Path, runner: CliRunner) -> None:
     assert out.exit_code == 2, out.output
     assert "--prove" in out.stderr and "Traceback" not in out.output
     assert not (tmp_path / "r.csv").exists()
+
+
+def test_prove_on_the_time_objective_is_refused(tmp_path: Path, runner: CliRunner) -> None:
+    shortest = ROOT / "configs" / "planar2dof-shortest.yaml"
+    out = runner.invoke(app, ["solve", str(shortest), "-o", str(tmp_path / "r.csv"), "--prove"])
+    assert out.exit_code == 2, out.output
+    assert "--prove" in out.stderr and "time" in out.stderr and "Traceback" not in out.output
+    assert not (tmp_path / "r.csv").exists()
+
+
+def test_an_end_effector_goal_is_not_branched_and_its_relaxation_is_named() -> None:
+    # the relaxed programme lets the final positions go anywhere in the box (a bound of 0 on
+    # this task): splitting inter-knots cannot tighten that, so the proof is the LP's, with
+    # the goal's limits named as relaxed
+    problem = load_problem(ROOT / "configs" / "planar2dof-reach.yaml")
+    assert not branchable(problem)
+    proof = prove(problem, incumbent=8.0)
+    assert proof.nodes == 0 and proof.bound <= 8.0
+    assert {"end_effector_position", "end_effector_orientation"} <= set(proof.relaxed)
+    joint_goal = load_problem(ROOT / "configs" / "planar2dof.yaml")
+    assert branchable(joint_goal)
+    assert not {"end_effector_position", "clearance"} & set(relaxed_limits(joint_goal))
