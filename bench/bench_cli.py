@@ -126,18 +126,9 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m bench.bench_cli", description=__doc__)
     parser.add_argument("--repeats", type=int, default=REPEATS)
     parser.add_argument("--configs", nargs="+", choices=CONFIGS, default=list(CONFIGS))
-    store.add_arguments(parser)
-    given = store.arguments(argv)
-    args = parser.parse_args(given)
-    if args.load is not None:
-        data = store.load(args.load, NAME)["data"]
-    else:
-        metadata = store.run_metadata(NAME, given)
-        data = measure(list(args.configs), args.repeats)
-        if args.save is not None:
-            store.save(args.save, NAME, metadata, data)
-    print(report(data))
-    return 0
+    return store.run(
+        parser, NAME, lambda args: measure(list(args.configs), args.repeats), report, argv
+    )
 
 
 if __name__ == "__main__":

@@ -202,17 +202,17 @@ def arguments(argv: Sequence[str] | None) -> list[str]:
     return list(sys.argv[1:] if argv is None else argv)
 
 
-def run_without_options(
+def run(
+    parser: argparse.ArgumentParser,
     name: str,
-    doc: str | None,
-    measure: Callable[[], dict[str, Any]],
+    measure: Callable[[argparse.Namespace], dict[str, Any]],
     report: Callable[[dict[str, Any]], str],
     argv: list[str] | None = None,
 ) -> int:
-    """``main`` of a bench with no options of its own (``name``: its module, such as
-    ``bench.bench_motion``): run ``measure`` (or ``--load`` a stored run), print ``report``
-    of it, and with ``--save`` store the run with its metadata."""
-    parser = argparse.ArgumentParser(prog=f"python -m {name}", description=doc)
+    """``main`` of a bench whose own options ``parser`` holds (``name``: its module, such as
+    ``bench.bench_cli``): ``--save`` and ``--load`` added; run ``measure`` on the parsed
+    options (or ``--load`` a stored run), print ``report`` of it, and with ``--save`` store
+    the run with its metadata."""
     add_arguments(parser)
     given = arguments(argv)
     args = parser.parse_args(given)
@@ -220,8 +220,20 @@ def run_without_options(
         data = load(args.load, name)["data"]
     else:
         metadata = run_metadata(name, given)
-        data = measure()
+        data = measure(args)
         if args.save is not None:
             save(args.save, name, metadata, data)
     print(report(data))
     return 0
+
+
+def run_without_options(
+    name: str,
+    doc: str | None,
+    measure: Callable[[], dict[str, Any]],
+    report: Callable[[dict[str, Any]], str],
+    argv: list[str] | None = None,
+) -> int:
+    """`run` for a bench with no options of its own."""
+    parser = argparse.ArgumentParser(prog=f"python -m {name}", description=doc)
+    return run(parser, name, lambda _: measure(), report, argv)
