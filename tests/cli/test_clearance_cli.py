@@ -72,7 +72,10 @@ def test_solve_keeps_clear_at_every_scanned_instant(runner: CliRunner, tmp_path:
     )
     assert result.exit_code == 0, result.output
     data = json.loads(out.with_suffix(".json").read_text())
-    assert data["limits"]["clearance"]["worst_margin"] >= 0.0
+    # met by the report's rule: a normalised violation of at most 1e-9 is round-off on a
+    # limit the optimum touches (-9.4e-12 m seen with the oldest allowed versions)
+    clearance = data["limits"]["clearance"]
+    assert not clearance["violated"] and clearance["worst_margin"] >= -1e-9
     problem = load_problem(CONFIG)
     geometry = problem.clearance
     assert geometry is not None
