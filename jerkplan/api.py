@@ -557,8 +557,6 @@ def prove(
 ) -> Solution:
     """``solution`` with the branch and bound's proof against it (``solve --prove``), or
     unchanged when it is not feasible or its objective is not an LP one (no tree)."""
-    from dataclasses import replace
-
     if solution.front is not None or solution.status != "feasible":
         return solution
     if solution.problem.minimised not in ("segment-peak-sum", "peak"):

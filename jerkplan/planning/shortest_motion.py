@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -192,16 +192,7 @@ class OuterBudget:
         evaluations = None
         if options.max_evaluations is not None:
             evaluations = max(options.max_evaluations - self.evaluations, 0)
-        return SolveOptions(
-            seed=options.seed,
-            generations=options.generations,
-            population=options.population,
-            polish=options.polish,
-            force_search=options.force_search,
-            time_limit=time_limit,
-            max_evaluations=evaluations,
-            knots=knots,
-        )
+        return replace(options, time_limit=time_limit, max_evaluations=evaluations, knots=knots)
 
 
 def _solve(
