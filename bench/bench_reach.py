@@ -2,7 +2,7 @@
 
 For each robot (a UR5 and a Panda with the spacecraft, limits and search box of
 configs/ur5-spacecraft.yaml and configs/panda-spacecraft.yaml; the planar robot of
-configs/planar2dof-reach.yaml with ``--robots planar``), ``--count`` seeded targets (50 by
+configs/planar2dof.yaml with ``--robots planar``), ``--count`` seeded targets (50 by
 default), each reachable by construction: a joint goal drawn uniformly in the search box,
 the kinematic LP's optimum to it (or, when that breaks a dynamic limit, the baseline
 straight path) kept only if it meets every limit, and its end pose in the inertial frame
@@ -22,14 +22,17 @@ for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse  # noqa: E402
 import statistics  # noqa: E402
+import sys  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
 from dataclasses import dataclass  # noqa: E402
 from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
 import pinocchio as pin  # noqa: E402
 
+from bench import store  # noqa: E402
 from jerkplan import api  # noqa: E402
 from jerkplan.bound.lp import kinematic_bound  # noqa: E402
 from jerkplan.errors import InputError  # noqa: E402
@@ -121,43 +124,92 @@ def _target(name: str, text: str, folder: Path, rng: np.random.Generator) -> Tar
     raise RuntimeError(f"no feasible joint motion in {DRAWS} draws for {name}")
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+NAME = "bench.bench_reach"
+
+
+def measure(robots: list[str], count: int, seed: int) -> dict[str, Any]:
+    """Per robot, ``count`` seeded reachable targets solved with jerkplan's defaults: one
+    row per target (status, wall and CPU seconds, objective, the known motion's objective)."""
+    runs: dict[str, list[dict[str, Any]]] = {}
+    for name in robots:
+        text = CONFIGS[name].read_text()
+        rng = np.random.default_rng(seed)
+        rows: list[dict[str, Any]] = []
+        with tempfile.TemporaryDirectory() as tmp:
+            folder = Path(tmp)
+            for i in range(count):
+                target = _target(name, text, folder, rng)
+                problem = api.load_problem(_with_goal(text, target.goal, folder, "reach.yaml"))
+                started, cpu_started = time.perf_counter(), time.process_time()
+                solution = api.solve(problem)
+                row = {
+                    "target": i,
+                    "goal": target.goal,
+                    "status": solution.status,
+                    "seconds": round(time.perf_counter() - started, 3),
+                    "cpu_seconds": round(time.process_time() - cpu_started, 3),
+                    "objective": float(solution.objective),
+                    "known": target.known,
+                }
+                rows.append(row)
+                print(
+                    f"{name} {i:2d}: {row['status']:10s} {row['seconds']:6.1f} s  objective "
+                    f"{row['objective']:.4g} (known {target.known:.4g})",
+                    file=sys.stderr,
+                    flush=True,
+                )
+        runs[name] = rows
+    return {
+        "count": count,
+        "seed": seed,
+        "configs": {n: _config_name(n) for n in robots},
+        "runs": runs,
+    }
+
+
+def _config_name(name: str) -> str:
+    return str(CONFIGS[name].relative_to(ROOT))
+
+
+def report(data: dict[str, Any]) -> str:
+    """The table: per robot, successes, solve times and the jerk against the known motion's."""
+    lines = [
+        f"{data['count']} seeded reachable targets per robot (seed {data['seed']}), each solved "
+        "by `jerkplan.solve` with the defaults; success: every limit held at every instant and "
+        "the end pose within its tolerance (1e-4 m, 1e-3 rad).",
+        "",
+        "| robot | config | successes | solve wall s, median (max) | CPU s, median "
+        "| jerk objective / known motion's, median (max) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for name, rows in data["runs"].items():
+        feasible = [row for row in rows if row["status"] == "feasible"]
+        ratios = [row["objective"] / row["known"] for row in feasible if row["known"] > 0]
+        wall = [row["seconds"] for row in rows]
+        cpu = [row["cpu_seconds"] for row in rows]
+        ratio = f"{statistics.median(ratios):.3f} ({max(ratios):.3f})" if ratios else "-"
+        lines.append(
+            f"| {name} | `{data['configs'][name]}` | {len(feasible)}/{len(rows)} | "
+            f"{statistics.median(wall):.1f} ({max(wall):.1f}) | {statistics.median(cpu):.1f} | "
+            f"{ratio} |"
+        )
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run (or ``--load``) and print the report; ``--save`` stores the run."""
+    parser = argparse.ArgumentParser(prog="python -m bench.bench_reach", description=__doc__)
     parser.add_argument("--count", type=int, default=50, help="targets per robot")
     parser.add_argument("--robots", nargs="+", default=["ur5", "panda"], choices=sorted(CONFIGS))
     parser.add_argument("--seed", type=int, default=0)
-    args = parser.parse_args()
-    print(f"load: {os.getloadavg()[0]:.2f} (1 min)")
-    for name in args.robots:
-        text = CONFIGS[name].read_text()
-        rng = np.random.default_rng(args.seed)
-        times, ratios, successes = [], [], 0
-        with tempfile.TemporaryDirectory() as tmp:
-            folder = Path(tmp)
-            for i in range(args.count):
-                target = _target(name, text, folder, rng)
-                problem = api.load_problem(_with_goal(text, target.goal, folder, "reach.yaml"))
-                started = time.perf_counter()
-                solution = api.solve(problem)
-                elapsed = time.perf_counter() - started
-                feasible = solution.status == "feasible"
-                successes += feasible
-                times.append(elapsed)
-                if feasible and target.known > 0:
-                    ratios.append(solution.objective / target.known)
-                print(
-                    f"{name} {i:2d}: {solution.status:10s} {elapsed:6.1f} s  objective "
-                    f"{solution.objective:.4g} (known {target.known:.4g})",
-                    flush=True,
-                )
-        ratio = statistics.median(ratios) if ratios else float("nan")
-        print(
-            f"{name}: {successes}/{args.count} feasible; solve time median "
-            f"{statistics.median(times):.1f} s, max {max(times):.1f} s; median jerk "
-            f"objective / known motion's {ratio:.3f}",
-            flush=True,
-        )
+    return store.run(
+        parser,
+        NAME,
+        lambda args: measure(list(args.robots), args.count, args.seed),
+        report,
+        argv,
+    )
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
