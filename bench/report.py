@@ -26,6 +26,7 @@ from bench import (
     bench_pareto,
     bench_proof,
     bench_quality,
+    bench_reach,
     bench_speed,
     bench_sweep,
     store,
@@ -149,6 +150,33 @@ than on the paper task, to keep the run short.""",
 The same on `bench/tasks/panda-light.yaml`, whose LP optimum breaks the base limits too:
 `solve` is within 0.1 % of the best known on every seed; pycma does not come within 1 % on
 any, the `cma` engine does on every seed.""",
+    ),
+    Section(
+        "reach-ur5.json",
+        "End-effector goals: reachable targets for a UR5 on a spacecraft",
+        _json(bench_reach.report, bench_reach.NAME),
+        """\
+Each target is the end pose, in the inertial frame, of a random joint motion that meets
+every limit of the config (so a solution is known to exist); the solve knows only the pose
+and searches the final joint positions with the knots. The base turns while the arm moves,
+so the pose reached depends on the whole path, not on the final joint angles alone. A ratio
+below 1 is a smoother motion than the one that made the target.""",
+    ),
+    Section(
+        "reach-panda.json",
+        "End-effector goals: reachable targets for a Panda on a spacecraft",
+        _json(bench_reach.report, bench_reach.NAME),
+        """\
+The same on the Panda (seven joints, one redundant: many final configurations reach one
+pose).""",
+    ),
+    Section(
+        "reach-planar.json",
+        "End-effector goals: reachable targets for the paper's planar robot",
+        _json(bench_reach.report, bench_reach.NAME),
+        """\
+The same on the paper's planar robot and limits, with a position in the plane and one angle
+as the target.""",
     ),
     Section(
         "cli.json",
