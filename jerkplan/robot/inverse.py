@@ -80,14 +80,23 @@ def _rotation_log(R: Array) -> Array:
     return np.asarray(factor[:, None] * skew)
 
 
-def _residuals(robot: Robot, target: PoseTarget, q_start: Array, q_end: Array) -> Array:
+def _base_rotations(robot: Robot, q_start: Array, q_end: Array, correction: Array | None) -> Array:
+    """The base rotations (B, 3, 3) of the model: the straight paths' to ``q_end`` (B, n),
+    turned by ``correction`` (3, 3) when given."""
+    rotations = straight_path_rotations(robot, q_start, q_end)
+    return rotations if correction is None else correction[None] @ rotations
+
+
+def _residuals(
+    robot: Robot, target: PoseTarget, q_start: Array, q_end: Array, correction: Array | None
+) -> Array:
     """Target minus reached, (B, r): the compared position axes, then (with an orientation)
     the rotation vector from reached to target, target frame axes."""
     if target.frame == "spacecraft":
         arm = arm_poses(robot, q_end)
         position, rotation = arm.ee_position, arm.ee_rotation
     else:
-        pose = end_pose(robot, q_start, q_end, straight_path_rotations(robot, q_start, q_end))
+        pose = end_pose(robot, q_start, q_end, _base_rotations(robot, q_start, q_end, correction))
         position, rotation = pose.position, pose.rotation
     parts = [target.position[target.axes][None, :] - position[:, target.axes]]
     if target.rotation is not None:
@@ -103,9 +112,16 @@ def solve_inverse(
     lower: Array,
     upper: Array,
     seed: int = 0,
+    *,
+    correction: Array | None = None,
+    initial: Array | None = None,
 ) -> InverseResult:
     """Final joint positions in the box [``lower``, ``upper``] (each (n,), finite) whose
     straight path from ``q_start`` (n,) reaches ``target`` (module docstring).
+
+    ``correction`` (3, 3) models a path that is not straight: its base rotation is taken as
+    ``correction`` times the straight path's (`jerkplan.planning.reach` fits it to a motion).
+    ``initial`` (n,): the only start, instead of ``q_start`` and the spread ones.
 
     Returns the reached solution closest to ``q_start`` (2-norm), or, when no start
     reaches the target, the one with the smallest normalised error.
@@ -113,8 +129,12 @@ def solve_inverse(
     q_start = np.asarray(q_start, dtype=np.float64)
     n = q_start.size
     rng = np.random.default_rng(seed)
-    X = np.concatenate(
-        [np.clip(q_start, lower, upper)[None], rng.uniform(lower, upper, (SPREAD_STARTS, n))]
+    X = (
+        np.concatenate(
+            [np.clip(q_start, lower, upper)[None], rng.uniform(lower, upper, (SPREAD_STARTS, n))]
+        )
+        if initial is None
+        else np.clip(np.asarray(initial, dtype=np.float64), lower, upper)[None]
     )
     K = X.shape[0]
     damping = np.full(K, 1e-2)
@@ -122,7 +142,7 @@ def solve_inverse(
     probes = np.concatenate([np.zeros((1, n)), _STEP * eye, -_STEP * eye])  # (2n+1, n)
     for _ in range(_ITERATIONS):
         candidates = (X[:, None, :] + probes[None]).reshape(-1, n)
-        r = _residuals(robot, target, q_start, candidates).reshape(K, 2 * n + 1, -1)
+        r = _residuals(robot, target, q_start, candidates, correction).reshape(K, 2 * n + 1, -1)
         value = r[:, 0]  # (K, r)
         J = -np.swapaxes(r[:, 1 : n + 1] - r[:, n + 1 :], 1, 2) / (2.0 * _STEP)  # (K, r, n)
         # Levenberg-Marquardt step, accepted where it lowers the residual
@@ -130,7 +150,7 @@ def solve_inverse(
         system = JT @ J + (damping[:, None, None] ** 2) * eye
         step = np.linalg.solve(system, (JT @ value[..., None]))[..., 0]
         trial = np.clip(X + step, lower, upper)
-        after = _residuals(robot, target, q_start, trial)
+        after = _residuals(robot, target, q_start, trial, correction)
         better = np.linalg.norm(after, axis=1) < np.linalg.norm(value, axis=1)
         X = np.where(better[:, None], trial, X)
         damping = np.where(better, np.maximum(damping / 3.0, 1e-6), damping * 4.0)
@@ -139,7 +159,7 @@ def solve_inverse(
     rotations = (
         np.broadcast_to(np.eye(3), (K, 3, 3))
         if target.frame == "spacecraft"
-        else straight_path_rotations(robot, q_start, X)
+        else _base_rotations(robot, q_start, X, correction)
     )
     errors = target_errors(robot, target, q_start, X, rotations)  # (K, 2)
     tolerance = np.array([target.position_tolerance, target.orientation_tolerance])
