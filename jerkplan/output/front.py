@@ -10,7 +10,9 @@ row, then one row per feasible non-dominated point, sorted by the first objectiv
   (``jerkplan.planning.objectives.UNITS``);
 - ``violation``: total normalised violation (0 on a feasible front);
 - ``q<k>_<j>``, ``v<k>_<j>``: the knots, position and velocity of joint ``<j>`` at
-  inter-knot ``k`` = 1..m.
+  inter-knot ``k`` = 1..m;
+- ``goal_q_<j>``: with an end-effector goal only, the final position of joint ``<j>`` the
+  point reaches the target with (the last n decision entries; a joint goal's file has none).
 
 When no point met every limit, the file holds one row, the least-violating point.
 The knee (:func:`jerkplan.ga.pareto.knee_index`) is written as ``<stem>.csv`` and
@@ -55,6 +57,17 @@ def knot_columns(joint_names: Sequence[str], n_knots: int) -> list[str]:
     ]
 
 
+def goal_columns(joint_names: Sequence[str]) -> list[str]:
+    """``goal_q_<j>``: an end-effector goal's final positions, the decision vector's last n."""
+    return [f"goal_q_{joint}" for joint in joint_names]
+
+
+def point_columns(joint_names: Sequence[str], n_knots: int, free_goal: bool) -> list[str]:
+    """The decision vector's columns: the knots, then the final positions of a free goal."""
+    goal = goal_columns(joint_names) if free_goal else []
+    return [*knot_columns(joint_names, n_knots), *goal]
+
+
 def roles(front: Front) -> list[str]:
     """The ``role`` column: knee and ends, per row."""
     labels: list[list[str]] = [[] for _ in range(front.x.shape[0])]
@@ -69,7 +82,7 @@ def front_csv_bytes(problem: Problem, front: Front) -> bytes:
     """The front CSV's content; see the module docstring."""
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
-    knots = knot_columns(problem.joint_names, problem.spline.n_knots)
+    knots = point_columns(problem.joint_names, problem.spline.n_knots, problem.spline.free_goal)
     writer.writerow(["point", "role", *front.kinds, "violation", *knots])
     for i, (role, values, violation, x) in enumerate(
         zip(roles(front), front.objectives, front.violation, front.x, strict=True)
@@ -121,7 +134,8 @@ def write_front(
 
 @dataclass(frozen=True)
 class FrontTable:
-    """A front CSV read back: objective kinds (M,), values (F, M), knots (F, D), roles (F,)."""
+    """A front CSV read back: objective kinds (M,), values (F, M), knots (F, D), roles (F,);
+    D = 2 m n, plus n final positions for an end-effector goal."""
 
     kinds: tuple[str, ...]
     objectives: FloatArray
@@ -137,8 +151,16 @@ def read_front(path: Path, problem: Problem) -> FrontTable:
     if not rows or not rows[0]:
         raise InputError("expected a header row, found an empty file", file=path)
     header, body = rows[0], rows[1:]
-    needed = knot_columns(problem.joint_names, problem.spline.n_knots)
+    free_goal = problem.spline.free_goal
+    needed = point_columns(problem.joint_names, problem.spline.n_knots, free_goal)
     missing = [c for c in ("point", "role", "violation", *needed) if c not in header]
+    if missing and free_goal and missing[0].startswith("goal_q_"):
+        raise InputError(
+            "expected the final positions of a front of this end-effector goal (goal_q_<j>, "
+            "written since fronts take end-effector goals), not found",
+            file=path,
+            field=missing[0],
+        )
     if missing:
         raise InputError(
             f"expected the column of a front of this problem ({len(needed)} knot columns for "

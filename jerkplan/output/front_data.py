@@ -93,14 +93,16 @@ def front_block(document: ResultFile, json_path: Path) -> FrontBlock:
 
 @dataclass(frozen=True)
 class FrontData:
-    """A Pareto front of F points in M objectives, with D = 2 m n knot values a point.
+    """A Pareto front of F points in M objectives, with D = 2 m n knot values a point (and n
+    final positions more for an end-effector goal, ``goal_q_<j>``).
 
     Attributes:
         csv_path: the front CSV (read, or written): ``<stem>-front.csv``.
         kinds: shape (M,), the objective kinds, the CSV's columns in order.
         objectives: shape (F, M), each point's objective values in their SI units.
         violation: shape (F,), each point's total normalised violation (0 on a feasible front).
-        knots: shape (F, D), each point's decision vector (``q1_<j>`` .. ``vm_<j>``).
+        knots: shape (F, D), each point's decision vector (``q1_<j>`` .. ``vm_<j>``, then
+            ``goal_q_<j>`` for an end-effector goal).
         roles: shape (F,), ``knee``, ``end:<kind>`` (``;``-joined) or empty.
         pick: the picked point's result (its CSV's columns and its result.json).
         block: the ``front`` block of ``pick``'s result.json.

@@ -113,6 +113,7 @@ def _spline(front: FrontData) -> KnotSpline:
         goal=state(task.goal),
         durations=np.array(task.durations, dtype=np.float64),
         samples_per_segment=config.sampling.per_segment,
+        free_goal=front.pick.document.knots.goal_q is not None,
     )
 
 

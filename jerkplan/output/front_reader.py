@@ -2,11 +2,12 @@
 
 A front solve writes three files (docs/formats.md, "Fronts"): ``<stem>-front.csv`` (one row a
 point: ``point``, ``role``, one column per objective, ``violation``, the knots ``q1_<j>`` ..
-``vm_<j>``), and the picked point (the knee by default) as ``<stem>.csv`` and ``<stem>.json``,
-whose ``front`` block names the objectives, the knee and the ends. :func:`read_front_result`
-reads the three and checks them against each other once, so that the figures can trust them:
-a file that does not fit raises :class:`~jerkplan.errors.InputError` naming the file, the
-line where it can, and the column or the result.json field.
+``vm_<j>``, an end-effector goal's final positions ``goal_q_<j>``), and the picked point (the
+knee by default) as ``<stem>.csv`` and ``<stem>.json``, whose ``front`` block names the
+objectives, the knee and the ends. :func:`read_front_result` reads the three and checks them
+against each other once, so that the figures can trust them: a file that does not fit raises
+:class:`~jerkplan.errors.InputError` naming the file, the line where it can, and the column or
+the result.json field.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from jerkplan.errors import InputError
-from jerkplan.output.front import knot_columns
+from jerkplan.output.front import point_columns
 from jerkplan.output.front_data import FrontBlock, FrontData, front_block
 from jerkplan.output.paths import summary_path
 from jerkplan.output.result_data import FloatArray
@@ -90,7 +91,8 @@ def read_front_result(front_csv: Path) -> FrontData:
     pick = read_result(csv_path)
     assert pick.document is not None  # the JSON is there, read_result has read it
     block = front_block(pick.document, json_path)
-    knots = knot_columns(pick.document.joint_names, pick.document.config.task.knots)
+    free_goal = pick.document.knots.goal_q is not None  # an end-effector goal's front
+    knots = point_columns(pick.document.joint_names, pick.document.config.task.knots, free_goal)
     numeric = ["point", *block.objectives, "violation", *knots]
     header, rows, lines = read_table(front_csv, "front CSV")
     index = _columns(front_csv, header, ["role", *numeric])
@@ -129,7 +131,8 @@ def _columns(path: Path, header: list[str], needed: list[str]) -> dict[str, int]
         if count == 0:
             raise InputError(
                 "column missing: a front CSV of this result has point, role, its objectives, "
-                "violation and the knots q1_<j> .. vm_<j> of its joints",
+                "violation and the knots q1_<j> .. vm_<j> of its joints (and goal_q_<j> "
+                "for an end-effector goal)",
                 file=path,
                 line=1,
                 field=name,

@@ -5,8 +5,12 @@ ways, every evaluation counted: the initial population holds the baseline, the L
 the jerk objective (when one is listed) and, for each objective that is not a jerk kind,
 the best of a short single-objective run (the ``default`` preset's DE, a tenth of the
 budget each); after the front run, the jerk end is polished (a short SLP, `END_POLISH`,
-every limit kept) and merged back. The ``nsga2`` preset gets none of this (Deb et al. 2002
-as published, for a like-for-like comparison) and starts from a random population.
+every limit kept) and merged back. With an end-effector target (a goal or Cartesian vias)
+the one-objective solve's start (`jerkplan.planning.reach.reach_start`: a motion restored to
+the target) joins the initial population and the seeding runs' start, since the GA's
+variation seldom lands within a target's tolerance. The ``nsga2`` preset gets none of this
+(Deb et al. 2002 as published, for a like-for-like comparison) and starts from a random
+population.
 
 The GA judges its populations as a single-objective solve's GA does (limits and peak
 objectives by the `Screen` rule, never below their peaks between the samples); the front it
@@ -36,6 +40,7 @@ from jerkplan.local import PolishSettings, polish
 from jerkplan.local.budget import Budget
 from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.planning.outcome import Front, SolveOutcome, summary_reference
+from jerkplan.planning.reach import reach_start
 from jerkplan.planning.solve import ObjectiveColumn, SolveOptions, effective_settings
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots
@@ -84,8 +89,10 @@ def _seed_run(
     settings: GASettings,
     problem: Problem,
     limits: _Limits,
+    start: FloatArray | None = None,
 ) -> FloatArray:
-    """Best knots of a short single-objective DE run on objective ``column``, shape (D,)."""
+    """Best knots of a short single-objective DE run on objective ``column``, shape (D,),
+    from the baseline (and ``start``, (D,), an end-effector target's, when given)."""
     budget = max(int(SEED_SHARE * settings.budget), _SEED_POPULATION)
     population = _SEED_POPULATION
     generations = max(2, 1 + (budget - population) // population)
@@ -98,9 +105,11 @@ def _seed_run(
         problem.search_upper,
         seed_settings,
         seed=settings.seed + 1 + column,
-        initial=np.clip(baseline_knots(problem.spline), problem.search_lower, problem.search_upper)[
-            None, :
-        ],
+        initial=np.clip(
+            np.array([baseline_knots(problem.spline), *([] if start is None else [start])]),
+            problem.search_lower,
+            problem.search_upper,
+        ),
         deadline=limits.deadline,
         max_evaluations=limits.evaluations_left(keep=settings.population),
     )
@@ -153,16 +162,26 @@ def solve_front(
     seeds: list[FloatArray] = [np.clip(baseline_knots(problem.spline), lower, upper)]
     seeded: list[str] = []
     result: SearchResult | None = None
+    reach_evaluations = 0  # the restoration of an end-effector target's start
+    aimed = None
     try:
         if helped and not interrupted:
             seeded.append("baseline")
             if has_jerk and bound.x is not None and not options.force_search:
                 seeds.append(np.clip(bound.x, lower, upper))
                 seeded.append(f"{problem.objective} (LP optimum)")
+            # an end-effector target: start where it is met, the seed runs too (`reach_start`)
+            if options.knots is None:
+                aimed = reach_start(problem, limits.budget())
+            if aimed is not None:
+                reach_evaluations += aimed.evaluations
+                seeds.append(aimed.x)
+                seeded.append("reach-start")
             for m, kind in enumerate(kinds):
                 left = limits.evaluations_left(keep=settings.population)
                 if kind not in JERK_OBJECTIVES and (left is None or left >= _SEED_POPULATION):
-                    seeds.append(_seed_run(fitness, m, settings, problem, limits))
+                    start = None if aimed is None else aimed.x
+                    seeds.append(_seed_run(fitness, m, settings, problem, limits, start))
                     seeded.append(kind)
         if options.knots is not None:
             if not helped:  # the warm start alone, not the baseline
@@ -248,7 +267,7 @@ def solve_front(
         certified=False,
         interrupted=interrupted,
         source="front",
-        evaluations=fitness.evaluations + polish_evaluations,
+        evaluations=fitness.evaluations + polish_evaluations + reach_evaluations,
         stop_reason="interrupted" if result is None or interrupted else str(result.stop_reason),
         front=front,
     )

@@ -429,14 +429,6 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
             exc.message, file=path, line=document.line_of(where), field=exc.field
         ) from None
     listed = not (isinstance(raw.objective, str) and raw.objective in JERK_OBJECTIVES)
-    if len(raw.objective_kinds) > 1 and raw.task.goal.end_effector is not None:
-        raise InputError(
-            "an end-effector goal takes one objective for now (a front's files hold the "
-            "inter-knots only, not the final positions searched for)",
-            file=path,
-            line=document.line_of(("objective",)),
-            field="objective",
-        )
     # a jerk-time front is made of one-objective solves, which may stop at a target
     front = len(raw.objective_kinds) > 1 and TIME_OBJECTIVE not in raw.objective_kinds
     for name in ("target", "target_gap"):

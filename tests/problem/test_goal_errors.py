@@ -70,10 +70,11 @@ def test_a_joint_goal_beyond_a_full_turn_hints_at_radians(tmp_path: Path) -> Non
     assert done.returncode == 2 and "radians" not in message
 
 
-def test_an_end_effector_goal_with_a_front_is_exit_2(tmp_path: Path) -> None:
+def test_an_end_effector_goal_with_a_front_is_no_longer_refused(tmp_path: Path) -> None:
     text = (ROOT / "configs" / "ur5-reach.yaml").read_text()
     path = tmp_path / "front.yaml"
-    path.write_text(text.replace("objective: segment-peak-sum", "objective: [peak, effort]"))
+    front = text.replace("objective: segment-peak-sum", "objective: [peak, effort]")
+    path.write_text(front.replace("  preset: default\n", ""))  # its target_gap: no front's
     done = subprocess.run(
         [sys.executable, "-m", "jerkplan", "validate", str(path)],
         capture_output=True,
@@ -82,5 +83,5 @@ def test_an_end_effector_goal_with_a_front_is_exit_2(tmp_path: Path) -> None:
         timeout=120,
     )
     message = done.stdout + done.stderr
-    assert done.returncode == 2, message
-    assert "objective" in message and "one objective" in message
+    assert done.returncode == 0, message
+    assert "effort" in message
