@@ -51,10 +51,11 @@ def at_rest(problem: Problem) -> bool:
 
 def scale_knots(problem: Problem, x: FloatArray, s: float) -> FloatArray:
     """Knots ``x`` (shape (D,)) of ``problem`` after scaling time by ``s``: positions kept,
-    velocities divided by ``s`` (the same path when start and goal are at rest)."""
+    velocities divided by ``s`` (the same path when start and goal are at rest; an
+    end-effector goal's final positions, the last n entries, kept too)."""
     half = problem.spline.n_knots * problem.spline.n_joints
     scaled = np.array(x, dtype=np.float64)
-    scaled[half:] /= s
+    scaled[half : 2 * half] /= s
     return scaled
 
 

@@ -20,6 +20,12 @@ The answer is then solved once more at the upper bound with the jerk objective (
 tie-breaker: the least jerk found at the shortest T), warm-started with the shortest motion,
 which stays the answer if that solve finds nothing better.
 
+With an end-effector goal, whose target the kinematic programme relaxes (its path stays
+still, at every total: `jerkplan.planning.reach_time`), there is no bracket, and step 3
+starts with a solve at the largest total (from the reach start, `jerkplan.planning.reach`),
+time-scaled down: scaling keeps the path, so the end pose, and the final positions stay the
+inner problem's decisions.
+
 Without rest at the start or goal, time scaling changes the boundary states: no scaling,
 the solves go up from the kinematic ``upper`` by `GROWTH` until one is feasible, and the
 kinematic ``lower`` is reported as not certified.
@@ -45,6 +51,7 @@ from jerkplan.planning.durations import (
     shortest_scaling,
 )
 from jerkplan.planning.outcome import SolveOutcome
+from jerkplan.planning.reach_time import relaxed_bracket
 from jerkplan.planning.solve import SolveOptions, solve_problem
 from jerkplan.problem.free_durations import FreeDurations
 from jerkplan.problem.model import FloatArray, Problem
@@ -224,14 +231,17 @@ def shortest_motion(
     fractions = np.asarray(fractions, dtype=np.float64)
     low, high = free.total_min, free.total_max
     top = at_durations(problem, high * fractions)
-    kinematic = shortest_duration(top)
+    # an end-effector goal: the LP relaxes it (no bracket, its path no start); the first
+    # solve is at the largest total, from the reach start, and time scaling keeps its end pose
+    targets = problem.spline.free_goal
+    kinematic = relaxed_bracket(top, fractions, low) if targets else shortest_duration(top)
     dynamic = problem.limits.needs_dynamics
     scalable = at_rest(top)
     certified = kinematic.certified and scalable
     steps: list[Step] = []
     if kinematic.lower > 0.0:
         steps.append(Step(kinematic.lower, False, "lp"))
-    if kinematic.upper is not None:
+    if kinematic.upper is not None and not targets:  # a target's bracket solved no LP
         steps.append(Step(kinematic.upper, not dynamic, "lp"))
     solves = judgements = evaluations = 0
 
@@ -282,7 +292,7 @@ def shortest_motion(
     # the first upper bound: the LP's path, time-scaled until every limit holds
     best: tuple[float, FloatArray] | None = None
     below = max(kinematic.lower, 0.0)
-    if scalable:
+    if scalable and not targets:
         s_high = high / start
         at_high = at_durations(problem, high * fractions)
         x_high = scale_knots(top, x0, s_high)
@@ -293,8 +303,8 @@ def shortest_motion(
             best = (s * high, scale_knots(top, x_high, s))
             steps.append(Step(best[0], True, "scaled"))
     failed: float | None = None
-    candidate = start
-    guess: FloatArray | None = x0
+    candidate = high if targets else start
+    guess: FloatArray | None = None if targets else x0
     while solves < MAX_SOLVES and not budget.spent():
         if best is not None:
             if best[0] - max(below, low) <= RELATIVE_TOLERANCE * best[0] or best[0] <= low:

@@ -40,6 +40,7 @@ from jerkplan.problem.schema import (
     TaskBlock,
 )
 from jerkplan.problem.schema_errors import format_field, validation_error
+from jerkplan.problem.target_durations import target_durations_trouble
 from jerkplan.problem.values import (
     MAX_SEGMENT_S,
     MIN_SEGMENT_S,
@@ -450,12 +451,9 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         if isinstance(raw.task.durations, FreeDurationsBlock)
         else None
     )
-    if free is not None and (target is not None or raw.task.via):
-        raise resolver.error(
-            ("task", "durations"),
-            "expected fixed durations with an end-effector goal or via-points (free durations "
-            "move the knot times and the outer search keeps the goal's joint positions)",
-        )
+    trouble = target_durations_trouble(free, target is not None, bool(raw.task.via))
+    if trouble is not None:
+        raise resolver.error(*trouble)
     trouble = check_time_objectives(raw.objective_kinds, free)
     if trouble is not None:
         where, message = trouble
