@@ -11,10 +11,13 @@ so the end pose and the final positions).
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from jerkplan.bound.shortest import ShortestDuration
 from jerkplan.planning.durations import at_rest
+from jerkplan.planning.pinned_durations import DurationMap
 from jerkplan.problem.model import FloatArray, Problem
 
 
@@ -30,3 +33,32 @@ def relaxed_bracket(problem: Problem, fractions: FloatArray, smallest: float) ->
         certified=at_rest(problem),
         programmes=0,
     )
+
+
+def unbracketed(goal_pose: bool, durations: DurationMap) -> dict[str, Any]:
+    """The ``time`` block's keys of a search without a bracket (an end-effector goal or vias
+    pinning knot times): its ``lower_bound`` (0, no programme solved, and why) and, with
+    vias, ``pinned`` (the durations' map: the pinned segments' ``offset`` and ``slope``)."""
+    why = []
+    if goal_pose:
+        why.append("the programme relaxes the end-effector goal (staying still meets it)")
+    if durations.pinned:
+        why.append("vias pin their knots' times, so the segments do not scale with the total")
+    block: dict[str, Any] = {
+        "lower_bound": {
+            "value": 0.0,
+            "certified": True,
+            "limits": "kinematic (q, v, a, jerk)",
+            "meaning": "no total excluded, no programme solved: " + "; ".join(why),
+        }
+    }
+    if durations.pinned:
+        assert durations.offset is not None and durations.slope is not None
+        block["pinned"] = {
+            "offset": durations.offset.tolist(),
+            "slope": durations.slope.tolist(),
+            "smallest": durations.smallest,
+            "meaning": "durations at total T: offset + T slope (s); the segments before the "
+            "last via keep their nominal durations",
+        }
+    return block

@@ -24,7 +24,10 @@ With an end-effector goal, whose target the kinematic programme relaxes (its pat
 still, at every total: `jerkplan.planning.reach_time`), there is no bracket, and step 3
 starts with a solve at the largest total (from the reach start, `jerkplan.planning.reach`),
 time-scaled down: scaling keeps the path, so the end pose, and the final positions stay the
-inner problem's decisions.
+inner problem's decisions. With via-points, which pin their knots' times
+(`jerkplan.planning.pinned_durations`: the segments after the last via share what is left),
+there is no bracket and no scaling either: the first solve is at the largest total, then T is
+bisected by solves.
 
 Without rest at the start or goal, time scaling changes the boundary states: no scaling,
 the solves go up from the kinematic ``upper`` by `GROWTH` until one is feasible, and the
@@ -51,7 +54,8 @@ from jerkplan.planning.durations import (
     shortest_scaling,
 )
 from jerkplan.planning.outcome import SolveOutcome
-from jerkplan.planning.reach_time import relaxed_bracket
+from jerkplan.planning.pinned_durations import duration_map
+from jerkplan.planning.reach_time import relaxed_bracket, unbracketed
 from jerkplan.planning.solve import SolveOptions, solve_problem
 from jerkplan.problem.free_durations import FreeDurations
 from jerkplan.problem.model import FloatArray, Problem
@@ -122,7 +126,7 @@ class ShortestMotion:
         total = self.upper
         return {
             "total": total,
-            "durations": None if total is None else (total * self.fractions).tolist(),
+            "durations": None if total is None else self.problem.spline.durations.tolist(),
             "split": split,
             "fractions": self.fractions.tolist(),
             "upper_bound": {
@@ -229,14 +233,16 @@ def shortest_motion(
     (m+1,) at which a motion meets every limit, and that motion (module docstring)."""
     budget = options if isinstance(options, OuterBudget) else OuterBudget(options)
     fractions = np.asarray(fractions, dtype=np.float64)
-    low, high = free.total_min, free.total_max
-    top = at_durations(problem, high * fractions)
+    durations = duration_map(problem, free, fractions)  # vias pin their knots' times
+    low, high = durations.smallest, free.total_max
+    top = at_durations(problem, durations(high))
     # an end-effector goal: the LP relaxes it (no bracket, its path no start); the first
     # solve is at the largest total, from the reach start, and time scaling keeps its end pose
-    targets = problem.spline.free_goal
+    # (vias: the pinned segments do not scale, the bracket's family is not theirs)
+    targets = problem.spline.free_goal or durations.pinned
     kinematic = relaxed_bracket(top, fractions, low) if targets else shortest_duration(top)
     dynamic = problem.limits.needs_dynamics
-    scalable = at_rest(top)
+    scalable = at_rest(top) and not durations.pinned
     certified = kinematic.certified and scalable
     steps: list[Step] = []
     if kinematic.lower > 0.0:
@@ -253,7 +259,7 @@ def shortest_motion(
     ) -> ShortestMotion:
         nonlocal solves, evaluations
         total = high if upper is None else upper
-        at = at_durations(problem, total * fractions)
+        at = at_durations(problem, durations(total))
         tie = None
         if budget.interrupted is not None:  # no tie-breaker: the best so far, as it is
             outcome = budget.interrupted
@@ -276,6 +282,7 @@ def shortest_motion(
             lower_certified=certified, kinematic=kinematic, fractions=fractions,
             dynamic=dynamic, search_failed=failed, outcome=outcome, steps=tuple(steps),
             solves=solves, judgements=judgements, tie_breaker=tie, evaluations=evaluations,
+            extra=unbracketed(problem.spline.free_goal, durations) if targets else {},
         )  # fmt: skip
 
     if kinematic.upper is None or kinematic.lower >= high:
@@ -286,7 +293,7 @@ def shortest_motion(
         x0 = scale_knots(top, x0, start / kinematic.upper) if scalable else None
     if x0 is None:
         x0 = np.clip(baseline_knots(top.spline), top.search_lower, top.search_upper)
-    if not dynamic:
+    if not dynamic and not targets:  # (without a bracket, every total is solved for)
         return finish(start, x0, None)
 
     # the first upper bound: the LP's path, time-scaled until every limit holds
@@ -294,7 +301,7 @@ def shortest_motion(
     below = max(kinematic.lower, 0.0)
     if scalable and not targets:
         s_high = high / start
-        at_high = at_durations(problem, high * fractions)
+        at_high = at_durations(problem, durations(high))
         x_high = scale_knots(top, x0, s_high)
         judgements += 1
         if bool(judge(at_high, x_high[None, :])[0]):
@@ -311,7 +318,7 @@ def shortest_motion(
                 break
             candidate = 0.5 * (max(below, low) + best[0])
             guess = scale_knots(top, best[1], candidate / best[0]) if scalable else best[1]
-        at = at_durations(problem, candidate * fractions)
+        at = at_durations(problem, durations(candidate))
         outcome, feasible = _solve(at, budget, guess, on_generation)
         solves += 1
         evaluations += outcome.evaluations

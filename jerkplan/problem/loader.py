@@ -451,7 +451,8 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         if isinstance(raw.task.durations, FreeDurationsBlock)
         else None
     )
-    trouble = target_durations_trouble(free, target is not None, bool(raw.task.via))
+    time_front = len(raw.objective_kinds) > 1 and TIME_OBJECTIVE in raw.objective_kinds
+    trouble = target_durations_trouble(free, target is not None, bool(raw.task.via), time_front)
     if trouble is not None:
         raise resolver.error(*trouble)
     trouble = check_time_objectives(raw.objective_kinds, free)

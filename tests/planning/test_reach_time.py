@@ -60,12 +60,14 @@ def test_time_scaling_keeps_a_reach_motions_end_pose_and_final_positions(
 def test_objective_time_reaches_the_target_no_slower_than_the_even_split(
     tmp_path: Path,
 ) -> None:
-    fixed = jerkplan.solve(jerkplan.load_problem(_reach(tmp_path, "[2, 2, 2]", "segment-peak-sum")))
+    # without the polish (each solve restores its start instead): a minute, not three
+    fixed_problem = jerkplan.load_problem(_reach(tmp_path, "[2, 2, 2]", "segment-peak-sum"))
+    fixed = jerkplan.solve(fixed_problem, polish=False)
     assert fixed.status == "feasible"  # the fixed even split of 6 s is feasible
     problem = jerkplan.load_problem(
         _reach(tmp_path, "{total: {min: 1.5, max: 6}, split: even}", "time")
     )
-    solution = jerkplan.solve(problem)
+    solution = jerkplan.solve(problem, polish=False)
     assert solution.status == "feasible"
     total = solution.extra["objective"]["value"]
     assert total <= 6.0  # at most the even split's total, found feasible above
@@ -88,7 +90,7 @@ def test_objective_time_reaches_the_target_no_slower_than_the_even_split(
     assert solution.extra["time"]["lower_bound"]["value"] == 0.0
 
 
-def test_a_free_split_or_vias_with_free_durations_and_a_target_are_exit_2(
+def test_a_free_split_with_a_target_or_vias_and_a_time_front_with_vias_are_exit_2(
     tmp_path: Path,
 ) -> None:
     free = _reach(tmp_path, "{total: {min: 1.5, max: 6}, split: free}", "time")
@@ -97,8 +99,15 @@ def test_a_free_split_or_vias_with_free_durations_and_a_target_are_exit_2(
     assert caught.value.field == "task.durations.split"
     assert "end-effector goal" in caught.value.message
     via = '  via: [{time: 2.0, q: ["pi/6", "pi/6"]}]\n'
-    vias = _reach(tmp_path, "{total: {min: 1.5, max: 6}, split: even}", "time", via)
+    vias = _reach(tmp_path, "{total: {min: 1.5, max: 6}, split: free}", "time", via)
     with pytest.raises(InputError) as caught:
         jerkplan.load_problem(vias)
-    assert caught.value.field == "task.durations"
+    assert caught.value.field == "task.durations.split"
+    assert "via" in caught.value.message
+    front = _reach(
+        tmp_path, "{total: {min: 1.5, max: 6}, split: even}", "[segment-peak-sum, time]", via
+    )
+    with pytest.raises(InputError) as caught:
+        jerkplan.load_problem(front)
+    assert caught.value.field == "objective"
     assert "via" in caught.value.message
