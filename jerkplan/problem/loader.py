@@ -40,6 +40,7 @@ from jerkplan.problem.schema import (
     TaskBlock,
 )
 from jerkplan.problem.schema_errors import format_field, validation_error
+from jerkplan.problem.target_durations import target_durations_trouble
 from jerkplan.problem.values import (
     MAX_SEGMENT_S,
     MIN_SEGMENT_S,
@@ -429,14 +430,6 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
             exc.message, file=path, line=document.line_of(where), field=exc.field
         ) from None
     listed = not (isinstance(raw.objective, str) and raw.objective in JERK_OBJECTIVES)
-    if len(raw.objective_kinds) > 1 and raw.task.goal.end_effector is not None:
-        raise InputError(
-            "an end-effector goal takes one objective for now (a front's files hold the "
-            "inter-knots only, not the final positions searched for)",
-            file=path,
-            line=document.line_of(("objective",)),
-            field="objective",
-        )
     # a jerk-time front is made of one-objective solves, which may stop at a target
     front = len(raw.objective_kinds) > 1 and TIME_OBJECTIVE not in raw.objective_kinds
     for name in ("target", "target_gap"):
@@ -458,12 +451,10 @@ def _resolve(path: Path, document: YamlDocument, overrides: Sequence[Override]) 
         if isinstance(raw.task.durations, FreeDurationsBlock)
         else None
     )
-    if free is not None and (target is not None or raw.task.via):
-        raise resolver.error(
-            ("task", "durations"),
-            "expected fixed durations with an end-effector goal or via-points (free durations "
-            "move the knot times and the outer search keeps the goal's joint positions)",
-        )
+    time_front = len(raw.objective_kinds) > 1 and TIME_OBJECTIVE in raw.objective_kinds
+    trouble = target_durations_trouble(free, target is not None, bool(raw.task.via), time_front)
+    if trouble is not None:
+        raise resolver.error(*trouble)
     trouble = check_time_objectives(raw.objective_kinds, free)
     if trouble is not None:
         where, message = trouble
