@@ -350,6 +350,7 @@ def _options(
     time_limit: float | None,
     max_evaluations: int | None,
     knots: str | Path | None,
+    prove: bool = True,
 ) -> SolveOptions:
     """`solve`'s keywords as `SolveOptions`, the knots file read."""
     return SolveOptions(
@@ -361,6 +362,7 @@ def _options(
         time_limit=time_limit,
         max_evaluations=max_evaluations,
         knots=None if knots is None else load_knots(Path(knots), problem),
+        prove=prove,
     )
 
 
@@ -418,6 +420,7 @@ def solve(
     max_evaluations: int | None = None,
     knots: str | Path | None = None,
     on_generation: OnGeneration | None = None,
+    prove: bool = True,
 ) -> Solution:
     """Bound, search, polish and certify, as ``jerkplan solve``; None keeps the file's value.
 
@@ -426,12 +429,14 @@ def solve(
     ``max_evaluations`` stop the solve early (see `SolveOptions`); ``force_search`` runs the
     search even when the LP optimum is certified (and leaves it out of a front's seeds);
     ``knots``, a knots file (as for `evaluate`, or a result.json), warm-starts it.
-    ``on_generation`` is called after every generation (`OnGeneration`).
+    ``on_generation`` is called after every generation (`OnGeneration`). ``prove``: run the
+    branch and bound beside the search where the rule allows (`jerkplan.planning.proving`),
+    stopping it at ``proven-gap``; False runs none.
     """
     started = time.perf_counter()
     options = _options(
         problem, seed, generations, population, polish, force_search, time_limit,
-        max_evaluations, knots,
+        max_evaluations, knots, prove,
     )  # fmt: skip
     if TIME_OBJECTIVE in problem.objectives:
         timed = solve_time(problem, options, on_generation)
@@ -442,8 +447,9 @@ def solve(
     cache = JudgementCache(problem)
     outcome = _solve(problem, options, on_generation, cache)
     solution = Solution(
-        problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache
-    )
+        problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache,
+        proof=outcome.proof,
+    )  # fmt: skip
     if outcome.front is not None or outcome.interrupted:
         return solution
     if outcome.kinematically_infeasible:  # which kinematic limits, and from what total

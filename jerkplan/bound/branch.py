@@ -306,41 +306,23 @@ class BranchAndBound:
             tolerance: relative gap to stop at.
             max_nodes: boxes bounded at most.
         """
+        tree = Tree(self, tolerance)
+        tree.expand(incumbent, max_nodes)
+        return tree.proof()
+
+    def root(self, incumbent: float) -> _Node | None:
+        """The root node: the search box shrunk to the knots that can beat ``incumbent``
+        (`ROOT_ROUNDS`), bounded; None when no knots can."""
         lo = np.asarray(self.program.lower, dtype=np.float64)
         hi = np.asarray(self.program.upper, dtype=np.float64)
         self.root_width = np.maximum(hi - lo, 1e-300)
-        relaxed = relaxed_limits(self.problem)
-        target = incumbent * (1.0 - tolerance)
-        pruned = np.inf
         for _ in range(ROOT_ROUNDS):
             rows = self._rows(lo, hi)
             box = self.tightener.box(lo, hi, incumbent, None if rows is None else (rows.A, rows.b))
             if box is None:
-                return self._proof(incumbent, incumbent, tolerance, 0, 0, relaxed)
+                return None
             lo, hi = box
-        root = self._bound(lo, hi, None, None, incumbent)
-        nodes = 1
-        counter = 0
-        heap: list[tuple[float, int, _Node]] = []
-        if root.value < target:
-            heap.append((root.value, counter, root))
-        else:
-            pruned = min(pruned, root.value)
-        while heap and nodes < max_nodes:
-            if heap[0][0] >= target:
-                break
-            value, _, node = heapq.heappop(heap)
-            for child_lo, child_hi, local, enforced in self._children(node):
-                child = self._bound(child_lo, child_hi, local, node.points, incumbent, enforced)
-                nodes += 1
-                child.value = max(child.value, value)  # a child's box is inside its parent's
-                if child.value >= target:
-                    pruned = min(pruned, child.value)
-                    continue
-                counter += 1
-                heapq.heappush(heap, (child.value, counter, child))
-        bound = min(pruned, heap[0][0] if heap else np.inf, incumbent)
-        return self._proof(bound, incumbent, tolerance, nodes, len(heap), relaxed)
+        return self._bound(lo, hi, None, None, incumbent)
 
     @staticmethod
     def _proof(
@@ -353,3 +335,96 @@ class BranchAndBound:
     ) -> Proof:
         gap = max(0.0, (incumbent - bound) / incumbent) if incumbent > 0 else 0.0
         return Proof(bound, incumbent, gap, tolerance, nodes, open_nodes, gap <= tolerance, relaxed)
+
+
+class Tree:
+    """A branch and bound that can be resumed: `expand` bounds more nodes against the best
+    incumbent given so far (a lower incumbent prunes more; the bounds of nodes bounded
+    against a higher one stay valid, their boxes holding every knot that beats it).
+
+    Nodes pruned by the incumbent are parked, not dropped: when a lower incumbent lowers the
+    pruning target below a parked node's bound, the node is open again.
+    """
+
+    def __init__(self, branch: BranchAndBound, tolerance: float = DEFAULT_TOLERANCE) -> None:
+        self.branch = branch
+        self.tolerance = tolerance
+        self.incumbent = np.inf
+        self.nodes = 0
+        self.started = False
+        self.heap: list[tuple[float, int, _Node]] = []
+        self.parked: list[tuple[float, int, _Node]] = []
+        self.counter = 0
+
+    @property
+    def target(self) -> float:
+        """The bound at or above which a node is pruned: incumbent x (1 - tolerance)."""
+        return self.incumbent * (1.0 - self.tolerance)
+
+    def _keep(self, node: _Node) -> None:
+        """Open ``node``, or park it when the incumbent prunes it (drop it when infeasible)."""
+        self.counter += 1
+        if node.value < self.target:
+            heapq.heappush(self.heap, (node.value, self.counter, node))
+        elif np.isfinite(node.value):
+            heapq.heappush(self.parked, (node.value, self.counter, node))
+
+    def expand(self, incumbent: float, until: int) -> None:
+        """Bound nodes, least bound first, against ``incumbent`` (a feasible objective, or a
+        higher one than before: the least is kept) until the gap is within the tolerance, no
+        node is open or ``until`` nodes have been bounded in all (a pair of children may
+        take it one past)."""
+        self.incumbent = min(self.incumbent, incumbent)
+        if not np.isfinite(self.incumbent):
+            return
+        if not self.started:
+            self.started = True
+            root = self.branch.root(self.incumbent)
+            if root is None:
+                return
+            self.nodes = 1
+            self._keep(root)
+        target = self.target
+        while self.parked and self.parked[0][0] < target:
+            heapq.heappush(self.heap, heapq.heappop(self.parked))
+        while self.heap and self.nodes < until:
+            if self.heap[0][0] >= target:
+                break
+            value, _, node = heapq.heappop(self.heap)
+            for child_lo, child_hi, local, enforced in self.branch._children(node):
+                child = self.branch._bound(
+                    child_lo, child_hi, local, node.points, self.incumbent, enforced
+                )
+                self.nodes += 1
+                child.value = max(child.value, value)  # a child's box is inside its parent's
+                self._keep(child)
+
+    @property
+    def bound(self) -> float:
+        """The proven lower bound: the least bound of the open and parked nodes, at most the
+        incumbent (no node left: none beats it)."""
+        least = min(
+            self.parked[0][0] if self.parked else np.inf,
+            self.heap[0][0] if self.heap else np.inf,
+            self.incumbent,
+        )
+        return float(least)
+
+    @property
+    def proven(self) -> bool:
+        """Whether the gap to the incumbent is within the tolerance."""
+        return self.started and self.proof().proven
+
+    def proof(self, incumbent: float | None = None) -> Proof:
+        """The proof against ``incumbent`` (default: the best given to `expand`; a lower
+        feasible objective found since caps the bound)."""
+        reference = self.incumbent if incumbent is None else min(incumbent, self.incumbent)
+        bound = min(self.bound, reference)
+        return BranchAndBound._proof(
+            bound,
+            reference,
+            self.tolerance,
+            self.nodes,
+            len(self.heap),
+            relaxed_limits(self.branch.problem),
+        )

@@ -211,6 +211,7 @@ _STOP_TEXT = {
     "kinematically-infeasible": "no knots meet the kinematic limits (no search)",
     "target-gap": "within ga.target_gap of the certified lower bound",
     "target": "reached ga.target",
+    "proven-gap": "the branch and bound proved the result within its tolerance of the optimum",
     "stall": "no improvement for ga.stall_generations generations or ga.stall_evaluations "
     "evaluations",
     "hypervolume-stall": "the front's hypervolume grew by at most ga.stall_tolerance for "
@@ -416,13 +417,17 @@ def solve(
     overrides: SetOpt = None,
     as_json: JsonOpt = False,
     prove: Annotated[
-        bool,
+        bool | None,
         typer.Option(
-            "--prove",
-            help="Then prove a bound that sees the torque limits (branch and bound against "
-            "the result): result.json gains proof.",
+            "--prove/--no-prove",
+            help="Prove a bound that sees the torque limits (branch and bound) and stop the "
+            "search once the gap is within 0.1 % (stop proven-gap). Default: beside the search "
+            "where the problem allows (one objective, segment-peak-sum or peak, fixed "
+            "durations, joint goal, D <= 12, at most 3 joints; else result.json's "
+            "proof_skipped says why). --prove also proves, after the search, a problem outside "
+            "that rule (the kinematic bound and its gap); --no-prove: no tree, stall as before.",
         ),
-    ] = False,
+    ] = None,
 ) -> None:
     """Bound, search the knots with the GA, polish; write the trajectory CSV and JSON summary."""
 
@@ -464,13 +469,14 @@ def solve(
                         max_evaluations=max_evaluations,
                         knots=knots,
                         on_generation=on_generation,
+                        prove=prove is not False,
                     )
                 finally:
                     stop()
-                if prove:
+                if prove and solution.proof is None:
                     solution = api.prove(solution)
-                    if solution.proof is not None and not (quiet or as_json):
-                        stdout.print(_proof_text(solution.proof, api.UNITS[problem.objective]))
+                if solution.proof is not None and not (quiet or as_json):
+                    stdout.print(_proof_text(solution.proof, api.UNITS[problem.objective]))
             extras = Extras(plots, animate, frames, speed, tuple(export or ()), rate)
             _finish(solution, output, extras, quiet=quiet, interrupts=interrupts, as_json=as_json)
 

@@ -10,6 +10,7 @@ refused when the termination is built, not ignored.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -60,6 +61,20 @@ class Target:
 
     def reached(self, progress: Progress) -> bool:
         return progress.best_objective is not None and progress.best_objective <= self.value
+
+
+@dataclass(frozen=True)
+class ProvenGap:
+    """Every ``every`` generations, ask ``proven`` (a branch and bound resumed against the
+    best feasible objective, `jerkplan.planning.proving`) whether the gap between the
+    incumbent and a proven lower bound is within its tolerance."""
+
+    proven: Callable[[Progress], bool]
+    every: int
+    reason: StopReason = "proven-gap"
+
+    def reached(self, progress: Progress) -> bool:
+        return progress.generation % self.every == 0 and self.proven(progress)
 
 
 @dataclass(frozen=True)

@@ -19,6 +19,7 @@ StopReason = Literal[
     "stall",
     "hypervolume-stall",
     "target",
+    "proven-gap",
     "time-limit",
     "max-evaluations",
     "interrupted",
@@ -26,7 +27,8 @@ StopReason = Literal[
 """Why a run stopped: its generations were run; ``stall_generations`` without a significant
 improvement of the best (one objective) or of the front's hypervolume (several); a feasible
 objective reached
-``target``; the wall-clock deadline passed; the next generation would exceed the evaluation
+``target``; a branch and bound proved the best within its tolerance (``proven-gap``, a
+solve's); the wall-clock deadline passed; the next generation would exceed the evaluation
 budget; the user pressed Ctrl-C."""
 
 

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 
 from jerkplan.bound.lp import KinematicBound
+from jerkplan.bound.proof import proof_document
 from jerkplan.ga.settings import GASettings
 from jerkplan.limits import JudgementCache
 from jerkplan.local import PolishResult
@@ -139,6 +140,7 @@ class SolveParts:
     """More top-level keys (an outer search's ``time`` block and its ``objective``); they
     replace the summary's own keys of the same name."""
     proof: ProofInfo | None = None
+    proof_skipped: str | None = None
 
     def fields(self) -> dict[str, Any]:
         """The keys to set on `ResultFile`, as its models."""
@@ -160,6 +162,8 @@ class SolveParts:
             fields["infeasible_limits"] = list(self.infeasible_limits)
         if self.proof is not None:
             fields["proof"] = self.proof
+        if self.proof_skipped is not None:
+            fields["proof_skipped"] = self.proof_skipped
         return {**fields, **more}
 
 
@@ -213,6 +217,8 @@ def solve_parts(
         ),
         stop_reason=outcome.stop_reason,
         infeasible_limits=tuple(BrokenLimit(**entry) for entry in broken),
+        proof=None if outcome.proof is None else ProofInfo(**proof_document(outcome.proof)),
+        proof_skipped=outcome.proof_skipped,
     )
 
 

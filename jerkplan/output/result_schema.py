@@ -365,6 +365,9 @@ class ResultFile(_Part):
     proof: ProofInfo | None = Field(
         None, description="the branch and bound's proven bound (solve --prove); absent if none"
     )
+    proof_skipped: str | None = Field(
+        None, description="why the solve ran no branch and bound (solve); absent if it ran one"
+    )
     infeasible_limits: list[BrokenLimit] | None = Field(
         None, description="the limits an infeasible result breaks, worst first (solve)"
     )

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from jerkplan.bound.branch import Proof
 from jerkplan.bound.lp import KinematicBound
 from jerkplan.ga import GASettings, SearchResult
 from jerkplan.local import PolishResult, RestoreResult
@@ -108,6 +109,9 @@ class SolveOutcome:
         start: the polish of the start (the LP optimum or the warm-start knots), or None.
         trace: every improvement of the incumbent, in order (one objective only).
         front: the Pareto front, for a problem with several objectives; else None.
+        proof: the branch and bound run beside the search, against ``x``'s objective; None
+            when no tree ran (``proof_skipped`` says why, when the rule skipped it).
+        proof_skipped: why the solve's rule ran no tree (`jerkplan.planning.proving`).
     """
 
     x: FloatArray
@@ -124,6 +128,8 @@ class SolveOutcome:
     start: PolishResult | None = None
     trace: tuple[Incumbent, ...] = ()
     front: Front | None = None
+    proof: Proof | None = None
+    proof_skipped: str | None = None
 
     @property
     def kinematically_infeasible(self) -> bool:

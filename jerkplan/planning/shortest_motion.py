@@ -192,7 +192,9 @@ class OuterBudget:
         evaluations = None
         if options.max_evaluations is not None:
             evaluations = max(options.max_evaluations - self.evaluations, 0)
-        return replace(options, time_limit=time_limit, max_evaluations=evaluations, knots=knots)
+        return replace(
+            options, time_limit=time_limit, max_evaluations=evaluations, knots=knots, prove=False
+        )  # the inner solves of an outer search over durations run no tree
 
 
 def _solve(

@@ -9,6 +9,8 @@ The pipeline (docs/method.md, "Pipeline"):
    ``ga.target_gap`` of the bound, the search is not needed (stop ``target-gap``);
 3. the GA, its initial population seeded with the polished start, the restored point, the
    LP optimum, the warm-start knots and the baseline; it stops on the first rule that fires:
+   ``proven-gap`` (the branch and bound, resumed every few generations where the problem
+   allows one, `jerkplan.planning.proving`, proved the incumbent within its tolerance),
    ``stall``, ``target`` / ``target-gap``, ``time-limit``, ``max-evaluations`` or its
    ``generations``;
 4. the polish of the GA's best, when it beats the incumbent.
@@ -28,9 +30,11 @@ from typing import Any
 
 import numpy as np
 
+from jerkplan.bound.branch import Proof
 from jerkplan.bound.lp import KinematicBound, kinematic_bound
 from jerkplan.bound.lp import certified as meets_every_limit
 from jerkplan.ga import GASettings, GenerationRecord, SearchResult, run_ga
+from jerkplan.ga.termination import ProvenGap, Termination
 from jerkplan.ga.types import Evaluation
 from jerkplan.limits import (
     FEASIBILITY_TOLERANCE,
@@ -44,6 +48,7 @@ from jerkplan.local import Budget, PolishResult, RestoreResult, polish, restore_
 from jerkplan.planning.fitness import ProblemFitness
 from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.planning.outcome import Incumbent, SolveOutcome
+from jerkplan.planning.proving import EVERY, InterleavedProof, skip_reason
 from jerkplan.planning.reach import reach_start
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots
@@ -68,6 +73,10 @@ class SolveOptions:
     """Trajectory evaluations (every motion computed, polish included) the solve may spend."""
     knots: FloatArray | None = field(default=None, compare=False)
     """Warm start, shape (D,): knots to restore, polish and seed the GA with (a knots file)."""
+    prove: bool = True
+    """Run the branch and bound beside the search where `proving.skip_reason` allows it, and
+    stop the search once it proves the incumbent within its tolerance (``proven-gap``);
+    False: no tree, the stop rules as before."""
 
 
 def effective_settings(problem: Problem, options: SolveOptions) -> GASettings:
@@ -259,6 +268,9 @@ def solve_problem(
         x, _, _, source = tracker.best
         if certified and bound.x is not None:
             x, source = bound.x, "lower-bound"
+        proof: Proof | None = None
+        if prover is not None and tracker.best[2] == 0.0 and not certified:
+            proof = prover.proof(tracker.best[1])
         return SolveOutcome(
             x=x,
             settings=settings,
@@ -273,8 +285,12 @@ def solve_problem(
             restoration=restoration,
             start=start,
             trace=tuple(tracker.trace),
+            proof=proof,
+            proof_skipped=None if proof is not None else skipped,
         )
 
+    prover: InterleavedProof | None = None
+    skipped: str | None = None
     try:
         bound = (
             kinematic_bound(problem)
@@ -302,6 +318,16 @@ def solve_problem(
         tracker.offer(bound.x, "lower-bound", violation=0.0)
         return outcome(bound, "certified", certified=True)
     use_bound = not options.force_search and bound.x is not None and bound.value is not None
+    if options.prove:
+        skipped = "--force-search: no bound is used" if options.force_search else None
+        skipped = skip_reason(problem) if skipped is None else skipped
+        if skipped is None:
+
+            def known() -> float | None:
+                best = tracker.best
+                return best[1] if best is not None and best[2] == 0.0 else None
+
+            prover = InterleavedProof(problem, known)
     target = settings.target
     if use_bound and settings.target_gap is not None and bound.value is not None:
         gap_target = bound.value * (1.0 + settings.target_gap) if bound.value > 0 else 0.0
@@ -375,6 +401,7 @@ def solve_problem(
     )
     initial = np.unique(np.asarray(seeds[: settings.population]), axis=0)
     budget = tracker.remaining(options)
+    termination = _termination(ga_settings, budget, fitness.evaluations, prover)
     try:
         result = run_ga(
             fitness,
@@ -388,6 +415,7 @@ def solve_problem(
             max_evaluations=None
             if budget.evaluations is None
             else fitness.evaluations + budget.evaluations,
+            termination=termination,
         )
     except KeyboardInterrupt:  # before the first population was judged: nothing better yet
         return outcome(
@@ -442,6 +470,24 @@ def solve_problem(
         interrupted=interrupted,
         certified=certified,
     )
+
+
+def _termination(
+    settings: GASettings, budget: Budget, spent: int, prover: InterleavedProof | None
+) -> Termination | None:
+    """The GA's stop rules: its settings', with ``proven-gap`` after the target when a tree
+    runs beside it (None: `run_ga`'s own, the same rules without it)."""
+    if prover is None:
+        return None
+    rules = Termination.of(
+        settings,
+        objectives=1,
+        deadline=budget.deadline,
+        max_evaluations=None if budget.evaluations is None else spent + budget.evaluations,
+    ).criteria
+    at = 1 if settings.target is not None else 0
+    proven = ProvenGap(prover.advance, EVERY)
+    return Termination((*rules[:at], proven, *rules[at:]))
 
 
 def infeasibility(
