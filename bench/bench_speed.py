@@ -146,13 +146,21 @@ class Recorder:
 
 def _solve(task: str, seed: int) -> dict[str, Any]:
     problem = _problem(task)
+    started = time.perf_counter()
     outcome = solve_problem(problem, SolveOptions(seed=seed))
+    wall = time.perf_counter() - started
     trace = [(i.seconds, i.evaluations, i.objective) for i in outcome.trace if i.violation == 0.0]
+    proof = outcome.proof
     return {
         "trace": trace,
         "evaluations": outcome.evaluations,
         "seconds": outcome.trace[-1].seconds if outcome.trace else 0.0,
         "stop": outcome.stop_reason,
+        "wall": wall,
+        "proof_seconds": outcome.proof_seconds,
+        "proof": None
+        if proof is None
+        else {"gap": proof.gap, "nodes": proof.nodes, "proven": proof.proven},
     }
 
 
@@ -474,7 +482,39 @@ def report(data: dict[str, Any]) -> str:
             total = _median([float(r["seconds"]) for r in record])
             stops = sorted({str(r["stop"]) for r in record})
             line(row + f" {total:.3g} | {', '.join(stops)[:40]} |")
+        proof_line = _proof_line(
+            [runs[(task, "solve", s)] for s in range(1, seeds + 1)] if "solve" in methods else [],
+            medians.get(("cma", 0.001)),
+        )
+        if proof_line:
+            line("")
+            line(proof_line)
     return "\n".join(out)
+
+
+def _proof_line(record: list[dict[str, Any]], cma: tuple[float, float] | None) -> str:
+    """``solve``'s whole wall time (its proof included) and time to proof, medians over the
+    seeds, against CMA-ES's median seconds to 0.1 % (which proves nothing); "" for a run
+    stored before solve proved (no ``wall``)."""
+    if not record or any("wall" not in r for r in record):
+        return ""
+    walls = [float(r["wall"]) for r in record]
+    proofs = [r.get("proof") for r in record]
+    proven = sum(bool(p and p["proven"]) for p in proofs)
+    to_proof = [float(r["proof_seconds"]) for r in record if r.get("proof_seconds") is not None]
+    text = (
+        f"`solve` with its proof: whole solve {_fmt(_median(walls))} s wall (median), proven to "
+        f"0.1 % in {proven}/{len(record)} seeds"
+    )
+    if to_proof:
+        nodes = [float(p["nodes"]) for p in proofs if p]
+        text += f", time to proof {_fmt(_median(to_proof))} s, {_fmt(_median(nodes))} nodes"
+    if cma is not None and np.isfinite(cma[1]):
+        text += (
+            f"; CMA-ES to 0.1 % {_fmt(cma[1])} s: solve's whole wall "
+            f"{_fmt(_median(walls) / cma[1], 2)}x CMA-ES's"
+        )
+    return text + "."
 
 
 def main(argv: list[str] | None = None) -> int:

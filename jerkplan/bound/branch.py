@@ -46,7 +46,7 @@ DEFAULT_NODES = 4000
 ROOT_ROUNDS = 2
 """Rounds of tightening of the root box (each with the torque cuts of the last box)."""
 
-NODE_ROUNDS = 2
+NODE_ROUNDS = 1
 """Rounds of tightening of the ranges of the samples a node's minimiser binds, per node."""
 
 ACTIVE_SLACK = 1e-7

@@ -54,8 +54,12 @@ class IncrementalLP:
             a cold solve of the same LP would be given).
     """
 
-    def __init__(self, cost: FloatArray, lower: FloatArray, upper: FloatArray) -> None:
-        """Args: cost, lower, upper: shape (N,) each; bounds may be infinite."""
+    def __init__(
+        self, cost: FloatArray, lower: FloatArray, upper: FloatArray, primal: bool = False
+    ) -> None:
+        """Args: cost, lower, upper: shape (N,) each; bounds may be infinite. ``primal``:
+        re-solve by the primal simplex (for a sequence of costs on fixed rows, where the last
+        basis stays primal feasible), else by the dual (for rows added)."""
         self.cost = np.asarray(cost, dtype=np.float64)
         self.lower = np.asarray(lower, dtype=np.float64)
         self.upper = np.asarray(upper, dtype=np.float64)
@@ -69,6 +73,8 @@ class IncrementalLP:
             "presolve": "off",
             "threads": 1,
         }
+        if primal:
+            options["simplex_strategy"] = 4  # HiGHS's primal simplex
         for name, value in options.items():
             self._highs.setOptionValue(name, value)
         self._highs.addVars(self._n, self.lower, self.upper)

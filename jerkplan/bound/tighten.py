@@ -7,7 +7,7 @@ the box, the box, the jerk epigraph at the quartics' ends and every few samples 
 quintic, and ``objective <= incumbent``). Every knot vector of the
 box that meets the limits and does at least as well as the incumbent gives forms within
 those extremes, so a branch and bound that keeps to them misses nothing. One HiGHS model
-per call, re-solved from its basis for each form. Only the LP objectives
+per call, re-solved from its basis by the primal simplex for each form. Only the LP objectives
 (``segment-peak-sum``, ``peak``) are tightened this way.
 """
 
@@ -73,7 +73,8 @@ class Tightener:
         rhs = np.concatenate([b, self.jerk_b, [incumbent * (1.0 + 1e-9)]])
         lower = np.concatenate([lo, np.zeros(self.n_s)])
         upper = np.concatenate([hi, np.full(self.n_s, np.inf)])
-        model = IncrementalLP(np.zeros(D + self.n_s), lower, upper)
+        # one model, many costs: each optimum's basis is primal feasible for the next cost
+        model = IncrementalLP(np.zeros(D + self.n_s), lower, upper, primal=True)
         model.add_rows(rows, rhs)
         return model
 

@@ -112,6 +112,8 @@ class SolveOutcome:
         proof: the branch and bound run beside the search, against ``x``'s objective; None
             when no tree ran (``proof_skipped`` says why, when the rule skipped it).
         proof_skipped: why the solve's rule ran no tree (`jerkplan.planning.proving`).
+        proof_seconds: seconds from the solve's start to the proof (``time.perf_counter``;
+            not reproducible), or None when none came.
     """
 
     x: FloatArray
@@ -130,6 +132,7 @@ class SolveOutcome:
     front: Front | None = None
     proof: Proof | None = None
     proof_skipped: str | None = None
+    proof_seconds: float | None = None
 
     @property
     def kinematically_infeasible(self) -> bool:

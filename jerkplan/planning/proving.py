@@ -15,6 +15,7 @@ tolerance: the GA then stops with ``proven-gap``.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 
 import numpy as np
@@ -71,6 +72,8 @@ class InterleavedProof:
         self.known = known
         self.max_nodes = max_nodes
         self.nodes = nodes
+        self.proven_at: float | None = None
+        """``time.perf_counter()`` when the gap was first proven (not reproducible)."""
 
     def incumbent(self, progress: Progress | None = None) -> float:
         """The least feasible objective known: the GA's best (``progress``) or ``known``."""
@@ -84,7 +87,10 @@ class InterleavedProof:
             return False
         until = min(self.tree.nodes + self.nodes, self.max_nodes)
         self.tree.expand(incumbent, until)
-        return self.tree.proven
+        proven = self.tree.proven
+        if proven and self.proven_at is None:
+            self.proven_at = time.perf_counter()
+        return proven
 
     def proof(self, objective: float) -> Proof | None:
         """The proof against the answer's feasible ``objective``; None if the tree never ran."""

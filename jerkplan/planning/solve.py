@@ -287,6 +287,9 @@ def solve_problem(
             trace=tuple(tracker.trace),
             proof=proof,
             proof_skipped=None if proof is not None else skipped,
+            proof_seconds=None
+            if prover is None or prover.proven_at is None
+            else prover.proven_at - started,
         )
 
     prover: InterleavedProof | None = None
