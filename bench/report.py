@@ -114,21 +114,36 @@ pycma with IPOP restarts on a penalty (the baseline of the ratios), `de` scipy's
 feasibility and polished, so it reaches both targets on every seed after a small fraction of
 CMA-ES's evaluations and time; the engine with the `cma` preset needs fewer evaluations than
 pycma to reach either; scipy's DE with its defaults does not come within 0.1 % in the budget.
-The UR5 on a light spacecraft is in the next section.""",
+`solve` also runs the branch and bound beside its GA (docs/method.md, section 6.1) and stops
+once the gap is proven within 0.1 % (`proven-gap`); the line under the table is its whole
+wall time, the proof included, and its time to proof against pycma's time to 0.1 % (which
+proves nothing). The UR5 on a light spacecraft is in the next section.""",
+    ),
+    Section(
+        "speed-proof.json",
+        "Speed to a proven optimum: `solve` with its branch and bound against CMA-ES (pycma)",
+        _json(bench_speed.report, bench_speed.NAME),
+        """\
+The paper's task again, `solve` as it now ships against pycma alone, in one run (the table
+above is of a run before `solve` proved): `solve` runs the branch and bound beside its GA
+(docs/method.md, section 6.1) and stops when the proven gap is within 0.1 % (`proven-gap`).
+The line under the table is `solve`'s whole wall time, its proof included, and its time to
+proof, against pycma's time to within 0.1 % of the best known, which proves nothing.""",
     ),
     Section(
         "proof.json",
         "Proof of the optimum under a binding torque limit (branch and bound)",
         _json(bench_proof.report, bench_proof.NAME),
         """\
-`solve --prove` solves, then runs the branch and bound over the knot box against the
-solve's answer: first-order Taylor models of the torques over each node's box give valid
-linear cuts added to the kinematic programme, the node's ranges are tightened and the
-critical sample's q, v or a range is split, until the proven bound is within the tolerance
+`solve --prove` runs the branch and bound over the knot box beside the search (resumed
+every 5 generations against the incumbent; the search stops at `proven-gap`): first-order
+Taylor models of the torques over each node's box give valid linear cuts added to the
+kinematic programme, the node's ranges are tightened and the critical sample's q, v or a
+range is split, until the proven bound is within the tolerance
 (0.1 %) of the answer or the node budget is spent. The kinematic bound is the LP's alone.
 The bound relaxes the limits it does not model (`relaxed`); they do not bind at these
-optima. A proof costs more than the stall window it could replace, so `solve` runs the tree
-only when asked (`--prove`).""",
+optima. `solve` runs the tree by default on problems like these (one objective, fixed
+durations, joint goal, D <= 12, at most 3 joints); `--no-prove` turns it off.""",
     ),
     Section(
         "speed-ur5-light.json",

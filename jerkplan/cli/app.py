@@ -285,6 +285,10 @@ def _finish(
         if outcome is not None:
             stdout.print(knots_table(problem, solution.x, "inter-knots"))
             stdout.print(f"stopped: {_STOP_TEXT.get(outcome.stop_reason, outcome.stop_reason)}")
+        if solution.proof is not None:
+            from jerkplan import api
+
+            stdout.print(_proof_text(solution.proof, api.UNITS[problem.objective]))
         if solution.extra is not None and "time" in solution.extra:
             for line in time_lines(solution.extra["time"]):
                 stdout.print(escape(line))
@@ -475,8 +479,6 @@ def solve(
                     stop()
                 if prove and solution.proof is None:
                     solution = api.prove(solution)
-                if solution.proof is not None and not (quiet or as_json):
-                    stdout.print(_proof_text(solution.proof, api.UNITS[problem.objective]))
             extras = Extras(plots, animate, frames, speed, tuple(export or ()), rate)
             _finish(solution, output, extras, quiet=quiet, interrupts=interrupts, as_json=as_json)
 

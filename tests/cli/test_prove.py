@@ -33,10 +33,12 @@ def task(tmp_path: Path) -> Path:
 def test_solve_prove_writes_the_proof_into_result_json(
     task: Path, tmp_path: Path, runner: CliRunner
 ) -> None:
-    out = runner.invoke(app, ["solve", str(task), "-o", str(tmp_path / "r.csv"), "--no-plots"])
+    out = runner.invoke(
+        app, ["solve", str(task), "-o", str(tmp_path / "r.csv"), "--no-plots", "--no-prove"]
+    )
     assert out.exit_code == 0, out.output
     plain = json.loads((tmp_path / "r.json").read_text())
-    assert "proof" not in plain  # absent without --prove: existing results unchanged
+    assert "proof" not in plain and "proof_skipped" not in plain  # --no-prove: no tree
     out = runner.invoke(
         app, ["solve", str(task), "-o", str(tmp_path / "p.csv"), "--no-plots", "--prove"]
     )
@@ -50,10 +52,11 @@ def test_solve_prove_writes_the_proof_into_result_json(
     assert proof.bound <= result.objective.value
     assert result.lower_bound is not None and proof.bound > result.lower_bound
     assert proof.relaxed == []
-    # the proof changes nothing else of the result
+    # the tree stops the search early, at the same answer (to the polish's round-off)
     again = json.loads((tmp_path / "p.json").read_text())
-    for key in ("objective", "knots", "limits", "certified", "stop_reason"):
-        assert again[key] == plain[key], key
+    assert again["stop_reason"] == "proven-gap" and plain["stop_reason"] == "stall"
+    assert again["certified"] is plain["certified"] is False
+    assert again["objective"]["value"] == pytest.approx(plain["objective"]["value"], rel=1e-9)
 
 
 def test_bound_branch_against_given_knots(task: Path, tmp_path: Path, runner: CliRunner) -> None:

@@ -97,8 +97,8 @@ def test_the_rule(paper: Problem) -> None:
     assert "Cartesian" in str(skip_reason(reach))
     front = load_problem(CONFIG.parent / "planar2dof-tradeoff.yaml")
     assert "front" in str(skip_reason(front))
-    jerk2 = load_problem(CONFIG, parse_overrides(("objective=squared-jerk",)))
-    assert "squared-jerk" in str(skip_reason(jerk2))
+    effort = load_problem(CONFIG, parse_overrides(("objective=effort",)))
+    assert "effort" in str(skip_reason(effort))
 
 
 def test_a_resumed_tree_is_the_tree_run_at_once(paper: Problem) -> None:
