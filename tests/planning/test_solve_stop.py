@@ -41,7 +41,7 @@ def test_the_restored_lp_optimum_seeds_the_search_and_stall_stops_it(tmp_path: P
     problem = _problem(
         tmp_path, "  population: 10\n  generations: 100000\n  stall_generations: 8\n"
     )
-    outcome = solve_problem(problem, SolveOptions())
+    outcome = solve_problem(problem, SolveOptions(prove=False))  # no proven-gap stop
     assert outcome.restoration is not None and outcome.restoration.feasible
     assert outcome.start is not None and outcome.start.feasible
     assert outcome.ga is not None and outcome.stop_reason == "stall"
@@ -60,12 +60,12 @@ def test_the_restored_lp_optimum_seeds_the_search_and_stall_stops_it(tmp_path: P
 
 @pytest.mark.slow
 def test_max_evaluations_is_never_exceeded(tmp_path: Path) -> None:
-    # no stall rule: the budget, not the GA's stagnation, must be what stops the run
+    # no stall rule, no tree: the budget, not the GA's stagnation or a proof, must stop the run
     problem = _problem(
         tmp_path, "  population: 20\n  generations: 100000\n  stall_generations: null\n"
     )
     for budget in (400, 2500):
-        outcome = solve_problem(problem, SolveOptions(max_evaluations=budget))
+        outcome = solve_problem(problem, SolveOptions(max_evaluations=budget, prove=False))
         assert outcome.stop_reason == "max-evaluations"
         assert outcome.evaluations <= budget
         assert _judged(problem, outcome.x)[1] <= FEASIBILITY_TOLERANCE or budget == 400
@@ -90,7 +90,7 @@ def test_the_target_gap_skips_the_search_when_the_start_is_close_enough(tmp_path
     assert outcome.bound.value is not None and violation <= FEASIBILITY_TOLERANCE
     assert objective <= outcome.bound.value * 1.05
     narrow = _problem(tmp_path, "  population: 10\n  generations: 5\n  target_gap: 0.001\n")
-    assert solve_problem(narrow, SolveOptions()).stop_reason == "generations"
+    assert solve_problem(narrow, SolveOptions(prove=False)).stop_reason == "generations"
 
 
 @pytest.mark.slow
