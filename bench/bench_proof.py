@@ -1,9 +1,10 @@
 """Time to a proof under binding torque limits: ``python -m bench.bench_proof``.
 
 For each task, ``jerkplan solve configs/planar2dof.yaml [--set ...] --prove -o OUT.csv -q``
-in a fresh subprocess of this venv's Python (the solve, then the branch and bound against its
-answer), ``--repeats`` times (default 1: the proof's bytes do not depend on the run, its
-time does); the medians of the command's wall and CPU seconds (user + system: less sensitive
+in a fresh subprocess of this venv's Python (the solve, its branch and bound beside the GA,
+the search stopping at ``proven-gap`` when the tree closes), ``--repeats`` times (default
+1: the proof's bytes do not depend on the run, its time does);
+the medians of the command's wall and CPU seconds (user + system: less sensitive
 to the neighbours on a shared machine), and what result.json's ``proof`` block says: the
 proven bound against the solve's objective, the gap, the nodes, whether it closed to the
 tolerance and which limits the bound relaxes. ``lower_bound`` is the kinematic LP's, the
@@ -65,6 +66,7 @@ def prove(overrides: tuple[str, ...], folder: Path) -> dict[str, Any]:
         "objective": result["objective"]["value"],
         "lower_bound": result["lower_bound"],
         "proof": proof,
+        "stop": result["stop_reason"],
     }
 
 
@@ -85,8 +87,8 @@ def report(data: dict[str, Any]) -> str:
         "(wall seconds, with the command's CPU seconds in brackets; solve included).",
         "",
         "| task | `--set` | D | kinematic bound | objective | proven bound | gap | nodes "
-        "| closed | relaxed | wall (CPU) s |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "| closed | relaxed | stop | wall (CPU) s |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for task, runs in data["runs"].items():
         first = runs[0]
@@ -98,7 +100,8 @@ def report(data: dict[str, Any]) -> str:
             f"| {task} | {sets} | {first['dimension']} | {first['lower_bound']:.6f} | "
             f"{first['objective']:.6f} | {proof['bound']:.6f} | {100 * proof['gap']:.3f} % | "
             f"{proof['nodes']} | {'yes' if proof['proven'] else 'no'} | "
-            f"{', '.join(proof['relaxed']) or 'none'} | {wall:.1f} ({cpu:.1f}) |"
+            f"{', '.join(proof['relaxed']) or 'none'} | {first.get('stop', '-')} | "
+            f"{wall:.1f} ({cpu:.1f}) |"
         )
     return "\n".join(lines)
 
