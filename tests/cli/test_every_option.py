@@ -59,8 +59,13 @@ def _force_search(result: dict[str, Any], folder: Path, out: Any) -> None:
 
 def _max_evaluations(result: dict[str, Any], folder: Path, out: Any) -> None:
     assert result["evaluations"] <= 300
-    stops = ("max-evaluations", "generations", "stall", "hypervolume-stall")
+    stops = ("max-evaluations", "generations", "stall", "hypervolume-stall", "proven-gap")
     assert result["ga"]["stop_reason"] in stops
+
+
+def _no_prove(result: dict[str, Any], folder: Path, out: Any) -> None:
+    assert "proof" not in result and "proof_skipped" not in result
+    assert result["ga"]["stop_reason"] != "proven-gap"
 
 
 def _time_limit(result: dict[str, Any], folder: Path, out: Any) -> None:
@@ -100,6 +105,7 @@ OPTIONS: dict[str, tuple[list[str], Check]] = {
     "--generations/--population": ([], _budget),
     "--no-polish": (["--no-polish"], _no_polish),
     "--force-search": (["--force-search"], _force_search),
+    "--no-prove": (["--no-prove"], _no_prove),
     "--max-evaluations": (["--max-evaluations", "300", "--generations", "600"], _max_evaluations),
     "--time-limit": (["--time-limit", "0.001", "--generations", "600"], _time_limit),
     "--knots": (["--knots", str(ROOT / "configs" / "paper-knots.yaml")], _knots),
@@ -149,6 +155,7 @@ def test_an_option_that_cannot_take_effect_is_refused(kind: str, case: str, tmp_
 SWEEP_OPTIONS: dict[str, tuple[dict[str, Any], Check]] = {
     "polish": ({"polish": False}, _no_polish),
     "force_search": ({"force_search": True}, _force_search),
+    "prove": ({"prove": False}, _no_prove),
     "max_evaluations": ({"max_evaluations": 300}, _max_evaluations),
     "time_limit": ({"time_limit": 0.001}, _time_limit),
     "knots": ({"knots": str(ROOT / "configs" / "paper-knots.yaml")}, _knots),
@@ -181,6 +188,7 @@ API_OPTIONS: dict[str, tuple[dict[str, Any], Check]] = {
     "generations/population": ({}, _budget),
     "polish": ({"polish": False}, _no_polish),
     "force_search": ({"force_search": True}, _force_search),
+    "prove": ({"prove": False}, _no_prove),
     "max_evaluations": ({"max_evaluations": 300, "generations": 600}, _max_evaluations),
     "time_limit": ({"time_limit": 0.001, "generations": 600}, _time_limit),
     "knots": ({"knots": ROOT / "configs" / "paper-knots.yaml"}, _knots),
