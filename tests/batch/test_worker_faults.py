@@ -63,7 +63,9 @@ def _done_rows(out: Path) -> list[dict[str, str]]:
 
 @pytest.mark.slow
 def test_a_sigkilled_worker_fails_one_run_of_20_and_resume_completes_it(tmp_path: Path) -> None:
-    sweep = write_sweep(tmp_path / "study", "set: {ga.generations: 12}\ngrid:\n  ga.seed: 1..20\n")
+    # no branch and bound beside the runs' search: this is about the workers, not the proof
+    body = "set: {ga.generations: 12}\ngrid:\n  ga.seed: 1..20\nsolve: {prove: false}\n"
+    sweep = write_sweep(tmp_path / "study", body)
     out = tmp_path / "out"
     temporary = tmp_path / "tmp"
     temporary.mkdir()
