@@ -33,7 +33,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from jerkplan.bound.branch import DEFAULT_NODES, DEFAULT_TOLERANCE, Proof
-from jerkplan.bound.diagnosis import diagnose
 from jerkplan.bound.lp import KinematicBound, kinematic_bound
 from jerkplan.bound.lp import certified as meets_every_limit
 from jerkplan.bound.shortest import ShortestDuration
@@ -43,24 +42,29 @@ from jerkplan.ga.settings import GASettings
 from jerkplan.ga.termination import most_generations
 from jerkplan.ga.types import GenerationRecord
 from jerkplan.limits import JudgementCache
+from jerkplan.output.diagnosis_parts import diagnosis_info
 from jerkplan.output.export import FORMATS as EXPORT_FORMATS
 from jerkplan.output.export import Exported
 from jerkplan.output.export import export_result as _export_result
 from jerkplan.output.paths import check_output_paths
 from jerkplan.output.result_data import ResultData
 from jerkplan.output.result_parts import SolveParts, ga_block, solve_parts
-from jerkplan.output.result_schema import ProofInfo
+from jerkplan.output.result_schema import (
+    DiagnosisInfo,
+    DynamicDiagnosisInfo,
+    KinematicDiagnosisInfo,
+    ProofInfo,
+    TimeInfo,
+)
+from jerkplan.output.time_parts import time_info
 from jerkplan.output.writer import WrittenResult, write_trajectory
-from jerkplan.planning.dynamic_diagnosis import dynamic_diagnosis
 from jerkplan.planning.objectives import UNITS
 from jerkplan.planning.outcome import Front, SolveOutcome
 from jerkplan.planning.report import TrajectoryReport, build_report
 from jerkplan.planning.run import solve as _solve
 from jerkplan.planning.solve import SolveOptions, effective_settings
-from jerkplan.planning.time_objective import solve_time
 from jerkplan.problem.budget import budget_from
 from jerkplan.problem.budget import check_memory as _check_memory
-from jerkplan.problem.free_durations import TIME_OBJECTIVE
 from jerkplan.problem.knots_file import load_knots
 from jerkplan.problem.loader import load_problem as _load_problem
 from jerkplan.problem.model import FloatArray, JointBounds, Problem
@@ -76,6 +80,8 @@ if TYPE_CHECKING:
 __all__ = [
     "EXPORT_FORMATS",
     "UNITS",
+    "DiagnosisInfo",
+    "DynamicDiagnosisInfo",
     "Exported",
     "Figures",
     "FloatArray",
@@ -85,6 +91,7 @@ __all__ = [
     "GenerationRecord",
     "JointBounds",
     "KinematicBound",
+    "KinematicDiagnosisInfo",
     "OnGeneration",
     "Problem",
     "Proof",
@@ -94,6 +101,7 @@ __all__ = [
     "ShortestDuration",
     "Solution",
     "SolveOutcome",
+    "TimeInfo",
     "TrajectoryReport",
     "WrittenResult",
     "bound_solution",
@@ -159,9 +167,6 @@ class Solution:
             knee, ends, hypervolume), or None.
         judgements: the run's cold judgements, which its report, certificate and
             infeasibility list read (a fresh cache if None).
-        extra: more top-level keys of result.json (an outer search over durations: its
-            ``time`` block, ``objective``, ``lower_bound``; an infeasible solve's
-            ``diagnosis``), or None.
         proof: the branch and bound's proven bound against this solution (`prove`), or None.
     """
 
@@ -172,7 +177,6 @@ class Solution:
     bound: KinematicBound | None = None
     started: float = field(default_factory=time.perf_counter)
     judgements: JudgementCache | None = field(default=None, compare=False, repr=False)
-    extra: dict[str, Any] | None = field(default=None, compare=False)
     proof: Proof | None = None
 
     @cached_property
@@ -239,6 +243,20 @@ class Solution:
         """No knots meet the kinematic limits (the LP proved it; nothing was searched)."""
         return self.outcome is not None and self.outcome.kinematically_infeasible
 
+    @property
+    def time_info(self) -> TimeInfo | None:
+        """result.json's ``time`` block (a solve with the time objective: the outer search
+        over durations, ``outcome.time``), or None."""
+        record = None if self.outcome is None else self.outcome.time
+        return None if record is None else time_info(record)
+
+    @property
+    def diagnosis(self) -> DiagnosisInfo | None:
+        """result.json's ``diagnosis`` (an infeasible one-objective solve: what it breaks,
+        ``outcome.diagnosis``), or None."""
+        record = None if self.outcome is None else self.outcome.diagnosis
+        return None if record is None else diagnosis_info(record)
+
     def write(self, csv_path: str | Path) -> WrittenResult:
         """Write the trajectory CSV at ``csv_path`` and result.json beside it, atomically;
         for a front, ``<stem>-front.csv`` too (`WrittenResult.front_csv`)."""
@@ -252,12 +270,8 @@ class Solution:
                 Path(csv_path),
                 started=self.started,
                 pick=self.knee,
-                extra=self.extra,
             )
         lower_bound = self.bound.value if self.bound is not None else None
-        parts = self._parts()
-        if parts is not None and self.extra is not None:
-            parts = replace(parts, extra=self.extra)
         return write_trajectory(
             self.problem,
             self.x,
@@ -268,7 +282,7 @@ class Solution:
             ga=ga_block(outcome) if outcome is not None else None,
             lower_bound=lower_bound,
             certified=self.certified,
-            parts=parts,
+            parts=self._parts(),
             report=self.report,
         )
 
@@ -433,24 +447,11 @@ def solve(
         problem, seed, generations, population, polish, force_search, time_limit,
         max_evaluations, knots,
     )  # fmt: skip
-    if TIME_OBJECTIVE in problem.objectives:
-        timed = solve_time(problem, options, on_generation)
-        return Solution(
-            timed.problem, timed.x, "solve", timed.outcome, timed.outcome.bound, started,
-            extra=timed.extra,
-        )  # fmt: skip
     cache = JudgementCache(problem)
     outcome = _solve(problem, options, on_generation, cache)
-    solution = Solution(
-        problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache
-    )
-    if outcome.front is not None or outcome.interrupted:
-        return solution
-    if outcome.kinematically_infeasible:  # which kinematic limits, and from what total
-        return replace(solution, extra={"diagnosis": diagnose(problem)})
-    if not solution.report.feasible:  # the search met no dynamic limit: what would
-        return replace(solution, extra={"diagnosis": dynamic_diagnosis(problem, outcome.x, cache)})
-    return solution
+    if outcome.time is not None:  # the problem at the written durations, judged afresh
+        return Solution(outcome.time.problem, outcome.x, "solve", outcome, outcome.bound, started)
+    return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache)
 
 
 def solve_front(

@@ -14,54 +14,73 @@ bisection's (about 15), stated in the result.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from itertools import combinations
-from typing import Any
 
 from jerkplan.bound.program import ConvexProgram
-from jerkplan.bound.shortest import shortest_duration
+from jerkplan.bound.shortest import ShortestDuration, shortest_duration
 from jerkplan.problem.model import Problem
 
 
-def diagnose(problem: Problem) -> dict[str, Any]:
-    """The diagnosis of ``problem``'s kinematic limits (module docstring), JSON-ready."""
+@dataclass(frozen=True)
+class KinematicDiagnosis:
+    """Which kinematic families can be met, alone and together (module docstring).
+
+    Attributes:
+        families: the set kinematic families, in the programme's order.
+        box_alone_met: knots in the search box exist at all.
+        cannot_be_met_alone: the families no knots meet on their own.
+        cannot_be_met_together: the smallest combinations no knots meet (every proper
+            subset met).
+        combinations: every non-empty combination and whether knots meet it on the grid.
+        shortest: the kinematic bisection of the total (split kept), or None when the LP
+            solver failed (``shortest_error``).
+        shortest_error: the solver's message then.
+        programmes: linear programmes solved in all.
+    """
+
+    families: tuple[str, ...]
+    box_alone_met: bool
+    cannot_be_met_alone: tuple[str, ...]
+    cannot_be_met_together: tuple[tuple[str, ...], ...]
+    combinations: tuple[tuple[tuple[str, ...], bool], ...]
+    shortest: ShortestDuration | None
+    shortest_error: str | None
+    programmes: int
+
+
+def diagnose(problem: Problem) -> KinematicDiagnosis:
+    """The diagnosis of ``problem``'s kinematic limits (module docstring)."""
     program = ConvexProgram(problem)
     families = tuple(program.families)
     verdicts: dict[tuple[str, ...], bool] = {}
     for size in range(1, len(families) + 1):
         for combination in combinations(families, size):
             verdicts[combination] = program.feasible(combination)
-    alone = [family for family in families if not verdicts[(family,)]]
-    minimal = [
-        list(combination)
+    alone = tuple(family for family in families if not verdicts[(family,)])
+    minimal = tuple(
+        combination
         for combination, met in verdicts.items()
         if not met
         and len(combination) > 1
         and all(verdicts[sub] for sub in combinations(combination, len(combination) - 1))
-    ]
+    )
     programmes = len(verdicts)
-    shortest: dict[str, Any] | None
+    found: ShortestDuration | None = None
+    error = None
     try:
         found = shortest_duration(problem)
     except RuntimeError as exc:
-        shortest = {"error": str(exc)}
+        error = str(exc)
     else:
         programmes += found.programmes
-        shortest = {
-            "feasible_total": found.upper,
-            "infeasible_total": found.lower,
-            "certified": found.certified,
-            "fractions": found.fractions.tolist(),
-        }
-    return {
-        "families": list(families),
-        "box_alone_met": program.feasible(()),
-        "cannot_be_met_alone": alone,
-        "cannot_be_met_together": minimal,
-        "combinations": [
-            {"families": list(combination), "met_on_grid": met}
-            for combination, met in verdicts.items()
-        ],
-        "shortest_kinematic_duration": shortest,
-        "dynamic": "not decided: a dynamic limit is never reported as impossible",
-        "programmes": programmes,
-    }
+    return KinematicDiagnosis(
+        families=families,
+        box_alone_met=program.feasible(()),
+        cannot_be_met_alone=alone,
+        cannot_be_met_together=minimal,
+        combinations=tuple(verdicts.items()),
+        shortest=found,
+        shortest_error=error,
+        programmes=programmes,
+    )

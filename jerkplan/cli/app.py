@@ -284,12 +284,8 @@ def _finish(
         if outcome is not None:
             stdout.print(knots_table(problem, solution.x, "inter-knots"))
             stdout.print(f"stopped: {_STOP_TEXT.get(outcome.stop_reason, outcome.stop_reason)}")
-        if solution.extra is not None and "time" in solution.extra:
-            for line in time_lines(solution.extra["time"]):
-                stdout.print(escape(line))
-        if solution.extra is not None and "diagnosis" in solution.extra:
-            for line in diagnosis_lines(solution.extra["diagnosis"]):
-                stdout.print(escape(line))
+        for line in time_lines(written.summary.time) + diagnosis_lines(written.summary.diagnosis):
+            stdout.print(escape(line))
     if not as_json:
         files = [written.csv_path, written.json_path]
         if written.front_csv is not None:

@@ -1,15 +1,22 @@
-"""The lines ``solve`` prints for a result with the time objective (its ``time`` block)."""
+"""The lines ``solve`` prints for a result with the time objective (its ``time`` block) and
+for an infeasible one (its ``diagnosis``)."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from jerkplan.api import DiagnosisInfo, TimeInfo
 
 
-def time_lines(block: dict[str, Any]) -> list[str]:
-    """The shortest total found and the kinematic lower bound, each said for what it is."""
+def time_lines(block: TimeInfo | None) -> list[str]:
+    """The shortest total found and the kinematic lower bound, each said for what it is
+    (nothing without a ``time`` block)."""
+    if block is None:
+        return []
     lines = []
-    upper = block.get("total")
-    split = ", ".join(f"{f:.4g}" for f in block.get("fractions", []))
+    upper = block.total
+    split = ", ".join(f"{f:.4g}" for f in block.fractions)
     if upper is None:
         lines.append("no motion met every limit within the largest total")
     else:
@@ -17,42 +24,47 @@ def time_lines(block: dict[str, Any]) -> list[str]:
             f"shortest duration {upper:.6g} s (split {split}): the written motion meets every "
             "limit at every instant (upper bound)"
         )
-    lower = block.get("lower_bound", {})
-    if lower.get("value"):
-        what = "certified lower bound" if lower.get("certified") else "not a bound"
+    lower = block.lower_bound
+    if lower.value:
+        what = "certified lower bound" if lower.certified else "not a bound"
         lines.append(
-            f"kinematic limits infeasible at {lower['value']:.6g} s (LP): {what}"
-            + (", bracket within tolerance" if block.get("bracketed") else "")
+            f"kinematic limits infeasible at {lower.value:.6g} s (LP): {what}"
+            + (", bracket within tolerance" if block.bracketed else "")
         )
-    tie = block.get("tie_breaker", {})
-    if tie.get("value") is not None:
-        lines.append(f"tie-breaker {tie['kind']} {tie['value']:.6g} at that duration")
+    tie = block.tie_breaker
+    if tie.value is not None:
+        lines.append(f"tie-breaker {tie.kind} {tie.value:.6g} at that duration")
     return lines
 
 
-def diagnosis_lines(block: dict[str, Any]) -> list[str]:
-    """Which kinematic limits cannot be met (proved by the LP) and the shortest total at
-    which they all can (result.json's ``diagnosis``)."""
+def diagnosis_lines(block: DiagnosisInfo | None) -> list[str]:
+    """What an infeasible result breaks: limits not met within the budget (and the slowed
+    motion that meets them), or the kinematic limits the LP proves cannot be met (result.json's
+    ``diagnosis``); nothing without one."""
+    from jerkplan.api import DynamicDiagnosisInfo
+
+    if block is None:
+        return []
     lines = []
-    broken = block.get("not_met_within_budget") or []
-    if broken:
-        lines.append(
-            "not met within the search's budget (no proof that they cannot be): "
-            + ", ".join(broken)
-        )
-        scaling = block.get("time_scaling") or {}
-        if scaling.get("total") is not None:
+    if isinstance(block, DynamicDiagnosisInfo):
+        if block.not_met_within_budget:
             lines.append(
-                f"the written motion, slowed to a total of {scaling['total']:.6g} s (every "
-                f"duration x {scaling['scale']:.4g}), meets every limit"
+                "not met within the search's budget (no proof that they cannot be): "
+                + ", ".join(block.not_met_within_budget)
             )
-    alone = block.get("cannot_be_met_alone") or []
-    together = block.get("cannot_be_met_together") or []
-    if alone:
+            scaling = block.time_scaling
+            if scaling is not None and scaling.total is not None and scaling.scale is not None:
+                lines.append(
+                    f"the written motion, slowed to a total of {scaling.total:.6g} s (every "
+                    f"duration x {scaling.scale:.4g}), meets every limit"
+                )
+        return lines
+    if block.cannot_be_met_alone:
         lines.append(
-            "cannot be met on their own (LP, knots in the search box): " + ", ".join(alone)
+            "cannot be met on their own (LP, knots in the search box): "
+            + ", ".join(block.cannot_be_met_alone)
         )
-    if together:
-        groups = "; ".join(" + ".join(group) for group in together)
+    if block.cannot_be_met_together:
+        groups = "; ".join(" + ".join(group) for group in block.cannot_be_met_together)
         lines.append(f"cannot be met together (LP), each alone can: {groups}")
     return lines

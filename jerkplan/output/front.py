@@ -25,7 +25,6 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -93,7 +92,6 @@ def write_front(
     *,
     started: float,
     pick: int | None = None,
-    extra: dict[str, Any] | None = None,
 ) -> WrittenResult:
     """Write the front CSV and the picked point (default: the knee) as ``csv_path`` + JSON;
     the result's ``front_csv`` names the front CSV. ``outcome.front`` must be set."""
@@ -114,7 +112,7 @@ def write_front(
         ga=ga_block(outcome),
         lower_bound=lower,
         certified=False,
-        parts=replace(front_parts(problem, outcome, row, front_file), extra=extra),
+        parts=front_parts(problem, outcome, row, front_file),
     )
     return replace(written, front_csv=front_file)
 

@@ -20,15 +20,19 @@ from jerkplan.bound.lp import KinematicBound
 from jerkplan.ga.settings import GASettings
 from jerkplan.limits import JudgementCache
 from jerkplan.local import PolishResult
+from jerkplan.output.diagnosis_parts import diagnosis_info
 from jerkplan.output.result_schema import (
     BoundInfo,
     BrokenLimit,
+    DiagnosisInfo,
     GaBlock,
     History,
     PolishInfo,
     ProofInfo,
     RestorationInfo,
+    TimeInfo,
 )
+from jerkplan.output.time_parts import Headline, headline, time_info
 from jerkplan.planning.objectives import UNITS
 from jerkplan.planning.outcome import SolveOutcome
 from jerkplan.planning.solve import infeasibility
@@ -135,14 +139,25 @@ class SolveParts:
     infeasible_limits: tuple[BrokenLimit, ...] = ()
     front: dict[str, Any] | None = None
     one_objective: bool = True
-    extra: dict[str, Any] | None = None
-    """More top-level keys (an outer search's ``time`` block and its ``objective``); they
-    replace the summary's own keys of the same name."""
     proof: ProofInfo | None = None
+    time: TimeInfo | None = None
+    headline: Headline | None = None
+    """A one-objective time result's ``objective``, ``lower_bound`` and ``gap``: they
+    replace the summary's own (and ``certified`` is false)."""
+    diagnosis: DiagnosisInfo | None = None
 
     def fields(self) -> dict[str, Any]:
         """The keys to set on `ResultFile`, as its models."""
-        more = {} if self.extra is None else dict(self.extra)
+        more: dict[str, Any] = {} if self.time is None else {"time": self.time}
+        if self.headline is not None:
+            more.update(
+                objective=self.headline.objective,
+                lower_bound=self.headline.lower_bound,
+                gap=self.headline.gap,
+                certified=False,
+            )
+        if self.diagnosis is not None:
+            more["diagnosis"] = self.diagnosis
         if not self.one_objective:
             return {
                 "front": self.front, "source": self.source, "evaluations": self.evaluations,
@@ -213,6 +228,9 @@ def solve_parts(
         ),
         stop_reason=outcome.stop_reason,
         infeasible_limits=tuple(BrokenLimit(**entry) for entry in broken),
+        time=None if outcome.time is None else time_info(outcome.time),
+        headline=None if outcome.time is None else headline(outcome.time),
+        diagnosis=None if outcome.diagnosis is None else diagnosis_info(outcome.diagnosis),
     )
 
 
@@ -223,6 +241,7 @@ def front_parts(problem: Problem, outcome: SolveOutcome, pick: int, front_file: 
         evaluations=outcome.evaluations,
         front=front_block(problem, outcome, pick, front_file),
         one_objective=False,
+        time=None if outcome.time is None else time_info(outcome.time),
     )
 
 

@@ -315,6 +315,137 @@ class BrokenLimit(_Part):
     unit: str = Field(description="unit of excess")
 
 
+class TimeUpperBound(_Part):
+    """The shortest total found (objective ``time``)."""
+
+    value: float | None = Field(description="a total at which the motion meets every limit [s]")
+    meaning: str = Field(description="what the value is, in words")
+
+
+class TimeLowerBound(_Part):
+    """The kinematic total below which no knots meet the kinematic limits."""
+
+    value: float = Field(description="the linear programme's infeasible total [s] (0 = none)")
+    certified: bool = Field(description="whether it bounds every motion of the problem")
+    limits: str = Field(description="the limits it sees")
+    meaning: str = Field(description="what the value is, in words")
+
+
+class TieBreaker(_Part):
+    """The jerk objective of the written motion at the shortest total."""
+
+    kind: Name = Field(description="the jerk objective kind")
+    value: float | None = Field(description="its value, or null without a feasible motion")
+
+
+class TimeStep(_Part):
+    """One total the outer search judged."""
+
+    total: float = Field(description="the total [s]")
+    feasible: bool = Field(description="whether a motion met every limit there")
+    how: Literal["lp", "scaled", "solve"] = Field(
+        description="lp: the kinematic bisection; scaled: a feasible motion time-scaled and "
+        "judged; solve: a solve's answer judged"
+    )
+
+
+class SplitSearchInfo(_Part):
+    """The search of a free split (``split: free``)."""
+
+    seed: Annotated[int, Field(ge=0)] = Field(description="seed of its random starts")
+    scored: Count = Field(description="splits scored")
+    floor: float = Field(description="the smallest fraction allowed")
+    best_score: float | None = Field(description="best split's cheap shortest total [s]")
+    even_score: float | None = Field(description="even split's cheap shortest total [s]")
+    chosen: Literal["searched", "even"] = Field(description="which split was written")
+
+
+class TimeInfo(_Part):
+    """The outer search over the total duration (objective ``time``, alone or in a front)."""
+
+    total: float | None = Field(description="the shortest total found [s], null if none")
+    durations: list[float] | None = Field(description="its m+1 durations [s]")
+    split: Literal["even", "given", "free"] = Field(description="how the total is split")
+    fractions: list[float] = Field(description="the m+1 fractions of the split")
+    upper_bound: TimeUpperBound
+    lower_bound: TimeLowerBound
+    tolerance: float = Field(description="relative tolerance of the bisections")
+    bracketed: bool = Field(description="whether the two bounds are within tolerance")
+    search_failed_at: float | None = Field(
+        description="the largest total at which a solve found nothing [s] (no proof)"
+    )
+    tie_breaker: TieBreaker
+    solves: Count = Field(description="solves run, the tie-breaker included")
+    evaluations: Count = Field(description="trajectories evaluated by the solves")
+    programmes: Count = Field(description="linear programmes of the kinematic bisection")
+    judgements: Count = Field(description="exact judgements of time-scaled motions")
+    steps: list[TimeStep] = Field(description="every total judged, in order")
+    split_search: SplitSearchInfo | None = Field(None, description="a free split's search")
+    front_totals: list[float] | None = Field(
+        None, description="a jerk-time front: the totals it was solved at [s]"
+    )
+    front_durations_of_point: str | None = Field(
+        None, description="a jerk-time front: how a point's durations follow from its total"
+    )
+
+
+class ShortestKinematic(_Part):
+    """The shortest total at which the kinematic limits can be met (split kept)."""
+
+    feasible_total: float | None = Field(None, description="a total that meets them [s]")
+    infeasible_total: float | None = Field(None, description="a total that cannot [s]")
+    certified: bool | None = Field(None, description="whether the bracket is monotone")
+    fractions: list[float] | None = Field(None, description="the split kept")
+    error: str | None = Field(None, description="why the bisection failed, instead")
+
+
+class FamilyVerdict(_Part):
+    """One combination of kinematic families and whether knots meet it."""
+
+    families: list[Name]
+    met_on_grid: bool = Field(description="whether knots meet it at the samples")
+
+
+class KinematicDiagnosisInfo(_Part):
+    """Why no knots meet the kinematic limits (``diagnosis`` of a proved-infeasible solve)."""
+
+    families: list[Name] = Field(description="the set kinematic families")
+    box_alone_met: bool = Field(description="whether knots in the search box exist at all")
+    cannot_be_met_alone: list[Name] = Field(description="families no knots meet alone")
+    cannot_be_met_together: list[list[Name]] = Field(
+        description="smallest combinations no knots meet (each proper subset met)"
+    )
+    combinations: list[FamilyVerdict] = Field(description="every combination decided")
+    shortest_kinematic_duration: ShortestKinematic | None
+    dynamic: str = Field(description="what is said of the dynamic limits")
+    programmes: Count = Field(description="linear programmes solved")
+
+
+class TimeScalingInfo(_Part):
+    """The written motion slowed down until it meets every limit."""
+
+    total: float | None = Field(description="the total at which it does [s], or null")
+    why_not: str | None = Field(None, description="why time scaling does not apply")
+    scale: float | None = Field(None, description="the factor on every duration")
+    infeasible_scale: float | None = Field(None, description="the largest factor that fails")
+    meaning: str | None = Field(None, description="what the total is, in words")
+    judgements: Count | None = Field(None, description="exact judgements spent")
+    tolerance: float | None = Field(None, description="the judgement's tolerance")
+
+
+class DynamicDiagnosisInfo(_Part):
+    """The limits an infeasible answer breaks (``diagnosis`` of a search that met none)."""
+
+    not_met_within_budget: list[Name] = Field(description="the limit kinds broken")
+    meaning: str = Field(description="what that says, in words")
+    time_scaling: TimeScalingInfo | None
+
+
+DiagnosisInfo = KinematicDiagnosisInfo | DynamicDiagnosisInfo
+"""result.json's ``diagnosis``: of a kinematically infeasible problem, or of an answer the
+search could not make meet its limits."""
+
+
 class ResultFile(_Part):
     """The whole ``result.json``, beside the trajectory CSV with the same stem."""
 
@@ -367,6 +498,12 @@ class ResultFile(_Part):
     )
     infeasible_limits: list[BrokenLimit] | None = Field(
         None, description="the limits an infeasible result breaks, worst first (solve)"
+    )
+    time: TimeInfo | None = Field(
+        None, description="the outer search over durations (objective time); absent if none"
+    )
+    diagnosis: DiagnosisInfo | None = Field(
+        None, description="why an infeasible one-objective solve is infeasible (solve)"
     )
 
     @property

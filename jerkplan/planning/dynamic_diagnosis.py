@@ -13,12 +13,11 @@ very path meets every limit.
 
 from __future__ import annotations
 
-from typing import Any
-
 import numpy as np
 
 from jerkplan.limits import FEASIBILITY_TOLERANCE, JudgementCache
 from jerkplan.planning.durations import at_durations, at_rest, judge, scale_knots
+from jerkplan.planning.infeasible import DynamicDiagnosis, TimeScaling
 from jerkplan.planning.solve import infeasibility
 from jerkplan.problem.model import FloatArray, Problem
 
@@ -31,25 +30,19 @@ LARGEST_SCALE = 2.0**10
 
 def dynamic_diagnosis(
     problem: Problem, x: FloatArray, cache: JudgementCache | None = None
-) -> dict[str, Any]:
+) -> DynamicDiagnosis:
     """The diagnosis of an infeasible answer ``x`` (shape (D,)) of ``problem`` (module
-    docstring), JSON-ready."""
-    broken = infeasibility(problem, x, cache)
-    kinds = [entry["kind"] for entry in broken]
-    block: dict[str, Any] = {
-        "not_met_within_budget": kinds,
-        "meaning": "the search found no motion meeting these limits within its budget; "
-        "that is no proof that none exists",
-        "time_scaling": None,
-    }
-    if not kinds or not at_rest(problem) or not set(kinds) <= SCALING_KINDS:
+    docstring)."""
+    kinds = tuple(entry["kind"] for entry in infeasibility(problem, x, cache))
+    if not kinds:
+        return DynamicDiagnosis(kinds, None)
+    if not at_rest(problem) or not set(kinds) <= SCALING_KINDS:
         why = (
             "the start or goal moves"
-            if kinds and not at_rest(problem)
+            if not at_rest(problem)
             else "a broken limit does not fall with time (position or base attitude)"
         )
-        block["time_scaling"] = {"total": None, "why_not": why} if kinds else None
-        return block
+        return DynamicDiagnosis(kinds, TimeScaling(None, why))
     durations = problem.spline.durations
     judged = 0
 
@@ -63,21 +56,18 @@ def dynamic_diagnosis(
     while not feasible(upper):
         lower, upper = upper, 2.0 * upper
         if upper > LARGEST_SCALE or judged >= MAX_JUDGEMENTS:
-            block["time_scaling"] = {"total": None, "why_not": "not met up to 1024 times"}
-            return block
+            return DynamicDiagnosis(kinds, TimeScaling(None, "not met up to 1024 times"))
     while upper - lower > 1e-4 * upper and judged < MAX_JUDGEMENTS:
         middle = 0.5 * (lower + upper)
         if feasible(middle):
             upper = middle
         else:
             lower = middle
-    block["time_scaling"] = {
-        "total": float(upper * np.sum(durations)),
-        "scale": float(upper),
-        "infeasible_scale": float(lower),
-        "meaning": "the written motion with every duration times scale meets every limit "
-        "at every instant (exact judgement)",
-        "judgements": judged,
-        "tolerance": FEASIBILITY_TOLERANCE,
-    }
-    return block
+    scaling = TimeScaling(
+        total=float(upper * np.sum(durations)),
+        scale=float(upper),
+        infeasible_scale=float(lower),
+        judgements=judged,
+        tolerance=FEASIBILITY_TOLERANCE,
+    )
+    return DynamicDiagnosis(kinds, scaling)

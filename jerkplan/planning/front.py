@@ -35,7 +35,7 @@ from jerkplan.limits import Peaks
 from jerkplan.local import PolishSettings, polish
 from jerkplan.local.budget import Budget
 from jerkplan.planning.objectives import ObjectivesFitness
-from jerkplan.planning.outcome import Front, SolveOutcome, summary_reference
+from jerkplan.planning.outcome import SolveOutcome, front_outcome
 from jerkplan.planning.solve import ObjectiveColumn, SolveOptions, effective_settings
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots
@@ -225,30 +225,10 @@ def solve_front(
     if not feasible:
         keep = np.array([int(np.argmin(total))], dtype=np.intp)
     X, F, total = X[keep], F[keep], total[keep]
-    reference = summary_reference(F)
-    front = Front(
-        kinds=kinds,
-        x=X,
-        objectives=F,
-        violation=total,
-        feasible=feasible,
-        knee=pareto.knee_index(F) if feasible else 0,
-        hypervolume=pareto.hypervolume(F, reference) if feasible else 0.0,
-        reference=reference,
-        jerk_optimum=jerk_optimum,
-        seeded=tuple(seeded),
-        polished=polished,
-    )
-    return SolveOutcome(
-        x=X[front.knee],
-        settings=settings,
-        ga=result,
-        bound=bound,
-        polished=None,
-        certified=False,
-        interrupted=interrupted,
-        source="front",
-        evaluations=fitness.evaluations + polish_evaluations,
+    return front_outcome(
+        kinds, X, F, total, feasible, pareto.knee_index(F) if feasible else 0,
+        settings=settings, ga=result, bound=bound,
+        evaluations=fitness.evaluations + polish_evaluations, interrupted=interrupted,
         stop_reason="interrupted" if result is None or interrupted else str(result.stop_reason),
-        front=front,
-    )
+        jerk_optimum=jerk_optimum, seeded=tuple(seeded), polished=polished,
+    )  # fmt: skip

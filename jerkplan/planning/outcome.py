@@ -14,8 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from jerkplan.bound.lp import KinematicBound
-from jerkplan.ga import GASettings, SearchResult
+from jerkplan.ga import GASettings, SearchResult, pareto
 from jerkplan.local import PolishResult, RestoreResult
+from jerkplan.planning.infeasible import Diagnosis
+from jerkplan.planning.timed import TimeSearch
 from jerkplan.problem.model import FloatArray
 
 
@@ -108,6 +110,10 @@ class SolveOutcome:
         start: the polish of the start (the LP optimum or the warm-start knots), or None.
         trace: every improvement of the incumbent, in order (one objective only).
         front: the Pareto front, for a problem with several objectives; else None.
+        time: the outer search over durations, for a problem with the time objective
+            (its ``problem`` is the one at the written durations); else None.
+        diagnosis: why a one-objective answer is infeasible (not for an interrupted one),
+            else None.
     """
 
     x: FloatArray
@@ -124,7 +130,61 @@ class SolveOutcome:
     start: PolishResult | None = None
     trace: tuple[Incumbent, ...] = ()
     front: Front | None = None
+    time: TimeSearch | None = None
+    diagnosis: Diagnosis | None = None
 
     @property
     def kinematically_infeasible(self) -> bool:
         return self.bound.status == "infeasible"
+
+
+def front_outcome(
+    kinds: tuple[str, ...],
+    X: FloatArray,
+    F: FloatArray,
+    violation: FloatArray,
+    feasible: bool,
+    knee: int,
+    *,
+    settings: GASettings,
+    ga: SearchResult | None,
+    bound: KinematicBound,
+    evaluations: int,
+    interrupted: bool,
+    stop_reason: str,
+    jerk_optimum: float | None = None,
+    seeded: tuple[str, ...] = (),
+    polished: bool = False,
+    time: TimeSearch | None = None,
+) -> SolveOutcome:
+    """The outcome of a front of points ``X`` (F, D) with objectives ``F`` (F, M) and
+    violations (F,) (`Front` says the rest): its knee as ``x``, its hypervolume against
+    `summary_reference` (0 when not ``feasible``)."""
+    reference = summary_reference(F)
+    front = Front(
+        kinds=kinds,
+        x=X,
+        objectives=F,
+        violation=violation,
+        feasible=feasible,
+        knee=knee,
+        hypervolume=pareto.hypervolume(F, reference) if feasible else 0.0,
+        reference=reference,
+        jerk_optimum=jerk_optimum,
+        seeded=seeded,
+        polished=polished,
+    )
+    return SolveOutcome(
+        x=X[knee],
+        settings=settings,
+        ga=ga,
+        bound=bound,
+        polished=None,
+        certified=False,
+        interrupted=interrupted,
+        source="front",
+        evaluations=evaluations,
+        stop_reason=stop_reason,
+        front=front,
+        time=time,
+    )

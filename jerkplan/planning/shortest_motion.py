@@ -30,11 +30,10 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from typing import Any
 
 import numpy as np
 
-from jerkplan.bound.shortest import RELATIVE_TOLERANCE, ShortestDuration, shortest_duration
+from jerkplan.bound.shortest import RELATIVE_TOLERANCE, shortest_duration
 from jerkplan.ga.types import GenerationRecord
 from jerkplan.limits import JudgementCache
 from jerkplan.planning.durations import (
@@ -46,6 +45,7 @@ from jerkplan.planning.durations import (
 )
 from jerkplan.planning.outcome import SolveOutcome
 from jerkplan.planning.solve import SolveOptions, solve_problem
+from jerkplan.planning.timed import ShortestMotion, Step
 from jerkplan.problem.free_durations import FreeDurations
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.baseline import baseline_knots
@@ -56,112 +56,6 @@ MAX_SOLVES = 8
 
 GROWTH = 1.25
 """Factor by which T grows between solves when time scaling does not apply."""
-
-
-@dataclass(frozen=True)
-class Step:
-    """One total tried: ``how`` is ``lp`` (the kinematic bisection's verdict), ``scaled``
-    (a feasible motion time-scaled and judged), or ``solve`` (a solve's answer judged)."""
-
-    total: float
-    feasible: bool
-    how: str
-
-
-@dataclass(frozen=True)
-class ShortestMotion:
-    """The shortest motion found at one split.
-
-    Attributes:
-        problem: the problem at the chosen durations (fixed; its jerk objective).
-        x: the knots, shape (D,): feasible at ``upper`` when ``upper`` is not None, else the
-            least-violating answer of a solve at the largest total.
-        upper: s, a total at which ``x`` meets every limit (exact judgement); None if none
-            was found up to the largest total.
-        lower: s, the kinematic LP's infeasible total (0 when unknown).
-        lower_certified: ``lower`` bounds every motion (monotone feasibility).
-        kinematic: the kinematic bisection.
-        fractions: the split, (m+1,).
-        dynamic: the problem has dynamic limits (torque, base).
-        search_failed: s, the largest total at which a solve found nothing (no proof).
-        outcome: the tie-breaking solve at ``upper`` (or the solve at the largest total).
-        steps: every total judged, in order.
-        solves, judgements: solves run (the tie-breaker included) and scaling judgements.
-    """
-
-    problem: Problem
-    x: FloatArray
-    upper: float | None
-    lower: float
-    lower_certified: bool
-    kinematic: ShortestDuration
-    fractions: FloatArray
-    dynamic: bool
-    search_failed: float | None
-    outcome: SolveOutcome | None
-    steps: tuple[Step, ...]
-    solves: int
-    judgements: int
-    tie_breaker: float | None = None
-    evaluations: int = 0
-    extra: dict[str, Any] = field(default_factory=dict)
-
-    @property
-    def feasible(self) -> bool:
-        return self.upper is not None
-
-    def block(self, split: str) -> dict[str, Any]:
-        """result.json's ``time`` block: which total is which bound, and how it was found."""
-        total = self.upper
-        return {
-            "total": total,
-            "durations": None if total is None else (total * self.fractions).tolist(),
-            "split": split,
-            "fractions": self.fractions.tolist(),
-            "upper_bound": {
-                "value": total,
-                "meaning": "a total at which the written motion meets every limit at every "
-                "instant (exact judgement); the shortest found, not proved shortest"
-                if self.dynamic
-                else "a total at which the written motion meets every limit at every instant "
-                "(exact judgement)",
-            },
-            "lower_bound": {
-                "value": self.lower,
-                "certified": self.lower_certified and split != "free",
-                "limits": "kinematic (q, v, a, jerk)",
-                "meaning": _lower_meaning(self.lower_certified, split),
-            },
-            "tolerance": RELATIVE_TOLERANCE,
-            "bracketed": total is not None
-            and self.lower_certified
-            and split != "free"
-            and total - self.lower <= RELATIVE_TOLERANCE * total,
-            "search_failed_at": self.search_failed,
-            "tie_breaker": {"kind": self.problem.objective, "value": self.tie_breaker},
-            "solves": self.solves,
-            "evaluations": self.evaluations,
-            "programmes": self.kinematic.programmes,
-            "judgements": self.judgements,
-            "steps": [
-                {"total": step.total, "feasible": step.feasible, "how": step.how}
-                for step in self.steps
-            ],
-            **self.extra,
-        }
-
-
-def _lower_meaning(certified: bool, split: str) -> str:
-    """What the kinematic lower bound of the ``time`` block means."""
-    text = (
-        "below it no knots meet the kinematic limits even at the samples (the linear "
-        "programme is infeasible)"
-    )
-    if not certified:
-        return text + "; not a bound: the start or goal moves, so time scaling does not apply"
-    if split == "free":
-        return text + " at the chosen split only; the split was searched, not bounded"
-    return text + "; feasibility is monotone in T, so no shorter motion exists at this split"
 
 
 @dataclass
@@ -217,9 +111,10 @@ def shortest_motion(
     fractions: FloatArray,
     options: SolveOptions | OuterBudget,
     on_generation: Callable[[GenerationRecord], None] | None = None,
-) -> ShortestMotion:
+) -> tuple[ShortestMotion, SolveOutcome]:
     """The shortest total in [``free.total_min``, ``free.total_max``] at split ``fractions``
-    (m+1,) at which a motion meets every limit, and that motion (module docstring)."""
+    (m+1,) at which a motion meets every limit, that motion (module docstring), and the last
+    solve (the tie-breaker at the shortest total, or the solve at the largest)."""
     budget = options if isinstance(options, OuterBudget) else OuterBudget(options)
     fractions = np.asarray(fractions, dtype=np.float64)
     low, high = free.total_min, free.total_max
@@ -240,7 +135,7 @@ def shortest_motion(
         x: FloatArray | None,
         failed: float | None,
         outcome: SolveOutcome | None = None,
-    ) -> ShortestMotion:
+    ) -> tuple[ShortestMotion, SolveOutcome]:
         nonlocal solves, evaluations
         total = high if upper is None else upper
         at = at_durations(problem, total * fractions)
@@ -261,12 +156,14 @@ def shortest_motion(
             x = outcome.x
         if upper is not None and x is not None:
             tie = float(objective_values(at.spline, x[None, :], at.objective)[0])
-        return ShortestMotion(
+        assert outcome is not None  # every branch above solved, or kept the interrupted one
+        found = ShortestMotion(
             problem=at, x=np.asarray(x), upper=upper, lower=kinematic.lower,
             lower_certified=certified, kinematic=kinematic, fractions=fractions,
-            dynamic=dynamic, search_failed=failed, outcome=outcome, steps=tuple(steps),
+            dynamic=dynamic, search_failed=failed, steps=tuple(steps),
             solves=solves, judgements=judgements, tie_breaker=tie, evaluations=evaluations,
         )  # fmt: skip
+        return found, outcome
 
     if kinematic.upper is None or kinematic.lower >= high:
         return finish(None, None, None)  # not even the kinematic limits at the largest total

@@ -16,15 +16,17 @@ shorter is the answer: a free split is never longer than the even one.
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
+from dataclasses import replace
 
 import numpy as np
 
 from jerkplan.bound.shortest import shortest_duration
 from jerkplan.ga.types import GenerationRecord
 from jerkplan.planning.durations import at_durations, at_rest, judge, scale_knots, shortest_scaling
-from jerkplan.planning.shortest_motion import OuterBudget, ShortestMotion, shortest_motion
+from jerkplan.planning.outcome import SolveOutcome
+from jerkplan.planning.shortest_motion import OuterBudget, shortest_motion
 from jerkplan.planning.solve import SolveOptions, effective_settings
+from jerkplan.planning.timed import ShortestMotion, SplitSearch
 from jerkplan.problem.free_durations import FreeDurations
 from jerkplan.problem.model import FloatArray, Problem
 
@@ -74,7 +76,7 @@ def split_score(problem: Problem, free: FreeDurations, fractions: FloatArray) ->
 
 def search_split(
     problem: Problem, free: FreeDurations, seed: int
-) -> tuple[FloatArray, dict[str, Any]]:
+) -> tuple[FloatArray, SplitSearch]:
     """The best split by `split_score` (module docstring) and a record of the search."""
     k = free.n_segments
     floor = min(free.min_segment / free.total_min, 1.0 / k)
@@ -101,13 +103,13 @@ def search_split(
             best, best_score = trials[i], values[i]
         else:
             step /= 2.0
-    record = {
-        "seed": seed,
-        "scored": len(scored),
-        "floor": floor,
-        "best_score": best_score if np.isfinite(best_score) else None,
-        "even_score": score(even) if np.isfinite(score(even)) else None,
-    }
+    record = SplitSearch(
+        seed=seed,
+        scored=len(scored),
+        floor=floor,
+        best_score=best_score if np.isfinite(best_score) else None,
+        even_score=score(even) if np.isfinite(score(even)) else None,
+    )
     return best, record
 
 
@@ -116,17 +118,16 @@ def free_split(
     free: FreeDurations,
     options: SolveOptions | OuterBudget,
     on_generation: Callable[[GenerationRecord], None] | None = None,
-) -> tuple[ShortestMotion, dict[str, Any]]:
-    """The shortest motion over free splits (module docstring) and the split search's record."""
+) -> tuple[ShortestMotion, SolveOutcome, SplitSearch]:
+    """The shortest motion over free splits (module docstring), its last solve (as
+    `shortest_motion`) and the split search's record."""
     budget = options if isinstance(options, OuterBudget) else OuterBudget(options)
     seed = effective_settings(problem, budget.options).seed
     best, record = search_split(problem, free, seed)
-    found = shortest_motion(problem, free, best, budget, on_generation)
+    found, outcome = shortest_motion(problem, free, best, budget, on_generation)
     even = np.full(free.n_segments, 1.0 / free.n_segments)
     if not np.allclose(best, even, rtol=0.0, atol=1e-12) and not budget.spent():
-        at_even = shortest_motion(problem, free, even, budget, on_generation)
+        at_even, at_even_outcome = shortest_motion(problem, free, even, budget, on_generation)
         if at_even.upper is not None and (found.upper is None or at_even.upper < found.upper):
-            record["chosen"] = "even"
-            return at_even, record
-    record["chosen"] = "searched"
-    return found, record
+            return at_even, at_even_outcome, replace(record, chosen="even")
+    return found, outcome, record

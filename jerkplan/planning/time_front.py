@@ -13,20 +13,19 @@ feasible start). The non-dominated feasible points are the front; its knee
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any
 
 import numpy as np
 
 from jerkplan.bound.lp import KinematicBound
-from jerkplan.ga import pareto
+from jerkplan.ga import GASettings, pareto
 from jerkplan.ga.types import GenerationRecord
 from jerkplan.planning.durations import at_durations, at_rest, judge, scale_knots
-from jerkplan.planning.outcome import Front, SolveOutcome, summary_reference
-from jerkplan.planning.shortest_motion import OuterBudget, ShortestMotion, _solve
+from jerkplan.planning.outcome import SolveOutcome, front_outcome
+from jerkplan.planning.shortest_motion import OuterBudget, _solve
 from jerkplan.planning.solve import SolveOptions, effective_settings
-from jerkplan.planning.timed import TimedResult
+from jerkplan.planning.timed import ShortestMotion, SplitSearch, TimeSearch
 from jerkplan.problem.free_durations import TIME_OBJECTIVE
-from jerkplan.problem.model import Problem
+from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.trajectory.objectives import objective_values
 
 
@@ -42,11 +41,13 @@ def time_front(
     problem: Problem,
     options: SolveOptions | OuterBudget,
     found: ShortestMotion,
-    block: dict[str, Any],
+    last: SolveOutcome,
+    search: SplitSearch | None = None,
     on_generation: Callable[[GenerationRecord], None] | None = None,
-) -> TimedResult:
-    """The jerk-time front from the shortest motion ``found`` (module docstring), as a
-    `TimedResult` whose problem is at the knee's durations."""
+) -> SolveOutcome:
+    """The jerk-time front from the shortest motion ``found`` (``last``: its last solve;
+    ``search``: its free split's) (module docstring), as a front's outcome whose
+    ``time.problem`` is at the knee's durations."""
     free = problem.free_durations
     assert free is not None
     kinds = (problem.objective, TIME_OBJECTIVE)
@@ -57,14 +58,12 @@ def time_front(
         F = np.array([[np.inf, free.total_max]])
         jerk = float(objective_values(found.problem.spline, found.x[None, :], kinds[0])[0])
         F[0, 0] = jerk
-        bound = found.outcome.bound if found.outcome is not None else None
-        front = _outcome(kinds, found.x[None, :], F, False, settings, bound, 0)
-        extra = {"time": {**block, "front_totals": [free.total_max]}}
-        return TimedResult(found.problem, found.x, front, extra, found)
+        time = TimeSearch(found.problem, found, free.split, search, (free.total_max,))
+        return _outcome(kinds, found.x[None, :], F, False, settings, last.bound, 0, time)
     totals = front_totals(found.upper, free.total_max, free.points)
     scalable = at_rest(found.problem)
     rows, values, evaluations = [found.x], [(float(found.tie_breaker or 0.0), totals[0])], 0
-    bound = found.outcome.bound if found.outcome is not None else None
+    bound = last.bound
     for total in totals[1:]:
         if budget.spent():  # the budget is the whole front's: the points so far are kept
             break
@@ -90,57 +89,28 @@ def time_front(
     X, F = X[keep], F[keep]
     knee = pareto.knee_index(F) if F.shape[0] > 2 else 0
     spent = evaluations + found.evaluations
-    front = _outcome(kinds, X, F, True, settings, bound, knee, spent, interrupted)
     knee_problem = at_durations(problem, F[knee, 1] * fractions)
-    extra = {
-        "time": {
-            **block,
-            "front_totals": totals,
-            "front_durations_of_point": "total (column time) times fractions",
-        }
-    }
-    return TimedResult(knee_problem, X[knee], front, extra, found)
+    time = TimeSearch(knee_problem, found, free.split, search, tuple(totals))
+    return _outcome(kinds, X, F, True, settings, bound, knee, time, spent, interrupted)
 
 
 def _outcome(
     kinds: tuple[str, ...],
-    X: np.ndarray,
-    F: np.ndarray,
+    X: FloatArray,
+    F: FloatArray,
     feasible: bool,
-    settings: Any,
-    bound: KinematicBound | None,
+    settings: GASettings,
+    bound: KinematicBound,
     knee: int,
+    time: TimeSearch,
     evaluations: int = 0,
     interrupted: bool = False,
 ) -> SolveOutcome:
     """The front as a solve's outcome: no front GA (``ga`` None, stop reason
     ``per-duration``), its knee as ``x``."""
-    reference = summary_reference(F)
-    if bound is None:
-        bound = KinematicBound("unsupported", None, None, "no solve at the shortest total")
-    front = Front(
-        kinds=kinds,
-        x=X,
-        objectives=F,
-        violation=np.zeros(F.shape[0]) if feasible else np.ones(F.shape[0]),
-        feasible=feasible,
-        knee=knee,
-        hypervolume=pareto.hypervolume(F, reference) if feasible else 0.0,
-        reference=reference,
-        jerk_optimum=None,
-        seeded=(),
-        polished=False,
-    )
-    return SolveOutcome(
-        x=X[knee],
-        settings=settings,
-        ga=None,
-        bound=bound,
-        polished=None,
-        certified=False,
-        interrupted=interrupted,
-        source="front",
-        evaluations=evaluations,
-        stop_reason="interrupted" if interrupted else "per-duration",
-        front=front,
-    )
+    violation = np.zeros(F.shape[0]) if feasible else np.ones(F.shape[0])
+    return front_outcome(
+        kinds, X, F, violation, feasible, knee, settings=settings, ga=None, bound=bound,
+        evaluations=evaluations, interrupted=interrupted,
+        stop_reason="interrupted" if interrupted else "per-duration", time=time,
+    )  # fmt: skip

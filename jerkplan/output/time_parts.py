@@ -1,0 +1,100 @@
+"""result.json's ``time`` block and headline keys of a solve with the time objective, built
+from its typed record (`jerkplan.planning.timed.TimeSearch`, the outcome's ``time``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from jerkplan.bound.shortest import RELATIVE_TOLERANCE
+from jerkplan.output.result_schema import (
+    Objective,
+    SplitSearchInfo,
+    TieBreaker,
+    TimeInfo,
+    TimeLowerBound,
+    TimeStep,
+    TimeUpperBound,
+)
+from jerkplan.planning.timed import TimeSearch
+from jerkplan.problem.free_durations import TIME_OBJECTIVE
+
+_UPPER = "a total at which the written motion meets every limit at every instant (exact judgement)"
+_LOWER = (
+    "below it no knots meet the kinematic limits even at the samples (the linear "
+    "programme is infeasible)"
+)
+
+
+def _lower_meaning(certified: bool, split: str) -> str:
+    """What the kinematic lower bound of the ``time`` block means."""
+    if not certified:
+        return _LOWER + "; not a bound: the start or goal moves, so time scaling does not apply"
+    if split == "free":
+        return _LOWER + " at the chosen split only; the split was searched, not bounded"
+    return _LOWER + "; feasibility is monotone in T, so no shorter motion exists at this split"
+
+
+def time_info(search: TimeSearch) -> TimeInfo:
+    """The ``time`` block: which total is which bound, and how it was found."""
+    found, split = search.shortest, search.split
+    total = found.upper
+    upper = _UPPER + "; the shortest found, not proved shortest" if found.dynamic else _UPPER
+    certified = found.lower_certified and split != "free"
+    info = TimeInfo(
+        total=total,
+        durations=None if total is None else (total * found.fractions).tolist(),
+        split=split,
+        fractions=found.fractions.tolist(),
+        upper_bound=TimeUpperBound(value=total, meaning=upper),
+        lower_bound=TimeLowerBound(
+            value=found.lower,
+            certified=certified,
+            limits="kinematic (q, v, a, jerk)",
+            meaning=_lower_meaning(found.lower_certified, split),
+        ),
+        tolerance=RELATIVE_TOLERANCE,
+        bracketed=total is not None
+        and certified
+        and total - found.lower <= RELATIVE_TOLERANCE * total,
+        search_failed_at=found.search_failed,
+        tie_breaker=TieBreaker(kind=found.problem.objective, value=found.tie_breaker),
+        solves=found.solves,
+        evaluations=found.evaluations,
+        programmes=found.kinematic.programmes,
+        judgements=found.judgements,
+        steps=[TimeStep(total=s.total, feasible=s.feasible, how=s.how) for s in found.steps],
+    )
+    more: dict[str, object] = {}  # the keys only some searches write, each a typed value
+    if search.split_search is not None:
+        record = search.split_search
+        more["split_search"] = SplitSearchInfo(
+            seed=record.seed, scored=record.scored, floor=record.floor,
+            best_score=record.best_score, even_score=record.even_score, chosen=record.chosen,
+        )  # fmt: skip
+    if search.front_totals is not None:
+        more["front_totals"] = list(search.front_totals)
+        if total is not None:
+            more["front_durations_of_point"] = "total (column time) times fractions"
+    return info.model_copy(update=more)
+
+
+@dataclass(frozen=True)
+class Headline:
+    """result.json's ``objective``, ``lower_bound`` and ``gap`` of a one-objective time
+    result (``certified`` is then false): the shortest total, and the kinematic lower bound
+    where it bounds every motion (certified, at a split that is not searched)."""
+
+    objective: Objective
+    lower_bound: float | None
+    gap: float | None
+
+
+def headline(search: TimeSearch) -> Headline:
+    """The headline keys of ``search``'s result (`Headline`)."""
+    found = search.shortest
+    upper = found.upper
+    bounds = found.lower_certified and found.lower > 0.0 and search.split != "free"
+    lower = found.lower if bounds else None
+    gap = None if upper is None or lower is None else (upper - lower) / lower
+    value = upper if upper is not None else found.problem.spline.durations.sum()
+    return Headline(Objective(kind=TIME_OBJECTIVE, value=float(value)), lower, gap)
