@@ -4,22 +4,30 @@ splits against a brute-force grid, and the jerk-time front."""
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 from scipy.optimize import linprog
 from typer.testing import CliRunner
 
+from jerkplan.bound.diagnosis import diagnose as kinematic_diagnosis
 from jerkplan.bound.program import ConvexProgram
 from jerkplan.bound.shortest import RELATIVE_TOLERANCE, shortest_duration
 from jerkplan.cli.app import app
+from jerkplan.output.diagnosis_parts import diagnosis_info
+from jerkplan.output.time_parts import time_info
 from jerkplan.planning.durations import at_durations, scale_knots
 from jerkplan.planning.report import build_report
+from jerkplan.planning.shortest_motion import OuterBudget
 from jerkplan.planning.solve import SolveOptions
-from jerkplan.planning.split_search import free_split
-from jerkplan.planning.time_objective import shortest
+from jerkplan.planning.split_search import free_split as search_free_split
+from jerkplan.planning.time_objective import shortest as shortest_search
+from jerkplan.planning.timed import ShortestMotion, TimeSearch
+from jerkplan.problem.free_durations import FreeDurations
 from jerkplan.problem.loader import load_problem
 from jerkplan.problem.model import FloatArray, Problem
 from tests.support.problem_files import PAPER_LIMITS, paper_task
@@ -40,6 +48,27 @@ def _problem(
     path = tmp_path / "time.yaml"
     path.write_text(text + f"objective: {objective}\n")
     return load_problem(path)
+
+
+def shortest(problem: Problem, options: SolveOptions) -> tuple[ShortestMotion, dict[str, Any]]:
+    """The shortest motion and its ``time`` block as result.json writes it."""
+    found, _, search = shortest_search(problem, options)
+    assert problem.free_durations is not None
+    block = time_info(TimeSearch(found.problem, found, problem.free_durations.split, search))
+    return found, block.model_dump(mode="json", exclude_unset=True)
+
+
+def free_split(
+    problem: Problem, free: FreeDurations, options: SolveOptions | OuterBudget
+) -> tuple[ShortestMotion, dict[str, Any]]:
+    """The shortest motion over free splits and its ``time.split_search`` record."""
+    found, _, record = search_free_split(problem, free, options)
+    return found, dataclasses.asdict(record)
+
+
+def diagnose(problem: Problem) -> dict[str, Any]:
+    """The kinematic ``diagnosis`` of ``problem`` as result.json writes it."""
+    return diagnosis_info(kinematic_diagnosis(problem)).model_dump(mode="json", exclude_unset=True)
 
 
 def _farkas(A: FloatArray, b: FloatArray, lower: FloatArray, upper: FloatArray) -> FloatArray:
@@ -179,8 +208,6 @@ def _kinematic(tmp_path: Path, v: float, a: float) -> Problem:
 
 
 def test_the_diagnosis_names_what_cannot_be_met_alone_as_hand_bounds_say(tmp_path: Path) -> None:
-    from jerkplan.bound.diagnosis import diagnose
-
     travel = 4 * np.pi / 3 - np.pi / 18  # joint 1, rad, in 6 s from rest to rest
     # a mean speed of travel / 6 = 0.669 rad/s needs |v| >= 0.669 somewhere
     assert "v" in diagnose(_kinematic(tmp_path, 0.6, 5.0))["cannot_be_met_alone"]
@@ -192,7 +219,6 @@ def test_the_diagnosis_names_what_cannot_be_met_alone_as_hand_bounds_say(tmp_pat
 def test_a_combination_that_cannot_be_met_comes_with_the_total_that_meets_it(
     tmp_path: Path, runner: CliRunner
 ) -> None:
-    from jerkplan.bound.diagnosis import diagnose
     from jerkplan.bound.lp import kinematic_bound
 
     problem = _kinematic(tmp_path, 1.0, 0.7)
