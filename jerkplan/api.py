@@ -28,7 +28,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypedDict, Unpack
 
 import numpy as np
 
@@ -354,30 +354,6 @@ def plot(
     )
 
 
-def _options(
-    problem: Problem,
-    seed: int | None,
-    generations: int | None,
-    population: int | None,
-    polish: bool,
-    force_search: bool,
-    time_limit: float | None,
-    max_evaluations: int | None,
-    knots: str | Path | None,
-) -> SolveOptions:
-    """`solve`'s keywords as `SolveOptions`, the knots file read."""
-    return SolveOptions(
-        seed=seed,
-        generations=generations,
-        population=population,
-        polish=polish,
-        force_search=force_search,
-        time_limit=time_limit,
-        max_evaluations=max_evaluations,
-        knots=None if knots is None else load_knots(Path(knots), problem),
-    )
-
-
 def solve_settings(
     problem: Problem,
     *,
@@ -443,10 +419,16 @@ def solve(
     ``on_generation`` is called after every generation (`OnGeneration`).
     """
     started = time.perf_counter()
-    options = _options(
-        problem, seed, generations, population, polish, force_search, time_limit,
-        max_evaluations, knots,
-    )  # fmt: skip
+    options = SolveOptions(
+        seed=seed,
+        generations=generations,
+        population=population,
+        polish=polish,
+        force_search=force_search,
+        time_limit=time_limit,
+        max_evaluations=max_evaluations,
+        knots=None if knots is None else load_knots(Path(knots), problem),
+    )
     cache = JudgementCache(problem)
     outcome = _solve(problem, options, on_generation, cache)
     if outcome.time is not None:  # the problem at the written durations, judged afresh
@@ -454,19 +436,21 @@ def solve(
     return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache)
 
 
-def solve_front(
-    problem: Problem,
-    *,
-    seed: int | None = None,
-    generations: int | None = None,
-    population: int | None = None,
-    polish: bool = True,
-    force_search: bool = False,
-    time_limit: float | None = None,
-    max_evaluations: int | None = None,
-    knots: str | Path | None = None,
-    on_generation: Callable[[GenerationRecord], None] | None = None,
-) -> Front:
+class SolveKeywords(TypedDict, total=False):
+    """The keywords of `solve` (see there), for `solve_front`."""
+
+    seed: int | None
+    generations: int | None
+    population: int | None
+    polish: bool
+    force_search: bool
+    time_limit: float | None
+    max_evaluations: int | None
+    knots: str | Path | None
+    on_generation: OnGeneration | None
+
+
+def solve_front(problem: Problem, **options: Unpack[SolveKeywords]) -> Front:
     """Deprecated since 0.3: ``solve(problem, ...).front``; kept for the 0.2 API."""
     warnings.warn(
         "jerkplan.api.solve_front is deprecated: solve(problem) returns a problem's front "
@@ -476,11 +460,7 @@ def solve_front(
     )
     if not problem.has_front:
         raise ValueError("solve_front needs a problem with several objectives")
-    options = _options(
-        problem, seed, generations, population, polish, force_search, time_limit,
-        max_evaluations, knots,
-    )  # fmt: skip
-    front = _solve(problem, options, on_generation).front
+    front = solve(problem, **options).front
     assert front is not None  # a problem with several objectives has a front
     return front
 

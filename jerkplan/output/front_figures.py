@@ -24,7 +24,7 @@ from jerkplan.errors import InputError
 from jerkplan.output.columns import as_written
 from jerkplan.output.front_data import FrontData
 from jerkplan.output.plots import PlotReport
-from jerkplan.output.plots._common import save_png
+from jerkplan.output.plots._common import plot_folder, save_png
 from jerkplan.output.plots.front import FrontPicture, draw_front
 from jerkplan.output.plots.motion import motion_side_by_side
 from jerkplan.output.plots.motion_data import missing_motion, motion_from_result, result_robot
@@ -177,11 +177,7 @@ def write_front_figures(front: FrontData, out_dir: Path) -> PlotReport:
     Raises:
         InputError: ``out_dir`` cannot be created or written.
     """
-    out_dir = Path(out_dir)
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create the plot folder: {exc.strerror}", file=out_dir) from None
+    out_dir = plot_folder(out_dir)
     report = PlotReport()
     reason = missing_front(front)
     if reason is None:

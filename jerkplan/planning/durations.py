@@ -66,20 +66,25 @@ def judge(problem: Problem, X: FloatArray, cache: JudgementCache | None = None) 
     return np.asarray(limit_set.feasible(limit_set.motion(np.atleast_2d(X), data)))
 
 
+def scaled_feasible(problem: Problem, x: FloatArray, s: float) -> bool:
+    """Whether the motion ``x`` (D,) of ``problem`` with every duration times ``s`` (the same
+    path, `scale_knots`) meets every limit at every instant (exact judgement)."""
+    scaled = at_durations(problem, s * problem.spline.durations)
+    return bool(judge(scaled, scale_knots(problem, x, s)[None, :])[0])
+
+
 def shortest_scaling(
     problem: Problem, x: FloatArray, lowest: float, tolerance: float = SCALING_TOLERANCE
 ) -> tuple[float, int]:
     """The smallest scaling s in [``lowest``, 1] at which ``x`` (feasible at s = 1) stays
     feasible, by bisection on the exact judgement (monotone when `at_rest`), to
     ``tolerance``; and the judgements made. The answer is always a judged-feasible s."""
-    durations = problem.spline.durations
     judged = 0
 
     def feasible(s: float) -> bool:
         nonlocal judged
         judged += 1
-        scaled = at_durations(problem, s * durations)
-        return bool(judge(scaled, scale_knots(problem, x, s)[None, :])[0])
+        return scaled_feasible(problem, x, s)
 
     upper, lower = 1.0, float(lowest)
     if lower >= upper:

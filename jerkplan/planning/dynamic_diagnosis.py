@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from jerkplan.limits import FEASIBILITY_TOLERANCE, JudgementCache
-from jerkplan.planning.durations import at_durations, at_rest, judge, scale_knots
+from jerkplan.planning.durations import at_rest, scaled_feasible
 from jerkplan.planning.infeasible import DynamicDiagnosis, TimeScaling
 from jerkplan.planning.solve import infeasibility
 from jerkplan.problem.model import FloatArray, Problem
@@ -49,8 +49,7 @@ def dynamic_diagnosis(
     def feasible(s: float) -> bool:
         nonlocal judged
         judged += 1
-        scaled = at_durations(problem, s * durations)
-        return bool(judge(scaled, scale_knots(problem, x, s)[None, :])[0])
+        return scaled_feasible(problem, x, s)
 
     lower, upper = 1.0, 2.0
     while not feasible(upper):

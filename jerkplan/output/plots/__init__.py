@@ -38,7 +38,14 @@ from matplotlib.figure import Figure
 
 from jerkplan.errors import InputError
 from jerkplan.output.plots import base, joints, motion, motion_data, overview, search, task
-from jerkplan.output.plots._common import DPI, SIZE_DOUBLE, SIZE_OVERVIEW, SIZE_SINGLE, save_png
+from jerkplan.output.plots._common import (
+    DPI,
+    SIZE_DOUBLE,
+    SIZE_OVERVIEW,
+    SIZE_SINGLE,
+    plot_folder,
+    save_png,
+)
 from jerkplan.output.result_data import ResultData
 
 __all__ = ["FIGURES", "FigureSpec", "PlotReport", "figure_path", "pixel_size", "write_plots"]
@@ -145,11 +152,7 @@ def write_plots(
         raise InputError(
             f"unknown figure {unknown[0]!r}; the figures are {', '.join(names)}", field="only"
         )
-    out_dir = Path(out_dir)
-    try:
-        out_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"cannot create the plot folder: {exc.strerror}", file=out_dir) from None
+    out_dir = plot_folder(out_dir)
     report = PlotReport()
     for spec in FIGURES:
         if only is not None and spec.name not in only:

@@ -20,6 +20,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from numpy.typing import NDArray
 
+from jerkplan.errors import InputError
 from jerkplan.output.atomic import write_files_atomically
 from jerkplan.output.result_data import JointLimits, ResultData
 
@@ -302,6 +303,20 @@ def side_legend(
         frameon=False,
         alignment="left",
     )
+
+
+def plot_folder(out_dir: Path) -> Path:
+    """``out_dir``, created if needed.
+
+    Raises:
+        InputError: it cannot be created.
+    """
+    out_dir = Path(out_dir)
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"cannot create the plot folder: {exc.strerror}", file=out_dir) from None
+    return out_dir
 
 
 def save_png(fig: Figure, path: Path) -> None:
