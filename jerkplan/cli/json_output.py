@@ -50,9 +50,10 @@ def result_document(written: WrittenResult, exit_code: int, figures: list[str]) 
         "figures": figures,
     }
     if written.front_csv is not None:
-        front = dict(summary.front or {})
-        front.pop("history", None)
-        document["front"] = front
+        if summary.front is not None:
+            front = summary.front.model_dump(mode="json", exclude_unset=True)
+            front.pop("history", None)
+            document["front"] = front
         document["files"]["front"] = str(written.front_csv)
     return document
 

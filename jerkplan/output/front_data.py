@@ -13,58 +13,17 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from jerkplan.errors import InputError
 from jerkplan.output.result_data import FloatArray, ResultData
-from jerkplan.output.result_schema import ResultFile
+from jerkplan.output.result_schema import FrontInfo, ResultFile
 
 
-class _Block(BaseModel):
-    model_config = ConfigDict(strict=True, allow_inf_nan=False, extra="ignore", frozen=True)
-
-
-class FrontEnd(_Block):
-    """The best point of the front in one objective."""
-
-    point: int = Field(ge=0)
-    values: list[float]
-
-
-class FrontBlock(_Block):
-    """What the figures use of result.json's ``front`` block (the other keys are ignored).
-
-    Attributes:
-        objectives, units: (M,) the objective kinds and their SI units.
-        file: the front CSV's name; size: its number of points F.
-        feasible: whether the points meet every limit (else one least-violating point).
-        knee: the knee's row; ends: objective kind -> its best row and that row's values.
-        jerk_objective: the problem's jerk objective; jerk_lower_bound, jerk_optimum: its LP
-            bound and its LP-certified optimum (None when unknown).
-        polished_jerk_end: the jerk end was polished (then it stands for the optimum).
-        problem: the problem file's name (None in files written before it was recorded).
-    """
-
-    objectives: list[str] = Field(min_length=1)
-    units: list[str]
-    file: str
-    size: int = Field(ge=1)
-    feasible: bool
-    knee: int = Field(ge=0)
-    ends: dict[str, FrontEnd]
-    jerk_objective: str
-    jerk_lower_bound: float | None = None
-    jerk_optimum: float | None = None
-    polished_jerk_end: bool = False
-    problem: str | None = None
-
-
-def front_block(document: ResultFile, json_path: Path) -> FrontBlock:
-    """The ``front`` block of a result.json, validated.
+def front_block(document: ResultFile, json_path: Path) -> FrontInfo:
+    """The ``front`` block of a result.json (its keys validated with the file's).
 
     Raises:
-        InputError: no front block (``field="front"``), or a key missing or of the wrong type
-            (``field`` = its dotted path, ``front.knee``).
+        InputError: no front block (``field="front"``), or not one unit per objective.
     """
     if document.front is None:
         raise InputError(
@@ -72,16 +31,7 @@ def front_block(document: ResultFile, json_path: Path) -> FrontBlock:
             file=json_path,
             field="front",
         )
-    try:
-        block = FrontBlock.model_validate(document.front)
-    except ValidationError as exc:
-        first = exc.errors(include_url=False)[0]
-        where = ".".join(str(part) for part in ("front", *first["loc"]))
-        if first["type"] == "missing":
-            message = "missing: a front block always has this key"
-        else:
-            message = f"{first['msg']}, found {first.get('input')!r:.40}"
-        raise InputError(message, file=json_path, field=where) from None
+    block = document.front
     if len(block.units) != len(block.objectives):
         raise InputError(
             f"expected one unit per objective ({len(block.objectives)}), found {len(block.units)}",
@@ -113,7 +63,7 @@ class FrontData:
     knots: FloatArray
     roles: tuple[str, ...]
     pick: ResultData
-    block: FrontBlock
+    block: FrontInfo
 
     @property
     def size(self) -> int:

@@ -17,10 +17,11 @@ import numpy as np
 
 from jerkplan.errors import InputError
 from jerkplan.output.front import knot_columns
-from jerkplan.output.front_data import FrontBlock, FrontData, front_block
+from jerkplan.output.front_data import FrontData, front_block
 from jerkplan.output.paths import summary_path
 from jerkplan.output.result_data import FloatArray
 from jerkplan.output.result_reader import read_result, read_table, to_numbers
+from jerkplan.output.result_schema import FrontInfo
 
 FRONT_SUFFIX = "-front"
 """A front CSV is ``<stem>-front.csv`` beside its picked point's ``<stem>.csv``."""
@@ -152,7 +153,7 @@ def _check_finite(path: Path, names: list[str], table: FloatArray, lines: list[i
 
 
 def _check_points(
-    path: Path, point: FloatArray, lines: list[int], block: FrontBlock, json_path: Path
+    path: Path, point: FloatArray, lines: list[int], block: FrontInfo, json_path: Path
 ) -> None:
     """Points numbered 0..F-1 in order, F = ``front.size``, the knee and the ends among them."""
     wrong = np.flatnonzero(point != np.arange(point.size))

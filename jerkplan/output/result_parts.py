@@ -12,19 +12,21 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
+from pydantic import BaseModel
 
-from jerkplan.bound.lp import KinematicBound
 from jerkplan.ga.settings import GASettings
 from jerkplan.limits import JudgementCache
-from jerkplan.local import PolishResult
 from jerkplan.output.diagnosis_parts import diagnosis_info
 from jerkplan.output.result_schema import (
     BoundInfo,
     BrokenLimit,
     DiagnosisInfo,
+    FrontEnd,
+    FrontHistory,
+    FrontInfo,
     GaBlock,
     History,
     PolishInfo,
@@ -45,6 +47,8 @@ __all__ = [
     "ga_block",
     "solve_parts",
 ]
+
+M = TypeVar("M", bound=BaseModel)
 
 _NO_HISTORY = History(best=[], mean=[], best_violation=[], feasible_fraction=[])
 
@@ -137,7 +141,7 @@ class SolveParts:
     restoration: RestorationInfo | None = None
     stop_reason: str | None = None
     infeasible_limits: tuple[BrokenLimit, ...] = ()
-    front: dict[str, Any] | None = None
+    front: FrontInfo | None = None
     one_objective: bool = True
     proof: ProofInfo | None = None
     time: TimeInfo | None = None
@@ -178,29 +182,9 @@ class SolveParts:
         return {**fields, **more}
 
 
-def _bound_info(bound: KinematicBound) -> BoundInfo:
-    return BoundInfo(
-        status=bound.status,
-        value=bound.value,
-        message=bound.message,
-        binding_family=bound.binding_family,
-    )
-
-
-def _polish_info(polished: PolishResult | None) -> PolishInfo | None:
-    if polished is None:
-        return None
-    return PolishInfo(
-        objective_before=polished.objective_before,
-        objective_after=polished.objective_after,
-        iterations=polished.iterations,
-        accepted=polished.accepted,
-        stop=polished.stop,
-        hops=polished.hops,
-        restarts=polished.restarts,
-        evaluations=polished.evaluations,
-        message=polished.message,
-    )
+def _as(model: type[M], record: object) -> M:
+    """A solver's record (a dataclass) as its result.json ``model``, read by attribute."""
+    return model.model_validate(record, from_attributes=True)
 
 
 def solve_parts(
@@ -209,25 +193,16 @@ def solve_parts(
     """The bound, the restoration, the polish, where ``x`` came from, why the solve stopped
     and, for an infeasible result (given ``problem``), what it breaks (judged with the run's
     ``cache``, if given)."""
-    restoration = outcome.restoration
-    broken = () if problem is None else tuple(infeasibility(problem, outcome.x, cache))
+    restoration, polished = outcome.restoration, outcome.polished
+    broken = () if problem is None else infeasibility(problem, outcome.x, cache)
     return SolveParts(
         source=outcome.source,
         evaluations=outcome.evaluations,
-        bound=_bound_info(outcome.bound),
-        polish=_polish_info(outcome.polished),
-        restoration=None
-        if restoration is None
-        else RestorationInfo(
-            feasible=restoration.feasible,
-            violation_before=restoration.violation_before,
-            violation_after=restoration.violation_after,
-            iterations=restoration.iterations,
-            evaluations=restoration.evaluations,
-            message=restoration.message,
-        ),
+        bound=_as(BoundInfo, outcome.bound),
+        polish=None if polished is None else _as(PolishInfo, polished),
+        restoration=None if restoration is None else _as(RestorationInfo, restoration),
         stop_reason=outcome.stop_reason,
-        infeasible_limits=tuple(BrokenLimit(**entry) for entry in broken),
+        infeasible_limits=tuple(_as(BrokenLimit, entry) for entry in broken),
         time=None if outcome.time is None else time_info(outcome.time),
         headline=None if outcome.time is None else headline(outcome.time),
         diagnosis=None if outcome.diagnosis is None else diagnosis_info(outcome.diagnosis),
@@ -249,35 +224,35 @@ def _finite(value: float | None) -> float | None:
     return None if value is None or not math.isfinite(value) else float(value)
 
 
-def front_block(problem: Problem, outcome: SolveOutcome, pick: int, file: Path) -> dict[str, Any]:
+def front_block(problem: Problem, outcome: SolveOutcome, pick: int, file: Path) -> FrontInfo:
     """The ``front`` block of the picked point's result.json (``outcome.front`` set)."""
     front = outcome.front
     assert front is not None, "a front block needs a front"
     history = outcome.ga.history if outcome.ga is not None else ()
-    return {
-        "objectives": list(front.kinds),
-        "units": [UNITS[k] for k in front.kinds],
-        "file": file.name,
-        "size": int(front.x.shape[0]),
-        "feasible": front.feasible,
-        "pick": int(pick),
-        "knee": int(front.knee),
-        "values": [float(v) for v in front.objectives[pick]],
-        "ends": {
-            kind: {"point": row, "values": [float(v) for v in front.objectives[row]]}
+    return FrontInfo(
+        objectives=list(front.kinds),
+        units=[UNITS[k] for k in front.kinds],
+        file=file.name,
+        size=int(front.x.shape[0]),
+        feasible=front.feasible,
+        pick=int(pick),
+        knee=int(front.knee),
+        values=[float(v) for v in front.objectives[pick]],
+        ends={
+            kind: FrontEnd(point=row, values=[float(v) for v in front.objectives[row]])
             for kind, row in front.ends().items()
         },
-        "hypervolume": float(front.hypervolume),
-        "reference": [float(v) for v in front.reference],
-        "jerk_objective": problem.objective,
-        "jerk_lower_bound": _finite(outcome.bound.value),
-        "jerk_optimum": _finite(front.jerk_optimum),
-        "seeded": list(front.seeded),
-        "polished_jerk_end": front.polished,
-        "problem": problem.path.name,
-        "history": {
-            "hypervolume": [float(h.hypervolume) for h in history],
-            "front_size": [int(h.front_size) for h in history],
-            "evaluations": [int(h.evaluations) for h in history],
-        },
-    }
+        hypervolume=float(front.hypervolume),
+        reference=[float(v) for v in front.reference],
+        jerk_objective=problem.objective,
+        jerk_lower_bound=_finite(outcome.bound.value),
+        jerk_optimum=_finite(front.jerk_optimum),
+        seeded=list(front.seeded),
+        polished_jerk_end=front.polished,
+        problem=problem.path.name,
+        history=FrontHistory(
+            hypervolume=[float(h.hypervolume) for h in history],
+            front_size=[int(h.front_size) for h in history],
+            evaluations=[int(h.evaluations) for h in history],
+        ),
+    )

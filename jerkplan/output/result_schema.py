@@ -292,6 +292,10 @@ class PolishInfo(_Part):
     iterations: Count = Field(description="iterations run")
     accepted: Count = Field(description="steps accepted")
     message: str = Field(description="why it stopped")
+    stop: str | None = Field(None, description="why the SLP stopped, as a code")
+    hops: Count | None = Field(None, description="hops to a better vertex of the grid")
+    restarts: Count | None = Field(None, description="SLSQP restarts")
+    evaluations: Count | None = Field(None, description="trajectories the polish judged")
 
 
 class RestorationInfo(_Part):
@@ -441,6 +445,47 @@ class DynamicDiagnosisInfo(_Part):
     time_scaling: TimeScalingInfo | None
 
 
+class FrontEnd(_Part):
+    """The best point of a front in one objective."""
+
+    point: Annotated[int, Field(ge=0)] = Field(description="its row in the front CSV")
+    values: list[float] = Field(description="its objective values, in their units")
+
+
+class FrontHistory(_Part):
+    """Per generation of a front search."""
+
+    hypervolume: list[float] = Field(description="hypervolume of the front so far")
+    front_size: list[Count] = Field(description="points on the front so far")
+    evaluations: list[Count] = Field(description="evaluations so far")
+
+
+class FrontInfo(_Part):
+    """A multi-objective solve's front, as seen from its picked point (``solve``).
+
+    The keys after ``jerk_objective`` are optional: files written before them lack them.
+    """
+
+    objectives: list[Name] = Field(min_length=1, description="the objective kinds (M)")
+    units: list[str] = Field(description="their SI units (M)")
+    file: str = Field(description="the front CSV's name")
+    size: Annotated[int, Field(ge=1)] = Field(description="points on the front (F)")
+    feasible: bool = Field(description="whether the points meet every limit")
+    pick: Annotated[int, Field(ge=0)] | None = Field(None, description="this point's row")
+    knee: Annotated[int, Field(ge=0)] = Field(description="the knee's row")
+    values: list[float] | None = Field(None, description="this point's objective values")
+    ends: dict[Name, FrontEnd] = Field(description="objective kind -> its best point")
+    hypervolume: float | None = Field(None, description="of the front against reference")
+    reference: list[float] | None = Field(None, description="the hypervolume's reference")
+    jerk_objective: Name = Field(description="the problem's jerk objective")
+    jerk_lower_bound: float | None = Field(None, description="its LP lower bound")
+    jerk_optimum: float | None = Field(None, description="its LP-certified optimum")
+    seeded: list[str] | None = Field(None, description="what the initial population held")
+    polished_jerk_end: bool = Field(False, description="the jerk end was polished")
+    problem: str | None = Field(None, description="the problem file's name")
+    history: FrontHistory | None = Field(None, description="per generation of the search")
+
+
 DiagnosisInfo = KinematicDiagnosisInfo | DynamicDiagnosisInfo
 """result.json's ``diagnosis``: of a kinematically infeasible problem, or of an answer the
 search could not make meet its limits."""
@@ -481,11 +526,7 @@ class ResultFile(_Part):
     polish: PolishInfo | None = Field(None, description="the refinement (solve); null if none")
     source: str | None = Field(None, description="where the knots came from (solve)")
     evaluations: Count | None = Field(None, description="fitness evaluations in all (solve)")
-    front: dict[str, Any] | None = Field(
-        None,
-        description="a multi-objective solve's front: objectives, units, file, size, pick, "
-        "knee, values, ends, hypervolume, reference, jerk bound and optimum, history",
-    )
+    front: FrontInfo | None = Field(None, description="a multi-objective solve's front")
     overrides: dict[str, Any] | None = Field(
         None, description="the --set overrides applied to the problem file: PATH -> value"
     )

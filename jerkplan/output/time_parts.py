@@ -62,15 +62,13 @@ def time_info(search: TimeSearch) -> TimeInfo:
         evaluations=found.evaluations,
         programmes=found.kinematic.programmes,
         judgements=found.judgements,
-        steps=[TimeStep(total=s.total, feasible=s.feasible, how=s.how) for s in found.steps],
+        steps=[TimeStep.model_validate(step, from_attributes=True) for step in found.steps],
     )
     more: dict[str, object] = {}  # the keys only some searches write, each a typed value
     if search.split_search is not None:
-        record = search.split_search
-        more["split_search"] = SplitSearchInfo(
-            seed=record.seed, scored=record.scored, floor=record.floor,
-            best_score=record.best_score, even_score=record.even_score, chosen=record.chosen,
-        )  # fmt: skip
+        more["split_search"] = SplitSearchInfo.model_validate(
+            search.split_search, from_attributes=True
+        )
     if search.front_totals is not None:
         more["front_totals"] = list(search.front_totals)
         if total is not None:

@@ -33,7 +33,7 @@ def dynamic_diagnosis(
 ) -> DynamicDiagnosis:
     """The diagnosis of an infeasible answer ``x`` (shape (D,)) of ``problem`` (module
     docstring)."""
-    kinds = tuple(entry["kind"] for entry in infeasibility(problem, x, cache))
+    kinds = tuple(entry.kind for entry in infeasibility(problem, x, cache))
     if not kinds:
         return DynamicDiagnosis(kinds, None)
     if not at_rest(problem) or not set(kinds) <= SCALING_KINDS:

@@ -14,6 +14,18 @@ from jerkplan.bound.diagnosis import KinematicDiagnosis
 
 
 @dataclass(frozen=True)
+class BrokenLimit:
+    """A limit an answer breaks: its kind, what it bounds (in words), its largest normalised
+    violation, and the worst sampled value beyond it (``excess``, in ``unit``)."""
+
+    kind: str
+    quantity: str
+    violation: float
+    excess: float
+    unit: str
+
+
+@dataclass(frozen=True)
 class TimeScaling:
     """The written motion slowed down until it meets every limit.
 

@@ -24,7 +24,6 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 
@@ -42,6 +41,7 @@ from jerkplan.limits import (
 )
 from jerkplan.local import Budget, PolishResult, RestoreResult, polish, restore_feasibility
 from jerkplan.planning.fitness import ProblemFitness
+from jerkplan.planning.infeasible import BrokenLimit
 from jerkplan.planning.objectives import ObjectivesFitness
 from jerkplan.planning.outcome import Incumbent, SolveOutcome
 from jerkplan.planning.reach import reach_start
@@ -446,7 +446,7 @@ def solve_problem(
 
 def infeasibility(
     problem: Problem, x: FloatArray, cache: JudgementCache | None = None
-) -> list[dict[str, Any]]:
+) -> list[BrokenLimit]:
     """The limits ``x`` (shape (D,)) breaks, worst first: kind, normalised violation, excess.
 
     ``excess`` is the worst sampled value beyond the limit, in the limit's unit. ``cache``:
@@ -457,16 +457,10 @@ def infeasibility(
     violations = limit_set.violations(motion)[0]
     margins = limit_set.margins(motion)[0]
     broken = [
-        {
-            "kind": kind,
-            "quantity": limit.quantity,
-            "violation": float(violation),
-            "excess": float(-margin),
-            "unit": limit.unit,
-        }
+        BrokenLimit(kind, limit.quantity, float(violation), float(-margin), limit.unit)
         for kind, limit, violation, margin in zip(
             LIMIT_KINDS, limit_set.limits, violations, margins, strict=True
         )
         if violation > FEASIBILITY_TOLERANCE
     ]
-    return sorted(broken, key=lambda entry: -float(entry["violation"]))
+    return sorted(broken, key=lambda entry: -entry.violation)
