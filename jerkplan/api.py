@@ -28,7 +28,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, TypedDict, Unpack
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -436,22 +436,21 @@ def solve(
     return Solution(problem, outcome.x, "solve", outcome, outcome.bound, started, judgements=cache)
 
 
-class SolveKeywords(TypedDict, total=False):
-    """The keywords of `solve` (see there), for `solve_front`."""
-
-    seed: int | None
-    generations: int | None
-    population: int | None
-    polish: bool
-    force_search: bool
-    time_limit: float | None
-    max_evaluations: int | None
-    knots: str | Path | None
-    on_generation: OnGeneration | None
-
-
-def solve_front(problem: Problem, **options: Unpack[SolveKeywords]) -> Front:
-    """Deprecated since 0.3: ``solve(problem, ...).front``; kept for the 0.2 API."""
+def solve_front(
+    problem: Problem,
+    *,
+    seed: int | None = None,
+    generations: int | None = None,
+    population: int | None = None,
+    polish: bool = True,
+    force_search: bool = False,
+    time_limit: float | None = None,
+    max_evaluations: int | None = None,
+    knots: str | Path | None = None,
+    on_generation: OnGeneration | None = None,
+) -> Front:
+    """Deprecated since 0.3: ``solve(problem, ...).front``; kept for the 0.2 API (a sweep
+    reads which options a front takes from this signature)."""
     warnings.warn(
         "jerkplan.api.solve_front is deprecated: solve(problem) returns a problem's front "
         "as Solution.front (and its knee as the solution)",
@@ -460,7 +459,11 @@ def solve_front(problem: Problem, **options: Unpack[SolveKeywords]) -> Front:
     )
     if not problem.has_front:
         raise ValueError("solve_front needs a problem with several objectives")
-    front = solve(problem, **options).front
+    front = solve(
+        problem, seed=seed, generations=generations, population=population, polish=polish,
+        force_search=force_search, time_limit=time_limit, max_evaluations=max_evaluations,
+        knots=knots, on_generation=on_generation,
+    ).front  # fmt: skip
     assert front is not None  # a problem with several objectives has a front
     return front
 
