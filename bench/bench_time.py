@@ -118,10 +118,12 @@ def run_task(task: Task, population: int, generations: int, points: int) -> dict
     front, front_cpu = _timed(task, "even", "[segment-peak-sum, time]", settings, points)
     at_max = load_problem(task.path, [f"task.durations={task.high!r}", *settings])
     jerk_alone = solve(at_max)
-    assert even.extra is not None and free.extra is not None and front.front is not None
+    even_time, free_time = even.time_info, free.time_info
+    assert even_time is not None and free_time is not None and front.front is not None
+    assert even_time.total is not None  # the even split's shortest motion was found
     F = front.front.objectives
     dynamic = at_max.limits.needs_dynamics
-    even_total = float(even.extra["time"]["total"])
+    even_total = float(even_time.total)
     return {
         "task": task.name,
         "dynamic": dynamic,
@@ -129,11 +131,11 @@ def run_task(task: Task, population: int, generations: int, points: int) -> dict
         "reference_infeasible": ref_low,
         "reference_bounds": bounds,
         "even": even_total,
-        "even_lower": even.extra["time"]["lower_bound"]["value"],
-        "even_certified_lower": even.extra["time"]["lower_bound"]["certified"],
+        "even_lower": even_time.lower_bound.value,
+        "even_certified_lower": even_time.lower_bound.certified,
         "even_cpu_s": even_cpu,
-        "free": free.extra["time"]["total"],
-        "free_fractions": free.extra["time"]["fractions"],
+        "free": free_time.total,
+        "free_fractions": free_time.fractions,
         "free_cpu_s": free_cpu,
         "front_points": int(F.shape[0]),
         "front_jerk_end": float(F[:, 0].min()),
