@@ -16,6 +16,8 @@ The document (``SCENE_FORMAT``, version ``SCENE_VERSION``), N samples, P = n + 2
 - ``box``: the base body (root link plus spacecraft) as its uniform inertia box in base axes
   (``size`` (3,) m, ``axes`` (3, 3) columns, ``centre`` (3,) m), or null;
 - ``com``: (3,) m, the system's centre of mass at the start;
+- ``meshes`` and ``frame_rotations`` where the URDF has visual meshes (see
+  :mod:`jerkplan.output.viewer.arm`), else a cylinder per link is drawn;
 - ``knot_times``, ``worst`` (each limit's worst instant from result.json's ``limits.*.peak``),
   and what the page prints: robot, status, objective, joint names.
 
@@ -32,6 +34,7 @@ import numpy as np
 
 from jerkplan.output.plots.motion_data import BREAK, RobotMotion, motion_from_result
 from jerkplan.output.result_data import ResultData
+from jerkplan.output.viewer.arm import arm_scene
 
 SCENE_FORMAT = "jerkplan-motion"
 SCENE_VERSION = 1
@@ -125,11 +128,15 @@ def scene_of(motion: RobotMotion, result: ResultData) -> dict[str, Any]:
 
 
 def scene_from_result(result: ResultData) -> dict[str, Any]:
-    """The viewer's document of a result (robot rebuilt from its result.json).
+    """The viewer's document of a result (robot rebuilt from its result.json), with the
+    arm's visual meshes where its URDF has them (:mod:`jerkplan.output.viewer.arm`).
 
     Raises:
         InputError: the motion cannot be computed (no result.json, a robot that no longer
             loads, no base pose columns): see
             :func:`~jerkplan.output.plots.motion_data.missing_motion`.
     """
-    return scene_of(motion_from_result(result), result)
+    motion = motion_from_result(result)
+    document = scene_of(motion, result)
+    document.update(arm_scene(result, kept_samples(motion.times.size)))
+    return document

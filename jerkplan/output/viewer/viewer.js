@@ -3,7 +3,8 @@
 // document's samples (points linearly, the base attitude by slerp). `#t=SECONDS` in the URL
 // sets it; the slider, play and the limit marks move it. The shown instant and the
 // end-effector position there are written into <output id="state"> (data-time, data-ee), and
-// every resource the page asked for but its own data: modules (data-requests: none expected).
+// every resource the page asked for but its own data: modules (data-requests: none expected),
+// and how the arm is drawn (data-arm: "meshes", the URDF's visuals, or "links", cylinders).
 import * as THREE from "three";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
 
@@ -150,10 +151,12 @@ for (const mark of scene.worst) {
   marker(COLORS.worst, 1.1 * linkRadius, pointAt(EE, i, f, new THREE.Vector3()));
 }
 
-// The arm: a cylinder per link, a ball per joint frame.
+// The arm: the URDF's visual meshes on their frames where the scene has them, else a
+// cylinder per link and a ball per joint frame; a ball at the end effector either way.
+const meshed = Array.isArray(scene.meshes) && scene.meshes.length > 0;
 const rod = new THREE.CylinderGeometry(1, 1, 1, 16); // along +y, length 1
 const linkMaterial = new THREE.MeshStandardMaterial({ color: COLORS.link, metalness: 0.1 });
-const links = scene.links.map(([a, b]) => {
+const links = meshed ? [] : scene.links.map(([a, b]) => {
   const mesh = new THREE.Mesh(rod, linkMaterial);
   world.add(mesh);
   return { a, b, mesh };
@@ -161,7 +164,47 @@ const links = scene.links.map(([a, b]) => {
 const joints = [];
 for (let k = 0; k < P; k++) {
   const color = k === EE ? COLORS.ee : COLORS.joint;
-  joints.push(marker(color, (k === EE ? 1.8 : 1.5) * linkRadius));
+  const ball = marker(color, (k === EE ? 1.8 : 1.5) * linkRadius);
+  ball.visible = k === EE || !meshed;
+  joints.push(ball);
+}
+
+/** A little-endian base64 array of the scene as a typed array of `Kind`. */
+function decoded(text, Kind) {
+  const raw = atob(text);
+  const bytes = new Uint8Array(raw.length);
+  for (let i = 0; i < raw.length; i++) bytes[i] = raw.charCodeAt(i);
+  return new Kind(bytes.buffer);
+}
+
+// One group per frame that carries meshes (0 the base frame, k the k-th joint's), posed at
+// the frame each instant: its origin from `points`, its attitude from `frame_rotations`.
+const carriers = new Map();
+if (meshed) {
+  const rotations = scene.frame_rotations;
+  for (const item of scene.meshes) {
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute("position",
+      new THREE.BufferAttribute(decoded(item.vertices, Float32Array), 3));
+    geometry.setIndex(new THREE.BufferAttribute(decoded(item.triangles, Uint32Array), 1));
+    const [r, g, b, a] = item.color;
+    const material = new THREE.MeshStandardMaterial({
+      color: new THREE.Color().setRGB(r, g, b, THREE.SRGBColorSpace), flatShading: true, side: THREE.DoubleSide,
+      metalness: 0.05, roughness: 0.7, transparent: a < 1, opacity: a,
+    });
+    if (!carriers.has(item.frame)) {
+      const group = new THREE.Group();
+      world.add(group);
+      const quaternions = rotations.map((row) => new THREE.Quaternion().fromArray(row[item.frame]));
+      carriers.set(item.frame, { group, quaternions });
+    }
+    carriers.get(item.frame).group.add(new THREE.Mesh(geometry, material));
+  }
+  const legend = document.getElementById("legend-arm");
+  const swatch = legend.querySelector("span");
+  const [r, g, b] = scene.meshes[0].color; // sRGB, as URDF colours are meant
+  swatch.style.background = `rgb(${255 * r}, ${255 * g}, ${255 * b})`;
+  legend.replaceChildren(swatch, document.createTextNode("arm (its URDF's visual meshes)"));
 }
 
 const Y = new THREE.Vector3(0, 1, 0);
@@ -183,6 +226,11 @@ function pose(t) {
     mesh.position.addVectors(pa, pb).multiplyScalar(0.5);
     mesh.quaternion.setFromUnitVectors(Y, along.divideScalar(length));
     mesh.scale.set(linkRadius, length, linkRadius);
+  }
+  for (const [k, { group, quaternions }] of carriers) {
+    group.position.copy(joints[k].position);
+    if (f === 0) group.quaternion.copy(quaternions[i]);
+    else group.quaternion.slerpQuaternions(quaternions[i], quaternions[i + 1], f);
   }
   base.position.copy(joints[0].position);
   attitudeAt(i, f, base.quaternion);
@@ -247,8 +295,10 @@ const info = document.getElementById("info");
 const objective = scene.objective
   ? `${scene.objective.kind} ${Number(scene.objective.value).toPrecision(4)}` : "";
 info.innerHTML = "";
-for (const [label, value] of [["robot", scene.robot], ["status", scene.status ?? "-"],
-  ["objective", objective || "-"]]) {
+const lines = [["robot", scene.robot], ["status", scene.status ?? "-"],
+  ["objective", objective || "-"]];
+if (scene.arm_note) lines.push(["arm", scene.arm_note]);
+for (const [label, value] of lines) {
   const line = document.createElement("div");
   const key = document.createElement("b");
   key.textContent = label + ": ";
@@ -265,6 +315,7 @@ function show(t, remember) {
   state.dataset.time = String(now);
   state.dataset.ee = [ee.x, ee.y, ee.z].map(String).join(",");
   state.dataset.webgl = renderer ? "1" : "0";
+  state.dataset.arm = meshed ? "meshes" : "links";
   state.dataset.requests = performance.getEntriesByType("resource").map((e) => e.name)
     .filter((name) => !name.startsWith("data:")).join(" ");
   state.textContent = `${now} ${state.dataset.ee}`;
