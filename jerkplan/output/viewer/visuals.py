@@ -180,9 +180,12 @@ def budgets(counts: list[int], total: int = TRIANGLE_BUDGET) -> list[int]:
     return [min(c, max(1, total * c // whole)) for c in counts]
 
 
-def visual_meshes(robot: Robot, example: str | None = None) -> tuple[VisualMesh, ...]:
+def visual_meshes(
+    robot: Robot, example: str | None = None, total: int = TRIANGLE_BUDGET
+) -> tuple[VisualMesh, ...]:
     """The drawn ``<visual>`` elements of ``robot`` (``example``: the example-robot-data
-    name it was loaded as, for its locked joints), model order; empty without any.
+    name it was loaded as, for its locked joints), model order, reduced to ``total``
+    triangles (`budgets`); empty without any.
 
     Raises:
         ValueError, RuntimeError: a mesh that cannot be found or read, a model whose joints
@@ -201,7 +204,7 @@ def visual_meshes(robot: Robot, example: str | None = None) -> tuple[VisualMesh,
             colour = (r, g, b, a)
         frame = max(int(obj.parentJoint) - root, 0)
         found.append((str(obj.name), frame, _placed(mesh, obj.placement), colour))
-    allowed = budgets([m.triangles.shape[0] for _, _, m, _ in found])
+    allowed = budgets([m.triangles.shape[0] for _, _, m, _ in found], total)
     out = []
     for (name, frame, mesh, colour), budget in zip(found, allowed, strict=True):
         reduced = decimate(mesh, budget)
