@@ -15,6 +15,8 @@ from typer.testing import CliRunner
 
 from jerkplan.cli.app import app
 from jerkplan.output.result_reader import read_result
+from jerkplan.output.viewer.page import render_page
+from tests.output.viewer.conftest import bound
 from tests.output.viewer.reading import parse_page, scene_in
 
 CHROMIUM = Path("/usr/bin/chromium")
@@ -83,6 +85,8 @@ def test_the_fragment_sets_the_instant_and_the_end_effector_is_the_result_s(
     state, errors = _shown(page, f"t={at_sample!r}", tmp_path)
     assert errors == "" and state.get("data-requests") == ""
     assert state.get("data-webgl") == "1"  # swiftshader gives it WebGL: the robot was drawn
+    # the planar robot's URDF has no <visual>: cylinders; the example robots' meshes
+    assert state.get("data-arm") == ("links" if view_result.stem == "planar" else "meshes")
     assert float(state["data-time"] or "nan") == at_sample
     np.testing.assert_allclose(_ee(state), data.ee_position[k], rtol=0, atol=TOL)
     # between two samples: the linear interpolation of the scene's end-effector points
@@ -130,21 +134,70 @@ def _blue(image: NDArray[np.float32]) -> NDArray[np.bool_]:
     return np.asarray(image[..., 2] - image[..., 0] > 0.25)
 
 
-def test_screenshots_at_two_instants_differ_where_the_arm_is(
-    ur5_result: Path, tmp_path: Path
-) -> None:
-    page = _page(ur5_result, tmp_path)
-    times = read_result(ur5_result).time
+MAGENTA = [1.0, 0.0, 1.0, 1.0]
+"""The colour the mesh test paints the arm's meshes (scene ``meshes[].color``): nothing else
+in the page is near it."""
+
+
+def _magenta(image: NDArray[np.float32]) -> NDArray[np.bool_]:
+    """Pixels of the meshes painted MAGENTA (shaded): red and blue well above green."""
+    return np.asarray(np.minimum(image[..., 0], image[..., 2]) - image[..., 1] > 0.15)
+
+
+def _shots(page: Path, times: NDArray[np.float64], tmp: Path) -> list[NDArray[np.float32]]:
+    """The 3-D view (not the bar and its clock) at the first and the last instant."""
     shots = []
     for name, t in (("start", float(times[0])), ("end", float(times[-1]))):
-        path = tmp_path / f"{name}.png"
-        _browse(f"{page.as_uri()}#t={t!r}", tmp_path, f"--screenshot={path}")
-        image = imread(path)[: HEIGHT - BAR, :, :3]  # the 3-D view, not the bar and its clock
+        path = tmp / f"{page.stem}-{name}.png"
+        _browse(f"{page.as_uri()}#t={t!r}", tmp, f"--screenshot={path}")
+        image = imread(path)[: HEIGHT - BAR, :, :3]
         assert image.shape[:2] == (HEIGHT - BAR, WIDTH)
         shots.append(image)
-    arms = [_blue(image) for image in shots]
+    return shots
+
+
+def _moved_where_the_arm_is(
+    shots: list[NDArray[np.float32]], arms: list[NDArray[np.bool_]]
+) -> None:
     assert all(arm.sum() > 2000 for arm in arms), [int(a.sum()) for a in arms]  # arm drawn
     moved = arms[0] ^ arms[1]
     assert moved.sum() > 0.3 * (arms[0] | arms[1]).sum()  # the arm is elsewhere at the end
     changed = np.abs(shots[0] - shots[1]).max(axis=2) > 0.05
     assert changed[~(arms[0] | arms[1])].mean() < 0.05  # and little else changed
+
+
+def test_screenshots_at_two_instants_differ_where_the_arm_is(
+    ur5_result: Path, tmp_path: Path
+) -> None:
+    """The cylinders (forced: the meshes taken out of the scene) and the end-effector ball."""
+    page = _page(ur5_result, tmp_path)
+    scene = scene_in(page)
+    del scene["meshes"], scene["frame_rotations"]
+    page.write_text(render_page(scene), encoding="utf-8")
+    shots = _shots(page, read_result(ur5_result).time, tmp_path)
+    _moved_where_the_arm_is(shots, [_blue(image) for image in shots])
+
+
+def test_the_planar_robot_is_drawn_with_cylinders_that_move(tmp_path: Path) -> None:
+    csv = bound("planar", tmp_path)
+    page = _page(csv, tmp_path)
+    state, errors = _shown(page, "t=0", tmp_path)
+    assert state.get("data-arm") == "links" and errors == ""
+    shots = _shots(page, read_result(csv).time, tmp_path)
+    _moved_where_the_arm_is(shots, [_blue(image) for image in shots])
+
+
+def test_the_meshes_are_drawn_and_move_with_the_arm(mesh_result: Path, tmp_path: Path) -> None:
+    """The page as written, its meshes painted MAGENTA through the scene's colours (grey
+    meshes are not told apart from the grey spacecraft): the change is where they are."""
+    page = _page(mesh_result, tmp_path)
+    times = read_result(mesh_result).time
+    scene = scene_in(page)
+    for mesh in scene["meshes"]:
+        mesh["color"] = MAGENTA
+    painted = tmp_path / "painted.html"
+    painted.write_text(render_page(scene), encoding="utf-8")
+    state, errors = _shown(painted, "t=0", tmp_path)
+    assert state.get("data-arm") == "meshes" and errors == "" and state.get("data-requests") == ""
+    shots = _shots(painted, times, tmp_path)
+    _moved_where_the_arm_is(shots, [_magenta(image) for image in shots])

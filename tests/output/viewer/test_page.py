@@ -45,6 +45,18 @@ def test_no_tag_of_the_page_names_anything_to_fetch(ur5_result: Path, tmp_path: 
     assert out.stat().st_size < 10_000_000  # the issue's budget for a page
 
 
+def test_a_page_with_the_arm_s_meshes_stays_under_the_issue_s_budget(
+    mesh_result: Path, tmp_path: Path
+) -> None:
+    """The UR5's raw visuals are ~6.4 MB of .dae, the Panda's ~11 MB: decimated to the
+    triangle budget their pages must stay under 10 MB (about 2.5 MB each here)."""
+    out = tmp_path / "page.html"
+    run = CliRunner().invoke(app, ["view", str(mesh_result), "-o", str(out)])
+    assert run.exit_code == 0, run.output
+    assert scene_in(out)["meshes"]
+    assert out.stat().st_size < 10_000_000
+
+
 def test_text_from_a_result_cannot_end_the_scene_s_script_element() -> None:
     hostile = '</script><script>alert(1)</script><!-- & "quotes" \u2028 é'
     scene = {"robot": hostile, "joint_names": [hostile], "times": [0.0]}

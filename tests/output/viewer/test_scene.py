@@ -4,6 +4,7 @@ columns agree)."""
 
 from __future__ import annotations
 
+import base64
 import json
 from pathlib import Path
 
@@ -15,8 +16,10 @@ from typer.testing import CliRunner
 from jerkplan.cli.app import app
 from jerkplan.output.plots.motion_data import result_robot
 from jerkplan.output.result_reader import read_result
+from jerkplan.output.viewer import arm as arm_module
 from jerkplan.output.viewer import scene as scene_module
 from jerkplan.output.viewer.scene import kept_samples
+from jerkplan.output.viewer.visuals import NEUTRAL_GREY, TRIANGLE_BUDGET, visual_meshes
 from jerkplan.robot.chain import root_joint_id
 from jerkplan.robot.configuration import pin_configuration
 from tests.output.viewer.reading import scene_in
@@ -25,6 +28,9 @@ TOL = 1e-9
 """m (and rotation entries): the page keeps 12 decimals, the CSV 15 significant digits and
 Pinocchio's kinematics is exact to ~1e-15 m on these 1-m robots, so 1e-9 leaves room for
 nothing but a wrong frame, joint or instant."""
+ROTATION_TOL = 1e-8
+"""The frame attitudes keep 9 decimals of each quaternion entry: a rotation entry is then off
+by at most ~4 x 5e-10."""
 
 
 def _view(csv: Path, out: Path) -> dict[str, object]:
@@ -62,6 +68,13 @@ def _check_against_pinocchio(csv: Path, scene: dict[str, object]) -> None:
         expected = np.array([(base * placement).translation for placement in local])
         np.testing.assert_allclose(points[k], expected, rtol=0, atol=TOL)
         np.testing.assert_allclose(rotations[k], base.rotation, rtol=0, atol=TOL)
+        if "frame_rotations" in scene:  # the frames that carry the meshes: base and joints
+            quaternions = np.asarray(scene["frame_rotations"])[k]
+            assert quaternions.shape == (len(joints) + 1, 4)
+            for quaternion, placement in zip(quaternions, local[:-1], strict=True):
+                attitude = pin.Quaternion(quaternion).toRotationMatrix()
+                want = (base * placement).rotation
+                np.testing.assert_allclose(attitude, want, rtol=0, atol=ROTATION_TOL)
     assert data.ee_position is not None
     np.testing.assert_allclose(points[:, -1], data.ee_position[rows], rtol=0, atol=TOL)
     if not fixed:
@@ -79,6 +92,47 @@ def test_the_page_holds_the_frame_placements_at_every_sample(
     _check_against_pinocchio(view_result, scene)
     assert (scene["box"] is None) == (scene["fixed_base"] is True)
     assert scene["planar"] == view_result.stem.startswith("planar")
+    # the planar robot's URDF has no <visual>: cylinders; the example robots' meshes
+    meshed = not view_result.stem.startswith("planar")
+    assert ("meshes" in scene, "frame_rotations" in scene) == (meshed, meshed)
+    assert "arm_note" not in scene
+
+
+def test_the_page_holds_the_decimated_meshes_as_float32_and_uint32(
+    mesh_result: Path, tmp_path: Path
+) -> None:
+    scene = _view(mesh_result, tmp_path / "page.html")
+    data = read_result(mesh_result)
+    assert data.document is not None
+    example = data.document.config.robot.example
+    meshes = visual_meshes(result_robot(data), example)
+    entries = scene["meshes"]
+    assert isinstance(entries, list) and len(entries) == len(meshes) > 0
+    for entry, mesh in zip(entries, meshes, strict=True):
+        vertices = np.frombuffer(base64.b64decode(entry["vertices"]), "<f4").reshape(-1, 3)
+        triangles = np.frombuffer(base64.b64decode(entry["triangles"]), "<u4").reshape(-1, 3)
+        assert (entry["vertex_count"], entry["triangle_count"]) == (
+            vertices.shape[0],
+            triangles.shape[0],
+        )
+        np.testing.assert_array_equal(vertices, mesh.mesh.vertices.astype(np.float32))
+        np.testing.assert_array_equal(triangles, mesh.mesh.triangles)
+        assert entry["frame"] == mesh.frame and entry["name"] == mesh.name
+        assert entry["color"] == list(NEUTRAL_GREY)  # these URDFs give no material
+    assert sum(int(e["triangle_count"]) for e in entries) <= TRIANGLE_BUDGET
+
+
+def test_visuals_that_cannot_be_read_leave_the_cylinders_and_say_why(
+    ur5_result: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def unreadable(*args: object, **kwargs: object) -> None:
+        raise ValueError("Mesh base.dae could not be found.")
+
+    monkeypatch.setattr(arm_module, "visual_meshes", unreadable)
+    scene = _view(ur5_result, tmp_path / "page.html")
+    assert "meshes" not in scene and "frame_rotations" not in scene
+    note = scene["arm_note"]
+    assert isinstance(note, str) and "base.dae could not be found" in note
 
 
 def test_a_long_motion_keeps_evenly_spread_samples_that_are_still_exact(
