@@ -19,9 +19,9 @@ from numpy.typing import NDArray
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
-BISECTIONS = 24
-"""Halvings of the cell edge's bracket (log scale) in `decimate`: the bracket ends
-``2**-24`` of its log-width apart, far finer than a count changes with."""
+BISECTIONS = 16
+"""Halvings of the cell edge's bracket (log scale, e-fold width ln(2e6) = 14.5) in
+`decimate`: the cell found is within 14.5 / 2**16, about 0.02 %, of the finest that fits."""
 
 
 class Mesh(NamedTuple):
@@ -45,13 +45,8 @@ def _compact(vertices: FloatArray, triangles: IntArray) -> Mesh:
     return Mesh(vertices[used], inverse.reshape(-1, 3).astype(np.int64))
 
 
-def cluster(mesh: Mesh, cell: float) -> Mesh:
-    """``mesh`` with its vertices merged per grid cell of edge ``cell`` (m, > 0): see the
-    module docstring. The triangles keep their orientation (the first of a repeated set)."""
-    vertices = np.asarray(mesh.vertices, dtype=np.float64)
-    triangles = np.asarray(mesh.triangles, dtype=np.int64)
-    if vertices.shape[0] == 0 or triangles.shape[0] == 0:
-        return Mesh(np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64))
+def _merge(vertices: FloatArray, triangles: IntArray, cell: float) -> tuple[FloatArray, IntArray]:
+    """The cells' mean vertices and the surviving triangles on them, unused means kept."""
     keys = np.floor((vertices - vertices.min(axis=0)) / cell).astype(np.int64)
     span = keys.max(axis=0) + 1
     flat = keys[:, 0] + span[0] * (keys[:, 1] + span[1] * keys[:, 2])
@@ -68,8 +63,6 @@ def cluster(mesh: Mesh, cell: float) -> Mesh:
         & (merged[:, 0] != merged[:, 2])
     )
     merged = merged[alive]
-    if merged.shape[0] == 0:
-        return Mesh(np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64))
     ordered = np.sort(merged, axis=1)
     size = int(counts.size)
     if size < 2_000_000:  # size**3 fits an int64: one key per vertex set, a fast 1-D unique
@@ -77,7 +70,20 @@ def cluster(mesh: Mesh, cell: float) -> Mesh:
         _, first = np.unique(key, return_index=True)
     else:
         _, first = np.unique(ordered, axis=0, return_index=True)
-    return _compact(means, merged[np.sort(first)])
+    return means, merged[np.sort(first)]
+
+
+def cluster(mesh: Mesh, cell: float) -> Mesh:
+    """``mesh`` with its vertices merged per grid cell of edge ``cell`` (m, > 0): see the
+    module docstring. The triangles keep their orientation (the first of a repeated set)."""
+    vertices = np.asarray(mesh.vertices, dtype=np.float64)
+    triangles = np.asarray(mesh.triangles, dtype=np.int64)
+    if vertices.shape[0] == 0 or triangles.shape[0] == 0:
+        return Mesh(np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64))
+    means, kept = _merge(vertices, triangles, cell)
+    if kept.shape[0] == 0:
+        return Mesh(np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64))
+    return _compact(means, kept)
 
 
 def decimate(mesh: Mesh, budget: int) -> Decimated:
@@ -92,13 +98,11 @@ def decimate(mesh: Mesh, budget: int) -> Decimated:
     if not diagonal > 0.0:
         return Decimated(Mesh(np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int64)), 0.0)
     lo, hi = np.log(1e-6 * diagonal), np.log(2.0 * diagonal)  # hi: one cell, no triangle
-    best_cell = float(np.exp(hi))
-    best = cluster(mesh, best_cell)
-    for _ in range(BISECTIONS):
+    for _ in range(BISECTIONS):  # counts only; the mesh is built once, at the end
         mid = 0.5 * (lo + hi)
-        trial = cluster(mesh, float(np.exp(mid)))
-        if trial.triangles.shape[0] <= budget:
-            hi, best, best_cell = mid, trial, float(np.exp(mid))
+        if _merge(vertices, triangles, float(np.exp(mid)))[1].shape[0] <= budget:
+            hi = mid
         else:
             lo = mid
-    return Decimated(best, best_cell)
+    cell = float(np.exp(hi))
+    return Decimated(cluster(mesh, cell), cell)
