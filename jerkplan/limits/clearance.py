@@ -32,11 +32,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from jerkplan.limits.clearance_base import BasePoses
 from jerkplan.limits.contract import Limit
 from jerkplan.limits.intervals import IntervalPeaks
 from jerkplan.limits.motion import SampledMotion
 from jerkplan.problem.model import FloatArray, Problem
-from jerkplan.robot.clearance import CATEGORIES, ClearanceGeometry
+from jerkplan.robot.clearance import CATEGORIES, BasePose, ClearanceGeometry
 from jerkplan.trajectory.extremes import sampled_bounds
 from jerkplan.trajectory.spline import KnotSpline, derivative_basis
 
@@ -102,6 +103,43 @@ def configurations(
     return np.asarray(q), np.asarray(qd)
 
 
+def accelerations(
+    spline: KnotSpline, X: FloatArray, rows: IntArray, segment: IntArray, t: FloatArray
+) -> FloatArray:
+    """Joint accelerations (B, n), rad/s^2, at the instants of `configurations`."""
+    c = spline.coefficients(X)[rows, segment]
+    qdd = (
+        np.einsum("bk,bjk->bj", derivative_basis(t, 2), c) / spline.durations[segment][:, None] ** 2
+    )
+    return np.asarray(qdd)
+
+
+def _point_pose(
+    geometry: ClearanceGeometry,
+    poses: BasePoses | None,
+    spline: KnotSpline,
+    X: FloatArray,
+    rows: IntArray,
+    segment: IntArray,
+    t: FloatArray,
+    q: FloatArray,
+    qd: FloatArray,
+    pairs: IntArray,
+) -> BasePose | None:
+    """The base's pose at B points for inertial zones (`BasePoses.at`), only where the
+    point's pair has one (the others read no pose: identity there); None without them."""
+    if poses is None:
+        return None
+    B = q.shape[0]
+    R = np.broadcast_to(np.eye(3), (B, 3, 3)).copy()
+    origin = np.zeros((B, 3))
+    need = geometry.inertial[pairs]
+    if need.any():
+        qdd = accelerations(spline, X, rows[need], segment[need], t[need])
+        R[need], origin[need] = poses.at(rows[need], segment[need], t[need], q[need], qd[need], qdd)
+    return R, origin
+
+
 def interval_minima(
     geometry: ClearanceGeometry,
     spline: KnotSpline,
@@ -111,6 +149,7 @@ def interval_minima(
     tolerance: float,
     worst: bool,
     cutoff: float | None,
+    poses: BasePoses | None = None,
 ) -> ClearanceMinima:
     """Every pair's minimum over every sample interval of P trajectories (module docstring).
 
@@ -124,11 +163,13 @@ def interval_minima(
             polish sees the true constraint); False (the screen): `SCREEN_LEVELS` levels,
             only where the bound is below the requirement.
         cutoff: passed to `ClearanceGeometry.distances` for the grid samples.
+        poses: the base's poses along the trajectories, for inertial zones (None: none).
     """
     P, _, S, Ns, n = samples.shape
     C = geometry.count
     q = samples[:, 0].reshape(-1, n)
-    d, _, _ = geometry.distances(q, cutoff=cutoff)
+    base = None if poses is None else poses.grid()
+    d, _, _ = geometry.distances(q, cutoff=cutoff, base=base)
     d = d.reshape(P, S, Ns, C)
     low, high = sampled_bounds(spline, X, samples, 1)
     top = np.maximum(np.abs(low), np.abs(high))  # (P, S, n), rad/s over each segment
@@ -176,6 +217,7 @@ def interval_minima(
             lower,
             value,
             t,
+            poses,
         )
     return ClearanceMinima(
         lower=lower.reshape(P, -1, C),
@@ -202,6 +244,7 @@ def _search(
     lower: FloatArray,
     value: FloatArray,
     t: FloatArray,
+    poses: BasePoses | None = None,
 ) -> None:
     """Branch and bound on the flagged intervals (P, S, Ns-1, C), updating ``lower``,
     ``value`` and ``t`` (same shape) in place.
@@ -227,8 +270,10 @@ def _search(
         tm = ta[:, None] + width[:, None] * fractions[None, :]  # (L, SPLIT-1)
         L = ta.size
         rows = np.repeat(p, SPLIT - 1)
-        q, qd = configurations(spline, X, rows, np.repeat(s, SPLIT - 1), tm.reshape(-1))
-        dm, _, _ = geometry.distances(q, np.repeat(c, SPLIT - 1))
+        segments, times, cs = np.repeat(s, SPLIT - 1), tm.reshape(-1), np.repeat(c, SPLIT - 1)
+        q, qd = configurations(spline, X, rows, segments, times)
+        base = _point_pose(geometry, poses, spline, X, rows, segments, times, q, qd, cs)
+        dm, _, _ = geometry.distances(q, cs, base=base)
         dm = dm.reshape(L, SPLIT - 1)
         n = q.shape[1]
         speeds = np.concatenate(
@@ -319,6 +364,13 @@ class ClearanceJudge:
         )
         self._memo: list[tuple[weakref.ref[FloatArray], tuple[float, bool], ClearanceMinima]] = []
 
+    def poses(self, samples: FloatArray) -> BasePoses | None:
+        """The base's poses along the motion with ``samples`` when a pair has an inertial
+        zone, else None."""
+        if not self.geometry.inertial.any():
+            return None
+        return BasePoses(self.problem, samples)
+
     def minima(
         self, X: FloatArray, samples: FloatArray, tolerance: float, worst: bool
     ) -> ClearanceMinima:
@@ -339,6 +391,7 @@ class ClearanceJudge:
             tolerance,
             worst,
             cutoff,
+            self.poses(samples),
         )
         self._memo.append((weakref.ref(samples), key, found))
         del self._memo[:-4]
@@ -351,7 +404,9 @@ class ClearanceJudge:
             if ref() is samples:
                 return category_reduce(self.geometry, found.samples, every)[0]
         P, _, S, Ns, n = samples.shape
-        d, _, _ = self.geometry.distances(samples[:, 0].reshape(-1, n))
+        poses = self.poses(samples)
+        base = None if poses is None else poses.grid()
+        d, _, _ = self.geometry.distances(samples[:, 0].reshape(-1, n), base=base)
         return category_reduce(self.geometry, d.reshape(P, S * Ns, -1), every)[0]
 
     def peaks(
@@ -394,8 +449,10 @@ class ClearanceJudge:
         seg = np.tile(segment.reshape(-1), R)
         tt = np.tile(t.reshape(-1), R)
         pp = np.tile(pair[0].reshape(-1), R)
-        q, _ = configurations(spline, X, rows, seg, tt)
-        dist, _, _ = self.geometry.distances(q, pp)
+        q, qd = configurations(spline, X, rows, seg, tt)
+        poses = self.poses(spline.samples(X))
+        base = _point_pose(self.geometry, poses, spline, X, rows, seg, tt, q, qd, pp)
+        dist, _, _ = self.geometry.distances(q, pp, base=base)
         dist = dist.reshape(R, intervals, K)
         value = excess[None] - (dist - dist[:1])
         time = spline.knot_times[segment] + spline.durations[segment] * t

@@ -33,6 +33,7 @@ def _zones(raw: ProblemFile) -> list[Zone]:
             Zone(
                 name=block.name,
                 kind=block.shape,
+                frame=block.frame,
                 centre=block.centre or (0.0, 0.0, 0.0),
                 start=block.start or (0.0, 0.0, 0.0),
                 end=block.end or (0.0, 0.0, 0.0),
@@ -94,12 +95,15 @@ def _check_state(
     path: Path,
     document: YamlDocument,
 ) -> None:
-    """Raise when the start or goal configuration is closer than the clearance it needs."""
+    """Raise when the start or goal configuration is closer than the clearance it needs
+    (inertial zones at the start only: the base is at the inertial origin then)."""
     if geometry.count == 0:
         return
     values = np.broadcast_to(np.asarray(q, dtype=np.float64), (robot.n_joints,))
     d, _, _ = geometry.distances(values[None, :])
     need = np.asarray(required)[geometry.category]
+    if name == "goal":  # where the base is at the end depends on the path: the solve judges
+        need = np.where(geometry.inertial, -np.inf, need)
     short = d[0] - need
     worst = int(np.argmin(short))
     if short[worst] < 0.0:

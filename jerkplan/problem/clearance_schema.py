@@ -3,7 +3,7 @@
 ``limits.clearance`` is one distance (m) for every category, or a mapping of some of
 ``spacecraft``, ``self`` and ``zones`` (a category left out is not checked). ``zones`` lists
 keep-out zones, each a named sphere, capsule or box in the ``spacecraft`` frame (moving with
-the base).
+the base) or the ``inertial`` one (the base's frame at t = 0, fixed in space).
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ ClearanceField = Distance | ClearanceBlock
 
 class ZoneBlock(_Strict):
     name: Annotated[str, Field(min_length=1, max_length=100)]
-    frame: Literal["spacecraft"] = "spacecraft"
+    frame: Literal["spacecraft", "inertial"] = "spacecraft"
     shape: Literal["sphere", "capsule", "box"]
     centre: Vector3 | None = None
     start: Vector3 | None = None

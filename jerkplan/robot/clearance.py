@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from jerkplan.robot.clearance_inertial import inertial_reach, to_base_frame
 from jerkplan.robot.distance import (
     point_box_signed_distance,
     segment_box_signed_distance,
@@ -38,6 +39,8 @@ from jerkplan.robot.model import Robot
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+BasePose = tuple[FloatArray, FloatArray]
+"""The base's pose at B rows: rotation (B, 3, 3) and origin (B, 3), m (inertial from base)."""
 
 CATEGORIES: tuple[str, ...] = ("spacecraft", "self", "zones")
 """The clearance categories, in channel order."""
@@ -51,29 +54,34 @@ CONSTANT_TOLERANCE = 1e-9
 
 @dataclass(frozen=True)
 class Box:
-    """An oriented box fixed to the base frame.
+    """An oriented box fixed to the base frame (or, ``frame`` ``inertial``, to the inertial
+    frame: the base frame at t = 0).
 
     Attributes:
         name: its name (``spacecraft`` or a zone's).
-        centre: (3,), m, base frame.
-        axes: (3, 3), its axes as columns, base frame.
+        centre: (3,), m, in ``frame``.
+        axes: (3, 3), its axes as columns, in ``frame``.
         half: (3,), m, half the edge lengths.
+        frame: ``spacecraft`` or ``inertial``.
     """
 
     name: str
     centre: FloatArray
     axes: FloatArray
     half: FloatArray
+    frame: str = "spacecraft"
 
 
 @dataclass(frozen=True)
 class Capsule:
-    """A capsule (a sphere when both ends coincide) fixed to the base frame, m."""
+    """A capsule (a sphere when both ends coincide) fixed to the base frame, m (or, ``frame``
+    ``inertial``, to the inertial frame)."""
 
     name: str
     start: FloatArray
     end: FloatArray
     radius: float
+    frame: str = "spacecraft"
 
 
 @dataclass(frozen=True)
@@ -151,9 +159,12 @@ class ClearanceGeometry:
         radius = np.concatenate([self.arm.radius, [c.radius for c in self.capsules]])
         return joint, start, end, radius
 
-    def segments(self, q: FloatArray) -> tuple[FloatArray, FloatArray]:
+    def segments(
+        self, q: FloatArray, base: BasePose | None = None
+    ) -> tuple[FloatArray, FloatArray]:
         """Every capsule's segment ends in the base frame at configurations ``q`` (B, n):
-        each (B, G + Z, 3), m (arm stand-ins, then capsule zones)."""
+        each (B, G + Z, 3), m (arm stand-ins, then capsule zones); inertial zones where the
+        base's pose ``base`` puts them (None: the base at the inertial origin, as at t = 0)."""
         joint, start, end, _ = self._capsule_table()
         R, p = joint_frames(self.chain_robot.chain, q)  # (B, n, 3, 3), (B, n, 3)
         B = q.shape[0]
@@ -164,7 +175,24 @@ class ClearanceGeometry:
             Rk, pk = R[:, joint[moving]], p[:, joint[moving]]
             a[:, moving] = np.einsum("bgij,gj->bgi", Rk, start[moving]) + pk
             b[:, moving] = np.einsum("bgij,gj->bgi", Rk, end[moving]) + pk
+        fixed = self._inertial_capsules()
+        if base is not None and fixed.any():
+            a[:, fixed] = to_base_frame(start[fixed], *base)
+            b[:, fixed] = to_base_frame(end[fixed], *base)
         return a, b
+
+    def _inertial_capsules(self) -> NDArray[np.bool_]:
+        """(G + Z,): the capsules of `segments` fixed in inertial space."""
+        return np.array(
+            [False] * self.arm.count + [c.frame == "inertial" for c in self.capsules], dtype=bool
+        )
+
+    @property
+    def inertial(self) -> NDArray[np.bool_]:
+        """(C,): the pairs with a body fixed in inertial space (an inertial keep-out zone)."""
+        cc = self._inertial_capsules()[self.cc_second]
+        cb = np.array([self.boxes[k].frame == "inertial" for k in self.cb_box], dtype=bool)
+        return np.concatenate([cc, cb]).astype(bool)
 
     def _box_arrays(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Centres (X, 3), axes (X, 3, 3) and half sizes (X, 3) of the boxes."""
@@ -176,11 +204,29 @@ class ClearanceGeometry:
             np.stack([x.half for x in self.boxes]),
         )
 
+    def _moved_boxes(self, base: BasePose) -> tuple[FloatArray, FloatArray]:
+        """Centres (B, X, 3) and axes (B, X, 3, 3) of the boxes in the base frame of the B
+        poses ``base``: the inertial ones moved there, the others as they are."""
+        centres, axes, _ = self._box_arrays()
+        R, _ = base
+        B = R.shape[0]
+        c = np.broadcast_to(centres, (B, *centres.shape)).copy()
+        x = np.broadcast_to(axes, (B, *axes.shape)).copy()
+        fixed = np.array([box.frame == "inertial" for box in self.boxes], dtype=bool)
+        c[:, fixed] = to_base_frame(centres[fixed], *base)
+        x[:, fixed] = np.einsum("bji,xjk->bxik", R, axes[fixed])
+        return c, x
+
     def distances(
-        self, q: FloatArray, pairs: IntArray | None = None, cutoff: float | None = None
+        self,
+        q: FloatArray,
+        pairs: IntArray | None = None,
+        cutoff: float | None = None,
+        base: BasePose | None = None,
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Signed distance of every pair at configurations ``q`` (B, n), m, shape (B, C);
-        with ``pairs`` (B,), only pair ``pairs[b]`` at row b, shape (B,).
+        with ``pairs`` (B,), only pair ``pairs[b]`` at row b, shape (B,). ``base``: the
+        base's pose at each row, for inertial zones (`segments`).
 
         With ``cutoff`` (m), a box pair whose cheap lower bound (the signed distance of the
         segment's midpoint less half its length: the signed distance is 1-Lipschitz) is at
@@ -188,9 +234,12 @@ class ClearanceGeometry:
 
         Also returns witness points on each pair's first and second body, (..., 3), m, base
         frame (on the capsules' surfaces; for a box pair, the capsule segment's point)."""
-        a, b = self.segments(q)
+        a, b = self.segments(q, base)
         _, _, _, radius = self._capsule_table()
         centres, axes, halves = self._box_arrays()
+        moved = None
+        if base is not None and any(box.frame == "inertial" for box in self.boxes):
+            moved = self._moved_boxes(base)
         Ccc = self.cc_first.size
         rows = np.arange(q.shape[0])
 
@@ -218,7 +267,11 @@ class ClearanceGeometry:
         wb_cc = pb - radius[second][..., None] * unit
         value_cc = d_cc - radius[first] - radius[second]
         C0, C1 = take(a, capsule), take(b, capsule)
-        R, c, h = axes[box], centres[box], halves[box]
+        if moved is None:
+            R, c = axes[box], centres[box]
+        else:
+            R, c = take(moved[1], box), take(moved[0], box)
+        h = halves[box]
         local0 = np.einsum("...ji,...j->...i", R, C0 - c)
         local1 = np.einsum("...ji,...j->...i", R, C1 - c)
         h = np.broadcast_to(h, local0.shape)
@@ -363,9 +416,13 @@ def build_geometry(
             reach[row] = ra + rb
             reach[row, sorted(common)] = 0.0
             names.append((names_all[a], names_all[b]))
+            inertial = b >= G and capsules[b - G].frame == "inertial"
         else:
             reach[row] = ra
             names.append((names_all[a], boxes[b].name))
+            inertial = boxes[b].frame == "inertial"
+        if inertial:  # the base's motion moves the arm past a zone fixed in inertial space
+            reach[row] += inertial_reach(robot, ja, starts[a], ends[a])
     geometry = ClearanceGeometry(
         arm=arm,
         boxes=boxes,

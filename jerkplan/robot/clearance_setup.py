@@ -40,7 +40,8 @@ SRDF_FILES: dict[str, str] = {
 
 @dataclass(frozen=True)
 class Zone:
-    """A keep-out zone as the problem file gives it, in the spacecraft (base) frame, m.
+    """A keep-out zone as the problem file gives it, m, in ``frame``: ``spacecraft`` (the
+    base frame) or ``inertial`` (the base frame at t = 0).
 
     ``kind`` is ``sphere`` (``centre``, ``radius``), ``capsule`` (``start``, ``end``,
     ``radius``) or ``box`` (``centre``, ``size``: full edge lengths along the base axes).
@@ -48,6 +49,7 @@ class Zone:
 
     name: str
     kind: str
+    frame: str = "spacecraft"
     centre: tuple[float, float, float] = (0.0, 0.0, 0.0)
     start: tuple[float, float, float] = (0.0, 0.0, 0.0)
     end: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -113,14 +115,22 @@ def clearance_geometry(
     for zone in zones:
         if zone.kind == "box":
             boxes.append(
-                Box(zone.name, np.array(zone.centre), np.eye(3), 0.5 * np.array(zone.size))
+                Box(
+                    zone.name,
+                    np.array(zone.centre),
+                    np.eye(3),
+                    0.5 * np.array(zone.size),
+                    zone.frame,
+                )
             )
         elif zone.kind == "sphere":
             centre = np.array(zone.centre, dtype=np.float64)
-            capsules.append(Capsule(zone.name, centre, centre.copy(), zone.radius))
+            capsules.append(Capsule(zone.name, centre, centre.copy(), zone.radius, zone.frame))
         else:
             capsules.append(
-                Capsule(zone.name, np.array(zone.start), np.array(zone.end), zone.radius)
+                Capsule(
+                    zone.name, np.array(zone.start), np.array(zone.end), zone.radius, zone.frame
+                )
             )
     srdf = SRDF_FILES.get(example or "")
     disabled = srdf_disabled(folder / srdf) if srdf is not None and folder is not None else None
