@@ -35,6 +35,10 @@ limits:
   # mean velocity) peaks at 1.06 N and 1.28 N m, so these limits are close to binding.
   base_force: 2.0        # N, norm
   base_moment: 1.5       # N m, norm, about the spacecraft+base centre of mass
+  # Clearance (m, at every instant, stand-ins fitted to the UR5's collision meshes): without
+  # it, the attitude end of the front brings the wrist's ee_link inside the spacecraft box and
+  # the shoulder against the forearm.
+  clearance: {spacecraft: 0.01, self: 0.01}
 objective: [segment-peak-sum, base-attitude]
 search:
   # Inter-knot box: the joints only need to travel between start and goal, so a box around

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from matplotlib import colormaps
@@ -36,6 +37,11 @@ from jerkplan.output.plots._common import (
     FloatArray,
     set_title,
     side_legend,
+)
+from jerkplan.output.plots.clearance_drawing import (
+    ClearanceScene,
+    clearance_scene,
+    draw_clearance,
 )
 from jerkplan.output.plots.motion_data import BREAK, RobotMotion, motion_from_result
 from jerkplan.output.result_data import ResultData
@@ -269,6 +275,7 @@ def draw_motion(
     *,
     limits: Sequence[tuple[float, float, float, float]] | None = None,
     labels: bool = True,
+    clearance: ClearanceScene | None = None,
 ) -> FloatArray:
     """Draw the snapshots of ``motion`` on ``axes``, one axes per view of :func:`views_of`.
 
@@ -279,6 +286,8 @@ def draw_motion(
         limits: per view (x0, x1, y0, y1) [m], e.g. shared by two motions drawn side by side
             (default: this motion's :func:`extent`).
         labels: give the artists legend labels (one per snapshot, then the paths).
+        clearance: the clearance limit's stand-ins, zones and closest pairs to draw over
+            the snapshots (`jerkplan.output.plots.clearance_drawing`), or None.
 
     Returns:
         The snapshot times drawn, shape (K,), s: the samples nearest after ``instants``.
@@ -297,6 +306,9 @@ def draw_motion(
             draw_pose(ax, motion, corners, int(sample), view, color, label=label,
                       zorder=4.0 + 0.01 * k, fill=k == 0)  # fmt: skip
         draw_background(ax, motion, view, labels=labels and v == 0)
+        if clearance is not None:
+            draw_clearance([ax], ((view.i, view.j),), clearance, motion, list(samples),
+                           colors, labels=labels and v == 0)  # fmt: skip
         window = limits[v] if limits is not None else extent([motion], view)
         ax.set_xlim(window[0], window[1])
         ax.set_ylim(window[2], window[3])
@@ -365,7 +377,8 @@ def motion_figure(result: ResultData) -> Figure:
     fig = Figure(figsize=SIZE_MOTION, dpi=DPI, layout="constrained")
     views = views_of(motion)
     pictures, strip = _grid(fig, 1, len(views))
-    times = draw_motion(pictures[0], motion)
+    scene = clearance_scene(result)
+    times = draw_motion(pictures[0], motion, clearance=scene)
     side_legend(pictures[0][-1], _legend_handles(pictures[0][0]), own=False)
     draw_turn(strip, motion, times)
     set_title(fig, "Motion", result, turn_summary(motion))
@@ -373,8 +386,10 @@ def motion_figure(result: ResultData) -> Figure:
 
 
 def _legend_handles(ax: Axes) -> list[Line2D]:
-    """The labelled lines of ``ax`` (snapshots first), as legend keys."""
-    return [line for line in ax.get_lines() if not str(line.get_label()).startswith("_")]
+    """The labelled lines of ``ax`` (snapshots first), then its labelled patches (keep-out
+    zones), as legend keys."""
+    artists: list[Any] = [*ax.get_lines(), *ax.patches]
+    return [a for a in artists if str(a.get_label()) and not str(a.get_label()).startswith("_")]
 
 
 def motion_side_by_side(
