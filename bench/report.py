@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from bench import (
+    bench_clearance,
     bench_cli,
     bench_continuous,
     bench_dynamics,
@@ -208,6 +209,19 @@ spacecraft (3-D, two views), judged and written once; then the overview sheet (t
 baseline), `motion.png` (robot rebuilt from result.json, forward kinematics of every
 sample) and `motion.gif` (36 frames, 640 x 400), interleaved. Each GIF frame redraws only
 the moving artists over a background rendered once.""",
+    ),
+    Section(
+        "clearance.json",
+        "Clearance: clear at every instant, and what the limit costs",
+        _json(bench_clearance.report, bench_clearance.NAME),
+        """\
+Per seed, three solves side by side in one process: without a clearance limit, with one the
+motion never comes near (non-binding), and with one the unconstrained motion breaks
+(binding). Every clearance result is checked by code that is not the limit's: a 1 ms scan of
+the stand-in distances and coal's mesh distance at each category's closest instant. The
+target for the non-binding ratio is at most 1.5x. The per-evaluation costs are of one
+trajectory of a GA population: the screen's clearance search against the dynamics every
+evaluation of these tasks computes.""",
     ),
     Section(
         "sweep.json",
