@@ -186,6 +186,32 @@ def draw_zones(
         first = False
 
 
+def zone_window(
+    scene: ClearanceScene, sample: int, i: int, j: int, pad: float
+) -> tuple[float, float, float, float] | None:
+    """(x0, x1, y0, y1) [m] of the zones' silhouettes on the (i, j) projection (as
+    `draw_zones` draws them at ``sample``), grown by ``pad``; None without zones."""
+    geometry = scene.geometry
+    outlines = []
+    for capsule in geometry.capsules:
+        ends = np.stack([capsule.start, capsule.end])
+        if capsule.frame != "inertial":
+            ends = _inertial(scene, sample, ends)
+        outlines.append(_stadium(ends[0, [i, j]], ends[1, [i, j]], capsule.radius))
+    for box in geometry.boxes:
+        if box.name == "spacecraft":
+            continue
+        centre, axes = box.centre, box.axes
+        if box.frame != "inertial":
+            centre, axes = _inertial(scene, sample, centre), scene.rotation[sample] @ axes
+        outlines.append(_box_silhouette(centre, axes, box.half, i, j))
+    if not outlines:
+        return None
+    xy = np.concatenate(outlines)
+    low, high = xy.min(axis=0) - pad, xy.max(axis=0) + pad
+    return float(low[0]), float(high[0]), float(low[1]), float(high[1])
+
+
 def _zone_patch(ax: Axes, outline: FloatArray, label: str | None) -> None:
     ax.add_patch(Polygon(outline, closed=True, facecolor=(0.75, 0.22, 0.17, 0.15),
                          edgecolor=ZONE_COLOR, hatch="///", lw=1.0, zorder=3.4,

@@ -42,6 +42,7 @@ from jerkplan.output.plots.clearance_drawing import (
     ClearanceScene,
     clearance_scene,
     draw_clearance,
+    zone_window,
 )
 from jerkplan.output.plots.motion_data import BREAK, RobotMotion, motion_from_result
 from jerkplan.output.result_data import ResultData
@@ -164,6 +165,16 @@ def extent(motions: Sequence[RobotMotion], view: View) -> tuple[float, float, fl
     x0, x1, y0, y1 = window
     pad = MARGIN * _span(window)
     return x0 - pad, x1 + pad, y0 - pad, y1 + pad
+
+
+def _with(
+    window: tuple[float, float, float, float], other: tuple[float, float, float, float] | None
+) -> tuple[float, float, float, float]:
+    """The smallest window holding ``window`` and ``other`` (None: ``window``)."""
+    if other is None:
+        return window
+    return (min(window[0], other[0]), max(window[1], other[1]),
+            min(window[2], other[2]), max(window[3], other[3]))  # fmt: skip
 
 
 def _bounds(xy: FloatArray) -> tuple[float, float, float, float]:
@@ -310,6 +321,9 @@ def draw_motion(
             draw_clearance([ax], ((view.i, view.j),), clearance, motion, list(samples),
                            colors, labels=labels and v == 0)  # fmt: skip
         window = limits[v] if limits is not None else extent([motion], view)
+        if clearance is not None and limits is None:  # the zones in view too
+            window = _with(window, zone_window(clearance, int(samples[0]), view.i, view.j,
+                                               MARGIN * _span(window)))  # fmt: skip
         ax.set_xlim(window[0], window[1])
         ax.set_ylim(window[2], window[3])
         note = clip_note(motion, window, view)
