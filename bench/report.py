@@ -211,8 +211,8 @@ sample) and `motion.gif` (36 frames, 640 x 400), interleaved. Each GIF frame red
 the moving artists over a background rendered once.""",
     ),
     Section(
-        "clearance.json",
-        "Clearance: clear at every instant, and what the limit costs",
+        "clearance-ur5-light.json",
+        "Clearance (UR5): clear at every instant, and what the limit costs",
         _json(bench_clearance.report, bench_clearance.NAME),
         """\
 Per seed, three solves side by side in one process: without a clearance limit, with one the
@@ -222,6 +222,12 @@ the stand-in distances and coal's mesh distance at each category's closest insta
 target for the non-binding ratio is at most 1.5x. The per-evaluation costs are of one
 trajectory of a GA population: the screen's clearance search against the dynamics every
 evaluation of these tasks computes.""",
+    ),
+    Section(
+        "clearance-panda-light.json",
+        "Clearance (Panda): clear at every instant, and what the limit costs",
+        _json(bench_clearance.report, bench_clearance.NAME),
+        "The same measurement as the UR5's, on bench/tasks/panda-light.yaml.",
     ),
     Section(
         "sweep.json",

@@ -1,10 +1,10 @@
 # configs/ur5-spacecraft.yaml's unstow past an obstacle fixed in inertial space: a client
-# satellite's antenna (a sphere of 6 cm radius) that drifts beside the servicer, so it does not
+# satellite's antenna (a sphere of 5 cm radius) that drifts beside the servicer, so it does not
 # move with the servicer's base. The base does move: the arm's reaction turns it by up to
 # 1.6 deg and, the system's centre of mass staying put, shifts it by about 2 cm, so where the
 # arm is relative to the antenna depends on the whole path, not on the joints alone. Without
-# the zone, the optimal unstow takes the tool 4 cm from the antenna's centre at t = 5 s (inside
-# it); with it, the limit holds 2 cm from it at every instant, the base's motion included.
+# the zone, the optimal unstow takes the forearm's stand-in 6.5 cm into the antenna at
+# t = 5.7 s; with it, the limit holds 2 cm from it at every instant, the base's motion included.
 #
 # The zone's frame is `inertial`: the base's frame at t = 0 (at the start the two coincide).
 # The spacecraft and self clearances are configs/ur5-spacecraft-clearance.yaml's.
@@ -40,8 +40,8 @@ zones:
   - name: client-antenna
     frame: inertial
     shape: sphere
-    centre: [0.24, 0.30, 0.40]
-    radius: 0.06
+    centre: [0.27, 0.23, 0.38]
+    radius: 0.05
 objective: segment-peak-sum
 search:
   # Inter-knot box: the joints only need to travel between start and goal, so a box around

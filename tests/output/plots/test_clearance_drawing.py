@@ -45,7 +45,7 @@ def test_figure_draws_the_zone_and_names_the_closest_pair(result_csv: Path) -> N
     assert len(closest) == 1 and "client-antenna" in closest[0]
     zone = next(p for p in side.patches if p.get_label() == "keep-out zone (inertial)")
     vertices = zone.get_xy()
-    centre, radius = np.array([0.24, 0.40]), 0.06  # x, z of the file's sphere
+    centre, radius = np.array([0.27, 0.38]), 0.05  # x, z of the file's sphere
     np.testing.assert_allclose(np.linalg.norm(vertices - centre, axis=1), radius, atol=1e-9)
     assert zone.get_edgecolor()[:3] == pytest.approx(
         tuple(int(ZONE_COLOR[k : k + 2], 16) / 255 for k in (1, 3, 5))
