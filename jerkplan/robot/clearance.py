@@ -1,8 +1,10 @@
 """The bodies whose distances a clearance limit holds, the pairs it checks, and their distances.
 
 Bodies are capsules (the arm's stand-ins, `jerkplan.robot.geometry`, and the root link's, and
-capsule or sphere keep-out zones) and boxes (the spacecraft, box keep-out zones), all fixed to
-an arm joint's frame or to the base frame. Pairs come in three categories:
+capsule or sphere keep-out zones) and boxes (the spacecraft, box keep-out zones), each fixed
+to an arm joint's frame, to the base frame, or (an inertial keep-out zone) to the inertial
+frame, moved into the base frame by the base's pose where one is given
+(`jerkplan.robot.clearance_inertial`). Pairs come in three categories:
 
 - ``spacecraft``: every arm stand-in against the spacecraft box and the root link's stand-ins;
 - ``self``: arm stand-ins of different links, those the robot's SRDF disables left out;
@@ -122,8 +124,9 @@ class ClearanceGeometry:
 
     Attributes:
         arm: the arm's (and root link's) capsule stand-ins; ``joint`` -1 is the base frame.
-        boxes: boxes fixed to the base frame (the spacecraft first, if any, then zones).
-        capsules: capsules fixed to the base frame (capsule and sphere zones).
+        boxes: boxes fixed to the base or the inertial frame (the spacecraft first, if any,
+            then zones).
+        capsules: capsules fixed to the base or the inertial frame (capsule and sphere zones).
         cc_first, cc_second: (Ccc,), capsule-capsule pairs, indices into the concatenation of
             ``arm`` and ``capsules``.
         cb_capsule, cb_box: (Ccb,), capsule-box pairs: an ``arm`` index and a ``boxes`` index.
