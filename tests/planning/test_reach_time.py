@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -69,9 +70,10 @@ def test_objective_time_reaches_the_target_no_slower_than_the_even_split(
     )
     solution = jerkplan.solve(problem, polish=False)
     assert solution.status == "feasible"
-    total = solution.extra["objective"]["value"]
+    written = json.loads(solution.write(tmp_path / "reach.csv").json_path.read_text())
+    total = written["objective"]["value"]
     assert total <= 6.0  # at most the even split's total, found feasible above
-    durations = np.array(solution.extra["time"]["durations"])
+    durations = np.array(written["time"]["durations"])
     np.testing.assert_allclose(durations, total / 3, rtol=1e-12)  # split even
     np.testing.assert_allclose(solution.problem.spline.durations, durations, rtol=0, atol=0)
     # judged exactly at its durations (every limit at every instant), and the end pose by an
@@ -86,8 +88,8 @@ def test_objective_time_reaches_the_target_no_slower_than_the_even_split(
     assert error[0] <= target.position_tolerance + 1e-7
     assert error[1] <= target.orientation_tolerance + 1e-7
     # the relaxed programme excludes no total: no lower bound is claimed
-    assert solution.extra["lower_bound"] is None
-    assert solution.extra["time"]["lower_bound"]["value"] == 0.0
+    assert written["lower_bound"] is None
+    assert written["time"]["lower_bound"]["value"] == 0.0
 
 
 def test_a_free_split_with_a_target_or_vias_and_a_time_front_with_vias_are_exit_2(

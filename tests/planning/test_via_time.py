@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -54,7 +55,8 @@ def test_a_via_with_free_durations_lands_at_its_time_and_the_total_is_the_grids(
     problem = jerkplan.load_problem(path)
     solution = jerkplan.solve(problem)
     assert solution.status == "feasible"
-    total = solution.extra["objective"]["value"]
+    written = json.loads(solution.write(tmp_path / "via.csv").json_path.read_text())
+    total = written["objective"]["value"]
     durations = solution.problem.spline.durations
     # the via's knot stays at its time, the two segments after it share the rest evenly
     assert durations[0] == 2.0
@@ -73,5 +75,5 @@ def test_a_via_with_free_durations_lands_at_its_time_and_the_total_is_the_grids(
     # the search bisects with 8 solves from [3, 8]: within (8 - 3) / 2^7 of the shortest,
     # and a feasible total is never a grid step below the grid's shortest
     assert shortest - GRID_STEP <= total <= shortest + (8 - 3) / 2**7
-    assert "pinned" in solution.extra["time"]
-    assert solution.extra["lower_bound"] is None
+    assert "pinned" in written["time"]
+    assert written["lower_bound"] is None
