@@ -458,9 +458,11 @@ def solve_front(
     max_evaluations: int | None = None,
     knots: str | Path | None = None,
     on_generation: OnGeneration | None = None,
+    prove: bool = True,
 ) -> Front:
     """Deprecated since 0.3: ``solve(problem, ...).front``; kept for the 0.2 API (a sweep
-    reads which options a front takes from this signature)."""
+    reads which options a front takes from this signature; ``prove`` is taken and changes
+    nothing, as a front runs no tree)."""
     warnings.warn(
         "jerkplan.api.solve_front is deprecated: solve(problem) returns a problem's front "
         "as Solution.front (and its knee as the solution)",
@@ -472,7 +474,7 @@ def solve_front(
     front = solve(
         problem, seed=seed, generations=generations, population=population, polish=polish,
         force_search=force_search, time_limit=time_limit, max_evaluations=max_evaluations,
-        knots=knots, on_generation=on_generation,
+        knots=knots, on_generation=on_generation, prove=prove,
     ).front  # fmt: skip
     assert front is not None  # a problem with several objectives has a front
     return front
