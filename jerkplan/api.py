@@ -51,7 +51,9 @@ from jerkplan.output.result_data import ResultData
 from jerkplan.output.result_parts import SolveParts, ga_block, solve_parts
 from jerkplan.output.result_schema import ProofInfo
 from jerkplan.output.writer import WrittenResult, write_trajectory
+from jerkplan.planning.durations import at_durations
 from jerkplan.planning.dynamic_diagnosis import dynamic_diagnosis
+from jerkplan.planning.evaluation import searches_time, time_keys
 from jerkplan.planning.objectives import UNITS
 from jerkplan.planning.outcome import Front, SolveOutcome
 from jerkplan.planning.report import TrajectoryReport, build_report
@@ -61,6 +63,7 @@ from jerkplan.planning.time_objective import solve_time
 from jerkplan.problem.budget import budget_from
 from jerkplan.problem.budget import check_memory as _check_memory
 from jerkplan.problem.free_durations import TIME_OBJECTIVE
+from jerkplan.problem.knot_durations import check_free, knot_durations
 from jerkplan.problem.knots_file import load_knots
 from jerkplan.problem.loader import load_problem as _load_problem
 from jerkplan.problem.model import FloatArray, JointBounds, Problem
@@ -270,6 +273,7 @@ class Solution:
             certified=self.certified,
             parts=parts,
             report=self.report,
+            extra=self.extra if parts is None else None,
         )
 
     def _parts(self) -> SolveParts | None:
@@ -490,22 +494,58 @@ def evaluate(
     *,
     front: Solution | str | Path | None = None,
     pick: int | None = None,
+    durations: FloatArray | None = None,
 ) -> Solution:
     """Judge a knot set, as ``jerkplan evaluate``: an array of shape (D,) or a knots file;
     or point ``pick`` of a front (``evaluate --front FILE --pick K``): a solution with a
-    front, or a front CSV written by `Solution.write` (``<stem>-front.csv``)."""
+    front, or a front CSV written by `Solution.write` (``<stem>-front.csv``).
+
+    With the ``time`` objective (the durations searched) the knots are judged at the
+    durations they were planned at: a result.json's (its ``config.task.durations``), a
+    jerk-time front point's (its total times the split), or ``durations`` (shape (m+1,),
+    s) given with an array. A knots file that records other durations than the problem's
+    fixed ones is an InputError naming its field."""
     started = time.perf_counter()
     if (knots is None) == (front is None) or (front is None) != (pick is None):
         raise ValueError("give knots, or front and pick")
+    given = durations is not None
     if front is not None and pick is not None:
         x = _front_point(problem, front, pick)
+        durations = front_durations(problem, front, pick) if durations is None else durations
     elif isinstance(knots, str | Path):
         x = load_knots(Path(knots), problem)
+        durations = knot_durations(Path(knots), problem) if durations is None else durations
     else:
         x = np.asarray(knots, dtype=np.float64)
         if x.shape != (problem.spline.dimension,):
             raise ValueError(f"knots of shape {x.shape}, expected ({problem.spline.dimension},)")
-    return Solution(problem, x, "evaluate", started=started)
+    free = problem.free_durations
+    if durations is None:
+        if searches_time(problem):
+            raise ValueError("the problem searches the durations: give the knots' durations")
+        return Solution(problem, x, "evaluate", started=started)
+    if free is None or (given and not searches_time(problem)):
+        raise ValueError("the problem's durations are fixed: leave durations out")
+    durations = np.asarray(durations, dtype=np.float64)
+    check_free(durations, free)
+    fixed = at_durations(problem, durations)
+    return Solution(fixed, x, "evaluate", started=started, extra=time_keys(fixed, x))
+
+
+def front_durations(problem: Problem, front: Solution | str | Path, pick: int) -> FloatArray | None:
+    """The durations (m+1,), s, of point ``pick`` of a jerk-time front (its total times
+    the front's split), or None for a front at fixed durations."""
+    if isinstance(front, Solution):
+        if front.front is None or TIME_OBJECTIVE not in front.front.kinds:
+            return None
+        block = (front.extra or {}).get("time", {})
+        total = front.front.objectives[pick, front.front.kinds.index(TIME_OBJECTIVE)]
+        return float(total) * np.asarray(block["fractions"], dtype=np.float64)
+    if not searches_time(problem):
+        return None
+    from jerkplan.output.front_durations import front_point_durations
+
+    return front_point_durations(Path(front), problem, pick)
 
 
 def _front_point(problem: Problem, front: Solution | str | Path, pick: int) -> FloatArray:

@@ -6,10 +6,17 @@ from typing import Any
 
 
 def time_lines(block: dict[str, Any]) -> list[str]:
-    """The shortest total found and the kinematic lower bound, each said for what it is."""
+    """The shortest total found and the kinematic lower bound, each said for what it is;
+    for an evaluated knot set (``source`` ``knots``), the durations it was judged at."""
     lines = []
     upper = block.get("total")
     split = ", ".join(f"{f:.4g}" for f in block.get("fractions", []))
+    if block.get("source") == "knots":
+        tie = block.get("tie_breaker", {})
+        return [
+            f"judged at the knots' own durations: total {upper:.6g} s (split {split}); "
+            f"{tie.get('kind')} {tie.get('value', float('nan')):.6g} there"
+        ]
     if upper is None:
         lines.append("no motion met every limit within the largest total")
     else:

@@ -34,6 +34,8 @@ class RunInfo:
         lower_bound: the certified kinematic lower bound, or None when unknown.
         certified: whether the result is proved globally optimal.
         parts: the keys a solve adds (`jerkplan.output.result_parts`), or None.
+        extra: more top-level keys of a result without ``parts`` (an evaluate's ``time``
+            block and ``objective``), replacing the summary's own of the same name; or None.
         wall_time_s: seconds the command took.
     """
 
@@ -44,6 +46,7 @@ class RunInfo:
     lower_bound: float | None = None
     certified: bool = False
     parts: SolveParts | None = None
+    extra: dict[str, Any] | None = None
 
 
 def _versions() -> dict[str, str]:
@@ -166,4 +169,6 @@ def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> R
     if run.parts is not None:
         for key, value in run.parts.fields().items():
             typed[key] = _plain(value) if isinstance(value, dict) else value
+    elif run.extra is not None:
+        typed.update(_plain(run.extra))
     return ResultFile.model_validate({**_plain(summary), **typed})

@@ -10,7 +10,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from jerkplan.output.paths import check_output_paths
 from jerkplan.output.result_data import ResultData, result_from_report
@@ -57,6 +57,7 @@ def write_trajectory(
     certified: bool = False,
     parts: SolveParts | None = None,
     report: TrajectoryReport | None = None,
+    extra: dict[str, Any] | None = None,
 ) -> WrittenResult:
     """Judge ``x`` (shape (D,)) and write its CSV and JSON atomically.
 
@@ -64,6 +65,7 @@ def write_trajectory(
         started: ``time.perf_counter()`` when the command began, for ``wall_time_s``.
         interrupted: mark the result ``interrupted`` whatever its feasibility.
         report: ``build_report(problem, x)`` when the caller has already judged ``x``.
+        extra: more top-level keys of result.json when there are no ``parts`` (`RunInfo`).
 
     Raises:
         InputError: ``csv_path`` breaks a rule of `jerkplan.output.paths` (checked before
@@ -83,6 +85,7 @@ def write_trajectory(
         lower_bound=lower_bound,
         certified=certified,
         parts=parts,
+        extra=extra,
     )
     summary = build_summary(problem, report, run)
     csv_path = Path(csv_path)
