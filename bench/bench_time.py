@@ -2,10 +2,15 @@
 split against the even one, and the jerk-time front's ends against single-objective runs.
 
 Run: ``python -m bench.bench_time [--tasks NAME ...] [--population P] [--generations G]
-[--points N] [--save FILE.json]``; ``--load FILE.json`` prints the table of a stored run.
+[--ur5-population P] [--ur5-generations G] [--points N] [--save FILE.json]``; ``--load
+FILE.json`` prints the table of a stored run (`bench.store`); docs/benchmarks.md renders
+bench/results/time.json.
 
-For each task (the paper's task with its torque and base limits, the same without them, the
-kinematic UR5 task and the UR5 spacecraft task), with the total free in [``min``, ``max``]:
+For each task (by default the paper's task with its torque and base limits, the same
+without them, and the UR5 on a 400 kg spacecraft of configs/ur5-spacecraft.yaml, whose
+base-moment limit binds at short totals; the kinematic UR5 task on request), with the total
+free in [``min``, ``max``], and the GA's sizes of ``--population`` and ``--generations``
+(``--ur5-population`` and ``--ur5-generations`` for the UR5 tasks, default the same):
 
 - **reference**: the smallest total T, split evenly, at which ``jerkplan bound --set
   task.durations=T`` gives knots that meet every limit (the LP optimum judged exactly),
@@ -44,20 +49,28 @@ ROOT = Path(__file__).resolve().parents[1]
 TOLERANCE = 1e-3
 
 
+NAME = "bench.bench_time"
+"""The module, as stored files name their bench."""
+
+
 @dataclass(frozen=True)
 class Task:
     name: str
     path: Path
     low: float
     high: float
+    ur5: bool = False
 
 
 TASKS = {
     "paper": Task("paper", ROOT / "configs" / "planar2dof.yaml", 3.0, 8.0),
     "paper-kinematic": Task("paper-kinematic", ROOT / "bench/tasks/paper-kinematic.yaml", 3.0, 8.0),
-    "ur5-1knot": Task("ur5-1knot", ROOT / "bench/tasks/ur5-1knot.yaml", 1.0, 8.0),
-    "ur5-spacecraft": Task("ur5-spacecraft", ROOT / "configs/ur5-spacecraft.yaml", 4.0, 20.0),
+    "ur5-spacecraft": Task(
+        "ur5-spacecraft", ROOT / "configs/ur5-spacecraft.yaml", 4.0, 20.0, ur5=True
+    ),
+    "ur5-1knot": Task("ur5-1knot", ROOT / "bench/tasks/ur5-1knot.yaml", 1.0, 8.0, ur5=True),
 }
+DEFAULT_TASKS = ("paper", "paper-kinematic", "ur5-spacecraft")
 
 
 def _ga(population: int, generations: int) -> list[str]:
@@ -111,33 +124,49 @@ def _timed(task: Task, split: str, objective: str, settings: list[str], points: 
 
 
 def run_task(task: Task, population: int, generations: int, points: int) -> dict[str, Any]:
+    """One task's row: the reference, the even and free shortest motions, the front and the
+    jerk solve at the largest total, with the CPU seconds of each."""
     settings = _ga(population, generations)
+    started = time.process_time()
     ref_low, ref_high, bounds = reference(task, settings)
+    reference_cpu = time.process_time() - started
     even, even_cpu = _timed(task, "even", "time", settings, points)
     free, free_cpu = _timed(task, "free", "time", settings, points)
     front, front_cpu = _timed(task, "even", "[segment-peak-sum, time]", settings, points)
     at_max = load_problem(task.path, [f"task.durations={task.high!r}", *settings])
+    started = time.process_time()
     jerk_alone = solve(at_max)
+    alone_cpu = time.process_time() - started
     assert even.extra is not None and free.extra is not None and front.front is not None
     F = front.front.objectives
     dynamic = at_max.limits.needs_dynamics
     even_total = float(even.extra["time"]["total"])
     return {
         "task": task.name,
+        "config": str(task.path.relative_to(ROOT)),
+        "range": [task.low, task.high],
+        "population": population,
+        "generations": generations,
         "dynamic": dynamic,
         "reference": ref_high,
         "reference_infeasible": ref_low,
         "reference_bounds": bounds,
+        "reference_cpu_s": reference_cpu,
         "even": even_total,
+        "even_feasible": even.status == "feasible",
         "even_lower": even.extra["time"]["lower_bound"]["value"],
         "even_certified_lower": even.extra["time"]["lower_bound"]["certified"],
         "even_cpu_s": even_cpu,
         "free": free.extra["time"]["total"],
+        "free_feasible": free.status == "feasible",
         "free_fractions": free.extra["time"]["fractions"],
         "free_cpu_s": free_cpu,
         "front_points": int(F.shape[0]),
+        "front_totals": [float(t) for t in F[:, 1]],
+        "front_jerks": [float(j) for j in F[:, 0]],
         "front_jerk_end": float(F[:, 0].min()),
         "jerk_alone_at_max": float(jerk_alone.objective),
+        "jerk_alone_cpu_s": alone_cpu,
         "front_time_end": float(F[:, 1].min()),
         "front_cpu_s": front_cpu,
         "even_over_reference": even_total / ref_high - 1.0,
@@ -145,6 +174,7 @@ def run_task(task: Task, population: int, generations: int, points: int) -> dict
 
 
 def checks(row: dict[str, Any], points: int) -> dict[str, bool]:
+    """The issue's checks of one row (module docstring), by name."""
     over = row["even_over_reference"]
     ok_below = over >= -TOLERANCE or row["dynamic"]
     return {
@@ -157,46 +187,87 @@ def checks(row: dict[str, Any], points: int) -> dict[str, bool]:
     }
 
 
+def failed(data: dict[str, Any]) -> bool:
+    """Whether any row of a run fails a check."""
+    return any(not all(checks(row, data["points"]).values()) for row in data["rows"])
+
+
 def table(rows: list[dict[str, Any]], points: int) -> str:
+    """The markdown table of ``rows``: totals in s, the checks' verdicts."""
     lines = [
-        "| task | reference [s] | even [s] | LP lower [s] | free [s] | front points | "
-        "jerk end / alone | checks |",
-        "|---|---|---|---|---|---|---|---|",
+        "| task | GA | reference [s] | even [s] (vs reference) | LP lower [s] | free [s] | "
+        "front points | jerk end / alone | time end / even | CPU [s] | checks |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for row in rows:
-        failed = [name for name, ok in checks(row, points).items() if not ok]
+        failures = [name for name, ok in checks(row, points).items() if not ok]
+        below = row["even_over_reference"] < -TOLERANCE
+        verdict = "all pass" if not failures else "FAIL: " + "; ".join(failures)
+        if below and not failures:
+            verdict += " (even below the LP optimum's reference: dynamic limits)"
+        cpu = sum(row[key] for key in row if key.endswith("_cpu_s"))
+        lower = "-" if row["even_lower"] is None else f"{row['even_lower']:.5g}"
+        if row["even_certified_lower"]:
+            lower += " (certified)"
         lines.append(
-            f"| {row['task']} | {row['reference']:.5g} | {row['even']:.5g} "
-            f"({100 * row['even_over_reference']:+.2f} %) | {row['even_lower']:.5g} | "
+            f"| {row['task']} | {row['population']} x {row['generations']} | "
+            f"{row['reference']:.5g} | {row['even']:.5g} "
+            f"({100 * row['even_over_reference']:+.2f} %) | {lower} | "
             f"{row['free']:.5g} | {row['front_points']} | "
             f"{row['front_jerk_end'] / row['jerk_alone_at_max']:.4f} | "
-            f"{'all pass' if not failed else 'FAIL: ' + '; '.join(failed)} |"
+            f"{row['front_time_end'] / row['even']:.4f} | {cpu:.0f} | {verdict} |"
         )
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--tasks", nargs="*", default=list(TASKS), choices=list(TASKS))
-    parser.add_argument("--population", type=int, default=40)
-    parser.add_argument("--generations", type=int, default=60)
-    parser.add_argument("--points", type=int, default=20)
-    store.add_arguments(parser)
-    args = parser.parse_args(store.arguments(argv))
-    if args.load is not None:
-        data = store.load(Path(args.load), "bench_time")
-        print(table(data["rows"], data["points"]))
-        return 0
+def report(data: dict[str, Any]) -> str:
+    """The stored run's report: the table and what its columns are."""
+    return (
+        f"Totals in seconds; the reference bisected to {data['tolerance']:g} (relative); the "
+        f"front asked for {data['points']} totals; GA population x generations per task; CPU "
+        f"seconds of the whole row (reference, three time solves and the jerk solve); "
+        f"{data['wall_s']:.0f} s wall in all.\n\n" + table(data["rows"], data["points"])
+    )
+
+
+def measure(args: argparse.Namespace) -> dict[str, Any]:
+    """Every task of ``args.tasks``, each row printed (stderr) as it is done."""
+    wall = time.perf_counter()
     rows = []
     for name in args.tasks:
-        rows.append(run_task(TASKS[name], args.population, args.generations, args.points))
-        print(table(rows[-1:], args.points), flush=True)
-    print(table(rows, args.points))
-    if args.save is not None:
-        metadata = store.run_metadata("bench.bench_time", sys.argv[1:] if argv is None else argv)
-        store.save(Path(args.save), "bench_time", metadata, {"rows": rows, "points": args.points})
-    failed = any(not all(checks(row, args.points).values()) for row in rows)
-    return 1 if failed else 0
+        task = TASKS[name]
+        population = args.ur5_population if task.ur5 else args.population
+        generations = args.ur5_generations if task.ur5 else args.generations
+        population = args.population if population is None else population
+        generations = args.generations if generations is None else generations
+        rows.append(run_task(task, population, generations, args.points))
+        print(table(rows[-1:], args.points), file=sys.stderr, flush=True)
+    return {
+        "rows": rows,
+        "points": args.points,
+        "tolerance": TOLERANCE,
+        "wall_s": time.perf_counter() - wall,
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run (or ``--load``) and print the report; ``--save`` stores the run; exit 1 when a
+    check fails."""
+    parser = argparse.ArgumentParser(prog=f"python -m {NAME}", description=__doc__)
+    parser.add_argument("--tasks", nargs="+", default=list(DEFAULT_TASKS), choices=list(TASKS))
+    parser.add_argument("--population", type=int, default=40)
+    parser.add_argument("--generations", type=int, default=60)
+    parser.add_argument("--ur5-population", type=int, default=None)
+    parser.add_argument("--ur5-generations", type=int, default=None)
+    parser.add_argument("--points", type=int, default=20)
+    seen: list[dict[str, Any]] = []
+
+    def shown(data: dict[str, Any]) -> str:
+        seen.append(data)
+        return report(data)
+
+    done = store.run(parser, NAME, measure, shown, argv)
+    return 1 if done == 0 and seen and failed(seen[0]) else done
 
 
 if __name__ == "__main__":

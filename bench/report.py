@@ -28,6 +28,7 @@ from bench import (
     bench_quality,
     bench_speed,
     bench_sweep,
+    bench_time,
     store,
 )
 
@@ -218,6 +219,26 @@ One BLAS thread per run on the 2-core machine. The pool's overhead is mostly its
 (two fresh processes importing Pinocchio), paid once per sweep; the Dask cluster is started
 and warmed outside the clock, as a cluster a user connects to is already running. Two
 workers need two free cores: under load from other jobs the speed-ups shrink.""",
+    ),
+    Section(
+        "time.json",
+        "Time as a decision: the shortest motion and the jerk-time front",
+        _json(bench_time.report, bench_time.NAME),
+        """\
+Each task with its total free in a range. **reference**: the smallest total, split evenly, at
+which the LP optimum of `jerkplan bound --set task.durations=T` meets every limit (judged at
+every instant), bisected from a total where the LP is infeasible; **even** and **free**:
+`objective: time` with the split even and free (the upper bound, a motion judged feasible);
+**LP lower**: the total below which the kinematic limits cannot be met at the even split
+(certified where start and goal are at rest); the front (`objective: [segment-peak-sum,
+time]`) against a jerk solve at the largest total and the even shortest motion. The checks:
+even at most 0.5 % above the reference and, on a kinematic task, not below it by more than
+the bisection's tolerance; free no longer than even; at least 20 front points with both ends
+within 1 %. Where a dynamic limit binds (the paper's torque and base limits, the UR5's base
+moment), the LP optimum is only one motion at each total and the search may meet the limits
+at a shorter one: even below the reference is then reported, not failed. The GA's sizes are
+options (`--population`, `--generations`, `--ur5-population`, `--ur5-generations`); the
+table gives those of the run.""",
     ),
 )
 
