@@ -5,6 +5,11 @@ the motions of the front's two ends (best in the first objective, best in the se
 by side at the same instants and scale (:func:`jerkplan.output.plots.motion.motion_side_by_side`),
 so the trade-off is seen.
 
+A jerk-time front (objectives ``[<jerk kind>, time]``) is drawn with the duration on the
+horizontal axis (jerk against duration), and each end's motion at its own durations: its
+total (the ``time`` column) times the split of the picked point's ``config.task.durations``;
+the strip of base turns then spans the longest end.
+
 Both are drawn from a :class:`~jerkplan.output.front_data.FrontData` alone (the front CSV's
 arrays and the picked point's result.json), whether a solve holds it in memory or
 :func:`jerkplan.output.front_reader.read_front_result` has read it from the files, so the
@@ -28,7 +33,8 @@ from jerkplan.output.plots._common import save_png
 from jerkplan.output.plots.front import FrontPicture, draw_front
 from jerkplan.output.plots.motion import motion_side_by_side
 from jerkplan.output.plots.motion_data import missing_motion, motion_from_result, result_robot
-from jerkplan.output.result_data import ResultData, result_from_columns
+from jerkplan.output.result_data import FloatArray, ResultData, result_from_columns
+from jerkplan.problem.free_durations import TIME_OBJECTIVE
 from jerkplan.robot.report import motion_report
 from jerkplan.trajectory.spline import BoundaryState, KnotSpline
 
@@ -73,12 +79,15 @@ def front_picture(front: FrontData) -> FrontPicture:
         column = front.kinds.index(block.jerk_objective)
         optimum = float(front.objectives[:, column].min())
         label = "single-objective jerk optimum (polished end)"
+    order = list(range(len(front.kinds)))
+    if _time_column(front) is not None:  # the duration on the horizontal axis
+        order = [order[-1], *order[:-1]] if front.kinds[-1] == TIME_OBJECTIVE else order
     return FrontPicture(
-        kinds=front.kinds,
-        units=tuple(block.units),
-        objectives=front.objectives,
+        kinds=tuple(front.kinds[m] for m in order),
+        units=tuple(block.units[m] for m in order),
+        objectives=front.objectives[:, order],
         knee=block.knee,
-        ends=tuple(front.end(kind) for kind in front.kinds),
+        ends=tuple(front.end(front.kinds[m]) for m in order),
         jerk_kind=block.jerk_objective,
         jerk_lower_bound=block.jerk_lower_bound,
         jerk_optimum=optimum,
@@ -97,8 +106,27 @@ def missing_front_motion(front: FrontData) -> str | None:
     return reason
 
 
-def _spline(front: FrontData) -> KnotSpline:
-    """The task's spline, from ``config.task`` and ``config.sampling``."""
+def _time_column(front: FrontData) -> int | None:
+    """The column of the ``time`` objective of a jerk-time front, or None."""
+    return front.kinds.index(TIME_OBJECTIVE) if TIME_OBJECTIVE in front.kinds else None
+
+
+def _durations(front: FrontData, row: int) -> FloatArray:
+    """Point ``row``'s durations (m+1,), s: the picked point's ``config.task.durations``,
+    for a jerk-time front scaled to the row's total."""
+    assert front.pick.document is not None
+    durations = np.array(front.pick.document.config.task.durations, dtype=np.float64)
+    column = _time_column(front)
+    if column is None:
+        return durations
+    total, own = float(front.objectives[row, column]), float(durations.sum())
+    if abs(total - own) <= 1e-12 * own:  # the picked point's total: its durations as written
+        return durations
+    return durations * (total / own)
+
+
+def _spline(front: FrontData, row: int) -> KnotSpline:
+    """Point ``row``'s spline, from ``config.task`` and ``config.sampling`` (`_durations`)."""
     assert front.pick.document is not None
     config = front.pick.document.config
     task = config.task
@@ -111,7 +139,7 @@ def _spline(front: FrontData) -> KnotSpline:
     return KnotSpline(
         start=state(task.start),
         goal=state(task.goal),
-        durations=np.array(task.durations, dtype=np.float64),
+        durations=_durations(front, row),
         samples_per_segment=config.sampling.per_segment,
     )
 
@@ -125,7 +153,7 @@ def end_result(front: FrontData, row: int) -> ResultData:
             does not load.
     """
     pick = front.pick
-    spline = _spline(front)
+    spline = _spline(front, row)
     x = front.knots[row]
     if x.shape != (spline.dimension,):
         raise InputError(
@@ -167,7 +195,13 @@ def front_motion_figure(front: FrontData) -> Figure:
         )
         motions.append(motion_from_result(end_result(front, row)))
         titles.append(f"best {kind} (point {row})\n{values}")
-    return motion_side_by_side(motions, titles, title=f"Two ends of the front — {_title(front)}")
+    figure = motion_side_by_side(motions, titles, title=f"Two ends of the front — {_title(front)}")
+    if _time_column(front) is not None:  # ends of different totals: the strip spans both
+        longest = max(float(motion.times[-1]) for motion in motions)
+        for ax in figure.axes:
+            if ax.get_xlabel() == "time [s]":
+                ax.set_xlim(0.0, longest)
+    return figure
 
 
 def write_front_figures(front: FrontData, out_dir: Path) -> PlotReport:
