@@ -238,7 +238,19 @@ within 1 %. Where a dynamic limit binds (the paper's torque and base limits, the
 moment), the LP optimum is only one motion at each total and the search may meet the limits
 at a shorter one: even below the reference is then reported, not failed. The GA's sizes are
 options (`--population`, `--generations`, `--ur5-population`, `--ur5-generations`); the
-table gives those of the run.""",
+table gives those of the run. The UR5 on a spacecraft is in the next section.""",
+    ),
+    Section(
+        "time-ur5.json",
+        "Time as a decision on a UR5 on a spacecraft (D = 24)",
+        _json(bench_time.report, bench_time.NAME),
+        """\
+The same bench on `configs/ur5-spacecraft.yaml` (a 400 kg spacecraft, acceleration, base
+force, moment and attitude limits): the LP optimum meets every limit at the longer totals and
+breaks the base-moment limit at the shorter ones, where the search can meet it at a shorter
+total than the reference's. Run with a smaller GA than the paper's tasks (the table gives its
+sizes) to fit a shared, loaded machine: each point of the front and each step of the
+shortest-motion search is a full solve of the UR5's free-floating dynamics.""",
     ),
 )
 
