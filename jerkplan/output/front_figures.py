@@ -6,9 +6,10 @@ by side at the same instants and scale (:func:`jerkplan.output.plots.motion.moti
 so the trade-off is seen.
 
 A jerk-time front (objectives ``[<jerk kind>, time]``) is drawn with the duration on the
-horizontal axis (jerk against duration), and each end's motion at its own durations: its
-total (the ``time`` column) times the split of the picked point's ``config.task.durations``;
-the strip of base turns then spans the longest end.
+horizontal axis (jerk against duration; with a base-attitude limit, each point's peak base
+attitude against duration beside it, `jerkplan.output.plots.time_front`), and each end's
+motion at its own durations: its total (the ``time`` column) times the split of the picked
+point's ``config.task.durations``; the strip of base turns then spans the longest end.
 
 Both are drawn from a :class:`~jerkplan.output.front_data.FrontData` alone (the front CSV's
 arrays and the picked point's result.json), whether a solve holds it in memory or
@@ -33,12 +34,14 @@ from jerkplan.output.plots._common import save_png
 from jerkplan.output.plots.front import FrontPicture, draw_front
 from jerkplan.output.plots.motion import motion_side_by_side
 from jerkplan.output.plots.motion_data import missing_motion, motion_from_result, result_robot
+from jerkplan.output.plots.time_front import AttitudeSeries, draw_time_front
 from jerkplan.output.result_data import FloatArray, ResultData, result_from_columns
 from jerkplan.problem.free_durations import TIME_OBJECTIVE
 from jerkplan.robot.report import motion_report
 from jerkplan.trajectory.spline import BoundaryState, KnotSpline
 
 __all__ = [
+    "attitude_series",
     "end_result",
     "front_motion_path",
     "front_picture",
@@ -182,6 +185,20 @@ def end_result(front: FrontData, row: int) -> ResultData:
     )
 
 
+def attitude_series(front: FrontData) -> AttitudeSeries | None:
+    """For a jerk-time front whose problem limits the base attitude, each point's peak base
+    attitude over its samples (rad, from the start attitude) and the limit; else None."""
+    assert front.pick.document is not None
+    limit = front.pick.document.config.limits.base_attitude
+    if _time_column(front) is None or limit is None:
+        return None
+    peaks = [
+        float(np.max(np.abs(motion_from_result(end_result(front, row)).base_turn())))
+        for row in range(front.size)
+    ]
+    return AttitudeSeries(np.array(peaks), float(limit))
+
+
 def front_motion_figure(front: FrontData) -> Figure:
     """The two ends (first two objectives) side by side, same instants, same scale."""
     motions, titles = [], []
@@ -219,7 +236,12 @@ def write_front_figures(front: FrontData, out_dir: Path) -> PlotReport:
     report = PlotReport()
     reason = missing_front(front)
     if reason is None:
-        report.written.append(draw_front(front_picture(front), front_png_path(front, out_dir)))
+        picture, path = front_picture(front), front_png_path(front, out_dir)
+        attitude = attitude_series(front)
+        if attitude is None:
+            report.written.append(draw_front(picture, path))
+        else:
+            report.written.append(draw_time_front(picture, attitude, path))
     else:
         report.skipped.append(("front", reason))
     reason = missing_front_motion(front)

@@ -3,14 +3,22 @@
 from __future__ import annotations
 
 import csv
+import json
+import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
+from PIL import Image
 from typer.testing import CliRunner
 
 from jerkplan.cli.app import app
-from jerkplan.output.front_figures import end_result, front_motion_figure, front_picture
+from jerkplan.output.front_figures import (
+    attitude_series,
+    end_result,
+    front_motion_figure,
+    front_picture,
+)
 from jerkplan.output.front_reader import read_front_result
 from jerkplan.output.result_reader import read_result
 from tests.support.problem_files import paper_task
@@ -77,3 +85,28 @@ def test_each_end_runs_over_its_own_total_through_its_own_knots(solved: Path) ->
     strips = [ax for ax in figure.axes if ax.get_xlabel() == "time [s]"]
     longest = max(float(r["time"]) for r in rows)
     assert strips and all(ax.get_xlim()[1] == pytest.approx(longest) for ax in strips)
+
+
+def test_with_a_base_attitude_limit_the_front_shows_each_point_s_peak_attitude(
+    solved: Path, tmp_path: Path
+) -> None:
+    assert attitude_series(read_front_result(solved / "r-front.csv")) is None  # no limit
+    for name in ("r-front.csv", "r.csv"):
+        shutil.copy(solved / name, tmp_path / name)
+    document = json.loads((solved / "r.json").read_text())
+    document["config"]["limits"]["base_attitude"] = 2.0
+    (tmp_path / "r.json").write_text(json.dumps(document))
+    front = read_front_result(tmp_path / "r-front.csv")
+    series = attitude_series(front)
+    assert series is not None and series.limit == 2.0
+    for row in range(front.size):
+        # the rotation angle from the start attitude, from the quaternions: 2 acos |<q0, q>|
+        quaternions = end_result(front, row).base_quaternion
+        cosines = np.clip(np.abs(quaternions @ quaternions[0]), 0.0, 1.0)
+        assert series.peaks[row] == pytest.approx(2 * np.arccos(cosines).max(), rel=1e-9)
+    run = CliRunner().invoke(app, ["plot", str(tmp_path / "r-front.csv"), "-o", str(tmp_path)])
+    assert run.exit_code == 0, run.output
+    with Image.open(tmp_path / "r-front.png") as image:
+        assert image.size == (1800, 675)  # the two panels; one panel is 1200 x 675
+    with Image.open(solved / "r-front.png") as image:
+        assert image.size == (1200, 675)
