@@ -225,8 +225,8 @@ def report(data: dict[str, Any]) -> str:
     return (
         f"Totals in seconds; the reference bisected to {data['tolerance']:g} (relative); the "
         f"front asked for {data['points']} totals; GA population x generations per task; CPU "
-        f"seconds of the whole row (reference, three time solves and the jerk solve); "
-        f"{data['wall_s']:.0f} s wall in all.\n\n" + table(data["rows"], data["points"])
+        f"seconds of the whole row (reference, three time solves and the jerk solve).\n\n"
+        + table(data["rows"], data["points"])
     )
 
 
