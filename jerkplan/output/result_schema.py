@@ -22,7 +22,15 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    ValidationError,
+    model_validator,
+)
 from pydantic_core import InitErrorDetails, PydanticCustomError
 
 from jerkplan.errors import InputError
@@ -403,6 +411,19 @@ class TimeInfo(_Part):
     pinned: PinnedDurations | None = Field(None, description="durations pinned by vias")
 
 
+class EvaluatedTime(_Part):
+    """The durations an ``evaluate`` of a problem with the time objective judged the knots
+    at: the ones they were planned at (read with them), not searched."""
+
+    total: float = Field(description="the total of the durations [s]")
+    durations: list[float] = Field(description="the m+1 durations [s]")
+    split: Literal["even", "given", "free"] = Field(description="the problem's split")
+    fractions: list[float] = Field(description="the m+1 fractions of the total")
+    tie_breaker: TieBreaker = Field(description="the jerk objective of the knots there")
+    source: Literal["knots"] = Field(description="knots: durations read with the knots")
+    meaning: str = Field(description="what the durations are, in words")
+
+
 class ShortestKinematic(_Part):
     """The shortest total at which the kinematic limits can be met (split kept)."""
 
@@ -496,6 +517,24 @@ class FrontInfo(_Part):
     history: FrontHistory | None = Field(None, description="per generation of the search")
 
 
+def _time_kind(value: object) -> str:
+    """Which ``time`` block ``value`` is: ``knots`` (an evaluate's, `EvaluatedTime`) when its
+    ``source`` says so, else ``search`` (a solve's outer search, `TimeInfo`)."""
+    source = value.get("source") if isinstance(value, dict) else getattr(value, "source", None)
+    return "knots" if source == "knots" else "search"
+
+
+TimeBlock = Annotated[
+    Annotated[TimeInfo, Tag("search")] | Annotated[EvaluatedTime, Tag("knots")],
+    Discriminator(_time_kind),
+]
+"""result.json's ``time``: a solve's search over durations (`TimeInfo`), or the durations an
+``evaluate`` judged the knots at (`EvaluatedTime`, ``source: knots``)."""
+
+TAGGED_FIELDS = frozenset({"time"})
+"""Top-level keys whose validation errors carry the union's tag after the key (dropped from
+the field path an error names)."""
+
 DiagnosisInfo = KinematicDiagnosisInfo | DynamicDiagnosisInfo
 """result.json's ``diagnosis``: of a kinematically infeasible problem, or of an answer the
 search could not make meet its limits."""
@@ -553,8 +592,10 @@ class ResultFile(_Part):
     infeasible_limits: list[BrokenLimit] | None = Field(
         None, description="the limits an infeasible result breaks, worst first (solve)"
     )
-    time: TimeInfo | None = Field(
-        None, description="the outer search over durations (objective time); absent if none"
+    time: TimeBlock | None = Field(
+        None,
+        description="the outer search over durations (objective time), or the durations an "
+        "evaluate judged the knots at (source knots); absent if none",
     )
     diagnosis: DiagnosisInfo | None = Field(
         None, description="why an infeasible one-objective solve is infeasible (solve)"
@@ -721,7 +762,10 @@ def result_from_document(doc: object, path: Path) -> ResultFile:
         return ResultFile.model_validate(doc)
     except ValidationError as exc:
         first = exc.errors(include_url=False)[0]
-        field = dotted(first["loc"]) or None
+        loc = tuple(first["loc"])
+        if len(loc) > 2 and loc[0] in TAGGED_FIELDS:
+            loc = (loc[0], *loc[2:])  # the union's tag is no key of the file
+        field = dotted(loc) or None
         message = first["msg"]
         if first["type"] == "missing":
             message = "missing: a jerkplan result always has this key"

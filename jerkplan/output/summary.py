@@ -9,7 +9,14 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from jerkplan.output.result_schema import SCHEMA_VERSION, GaBlock, ResultFile, Status
+from jerkplan.output.result_schema import (
+    SCHEMA_VERSION,
+    EvaluatedTime,
+    GaBlock,
+    ResultFile,
+    Status,
+)
+from jerkplan.output.time_parts import evaluated_objective
 from jerkplan.planning.report import LimitReport, TrajectoryReport
 from jerkplan.problem.model import FloatArray, Problem
 from jerkplan.robot.clearance import CATEGORIES
@@ -34,6 +41,9 @@ class RunInfo:
         lower_bound: the certified kinematic lower bound, or None when unknown.
         certified: whether the result is proved globally optimal.
         parts: the keys a solve adds (`jerkplan.output.result_parts`), or None.
+        evaluated_time: an evaluate's ``time`` block (knots of a problem with the time
+            objective, judged at their own durations), or None; with it, the ``objective``
+            is the time objective (the total, s).
         wall_time_s: seconds the command took.
     """
 
@@ -44,6 +54,7 @@ class RunInfo:
     lower_bound: float | None = None
     certified: bool = False
     parts: SolveParts | None = None
+    evaluated_time: EvaluatedTime | None = None
 
 
 def _versions() -> dict[str, str]:
@@ -166,4 +177,7 @@ def build_summary(problem: Problem, report: TrajectoryReport, run: RunInfo) -> R
     if run.parts is not None:
         for key, value in run.parts.fields().items():
             typed[key] = _plain(value) if isinstance(value, dict) else value
+    elif run.evaluated_time is not None:
+        typed["objective"] = evaluated_objective(run.evaluated_time)
+        typed["time"] = run.evaluated_time
     return ResultFile.model_validate({**_plain(summary), **typed})

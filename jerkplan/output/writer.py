@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 from jerkplan.output.paths import check_output_paths
 from jerkplan.output.result_data import ResultData, result_from_report
-from jerkplan.output.result_schema import GaBlock, ResultFile
+from jerkplan.output.result_schema import EvaluatedTime, GaBlock, ResultFile
 from jerkplan.output.results import summary_path, write_result
 from jerkplan.output.summary import RunInfo, Status, build_summary
 from jerkplan.planning.report import TrajectoryReport, build_report
@@ -57,6 +57,7 @@ def write_trajectory(
     certified: bool = False,
     parts: SolveParts | None = None,
     report: TrajectoryReport | None = None,
+    evaluated_time: EvaluatedTime | None = None,
 ) -> WrittenResult:
     """Judge ``x`` (shape (D,)) and write its CSV and JSON atomically.
 
@@ -64,6 +65,7 @@ def write_trajectory(
         started: ``time.perf_counter()`` when the command began, for ``wall_time_s``.
         interrupted: mark the result ``interrupted`` whatever its feasibility.
         report: ``build_report(problem, x)`` when the caller has already judged ``x``.
+        evaluated_time: an evaluate's ``time`` block when there are no ``parts`` (`RunInfo`).
 
     Raises:
         InputError: ``csv_path`` breaks a rule of `jerkplan.output.paths` (checked before
@@ -83,6 +85,7 @@ def write_trajectory(
         lower_bound=lower_bound,
         certified=certified,
         parts=parts,
+        evaluated_time=evaluated_time,
     )
     summary = build_summary(problem, report, run)
     csv_path = Path(csv_path)
