@@ -52,12 +52,15 @@ from jerkplan.output.result_parts import SolveParts, ga_block, solve_parts
 from jerkplan.output.result_schema import (
     DiagnosisInfo,
     DynamicDiagnosisInfo,
+    EvaluatedTime,
     KinematicDiagnosisInfo,
     ProofInfo,
     TimeInfo,
 )
-from jerkplan.output.time_parts import time_info
+from jerkplan.output.time_parts import evaluated_time, time_info
 from jerkplan.output.writer import WrittenResult, write_trajectory
+from jerkplan.planning.durations import at_durations
+from jerkplan.planning.evaluation import knot_time, searches_time
 from jerkplan.planning.objectives import UNITS
 from jerkplan.planning.outcome import Front, SolveOutcome
 from jerkplan.planning.report import TrajectoryReport, build_report
@@ -65,6 +68,8 @@ from jerkplan.planning.run import solve as _solve
 from jerkplan.planning.solve import SolveOptions, effective_settings
 from jerkplan.problem.budget import budget_from
 from jerkplan.problem.budget import check_memory as _check_memory
+from jerkplan.problem.free_durations import TIME_OBJECTIVE
+from jerkplan.problem.knot_durations import check_free, knot_durations
 from jerkplan.problem.knots_file import load_knots
 from jerkplan.problem.loader import load_problem as _load_problem
 from jerkplan.problem.model import FloatArray, JointBounds, Problem
@@ -82,6 +87,7 @@ __all__ = [
     "UNITS",
     "DiagnosisInfo",
     "DynamicDiagnosisInfo",
+    "EvaluatedTime",
     "Exported",
     "Figures",
     "FloatArray",
@@ -168,6 +174,9 @@ class Solution:
         judgements: the run's cold judgements, which its report, certificate and
             infeasibility list read (a fresh cache if None).
         proof: the branch and bound's proven bound against this solution (`prove`), or None.
+        evaluated_time: the durations an `evaluate` of a problem with the time objective
+            judged the knots at (result.json's ``time`` block, ``source`` ``knots``; its
+            ``objective`` is then their total), or None.
     """
 
     problem: Problem
@@ -178,6 +187,7 @@ class Solution:
     started: float = field(default_factory=time.perf_counter)
     judgements: JudgementCache | None = field(default=None, compare=False, repr=False)
     proof: Proof | None = None
+    evaluated_time: EvaluatedTime | None = field(default=None, compare=False)
 
     @cached_property
     def _cache(self) -> JudgementCache:
@@ -284,6 +294,7 @@ class Solution:
             certified=self.certified,
             parts=self._parts(),
             report=self.report,
+            evaluated_time=self.evaluated_time,
         )
 
     def _parts(self) -> SolveParts | None:
@@ -486,22 +497,61 @@ def evaluate(
     *,
     front: Solution | str | Path | None = None,
     pick: int | None = None,
+    durations: FloatArray | None = None,
 ) -> Solution:
     """Judge a knot set, as ``jerkplan evaluate``: an array of shape (D,) or a knots file;
     or point ``pick`` of a front (``evaluate --front FILE --pick K``): a solution with a
-    front, or a front CSV written by `Solution.write` (``<stem>-front.csv``)."""
+    front, or a front CSV written by `Solution.write` (``<stem>-front.csv``).
+
+    With the ``time`` objective (the durations searched) the knots are judged at the
+    durations they were planned at: a result.json's (its ``config.task.durations``), a
+    jerk-time front point's (its total times the split), or ``durations`` (shape (m+1,),
+    s) given with an array. A knots file that records other durations than the problem's
+    fixed ones is an InputError naming its field."""
     started = time.perf_counter()
     if (knots is None) == (front is None) or (front is None) != (pick is None):
         raise ValueError("give knots, or front and pick")
+    given = durations is not None
     if front is not None and pick is not None:
         x = _front_point(problem, front, pick)
+        durations = front_durations(problem, front, pick) if durations is None else durations
     elif isinstance(knots, str | Path):
         x = load_knots(Path(knots), problem)
+        durations = knot_durations(Path(knots), problem) if durations is None else durations
     else:
         x = np.asarray(knots, dtype=np.float64)
         if x.shape != (problem.spline.dimension,):
             raise ValueError(f"knots of shape {x.shape}, expected ({problem.spline.dimension},)")
-    return Solution(problem, x, "evaluate", started=started)
+    free = problem.free_durations
+    if durations is None:
+        if searches_time(problem):
+            raise ValueError("the problem searches the durations: give the knots' durations")
+        return Solution(problem, x, "evaluate", started=started)
+    if free is None or (given and not searches_time(problem)):
+        raise ValueError("the problem's durations are fixed: leave durations out")
+    durations = np.asarray(durations, dtype=np.float64)
+    check_free(durations, free)
+    fixed = at_durations(problem, durations)
+    block = evaluated_time(knot_time(fixed, x))
+    return Solution(fixed, x, "evaluate", started=started, evaluated_time=block)
+
+
+def front_durations(problem: Problem, front: Solution | str | Path, pick: int) -> FloatArray | None:
+    """The durations (m+1,), s, of point ``pick`` of a jerk-time front (its total times
+    the front's split), or None for a front at fixed durations."""
+    if isinstance(front, Solution):
+        if front.front is None or TIME_OBJECTIVE not in front.front.kinds:
+            return None
+        block = front.time_info
+        if block is None:
+            raise ValueError("the jerk-time front has no time block (its split)")
+        total = front.front.objectives[pick, front.front.kinds.index(TIME_OBJECTIVE)]
+        return float(total) * np.asarray(block.fractions, dtype=np.float64)
+    if not searches_time(problem):
+        return None
+    from jerkplan.output.front_durations import front_point_durations
+
+    return front_point_durations(Path(front), problem, pick)
 
 
 def _front_point(problem: Problem, front: Solution | str | Path, pick: int) -> FloatArray:

@@ -1,22 +1,32 @@
-"""The lines ``solve`` prints for a result with the time objective (its ``time`` block) and
-for an infeasible one (its ``diagnosis``)."""
+"""The lines ``solve`` and ``evaluate`` print for a result with the time objective (its
+``time`` block) and for an infeasible one (its ``diagnosis``)."""
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from jerkplan.api import DiagnosisInfo, TimeInfo
+    from jerkplan.api import DiagnosisInfo, EvaluatedTime, TimeInfo
 
 
-def time_lines(block: TimeInfo | None) -> list[str]:
-    """The shortest total found and the kinematic lower bound, each said for what it is
+def time_lines(block: TimeInfo | EvaluatedTime | None) -> list[str]:
+    """The shortest total found and the kinematic lower bound, each said for what it is;
+    for an evaluated knot set (``source`` ``knots``), the durations it was judged at
     (nothing without a ``time`` block)."""
+    from jerkplan.api import EvaluatedTime
+
     if block is None:
         return []
     lines = []
     upper = block.total
     split = ", ".join(f"{f:.4g}" for f in block.fractions)
+    if isinstance(block, EvaluatedTime):
+        tie = block.tie_breaker
+        value = float("nan") if tie.value is None else tie.value
+        return [
+            f"judged at the knots' own durations: total {upper:.6g} s (split {split}); "
+            f"{tie.kind} {value:.6g} there"
+        ]
     if upper is None:
         lines.append("no motion met every limit within the largest total")
     else:

@@ -1,5 +1,7 @@
 """result.json's ``time`` block and headline keys of a solve with the time objective, built
-from its typed record (`jerkplan.planning.timed.TimeSearch`, the outcome's ``time``)."""
+from its typed record (`jerkplan.planning.timed.TimeSearch`, the outcome's ``time``); and the
+``time`` block of an ``evaluate`` of such a problem (`evaluated_time`, from
+`jerkplan.planning.evaluation.KnotTime`)."""
 
 from __future__ import annotations
 
@@ -7,6 +9,7 @@ from dataclasses import dataclass
 
 from jerkplan.bound.shortest import RELATIVE_TOLERANCE
 from jerkplan.output.result_schema import (
+    EvaluatedTime,
     Objective,
     PinnedDurations,
     SplitSearchInfo,
@@ -16,6 +19,7 @@ from jerkplan.output.result_schema import (
     TimeStep,
     TimeUpperBound,
 )
+from jerkplan.planning.evaluation import KnotTime
 from jerkplan.planning.timed import TimeSearch
 from jerkplan.problem.free_durations import TIME_OBJECTIVE
 
@@ -24,6 +28,9 @@ _LOWER = (
     "below it no knots meet the kinematic limits even at the samples (the linear "
     "programme is infeasible)"
 )
+
+
+_KNOTS = "the durations the evaluated knots were planned at (read with them), not searched"
 
 
 def _lower_meaning(certified: bool, split: str) -> str:
@@ -114,3 +121,23 @@ def headline(search: TimeSearch) -> Headline:
     gap = None if upper is None or lower is None else (upper - lower) / lower
     value = upper if upper is not None else found.problem.spline.durations.sum()
     return Headline(Objective(kind=TIME_OBJECTIVE, value=float(value)), lower, gap)
+
+
+def evaluated_time(record: KnotTime) -> EvaluatedTime:
+    """The ``time`` block of an evaluated knot set: the durations it was judged at
+    (``source`` ``knots``), and its jerk objective there as ``tie_breaker``."""
+    return EvaluatedTime(
+        total=record.total,
+        durations=record.durations.tolist(),
+        split=record.split,
+        fractions=record.fractions.tolist(),
+        tie_breaker=TieBreaker(kind=record.jerk_kind, value=record.jerk),
+        source="knots",
+        meaning=_KNOTS,
+    )
+
+
+def evaluated_objective(block: EvaluatedTime) -> Objective:
+    """result.json's ``objective`` of an evaluated knot set of the time objective: its
+    total, s."""
+    return Objective(kind=TIME_OBJECTIVE, value=block.total)

@@ -1,6 +1,6 @@
-"""The blocks a solve adds to result.json (``time``, ``diagnosis``) reach `ResultFile` as its
-typed models, equal to the API's, and a file read back validates to the same models and the
-same bytes."""
+"""The blocks a solve or an evaluate adds to result.json (``time``, ``diagnosis``) reach
+`ResultFile` as its typed models, equal to the API's, and a file read back validates to the
+same models and the same bytes."""
 
 from __future__ import annotations
 
@@ -11,11 +11,15 @@ import pytest
 from pydantic import BaseModel
 
 from jerkplan import api
+from jerkplan.errors import InputError
 from jerkplan.output.result_schema import (
     DynamicDiagnosisInfo,
+    EvaluatedTime,
     KinematicDiagnosisInfo,
+    Objective,
     ResultFile,
     TimeInfo,
+    result_from_document,
     result_json_bytes,
 )
 from tests.support.problem_files import PAPER_LIMITS, paper_task
@@ -87,3 +91,37 @@ def test_a_solve_s_added_blocks_are_typed_from_solver_to_file_and_back(
     assert isinstance(getattr(again, key), model)
     assert again == summary
     assert result_json_bytes(again) == data
+
+
+def test_an_evaluate_s_time_block_is_typed_and_read_back_as_its_own_model(
+    tmp_path: Path,
+) -> None:
+    """``evaluate`` of a time problem writes an `EvaluatedTime` (``source: knots``), a solve a
+    `TimeInfo`: each is read back as its own model, to the same bytes."""
+    _, durations, objective, _, _ = CASES["time"]
+    text = paper_task(KINEMATIC).replace("durations: [2, 2, 2]", f"durations: {durations}")
+    path = tmp_path / "task.yaml"
+    path.write_text(text + f"objective: {objective}\n")
+    problem = api.load_problem(path)
+    solved = api.solve(problem).write(tmp_path / "solved.csv")
+    solution = api.evaluate(problem, solved.json_path)
+    written = solution.write(tmp_path / "again.csv")
+    summary = written.summary
+    block = summary.time
+    assert isinstance(block, EvaluatedTime), type(block)
+    assert _untyped(block, "time") == [] and not summary.model_extra
+    assert block == solution.evaluated_time and solution.time_info is None
+    assert summary.objective == Objective(kind="time", value=block.total)
+    assert block.durations == solved.summary.config.task.durations
+    data = written.json_path.read_bytes()
+    again = ResultFile.model_validate(json.loads(data))
+    assert isinstance(again.time, EvaluatedTime) and again == summary
+    assert result_json_bytes(again) == data
+    first = ResultFile.model_validate(json.loads(solved.json_path.read_bytes()))
+    assert isinstance(first.time, TimeInfo)
+    # a broken block names its own key, not the union's tag
+    broken = json.loads(data)
+    broken["time"]["total"] = "long"
+    with pytest.raises(InputError) as error:
+        result_from_document(broken, written.json_path)
+    assert error.value.field == "time.total"
