@@ -324,3 +324,25 @@ def save_png(fig: Figure, path: Path) -> None:
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=DPI, metadata={"Software": "jerkplan"})
     write_files_atomically([(path, buffer.getvalue())])
+
+
+def hull(points: FloatArray) -> FloatArray:
+    """Convex hull (counter-clockwise, shape (h, 2)) of ``points`` (k, 2): the silhouette of
+    a projected box (monotone chain)."""
+    pts = sorted({(float(x), float(y)) for x, y in np.round(points, 12)})
+    if len(pts) <= 2:
+        return np.array(pts, dtype=np.float64).reshape(-1, 2)
+
+    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        out: list[tuple[float, float]] = []
+        for p in seq:
+            while len(out) >= 2:
+                (ax, ay), (bx, by) = out[-2], out[-1]
+                if (bx - ax) * (p[1] - ay) - (by - ay) * (p[0] - ax) > 0.0:
+                    break
+                out.pop()
+            out.append(p)
+        return out
+
+    lower, upper = half(pts), half(pts[::-1])
+    return np.array(lower[:-1] + upper[:-1], dtype=np.float64)

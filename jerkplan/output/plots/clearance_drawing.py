@@ -24,7 +24,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Polygon
 
 from jerkplan.errors import InputError
-from jerkplan.output.plots._common import FloatArray
+from jerkplan.output.plots._common import FloatArray, hull
 from jerkplan.output.plots.motion_data import RobotMotion, result_robot
 from jerkplan.output.result_data import ResultData
 from jerkplan.robot.clearance import ClearanceGeometry
@@ -125,8 +125,6 @@ def clearance_scene(result: ResultData) -> ClearanceScene | None:
 
 def _stadium(a: FloatArray, b: FloatArray, radius: float) -> FloatArray:
     """The silhouette (h, 2) of a capsule whose projected ends are ``a``, ``b`` (2,)."""
-    from jerkplan.output.plots.motion import hull
-
     angle = np.linspace(0.0, 2.0 * np.pi, CIRCLE_POINTS, endpoint=False)
     ring = radius * np.stack([np.cos(angle), np.sin(angle)], axis=1)
     return hull(np.concatenate([a + ring, b + ring]))
@@ -135,8 +133,6 @@ def _stadium(a: FloatArray, b: FloatArray, radius: float) -> FloatArray:
 def _box_silhouette(
     centre: FloatArray, axes: FloatArray, half: FloatArray, i: int, j: int
 ) -> FloatArray:
-    from jerkplan.output.plots.motion import hull
-
     signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
     corners = centre + (signs * half) @ axes.T
     return hull(corners[:, [i, j]])

@@ -35,6 +35,7 @@ from jerkplan.output.plots._common import (
     KNOT_COLOR,
     LINE_WIDTH,
     FloatArray,
+    hull,
     set_title,
     side_legend,
 )
@@ -108,28 +109,6 @@ def instant_colors(count: int) -> list[str]:
     """One colour per snapshot, dark blue (first) to yellow-green (last): viridis 0..0.85."""
     cmap = colormaps["viridis"]
     return [to_hex(cmap(v)) for v in np.linspace(0.0, 0.85, count)]
-
-
-def hull(points: FloatArray) -> FloatArray:
-    """Convex hull (counter-clockwise, shape (h, 2)) of ``points`` (k, 2): the silhouette of
-    a projected box (monotone chain)."""
-    pts = sorted({(float(x), float(y)) for x, y in np.round(points, 12)})
-    if len(pts) <= 2:
-        return np.array(pts, dtype=np.float64).reshape(-1, 2)
-
-    def half(seq: list[tuple[float, float]]) -> list[tuple[float, float]]:
-        out: list[tuple[float, float]] = []
-        for p in seq:
-            while len(out) >= 2:
-                (ax, ay), (bx, by) = out[-2], out[-1]
-                if (bx - ax) * (p[1] - ay) - (by - ay) * (p[0] - ax) > 0.0:
-                    break
-                out.pop()
-            out.append(p)
-        return out
-
-    lower, upper = half(pts), half(pts[::-1])
-    return np.array(lower[:-1] + upper[:-1], dtype=np.float64)
 
 
 def chain_xy(motion: RobotMotion, sample: int, view: View) -> tuple[FloatArray, FloatArray]:
