@@ -193,7 +193,10 @@ pose).""",
         _json(bench_reach.report, bench_reach.NAME),
         """\
 The same on the paper's planar robot and limits, with a position in the plane and one angle
-as the target.""",
+as the target. These targets need large motions (near half-turns of the shoulder), where
+the base turns far from the straight path's turn. The misses are listed by target in the
+stored file; on target 8, the IK's answer lies a whole turn of the elbow away from the
+motion that made the target, and no kinematic motion reaches that answer in time.""",
     ),
     Section(
         "cli.json",
