@@ -178,6 +178,11 @@ class BranchAndBound:
             solution = self.program.solve(eA, eb, lower=lo, upper=hi)
         if solution.status == "infeasible":
             return np.inf, None, rows
+        if solution.status == "unsupported" and solution.value is not None:
+            # the cutting planes stopped where the LP's value and the exact objective of its
+            # knots differ by more than 1e-9 (HiGHS's tolerances on the cut rows): the value
+            # still bounds the node, its knots are no minimiser to tighten around
+            return float(solution.value), None, rows
         if solution.status != "optimal" or solution.value is None:
             raise RuntimeError(f"a node's programme failed: {solution.message}")
         return float(solution.value), solution.x, rows

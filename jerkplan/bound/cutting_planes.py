@@ -144,10 +144,12 @@ class CuttingPlaneLP:
         exact = float(objective_values(spline, x[None, :], self.kind)[0])
         bound = min(value, exact)
         if exact - bound > 1e-9 * max(1.0, abs(exact)):
+            # the LP's value still bounds the programme from below (every cut is valid), but
+            # its knots do not attain it: no certificate, a bound only
             return ProgramSolution(
                 "unsupported",
                 x,
-                None,
+                bound,
                 exact,
                 f"LP value {value:.12g} and exact objective {exact:.12g} of its knots disagree",
             )

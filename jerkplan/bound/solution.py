@@ -18,7 +18,8 @@ class ProgramSolution:
     Attributes:
         status: "optimal", "infeasible", or "unsupported" (solver failure or no QP solver).
         x: shape (D,), the minimiser, or None.
-        value: the certified lower bound of the programme (objective unit), or None.
+        value: the certified lower bound of the programme (objective unit), or None; with
+            "unsupported", a valid bound whose knots do not attain it, when one is known.
         objective: exact objective of ``x`` (`objective_values`), or None.
         message: what happened, for a person.
     """
