@@ -19,7 +19,7 @@ from jerkplan.output.result_reader import read_result
 from jerkplan.output.viewer import arm as arm_module
 from jerkplan.output.viewer import scene as scene_module
 from jerkplan.output.viewer.scene import kept_samples
-from jerkplan.output.viewer.visuals import NEUTRAL_GREY, TRIANGLE_BUDGET, visual_meshes
+from jerkplan.output.viewer.visuals import TRIANGLE_BUDGET, visual_meshes
 from jerkplan.robot.chain import root_joint_id
 from jerkplan.robot.configuration import pin_configuration
 from tests.output.viewer.reading import scene_in
@@ -118,7 +118,9 @@ def test_the_page_holds_the_decimated_meshes_as_float32_and_uint32(
         np.testing.assert_array_equal(vertices, mesh.mesh.vertices.astype(np.float32))
         np.testing.assert_array_equal(triangles, mesh.mesh.triangles)
         assert entry["frame"] == mesh.frame and entry["name"] == mesh.name
-        assert entry["color"] == list(NEUTRAL_GREY)  # these URDFs give no material
+        # the element's colour as loaded: grey where Pinocchio reports no URDF material (the
+        # newest versions for these URDFs; older ones pass their <material> colour through)
+        assert entry["color"] == list(mesh.color)
     assert sum(int(e["triangle_count"]) for e in entries) <= TRIANGLE_BUDGET
 
 
