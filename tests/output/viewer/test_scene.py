@@ -120,7 +120,7 @@ def test_the_page_holds_the_decimated_meshes_as_float32_and_uint32(
         assert entry["frame"] == mesh.frame and entry["name"] == mesh.name
         # the element's colour as loaded: grey where Pinocchio reports no URDF material (the
         # newest versions for these URDFs; older ones pass their <material> colour through)
-        assert entry["color"] == list(mesh.color)
+        assert entry["color"] == pytest.approx(list(mesh.color), abs=1e-6)  # float32 in pin
     assert sum(int(e["triangle_count"]) for e in entries) <= TRIANGLE_BUDGET
 
 
