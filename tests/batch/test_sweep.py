@@ -168,14 +168,18 @@ def test_a_killed_sweep_resumes_to_the_same_manifest(tmp_path: Path) -> None:
     statuses = [row["status"] for row in runs_table(out)]
     # the run in flight is interrupted; if the signal came between two runs, none was
     assert statuses[0] in ("feasible", "infeasible"), statuses
-    assert set(statuses[1:]) <= {"interrupted", "pending"} and statuses[-1] == "pending"
+    # the in flight run may also finish: an interrupt raised inside a ctypes callback (the
+    # oldest threadpoolctl's library scan) is printed and lost, and the sweep stops after it
+    done = ("feasible", "infeasible")
+    assert statuses[1] in ("interrupted", "pending", *done), statuses
+    assert set(statuses[2:]) <= {"interrupted", "pending"} and statuses[-1] == "pending"
     first = out / straight.rows[0]["run"] / "result.csv"
     stamp = first.stat().st_mtime_ns
     resumed = subprocess.run(
         [*command, "--resume", "--workers", "1"], capture_output=True, text=True, timeout=300
     )
     assert resumed.returncode == straight.exit_code, resumed.stderr
-    assert "1 already done" in resumed.stdout
+    assert f"{sum(status in done for status in statuses)} already done" in resumed.stdout
     assert first.stat().st_mtime_ns == stamp  # the finished run was not run again
     assert same_sweep(tmp_path / "straight", out)
 
